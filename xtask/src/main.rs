@@ -1,0 +1,329 @@
+//! Workspace tasks, run as `cargo xtask <task>` (an alias in `.cargo/config.toml`).
+//!
+//! - `serve [--port N]`: build the web demo and serve `www/` on 127.0.0.1.
+//! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
+//! - `bench-page`: the browser benchmark of the demo page (input→frame, memory, load).
+//! - `build-web`: only build `www/pkg` (wasm + JS glue).
+//!
+//! Std only, so the task runner builds before anything else does. Every tool it
+//! needs and finds missing (wasm target, wasm-bindgen-cli, Chromium, npm packages)
+//! it installs, and it skips what is already there.
+
+mod server;
+mod tools;
+
+use std::env;
+use std::io::{BufRead, BufReader};
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+
+use tools::Tools;
+
+/// A task failure: one line saying which step failed and why.
+pub type TaskResult<T = ()> = Result<T, String>;
+
+/// Release wasm above this size fails `cargo xtask test` (issue 3's budget).
+const WASM_SIZE_BUDGET_BYTES: u64 = 400 * 1024;
+
+/// Where the wasm-bindgen output lands; `www/` is what the server serves.
+const WEB_OUT_DIR: &str = "www/pkg";
+const WASM_TARGET: &str = "wasm32-unknown-unknown";
+
+const USAGE: &str = "\
+usage: cargo xtask <task>
+
+tasks:
+  serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
+  test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
+                     wasm-bindgen tests in headless Chromium, end-to-end test
+  bench-page         build, serve on a free port and run the browser benchmark
+  build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
+";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("serve") => parse_port(&args[1..]).and_then(serve),
+        Some("test") => test_all(),
+        Some("bench-page") => bench_page(),
+        Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
+        Some("help" | "--help" | "-h") | None => {
+            print!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Some(other) => Err(format!("unknown task `{other}`\n\n{USAGE}")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("\nxtask: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The repository root (the parent of this crate's directory).
+pub fn repo_root() -> PathBuf {
+    let manifest_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest_dir.parent().unwrap_or(manifest_dir).to_path_buf()
+}
+
+fn parse_port(args: &[String]) -> TaskResult<u16> {
+    let mut port = 8000;
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        let value = match arg.strip_prefix("--port=") {
+            Some(value) => value,
+            None if arg == "--port" => rest.next().ok_or("`--port` needs a number")?,
+            None => return Err(format!("unknown argument `{arg}` for `serve`")),
+        };
+        port = value
+            .parse()
+            .map_err(|_| format!("`--port {value}`: not a port number (0-65535)"))?;
+    }
+    Ok(port)
+}
+
+fn serve(port: u16) -> TaskResult {
+    let tools = Tools::new()?;
+    build_web(&tools)?;
+    let www = repo_root().join("www");
+    let listener = server::bind(port)?;
+    let addr = listener.local_addr().map_err(|e| e.to_string())?;
+    println!(
+        "\nServing {} at http://{addr}/  (Ctrl-C to stop)",
+        www.display()
+    );
+    server::serve_forever(listener, www);
+    Ok(())
+}
+
+/// Everything CI runs, in order, stopping at the first failure.
+fn test_all() -> TaskResult {
+    let tools = Tools::new()?;
+    let cargo = tools.cargo();
+
+    step(
+        "format",
+        cargo_cmd(&cargo, &["fmt", "--all", "--", "--check"]),
+    )?;
+    step(
+        "clippy (native, all targets)",
+        cargo_cmd(
+            &cargo,
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        ),
+    )?;
+    step(
+        "clippy (forcetrack-web on wasm32)",
+        cargo_cmd(
+            &cargo,
+            &[
+                "clippy",
+                "--target",
+                WASM_TARGET,
+                "-p",
+                "forcetrack-web",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        ),
+    )?;
+    step("native tests", cargo_cmd(&cargo, &["test", "--workspace"]))?;
+    let mut doc = cargo_cmd(&cargo, &["doc", "--no-deps", "-p", "forcetrack-core"]);
+    doc.env("RUSTDOCFLAGS", "-Dwarnings");
+    step("docs of forcetrack-core (warnings are errors)", doc)?;
+
+    let wasm_bytes = build_web(&tools)?;
+    if wasm_bytes > WASM_SIZE_BUDGET_BYTES {
+        return Err(format!(
+            "release wasm is {} KB, over the {} KB budget",
+            wasm_bytes / 1024,
+            WASM_SIZE_BUDGET_BYTES / 1024
+        ));
+    }
+
+    let browser = tools.browser()?;
+    let mut wasm_tests = cargo_cmd(
+        &cargo,
+        &["test", "--target", WASM_TARGET, "-p", "forcetrack-web"],
+    );
+    wasm_tests.env("CHROMEDRIVER", &browser.chromedriver).env(
+        "CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER",
+        "wasm-bindgen-test-runner",
+    );
+    step("wasm-bindgen tests in headless Chromium", wasm_tests)?;
+
+    tools.npm_packages()?;
+    let summary = run_page_script(&browser, "test.mjs")?;
+    let passed_line = summary
+        .lines()
+        .rev()
+        .find(|line| !line.trim().is_empty())
+        .unwrap_or("");
+    if !is_all_passed_line(passed_line) {
+        return Err(format!(
+            "end-to-end test: expected a last line `N passed, 0 failed`, got `{passed_line}`"
+        ));
+    }
+    println!("\nAll checks passed (wasm {} KB).", wasm_bytes / 1024);
+    Ok(())
+}
+
+fn bench_page() -> TaskResult {
+    let tools = Tools::new()?;
+    build_web(&tools)?;
+    let browser = tools.browser()?;
+    tools.npm_packages()?;
+    run_page_script(&browser, "bench.mjs").map(drop)
+}
+
+/// `N passed, 0 failed` with N ≥ 1: the closing line the e2e script prints.
+fn is_all_passed_line(line: &str) -> bool {
+    line.trim()
+        .strip_suffix(" passed, 0 failed")
+        .and_then(|count| count.parse::<u32>().ok())
+        .is_some_and(|count| count > 0)
+}
+
+/// Builds the release wasm and runs wasm-bindgen into `www/pkg`; returns the
+/// size in bytes of the wasm the page loads.
+fn build_web(tools: &Tools) -> TaskResult<u64> {
+    tools.wasm_target()?;
+    let wasm_bindgen = tools.wasm_bindgen_cli()?;
+    step(
+        "release wasm build of forcetrack-web",
+        cargo_cmd(
+            &tools.cargo(),
+            &[
+                "build",
+                "--release",
+                "--target",
+                WASM_TARGET,
+                "-p",
+                "forcetrack-web",
+            ],
+        ),
+    )?;
+    let root = repo_root();
+    let wasm_in = root.join(format!("target/{WASM_TARGET}/release/forcetrack_web.wasm"));
+    let mut bindgen = Command::new(wasm_bindgen);
+    bindgen
+        .current_dir(&root)
+        .args(["--target", "web", "--out-dir", WEB_OUT_DIR])
+        .arg(&wasm_in);
+    step("wasm-bindgen --target web", bindgen)?;
+    let wasm_out = root.join(WEB_OUT_DIR).join("forcetrack_web_bg.wasm");
+    let bytes = std::fs::metadata(&wasm_out)
+        .map_err(|e| format!("{}: {e}", wasm_out.display()))?
+        .len();
+    println!("    {}: {} KB", wasm_out.display(), bytes / 1024);
+    Ok(bytes)
+}
+
+/// Serves `www/` on a free port in this process and runs `e2e/<script>` with
+/// node against it. Streams the script's output and returns it.
+fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String> {
+    let root = repo_root();
+    let listener = server::bind(0)?;
+    let addr: SocketAddr = listener.local_addr().map_err(|e| e.to_string())?;
+    let www = root.join("www");
+    std::thread::spawn(move || server::serve_forever(listener, www));
+    let url = format!("http://{addr}/");
+
+    println!("\n==> e2e/{script} against {url}");
+    let mut child = Command::new("node")
+        .arg(root.join("e2e").join(script))
+        .current_dir(root.join("e2e"))
+        .env("FORCETRACK_URL", &url)
+        .env("CHROMIUM_PATH", &browser.chromium)
+        .env(
+            "FORCETRACK_WASM",
+            root.join(WEB_OUT_DIR).join("forcetrack_web_bg.wasm"),
+        )
+        .env("FORCETRACK_ARTIFACTS", root.join("e2e-artifacts"))
+        .stdout(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("could not start `node e2e/{script}`: {e}"))?;
+    let mut output = String::new();
+    if let Some(stdout) = child.stdout.take() {
+        for line in BufReader::new(stdout).lines() {
+            let line = line.map_err(|e| e.to_string())?;
+            println!("{line}");
+            output.push_str(&line);
+            output.push('\n');
+        }
+    }
+    let status = child.wait().map_err(|e| e.to_string())?;
+    if !status.success() {
+        return Err(format!("e2e/{script} failed ({status})"));
+    }
+    Ok(output)
+}
+
+fn cargo_cmd(cargo: &Path, args: &[&str]) -> Command {
+    let mut command = Command::new(cargo);
+    command.current_dir(repo_root()).args(args);
+    command
+}
+
+/// Runs one named step with inherited output; a failure names the step and
+/// the exact command so it can be rerun by hand.
+pub fn step(name: &str, mut command: Command) -> TaskResult {
+    let shown = show_command(&command);
+    println!("\n==> {name}\n    $ {shown}");
+    let status = command
+        .status()
+        .map_err(|e| format!("{name}: could not start `{shown}`: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{name} failed ({status}): `{shown}`"))
+    }
+}
+
+fn show_command(command: &Command) -> String {
+    let envs = command
+        .get_envs()
+        .filter_map(|(key, value)| Some(format!("{}={}", key.to_str()?, value?.to_str()?)));
+    let program = std::iter::once(command.get_program().to_string_lossy().into_owned());
+    let args = command
+        .get_args()
+        .map(|arg| arg.to_string_lossy().into_owned());
+    envs.chain(program)
+        .chain(args)
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn port_defaults_to_8000_and_accepts_both_spellings() {
+        assert_eq!(parse_port(&[]), Ok(8000));
+        assert_eq!(parse_port(&["--port".into(), "9001".into()]), Ok(9001));
+        assert_eq!(parse_port(&["--port=0".into()]), Ok(0));
+        assert!(parse_port(&["--port".into(), "99999".into()]).is_err());
+        assert!(parse_port(&["--bogus".into()]).is_err());
+    }
+
+    #[test]
+    fn summary_line_needs_zero_failures_and_some_passes() {
+        assert!(is_all_passed_line("7 passed, 0 failed"));
+        assert!(!is_all_passed_line("6 passed, 1 failed"));
+        assert!(!is_all_passed_line("0 passed, 0 failed"));
+        assert!(!is_all_passed_line(""));
+    }
+}
