@@ -1,0 +1,224 @@
+//! The adaptive impedance controller of the paper (eqs. 6, 9, 12, 22, 23, 28,
+//! 29) and the frozen-estimate baseline it argues against.
+//!
+//! The controller is a component fed only with what it may measure: time,
+//! position and velocity ([`Measurement`]), and its own estimates. It never
+//! sees the tissue's true `k_e`, `b_e` or the contact force.
+
+use crate::params::{Params, K_HAT_MAX, K_HAT_MIN};
+use crate::setpoint::Setpoint;
+use crate::tissue::Deformation;
+
+/// Which controller runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ControllerKind {
+    /// Estimates adapted by eqs. (22), (23): the paper's controller.
+    #[default]
+    Adaptive,
+    /// The same impedance law with `k̂_e`, `b̂_e` frozen at their initial
+    /// values: the baseline that misses `F_d` (MODEL.md).
+    Fixed,
+}
+
+impl ControllerKind {
+    /// Parses `adaptive` or `fixed`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "adaptive" => Some(ControllerKind::Adaptive),
+            "fixed" => Some(ControllerKind::Fixed),
+            _ => None,
+        }
+    }
+}
+
+/// What the controller may measure at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Time, s.
+    pub t: f64,
+    /// Position `x`, m.
+    pub x: f64,
+    /// Velocity `ẋ`, m/s.
+    pub v: f64,
+}
+
+/// The controller's adaptive state: estimates of the tissue parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimates {
+    /// `k̂_e`, N/mⁿ.
+    pub k_hat: f64,
+    /// `b̂_e`, N·s/mⁿ⁺¹.
+    pub b_hat: f64,
+}
+
+/// Everything the controller computes at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// Actuator force `F_in`, N, eq. (6) with γ from eq. (12).
+    pub f_in: f64,
+    /// `k̂̇_e`, N/(mⁿ·s), eq. (22) after projection.
+    pub k_hat_rate: f64,
+    /// `b̂̇_e`, N·s/(mⁿ⁺¹·s), eq. (23).
+    pub b_hat_rate: f64,
+    /// Online reference position `x_r`, m, eq. (28).
+    pub x_r: f64,
+    /// Sliding variable `σ`, N·s, eq. (9).
+    pub sigma: f64,
+    /// Estimated contact force `F̂_e`, N.
+    pub f_e_hat: f64,
+    /// Set-point `F_d(t)`, N.
+    pub f_d: f64,
+}
+
+/// Impedance gains of eq. (6), fixed by the user.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpedanceGains {
+    /// Target inertia `M_t`, kg.
+    pub m_t: f64,
+    /// Target damping `B_t`, N·s/m.
+    pub b_t: f64,
+    /// Target stiffness `K_t`, N/m (cancels, see [`AdaptiveImpedance::control`]).
+    pub k_t: f64,
+    /// Sliding gain `K`, 1/s, eq. (12).
+    pub k: f64,
+}
+
+/// Adaptation weights of eq. (13); the gains of eqs. (22), (23) are their
+/// inverses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptationGains {
+    /// `α`, s²·m²ⁿ.
+    pub alpha: f64,
+    /// `β`, m²ⁿ⁺².
+    pub beta: f64,
+}
+
+/// The adaptive impedance controller: gains apart from adaptive state.
+///
+/// It knows the robot (`m`, `b`), the tissue boundary `x_e` and exponent `n`
+/// (the paper's assumptions), never `k_e` or `b_e`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveImpedance {
+    /// Robot mass `m`, kg (known to the controller).
+    pub m: f64,
+    /// Robot damping `b`, N·s/m (known to the controller).
+    pub b: f64,
+    /// Tissue boundary `x_e`, m.
+    pub x_e: f64,
+    /// Hertzian exponent `n`.
+    pub n: f64,
+    /// Impedance gains.
+    pub gains: ImpedanceGains,
+    /// `None`: estimates frozen ([`ControllerKind::Fixed`]).
+    pub adaptation: Option<AdaptationGains>,
+    /// `F_d(t)`.
+    pub setpoint: Setpoint,
+}
+
+impl AdaptiveImpedance {
+    /// The controller described by `params`, adaptive or frozen.
+    pub fn new(params: &Params, kind: ControllerKind) -> Self {
+        AdaptiveImpedance {
+            m: params.m,
+            b: params.b,
+            x_e: params.x_e,
+            n: params.n,
+            gains: ImpedanceGains {
+                m_t: params.m_t,
+                b_t: params.b_t,
+                k_t: params.k_t,
+                k: params.k,
+            },
+            adaptation: match kind {
+                ControllerKind::Adaptive => Some(AdaptationGains {
+                    alpha: params.alpha,
+                    beta: params.beta,
+                }),
+                ControllerKind::Fixed => None,
+            },
+            setpoint: params.setpoint,
+        }
+    }
+
+    /// Online reference (28), `x_r = x_e + (F_d / k̂_e)^(1/n)`, m, with the
+    /// stiffness estimate projected onto `[K_HAT_MIN, K_HAT_MAX]`.
+    #[inline]
+    pub fn reference(&self, f_d: f64, k_hat: f64) -> f64 {
+        self.x_e + (f_d / project_k_hat(k_hat)).powf(1.0 / self.n)
+    }
+
+    /// One evaluation of the control law from measured `x`, `ẋ` and the
+    /// estimates.
+    ///
+    /// - `δ, δ̇` from eq. (5); `F̂_e = k̂_e δⁿ + b̂_e δⁿ δ̇`.
+    /// - `x_r` from eq. (28); `e = x − x_r`; `σ = M_t ẋ + B_t e`, eq. (9).
+    /// - Adaptation, eqs. (22), (23): `k̂̇_e = −M_t σ δⁿ / (m α)`,
+    ///   `b̂̇_e = −M_t σ δⁿ δ̇ / (m β)`; `k̂̇_e` is projected (set to 0 when it
+    ///   would push `k̂_e` out of `[K_HAT_MIN, K_HAT_MAX]`), the standard
+    ///   projection operator of the adaptive-control literature the paper
+    ///   cites, which keeps `x_r` defined and does not increase V.
+    /// - Reference rate, eq. (29) generalised to `F_d(t)` (MODEL.md):
+    ///   `ẋ_r = (1/n)(F_d/k̂_e)^(1/n−1)(Ḟ_d k̂_e − F_d k̂̇_e)/k̂_e²`; `ė = ẋ − ẋ_r`.
+    /// - Control input (6) with γ of eq. (12), `γ = −Kσ + K_t e`:
+    ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`
+    ///   as the paper does, so that its exact cancellation is visible here and
+    ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
+    #[inline]
+    pub fn control(
+        &self,
+        measurement: &Measurement,
+        deformation: &Deformation,
+        estimates: &Estimates,
+    ) -> ControlOutput {
+        let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
+        let k_hat = project_k_hat(estimates.k_hat);
+        let depth_pow_n = deformation.depth_pow_n;
+        let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
+
+        let f_d = self.setpoint.value(measurement.t);
+        let f_d_rate = self.setpoint.rate(measurement.t);
+        let force_ratio = f_d / k_hat;
+        let penetration_ref = force_ratio.powf(1.0 / self.n);
+        let x_r = self.x_e + penetration_ref;
+        let error = measurement.x - x_r;
+        let sigma = m_t * measurement.v + b_t * error;
+
+        let (k_hat_rate, b_hat_rate) = match self.adaptation {
+            Some(AdaptationGains { alpha, beta }) => {
+                let raw = -m_t * sigma * depth_pow_n / (self.m * alpha);
+                let pushes_out = (estimates.k_hat <= K_HAT_MIN && raw < 0.0)
+                    || (estimates.k_hat >= K_HAT_MAX && raw > 0.0);
+                let k_rate = if pushes_out { 0.0 } else { raw };
+                let b_rate = -m_t * sigma * depth_pow_n * deformation.rate / (self.m * beta);
+                (k_rate, b_rate)
+            }
+            None => (0.0, 0.0),
+        };
+
+        // (F_d/k̂)^(1/n − 1) = (F_d/k̂)^(1/n) / (F_d/k̂): saves a powf.
+        let x_r_rate = (penetration_ref / force_ratio) * (f_d_rate * k_hat - f_d * k_hat_rate)
+            / (self.n * k_hat * k_hat);
+        let error_rate = measurement.v - x_r_rate;
+        let gamma = -k * sigma + k_t * error;
+        let f_in = (self.m / m_t) * (-b_t * error_rate - k_t * error + gamma)
+            + f_e_hat
+            + self.b * measurement.v;
+
+        ControlOutput {
+            f_in,
+            k_hat_rate,
+            b_hat_rate,
+            x_r,
+            sigma,
+            f_e_hat,
+            f_d,
+        }
+    }
+}
+
+/// Projection of `k̂_e` onto `[K_HAT_MIN, K_HAT_MAX]` (MODEL.md): trial stages
+/// of an explicit integrator may cross zero, where eq. (28) is undefined.
+#[inline]
+pub fn project_k_hat(k_hat: f64) -> f64 {
+    k_hat.clamp(K_HAT_MIN, K_HAT_MAX)
+}

@@ -1,0 +1,116 @@
+//! Typed errors: every error names what was wrong, its value and the allowed
+//! range (or the reason a run stopped).
+
+use thiserror::Error;
+
+/// A parameter or setting that cannot be used.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ParamError {
+    /// A finite value outside its allowed closed range.
+    #[error("{name} = {} is out of range: allowed {} to {}", quantity(*value, unit), number(*min), quantity(*max, unit))]
+    OutOfRange {
+        /// The CLI/page name of the parameter (`fd`, `ke`, …).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+        /// Unit of the value, for the message.
+        unit: &'static str,
+    },
+    /// NaN or ±∞.
+    #[error("{name} = {value} is not a finite number: allowed {} to {}", number(*min), quantity(*max, unit))]
+    NotFinite {
+        /// The parameter's name.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+        /// Unit of the value.
+        unit: &'static str,
+    },
+    /// A name that is not a parameter.
+    #[error("unknown parameter '{name}': known names are {known}")]
+    Unknown {
+        /// What was asked for.
+        name: String,
+        /// The names that exist, space separated.
+        known: &'static str,
+    },
+    /// Values that are each in range but not together.
+    #[error("{what}")]
+    Inconsistent {
+        /// The full message, naming the values involved.
+        what: String,
+    },
+}
+
+/// A simulation that started but could not finish.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The integrator used its whole step budget before `t_end`.
+    #[error("step budget of {max_steps} steps exhausted at t = {} s: the solution is too fast for this tolerance (raise rtol, or lower K or 1/α)", number(*time))]
+    StepBudget {
+        /// Time reached, s.
+        time: f64,
+        /// The budget, accepted + rejected steps.
+        max_steps: usize,
+    },
+    /// The step size fell below what floating point can resolve.
+    #[error("step size {} s too small at t = {} s: the solution changes too fast to integrate (lower K or 1/α, or raise rtol)", number(*step), number(*time))]
+    StepSizeTooSmall {
+        /// Time reached, s.
+        time: f64,
+        /// The step size, s.
+        step: f64,
+    },
+    /// The state left every physically meaningful bound or became non-finite.
+    #[error("simulation diverged at t = {} s: {reason}", number(*time))]
+    Diverged {
+        /// Time reached, s.
+        time: f64,
+        /// What exceeded which bound.
+        reason: String,
+    },
+}
+
+/// Any error of [`crate::simulate`].
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Bad input: nothing was simulated.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The run failed part way; no partial result is returned as success.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+/// A number for a message: integers plainly, very small or large values with
+/// an exponent, the rest with Rust's shortest round-trip form.
+pub fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == value.trunc() && magnitude < 1e6 {
+        format!("{value}")
+    } else if magnitude != 0.0 && !(1e-4..1e6).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// A number with its unit, if it has one.
+fn quantity(value: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        number(value)
+    } else {
+        format!("{} {unit}", number(value))
+    }
+}

@@ -1,0 +1,384 @@
+//! Adaptive Dormand–Prince 5(4) with error control, dense output and a step
+//! budget, driven one step at a time by the caller (who locates events on the
+//! dense output and restarts there).
+//!
+//! # Why hand-written
+//! `../shared/TOOLCHAIN.md` measured the crates on this very problem:
+//! `ode_solvers` 0.6 returns a wrong value at `t_end` in its dense mode, has no
+//! event location, allocates per solve and pins nalgebra 0.34; `diffsol` has
+//! events but pulls in 88 crates and costs 2.3× the right-hand side. A plain
+//! DP5(4) on fixed-size arrays measured 1.5×, needs no allocation, builds for
+//! wasm32 with nothing extra, and lets the caller drive (step, look at the
+//! dense output, restart at an event), which is what the contact event and the
+//! per-frame trace of the page need.
+//!
+//! # Source of the coefficients
+//! J. R. Dormand, P. J. Prince, "A family of embedded Runge–Kutta formulae",
+//! J. Comput. Appl. Math. 6 (1980) 19–26; tableau as printed in Hairer,
+//! Nørsett, Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
+//! Table 5.2 (p. 178). Dense output: the continuous extension of Hairer's
+//! `dopri5.f` (`CONTD5`, coefficients `d1…d7`), 4th order. Step-size control
+//! and the initial step: Hairer–Nørsett–Wanner §II.4 (eq. 4.11–4.13 and the
+//! `HINIT` algorithm).
+//!
+//! ```text
+//!   0   |
+//!  1/5  | 1/5
+//!  3/10 | 3/40        9/40
+//!  4/5  | 44/45      −56/15      32/9
+//!  8/9  | 19372/6561 −25360/2187 64448/6561 −212/729
+//!   1   | 9017/3168  −355/33     46732/5247  49/176  −5103/18656
+//!   1   | 35/384      0          500/1113    125/192 −2187/6784    11/84
+//! ------+---------------------------------------------------------------------
+//!  b    | 35/384      0          500/1113    125/192 −2187/6784    11/84     0
+//!  b̂    | 5179/57600  0          7571/16695  393/640 −92097/339200 187/2100 1/40
+//! ```
+//! The last stage is evaluated at the new point and reused as the first stage
+//! of the next step (FSAL).
+
+use crate::error::SimError;
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+
+// Error estimate coefficients e = b − b̂.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+// Dense output (Hairer's dopri5.f, CONTD5).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Step-size controller constants (Hairer–Nørsett–Wanner §II.4).
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 10.0;
+
+/// An ODE `y' = f(t, y)` on `N` real components.
+pub trait OdeSystem<const N: usize> {
+    /// The right-hand side `f(t, y)`.
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+}
+
+/// Error control and budget of one solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    /// Relative tolerance, per component, of the local error estimate.
+    pub rtol: f64,
+    /// Absolute tolerance, same units as each component.
+    pub atol: f64,
+    /// Most steps (accepted + rejected) before giving up with
+    /// [`SimError::StepBudget`].
+    pub max_steps: usize,
+    /// Largest step, same unit as `t`.
+    pub h_max: f64,
+}
+
+/// Counters of one solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (error too large, retried with a smaller step).
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations, including the initial-step heuristic and
+    /// restarts after events.
+    pub rhs_evals: usize,
+}
+
+/// Coefficients of the continuous extension over the last accepted step.
+#[derive(Debug, Clone, Copy)]
+struct DenseStep<const N: usize> {
+    t_start: f64,
+    h: f64,
+    r1: [f64; N],
+    r2: [f64; N],
+    r3: [f64; N],
+    r4: [f64; N],
+    r5: [f64; N],
+}
+
+/// Dormand–Prince 5(4) stepping state.
+#[derive(Debug, Clone)]
+pub struct Dopri5<const N: usize> {
+    options: SolverOptions,
+    t: f64,
+    y: [f64; N],
+    /// `f(t, y)`, the FSAL stage.
+    f: [f64; N],
+    h: f64,
+    dense: Option<DenseStep<N>>,
+    stats: SolverStats,
+}
+
+#[inline]
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for (i, value) in out.iter_mut().enumerate() {
+        let mut sum = 0.0;
+        for (coef, k) in terms {
+            sum += coef * k[i];
+        }
+        *value += h * sum;
+    }
+    out
+}
+
+impl<const N: usize> Dopri5<N> {
+    /// Starts at `(t0, y0)`, picking the first step by Hairer's `HINIT`
+    /// heuristic, bounded by `t_span` (the length of the whole solve).
+    pub fn new<S: OdeSystem<N>>(
+        system: &S,
+        t0: f64,
+        y0: [f64; N],
+        t_span: f64,
+        options: SolverOptions,
+    ) -> Self {
+        let mut solver = Dopri5 {
+            options,
+            t: t0,
+            y: y0,
+            f: system.rhs(t0, &y0),
+            h: 0.0,
+            dense: None,
+            stats: SolverStats {
+                rhs_evals: 1,
+                ..SolverStats::default()
+            },
+        };
+        solver.h = solver.initial_step(system, t_span);
+        solver
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+
+    /// Counters so far.
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    /// Weighted RMS norm of `v`, weights `atol + rtol·max(|a|, |b|)`
+    /// (Hairer–Nørsett–Wanner eq. II.4.11).
+    #[inline]
+    fn error_norm(&self, v: &[f64; N], a: &[f64; N], b: &[f64; N]) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = self.options.atol + self.options.rtol * a[i].abs().max(b[i].abs());
+            let r = v[i] / scale;
+            sum += r * r;
+        }
+        (sum / N as f64).sqrt()
+    }
+
+    /// Hairer's `HINIT` (HNW I, §II.4, "starting step size"); one evaluation.
+    fn initial_step<S: OdeSystem<N>>(&mut self, system: &S, t_span: f64) -> f64 {
+        let h_max = self.options.h_max.min(t_span.abs());
+        let d0 = self.error_norm(&self.y, &self.y, &self.y);
+        let d1 = self.error_norm(&self.f, &self.y, &self.y);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        }
+        .min(h_max);
+        let y1 = axpy(&self.y, h0, &[(1.0, &self.f)]);
+        let f1 = system.rhs(self.t + h0, &y1);
+        self.stats.rhs_evals += 1;
+        let mut diff = [0.0; N];
+        for i in 0..N {
+            diff[i] = f1[i] - self.f[i];
+        }
+        let d2 = self.error_norm(&diff, &self.y, &self.y) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / 5.0)
+        };
+        (100.0 * h0).min(h1).min(h_max)
+    }
+
+    /// Takes one accepted step, never past `t_stop`, retrying with smaller
+    /// steps while the error estimate exceeds 1. Afterwards [`Self::dense`]
+    /// interpolates anywhere in the step just taken.
+    pub fn step<S: OdeSystem<N>>(&mut self, system: &S, t_stop: f64) -> Result<(), SimError> {
+        loop {
+            if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
+                return Err(SimError::StepBudget {
+                    time: self.t,
+                    max_steps: self.options.max_steps,
+                });
+            }
+            let remaining = t_stop - self.t;
+            let mut h = self.h.min(self.options.h_max);
+            // Land exactly on t_stop instead of leaving a sliver.
+            if h >= remaining * (1.0 - 1e-12) {
+                h = remaining;
+            }
+            if h <= 16.0 * f64::EPSILON * self.t.abs().max(1.0) {
+                return Err(SimError::StepSizeTooSmall {
+                    time: self.t,
+                    step: h,
+                });
+            }
+            let (t, y, k1) = (self.t, self.y, self.f);
+            let k2 = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
+            let k3 = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
+            let k4 = system.rhs(
+                t + C4 * h,
+                &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+            );
+            let k5 = system.rhs(
+                t + C5 * h,
+                &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            );
+            let t_new = if h == remaining { t_stop } else { t + h };
+            let k6 = system.rhs(
+                t_new,
+                &axpy(
+                    &y,
+                    h,
+                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                ),
+            );
+            let y_new = axpy(
+                &y,
+                h,
+                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+            );
+            let k7 = system.rhs(t_new, &y_new);
+            self.stats.rhs_evals += 6;
+
+            let error = axpy(
+                &[0.0; N],
+                h,
+                &[
+                    (E1, &k1),
+                    (E3, &k3),
+                    (E4, &k4),
+                    (E5, &k5),
+                    (E6, &k6),
+                    (E7, &k7),
+                ],
+            );
+            let err = self.error_norm(&error, &y, &y_new);
+            if !err.is_finite() {
+                // A non-finite stage: shrink hard and retry; the budget ends it.
+                self.stats.rejected_steps += 1;
+                self.h = h * FAC_MIN;
+                continue;
+            }
+            let factor = if err == 0.0 {
+                FAC_MAX
+            } else {
+                (SAFETY * err.powf(-1.0 / 5.0)).clamp(FAC_MIN, FAC_MAX)
+            };
+            if err > 1.0 {
+                self.stats.rejected_steps += 1;
+                self.h = h * factor.min(1.0);
+                continue;
+            }
+
+            let mut dense = DenseStep {
+                t_start: t,
+                h,
+                r1: y,
+                r2: [0.0; N],
+                r3: [0.0; N],
+                r4: [0.0; N],
+                r5: [0.0; N],
+            };
+            for i in 0..N {
+                let ydiff = y_new[i] - y[i];
+                let bspl = h * k1[i] - ydiff;
+                dense.r2[i] = ydiff;
+                dense.r3[i] = bspl;
+                dense.r4[i] = ydiff - h * k7[i] - bspl;
+                dense.r5[i] = h
+                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            }
+            self.dense = Some(dense);
+            self.stats.steps += 1;
+            self.t = t_new;
+            self.y = y_new;
+            self.f = k7;
+            self.h = h * factor;
+            return Ok(());
+        }
+    }
+
+    /// The continuous extension of the last accepted step at time `t`
+    /// (4th order; exact at both ends of the step). Before any step, the
+    /// current state.
+    #[inline]
+    pub fn dense(&self, t: f64) -> [f64; N] {
+        match &self.dense {
+            None => self.y,
+            Some(d) => {
+                let theta = (t - d.t_start) / d.h;
+                let theta1 = 1.0 - theta;
+                let mut out = [0.0; N];
+                for (i, value) in out.iter_mut().enumerate() {
+                    *value = d.r1[i]
+                        + theta
+                            * (d.r2[i] + theta1 * (d.r3[i] + theta * (d.r4[i] + theta1 * d.r5[i])));
+                }
+                out
+            }
+        }
+    }
+
+    /// Start of the last accepted step (its end is [`Self::t`]).
+    pub fn step_start(&self) -> f64 {
+        self.dense.as_ref().map_or(self.t, |d| d.t_start)
+    }
+
+    /// Discards the part of the last step after `t` and restarts from
+    /// `(t, y)`: used at an event, so that no step straddles a kink of the
+    /// right-hand side. Costs one evaluation.
+    pub fn restart<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: [f64; N]) {
+        self.t = t;
+        self.y = y;
+        self.f = system.rhs(t, &y);
+        self.stats.rhs_evals += 1;
+        self.dense = None;
+    }
+}
