@@ -1,1 +1,97 @@
-//! Shared helpers of the native tests.
+//! Shared helpers of the native tests: the reference trajectories and runs of
+//! the paper's trials.
+
+use forcetrack_core::{simulate, Params, Preset, SimConfig, SimResult, Trace};
+
+/// Column names of the reference CSVs and of `forcetrack simulate`.
+pub const COLUMNS: [&str; 12] = [
+    "t", "x", "v", "x_r", "x_r_star", "k_hat", "b_hat", "f_e", "f_e_hat", "f_in", "sigma",
+    "lyapunov",
+];
+
+/// A CSV of the 12 columns above, parsed into columns.
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// `columns[j][i]`: column `j` of [`COLUMNS`], row `i`.
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Parses CSV text whose header is exactly [`COLUMNS`].
+    pub fn parse(text: &str) -> Table {
+        let mut lines = text.lines();
+        let header = lines.next().expect("a header line");
+        assert_eq!(header, COLUMNS.join(","), "CSV header");
+        let mut columns = vec![Vec::new(); COLUMNS.len()];
+        for line in lines.filter(|l| !l.is_empty()) {
+            let fields: Vec<f64> = line
+                .split(',')
+                .map(|f| f.parse().unwrap_or_else(|_| panic!("bad number {f:?}")))
+                .collect();
+            assert_eq!(fields.len(), COLUMNS.len(), "row {line}");
+            for (column, value) in columns.iter_mut().zip(fields) {
+                column.push(value);
+            }
+        }
+        Table { columns }
+    }
+
+    /// The reference trajectory of a trial, `tests/data/trial-{a,b}.csv`.
+    pub fn reference(preset: Preset) -> Table {
+        let path = format!("{}/data/{}.csv", env!("CARGO_MANIFEST_DIR"), preset.name());
+        Table::parse(&std::fs::read_to_string(&path).expect("reference CSV"))
+    }
+
+    /// A column by name.
+    pub fn column(&self, name: &str) -> &[f64] {
+        let j = COLUMNS.iter().position(|c| *c == name).expect("a column");
+        &self.columns[j]
+    }
+
+    /// The trace's columns in the same order.
+    pub fn from_trace(trace: &Trace) -> Table {
+        let columns = [
+            &trace.t,
+            &trace.x,
+            &trace.v,
+            &trace.x_r,
+            &trace.x_r_star,
+            &trace.k_hat,
+            &trace.b_hat,
+            &trace.f_e,
+            &trace.f_e_hat,
+            &trace.f_in,
+            &trace.sigma,
+            &trace.lyapunov,
+        ]
+        .iter()
+        .map(|c| c.to_vec())
+        .collect();
+        Table { columns }
+    }
+}
+
+/// Largest magnitude in a column.
+pub fn max_abs(column: &[f64]) -> f64 {
+    column.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// Runs a preset with a configuration, panicking with the error if it fails.
+pub fn run(params: &Params, config: &SimConfig) -> SimResult {
+    simulate(params, config).unwrap_or_else(|e| panic!("simulation failed: {e}"))
+}
+
+/// Composite Simpson's rule on an equally spaced grid with an even number of
+/// intervals.
+pub fn simpson(values: &[f64], dt: f64) -> f64 {
+    let intervals = values.len() - 1;
+    assert!(
+        intervals % 2 == 0,
+        "Simpson needs an even number of intervals"
+    );
+    let mut sum = values[0] + values[intervals];
+    for (i, v) in values.iter().enumerate().take(intervals).skip(1) {
+        sum += if i % 2 == 1 { 4.0 * v } else { 2.0 * v };
+    }
+    sum * dt / 3.0
+}

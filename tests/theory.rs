@@ -1,1 +1,274 @@
-//! theory
+//! What the theory promises (MODEL.md), checked on simulations.
+
+use forcetrack_core::{ControllerKind, Params, Preset, Setpoint, SimConfig, TissueKind, Tolerance};
+use forcetrack_tests::{max_abs, run, simpson, Table};
+
+fn accurate(dt: f64) -> SimConfig {
+    SimConfig {
+        dt,
+        ..SimConfig::default()
+    }
+}
+
+/// Largest rise of V from one output time to the next.
+fn largest_rise(lyapunov: &[f64]) -> f64 {
+    lyapunov
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn lyapunov_function_never_increases() {
+    for preset in [Preset::TrialA, Preset::TrialB] {
+        let trace = run(&Params::preset(preset), &accurate(0.001)).trace;
+        let v0 = trace.lyapunov[0];
+        let rise = largest_rise(&trace.lyapunov);
+        // V̇ = −Kσ² ≤ 0 (eq. 17); at rtol 1e-9 a rise could only be integration
+        // error, far below 1e-9 of V(0).
+        assert!(rise <= 1e-9 * v0, "{}: V rose by {rise:e}", preset.name());
+        // V settles at ½β b̃_e² > 0, not at 0: σ and k̃_e vanish, b̃_e does not.
+        let params = Params::preset(preset);
+        let last = trace.len() - 1;
+        let b_error = params.b_e - trace.b_hat[last];
+        let floor = 0.5 * params.beta * b_error * b_error;
+        assert!(floor > 0.0);
+        assert!(
+            (trace.lyapunov[last] - floor).abs() < 1e-6 * floor,
+            "{}: V(T) = {:e}, ½β b̃² = {floor:e}",
+            preset.name(),
+            trace.lyapunov[last]
+        );
+    }
+}
+
+#[test]
+fn energy_balance_v0_minus_vt_equals_integral_of_k_sigma_squared() {
+    let params = Params::preset(Preset::TrialB);
+    let dt = 1e-4;
+    let trace = run(&params, &accurate(dt)).trace;
+    let k_sigma2: Vec<f64> = trace.sigma.iter().map(|s| params.k * s * s).collect();
+    let dissipated = simpson(&k_sigma2, dt);
+    let drop = trace.lyapunov[0] - trace.lyapunov[trace.len() - 1];
+    let mismatch = (drop - dissipated).abs();
+    // The reference meets this to 1e-7 (MODEL.md).
+    assert!(
+        mismatch < 1e-7 * trace.lyapunov[0],
+        "V(0) − V(T) = {drop:e}, ∫Kσ² = {dissipated:e}, mismatch {mismatch:e}"
+    );
+}
+
+#[test]
+fn tracking_converges_x_to_x_r_k_hat_to_k_e_force_to_f_d() {
+    for preset in [Preset::TrialA, Preset::TrialB] {
+        let params = Params::preset(preset);
+        let f_d = params.setpoint.level();
+        let result = run(&params, &accurate(0.001));
+        let trace = &result.trace;
+        let last = trace.len() - 1;
+        let name = preset.name();
+        assert!(
+            (trace.x[last] - trace.x_r[last]).abs() < 1e-5,
+            "{name}: x − x_r"
+        );
+        assert!(
+            (trace.k_hat[last] - params.k_e).abs() < 1e-3 * params.k_e,
+            "{name}: k̂_e"
+        );
+        assert!((trace.f_e[last] - f_d).abs() < 1e-3 * f_d, "{name}: F_e");
+        assert!(trace.sigma[last].abs() < 1e-6, "{name}: σ");
+        // b̂_e stays bounded but does not converge (MODEL.md: trial B ends at 7.52).
+        let b_hat_max = max_abs(&trace.b_hat);
+        assert!(b_hat_max < 2.0 * params.b_e, "{name}: b̂_e bounded");
+        assert!(
+            (trace.b_hat[last] - params.b_e).abs() > 1.0,
+            "{name}: b̂_e ≠ b_e"
+        );
+        if preset == Preset::TrialB {
+            assert!((trace.b_hat[last] - 7.52).abs() < 0.01, "{name}: b̂_e");
+        }
+        let settling = result.metrics.settling_time.expect("settles");
+        assert!(settling > 0.0 && settling < 5.0);
+    }
+}
+
+#[test]
+fn contact_force_is_never_negative() {
+    let mut params = Params::preset(Preset::TrialB);
+    // A fast retraction would make Hunt–Crossley pull (δ̇ < −k_e/b_e = −5 m/s):
+    // start deep in the tissue moving out at 8 m/s.
+    params.x0 = 0.15;
+    params.v0 = -8.0;
+    for tissue in [TissueKind::HuntCrossley, TissueKind::KelvinVoigt] {
+        let config = SimConfig {
+            tissue,
+            t_end: 1.0,
+            dt: 1e-4,
+            ..SimConfig::default()
+        };
+        let trace = run(&params, &config).trace;
+        assert!(trace.f_e.iter().all(|&f| f >= 0.0), "{tissue:?}");
+        // The clamp acted: at the start the raw law would pull.
+        assert!(params.k_e * (0.05_f64).powf(1.8) * (1.0 + params.b_e / params.k_e * -8.0) < 0.0);
+        assert_eq!(trace.f_e[0], 0.0);
+    }
+}
+
+#[test]
+fn target_stiffness_k_t_has_no_effect() {
+    let base = Table::from_trace(&run(&Params::preset(Preset::TrialB), &accurate(0.005)).trace);
+    for k_t in [0.0, 50.0, 1e4] {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("kt", k_t).unwrap();
+        let other = Table::from_trace(&run(&params, &accurate(0.005)).trace);
+        for (j, (a, b)) in base.columns.iter().zip(&other.columns).enumerate() {
+            let worst = a
+                .iter()
+                .zip(b)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            // Only rounding differs (−K_t e + K_t e, exact to ~1 ulp: see the
+            // controller test below), but a rounding difference can flip one
+            // accept/reject decision of the step control, which moves the
+            // solution by the integration error: rtol 1e-9 per step, so allow
+            // 100 × rtol of the column's range, 100× tighter than the
+            // reference agreement.
+            assert!(
+                worst <= 1e-7 * max_abs(a).max(1e-300),
+                "K_t = {k_t}: column {j} moved by {worst:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn target_stiffness_cancels_in_the_control_law_itself() {
+    use forcetrack_core::tissue::Deformation;
+    use forcetrack_core::{AdaptiveImpedance, Estimates, Measurement};
+    let mut params = Params::preset(Preset::TrialB);
+    let measurement = Measurement {
+        t: 0.7,
+        x: 0.19,
+        v: 0.08,
+    };
+    let deformation = Deformation::new(measurement.x, measurement.v, params.x_e, params.n);
+    let estimates = Estimates {
+        k_hat: 46.0,
+        b_hat: 7.7,
+    };
+    let reference = AdaptiveImpedance::new(&params, ControllerKind::Adaptive).control(
+        &measurement,
+        &deformation,
+        &estimates,
+    );
+    for k_t in [0.0, 3.0, 1e4] {
+        params.k_t = k_t;
+        let out = AdaptiveImpedance::new(&params, ControllerKind::Adaptive).control(
+            &measurement,
+            &deformation,
+            &estimates,
+        );
+        // Rounding of −K_t e + K_t e only: a few ulps of the terms involved.
+        let ulps = 8.0 * f64::EPSILON * (1.0 + k_t * 0.1);
+        assert!((out.f_in - reference.f_in).abs() <= ulps * reference.f_in.abs().max(1.0));
+        assert_eq!(out.k_hat_rate, reference.k_hat_rate);
+        assert_eq!(out.sigma, reference.sigma);
+    }
+}
+
+/// The frozen-estimate steady state from MODEL.md's algebra, solved by
+/// bisection: `K B_t (x − x_r) + (M_t/m)(k_e − k̂_e0)(x − x_e)ⁿ = 0`, `x_r` from
+/// the guess. Returns `F_e = k_e (x − x_e)ⁿ`.
+fn frozen_steady_force(p: &Params) -> f64 {
+    let k_hat = p.k_hat_initial();
+    let x_r = p.x_e + (p.setpoint.level() / k_hat).powf(1.0 / p.n);
+    let residual =
+        |x: f64| p.k * p.b_t * (x - x_r) + (p.m_t / p.m) * (p.k_e - k_hat) * (x - p.x_e).powf(p.n);
+    let (mut lo, mut hi) = (p.x_e, x_r);
+    assert!(residual(lo) < 0.0 && residual(hi) > 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if residual(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    p.k_e * (0.5 * (lo + hi) - p.x_e).powf(p.n)
+}
+
+#[test]
+fn frozen_estimates_settle_where_the_algebra_says() {
+    for (preset, expected) in [(Preset::TrialB, 1.2252), (Preset::TrialA, 0.31975)] {
+        let params = Params::preset(preset);
+        let algebra = frozen_steady_force(&params);
+        assert!(
+            (algebra - expected).abs() < 5e-5,
+            "{}: algebra {algebra}",
+            preset.name()
+        );
+        let config = SimConfig {
+            t_end: 20.0,
+            dt: 0.01,
+            controller: ControllerKind::Fixed,
+            ..SimConfig::default()
+        };
+        let result = run(&params, &config);
+        let trace = &result.trace;
+        let last = trace.len() - 1;
+        assert!(
+            (trace.f_e[last] - algebra).abs() < 1e-6,
+            "{}: simulated {} vs algebra {algebra}",
+            preset.name(),
+            trace.f_e[last]
+        );
+        // Estimates frozen, and the set-point missed.
+        assert!(trace.k_hat.iter().all(|&k| k == params.k_hat_initial()));
+        assert!(result.metrics.settling_time.is_none());
+    }
+}
+
+#[test]
+fn time_varying_setpoint_keeps_lyapunov_decreasing() {
+    // MODEL.md's check: F_d = 1 + 0.3 sin(πt) on trial B.
+    let mut params = Params::preset(Preset::TrialB);
+    params.setpoint = Setpoint::Sine {
+        f_d: 1.0,
+        amplitude: 0.3,
+        frequency: 0.5,
+    };
+    let trace = run(&params, &accurate(0.001)).trace;
+    let rise = largest_rise(&trace.lyapunov);
+    assert!(rise <= 1e-9 * trace.lyapunov[0], "V rose by {rise:e}");
+    let last = trace.len() - 1;
+    assert!(
+        (trace.b_hat[last] - 7.52).abs() < 0.01,
+        "b̂_e = {}",
+        trace.b_hat[last]
+    );
+    // F_e follows F_d with a lag but no longer sits on it.
+    let tail = trace.len() / 2;
+    let worst = (tail..trace.len())
+        .map(|i| (trace.f_e[i] - trace.f_d[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(worst > 0.01 && worst < 0.3, "lag error {worst}");
+}
+
+#[test]
+fn ode45_defaults_show_the_wiggles_the_accurate_run_does_not() {
+    let params = Params::preset(Preset::TrialB);
+    let ode45 = SimConfig {
+        tolerance: Tolerance::Ode45,
+        ..accurate(0.001)
+    };
+    let coarse = run(&params, &ode45).trace;
+    let fine = run(&params, &accurate(0.001)).trace;
+    let worst = coarse
+        .k_hat
+        .iter()
+        .zip(&fine.k_hat)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    // MODEL.md: ±1 in k̂_e around t = 0.6–1.4 s at ode45's defaults.
+    assert!(worst > 0.1 && worst < 5.0, "k̂_e deviation {worst}");
+}
