@@ -213,3 +213,47 @@ fn initial_estimates_follow_the_truth_unless_given() {
     assert_eq!(params.get("k_hat0").unwrap(), 50.0);
     assert_eq!(params.get("b_hat0").unwrap(), 2.0);
 }
+
+/// Regression (found by the property above): with a loose atol the dense
+/// output between two projected step ends dipped below zero, and the trace
+/// showed a negative k̂_e.
+#[test]
+fn regression_interpolated_k_hat_stays_projected() {
+    let params = Params {
+        m: 498.72075190261427,
+        b: 0.0,
+        k_e: 1.0,
+        b_e: 8162.582635619534,
+        n: 2.0,
+        x_e: -3.0626136256704086,
+        m_t: 30.222367297743844,
+        b_t: 0.012207985708318374,
+        k_t: 827.9835889430925,
+        k: 0.0724530247917514,
+        alpha: 9.042432715139208e-6,
+        beta: 1.0,
+        setpoint: forcetrack_core::Setpoint::Constant {
+            f_d: 0.9865135979432533,
+        },
+        x0: 0.0,
+        v0: -46.78186166482614,
+        k_hat0: None,
+        b_hat0: None,
+        initial_estimate_fraction: 0.08011343359798243,
+    };
+    let config = SimConfig {
+        t_end: 0.2677999422996373,
+        dt: 0.003347499278745466,
+        tolerance: Tolerance::Custom {
+            rtol: 7.364533341532073e-10,
+            atol: 1.0,
+        },
+        max_steps: 20000,
+        ..SimConfig::default()
+    };
+    let trace = simulate(&params, &config).expect("runs").trace;
+    assert!(trace
+        .k_hat
+        .iter()
+        .all(|&k| k >= forcetrack_core::params::K_HAT_MIN));
+}

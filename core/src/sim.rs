@@ -480,11 +480,14 @@ pub fn simulate_into(
             if t > t_last {
                 break;
             }
-            let y = if t == solver.t() {
+            let mut y = if t == solver.t() {
                 *solver.y()
             } else {
                 solver.dense(t)
             };
+            // The interpolant between two projected end points can still dip
+            // outside the projection's bounds: show the projected estimate.
+            y[2] = y[2].clamp(K_HAT_MIN, K_HAT_MAX);
             trace.push(&system.sample(t, &State::from_array(&y)));
             *next_row += 1;
         }
