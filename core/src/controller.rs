@@ -96,55 +96,104 @@ pub struct AdaptationGains {
 /// The adaptive impedance controller: gains apart from adaptive state.
 ///
 /// It knows the robot (`m`, `b`), the tissue boundary `x_e` and exponent `n`
-/// (the paper's assumptions), never `k_e` or `b_e`.
+/// (the paper's assumptions), never `k_e` or `b_e`. Built by
+/// [`AdaptiveImpedance::new`], which also precomputes the constant ratios of
+/// the laws below: the right-hand side is evaluated ~1,000 times a run, and
+/// divisions are its dearest operations after `powf`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveImpedance {
     /// Robot mass `m`, kg (known to the controller).
-    pub m: f64,
+    m: f64,
     /// Robot damping `b`, N·s/m (known to the controller).
-    pub b: f64,
+    b: f64,
     /// Tissue boundary `x_e`, m.
-    pub x_e: f64,
+    x_e: f64,
     /// Hertzian exponent `n`.
-    pub n: f64,
+    n: f64,
+    /// `1/n`.
+    inv_n: f64,
     /// Impedance gains.
-    pub gains: ImpedanceGains,
+    gains: ImpedanceGains,
     /// `None`: estimates frozen ([`ControllerKind::Fixed`]).
-    pub adaptation: Option<AdaptationGains>,
+    adaptation: Option<AdaptationGains>,
+    /// `M_t/(m α)` and `M_t/(m β)`: the gains of eqs. (22), (23).
+    adaptation_rates: (f64, f64),
+    /// `m/M_t` of eq. (6).
+    mass_ratio: f64,
     /// `F_d(t)`.
-    pub setpoint: Setpoint,
+    setpoint: Setpoint,
 }
 
 impl AdaptiveImpedance {
     /// The controller described by `params`, adaptive or frozen.
     pub fn new(params: &Params, kind: ControllerKind) -> Self {
+        let adaptation = match kind {
+            ControllerKind::Adaptive => Some(AdaptationGains {
+                alpha: params.alpha,
+                beta: params.beta,
+            }),
+            ControllerKind::Fixed => None,
+        };
+        let adaptation_rates = adaptation.map_or((0.0, 0.0), |a| {
+            (
+                params.m_t / (params.m * a.alpha),
+                params.m_t / (params.m * a.beta),
+            )
+        });
         AdaptiveImpedance {
             m: params.m,
             b: params.b,
             x_e: params.x_e,
             n: params.n,
+            inv_n: 1.0 / params.n,
             gains: ImpedanceGains {
                 m_t: params.m_t,
                 b_t: params.b_t,
                 k_t: params.k_t,
                 k: params.k,
             },
-            adaptation: match kind {
-                ControllerKind::Adaptive => Some(AdaptationGains {
-                    alpha: params.alpha,
-                    beta: params.beta,
-                }),
-                ControllerKind::Fixed => None,
-            },
+            adaptation,
+            adaptation_rates,
+            mass_ratio: params.m / params.m_t,
             setpoint: params.setpoint,
         }
+    }
+
+    /// Tissue boundary `x_e`, m.
+    pub fn x_e(&self) -> f64 {
+        self.x_e
+    }
+
+    /// Hertzian exponent `n`.
+    pub fn n(&self) -> f64 {
+        self.n
+    }
+
+    /// Robot mass `m` and damping `b` the controller assumes, kg and N·s/m.
+    pub fn robot(&self) -> (f64, f64) {
+        (self.m, self.b)
+    }
+
+    /// Impedance gains.
+    pub fn gains(&self) -> ImpedanceGains {
+        self.gains
+    }
+
+    /// Adaptation weights, `None` for the frozen baseline.
+    pub fn adaptation(&self) -> Option<AdaptationGains> {
+        self.adaptation
+    }
+
+    /// The set-point `F_d(t)`.
+    pub fn setpoint(&self) -> &Setpoint {
+        &self.setpoint
     }
 
     /// Online reference (28), `x_r = x_e + (F_d / k̂_e)^(1/n)`, m, with the
     /// stiffness estimate projected onto `[K_HAT_MIN, K_HAT_MAX]`.
     #[inline]
     pub fn reference(&self, f_d: f64, k_hat: f64) -> f64 {
-        self.x_e + (f_d / project_k_hat(k_hat)).powf(1.0 / self.n)
+        self.x_e + (f_d / project_k_hat(k_hat)).powf(self.inv_n)
     }
 
     /// One evaluation of the control law from measured `x`, `ẋ` and the
@@ -178,29 +227,31 @@ impl AdaptiveImpedance {
         let f_d = self.setpoint.value(measurement.t);
         let f_d_rate = self.setpoint.rate(measurement.t);
         let force_ratio = f_d / k_hat;
-        let penetration_ref = force_ratio.powf(1.0 / self.n);
+        let penetration_ref = force_ratio.powf(self.inv_n);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
         let sigma = m_t * measurement.v + b_t * error;
 
         let (k_hat_rate, b_hat_rate) = match self.adaptation {
-            Some(AdaptationGains { alpha, beta }) => {
-                let raw = -m_t * sigma * depth_pow_n / (self.m * alpha);
+            Some(_) => {
+                let (k_gain, b_gain) = self.adaptation_rates;
+                let raw = -k_gain * sigma * depth_pow_n;
                 let pushes_out = (estimates.k_hat <= K_HAT_MIN && raw < 0.0)
                     || (estimates.k_hat >= K_HAT_MAX && raw > 0.0);
                 let k_rate = if pushes_out { 0.0 } else { raw };
-                let b_rate = -m_t * sigma * depth_pow_n * deformation.rate / (self.m * beta);
+                let b_rate = -b_gain * sigma * depth_pow_n * deformation.rate;
                 (k_rate, b_rate)
             }
             None => (0.0, 0.0),
         };
 
         // (F_d/k̂)^(1/n − 1) = (F_d/k̂)^(1/n) / (F_d/k̂): saves a powf.
-        let x_r_rate = (penetration_ref / force_ratio) * (f_d_rate * k_hat - f_d * k_hat_rate)
-            / (self.n * k_hat * k_hat);
+        let x_r_rate = (penetration_ref / force_ratio)
+            * (f_d_rate * k_hat - f_d * k_hat_rate)
+            * (self.inv_n / (k_hat * k_hat));
         let error_rate = measurement.v - x_r_rate;
         let gamma = -k * sigma + k_t * error;
-        let f_in = (self.m / m_t) * (-b_t * error_rate - k_t * error + gamma)
+        let f_in = self.mass_ratio * (-b_t * error_rate - k_t * error + gamma)
             + f_e_hat
             + self.b * measurement.v;
 

@@ -80,10 +80,15 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Step-size controller constants (Hairer–Nørsett–Wanner §II.4).
+/// Step-size controller constants: Hairer's `dopri5.f` defaults (safety 0.9,
+/// step ratio in [0.2, 10]) with its PI stabilisation ("Lund", β = 0.04,
+/// HNW II §IV.2), which avoids the reject–accept oscillation of the plain
+/// controller on the ringing of the adaptation loop.
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
+const PI_BETA: f64 = 0.04;
+const PI_EXPONENT: f64 = 0.2 - PI_BETA * 0.75;
 
 /// An ODE `y' = f(t, y)` on `N` real components.
 pub trait OdeSystem<const N: usize> {
@@ -138,6 +143,10 @@ pub struct Dopri5<const N: usize> {
     /// `f(t, y)`, the FSAL stage.
     f: [f64; N],
     h: f64,
+    /// Error norm of the last accepted step (PI controller memory).
+    previous_error: f64,
+    /// The last attempt was rejected: do not grow the next step.
+    just_rejected: bool,
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
 }
@@ -171,6 +180,8 @@ impl<const N: usize> Dopri5<N> {
             y: y0,
             f: system.rhs(t0, &y0),
             h: 0.0,
+            previous_error: 1e-4,
+            just_rejected: false,
             dense: None,
             stats: SolverStats {
                 rhs_evals: 1,
@@ -306,16 +317,23 @@ impl<const N: usize> Dopri5<N> {
                 self.h = h * FAC_MIN;
                 continue;
             }
-            let factor = if err == 0.0 {
-                FAC_MAX
-            } else {
-                (SAFETY * err.powf(-1.0 / 5.0)).clamp(FAC_MIN, FAC_MAX)
-            };
+            // Hairer's dopri5.f: fac11 = err^0.17, PI-corrected by the
+            // previous accepted error^0.04.
+            let err_pow = err.powf(PI_EXPONENT);
             if err > 1.0 {
                 self.stats.rejected_steps += 1;
-                self.h = h * factor.min(1.0);
+                self.just_rejected = true;
+                self.h = h / (err_pow / SAFETY).min(1.0 / FAC_MIN);
                 continue;
             }
+            let shrink = (err_pow / self.previous_error.powf(PI_BETA) / SAFETY)
+                .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let mut h_next = h / shrink;
+            if self.just_rejected {
+                h_next = h_next.min(h);
+            }
+            self.previous_error = err.max(1e-4);
+            self.just_rejected = false;
 
             let mut dense = DenseStep {
                 t_start: t,
@@ -340,7 +358,7 @@ impl<const N: usize> Dopri5<N> {
             self.t = t_new;
             self.y = y_new;
             self.f = k7;
-            self.h = h * factor;
+            self.h = h_next;
             return Ok(());
         }
     }

@@ -6,6 +6,7 @@ use crate::error::{Error, ParamError, SimError};
 use crate::integrator::{Dopri5, OdeSystem, SolverOptions, SolverStats};
 use crate::metrics::Metrics;
 use crate::params::{check_range, Params, K_HAT_MAX, K_HAT_MIN};
+use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
 /// The simulated state: robot position and velocity, controller estimates.
@@ -281,12 +282,14 @@ pub struct ClosedLoop {
     pub alpha: f64,
     /// See `alpha`.
     pub beta: f64,
+    /// `x*_r` when `F_d` is constant: computed once, not once per output row.
+    constant_ideal_reference: Option<f64>,
 }
 
 impl ClosedLoop {
     /// The closed loop described by the parameters and settings.
     pub fn new(params: &Params, controller: ControllerKind, tissue: TissueKind) -> Self {
-        ClosedLoop {
+        let mut system = ClosedLoop {
             controller: AdaptiveImpedance::new(params, controller),
             tissue: Tissue {
                 kind: tissue,
@@ -297,7 +300,12 @@ impl ClosedLoop {
             b: params.b,
             alpha: params.alpha,
             beta: params.beta,
+            constant_ideal_reference: None,
+        };
+        if let Setpoint::Constant { f_d } = params.setpoint {
+            system.constant_ideal_reference = Some(system.ideal_reference(f_d));
         }
+        system
     }
 
     /// The state and its rate at time `t`: the controller computes `F_in`
@@ -306,7 +314,7 @@ impl ClosedLoop {
     #[inline]
     pub fn rates(&self, t: f64, state: &State) -> (State, f64, ControlOutput) {
         let controller = &self.controller;
-        let deformation = Deformation::new(state.x, state.v, controller.x_e, controller.n);
+        let deformation = Deformation::new(state.x, state.v, controller.x_e(), controller.n());
         let f_e = self.tissue.force(&deformation);
         let control = controller.control(
             &Measurement {
@@ -335,8 +343,9 @@ impl ClosedLoop {
         let (rate, f_e, control) = self.rates(t, state);
         let k_error = self.tissue.k_e - state.k_hat;
         let b_error = self.tissue.b_e - state.b_hat;
-        let x_r_star =
-            self.controller.x_e + (control.f_d / self.tissue.k_e).powf(1.0 / self.controller.n);
+        let x_r_star = self
+            .constant_ideal_reference
+            .unwrap_or_else(|| self.ideal_reference(control.f_d));
         Sample {
             t,
             state: *state,
@@ -350,10 +359,15 @@ impl ClosedLoop {
         }
     }
 
+    /// Ideal reference (27), `x*_r = x_e + (F_d/k_e)^(1/n)`, m.
+    pub fn ideal_reference(&self, f_d: f64) -> f64 {
+        self.controller.x_e() + (f_d / self.tissue.k_e).powf(1.0 / self.controller.n())
+    }
+
     /// Signed distance to the contact boundary, `x − x_e`, m: the event function.
     #[inline]
     fn contact_gap(&self, y: &[f64; 4]) -> f64 {
-        y[0] - self.controller.x_e
+        y[0] - self.controller.x_e()
     }
 }
 
