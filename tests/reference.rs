@@ -24,6 +24,12 @@ fn check_against_reference(preset: Preset) {
             .zip(&reference.columns[j])
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
+        // Printed for the README's table (`-- --nocapture`).
+        println!(
+            "{} {name:>9}: worst |ours − reference| = {:.1e} of the column's largest magnitude",
+            preset.name(),
+            worst / scale
+        );
         assert!(
             worst <= 1e-5 * scale,
             "{}: column {name} differs by {worst:e}, more than 1e-5 × {scale:e}",
