@@ -1,0 +1,88 @@
+// Page benchmark of www/ in headless Chromium (`cargo xtask bench-page`):
+// time to first plot, slider input → redrawn frame, wasm memory over 1000
+// redraws, and the size of the wasm the page loads. Prints a readable report
+// and one JSON line; exits non-zero if wasm memory grew over the redraws.
+import { statSync, readFileSync } from "node:fs";
+import { gzipSync } from "node:zlib";
+import { join } from "node:path";
+import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
+
+const url = pageUrl();
+const wasmPath = process.env.FORCETRACK_WASM ?? join(import.meta.dirname, "..", "www", "pkg", "forcetrack_web_bg.wasm");
+const INPUTS = Number(process.env.BENCH_INPUTS ?? 100);
+const REDRAWS = Number(process.env.BENCH_REDRAWS ?? 1000);
+
+const quantile = (values, q) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
+};
+const ms = (value) => `${value.toFixed(2)} ms`;
+
+const { page, problems, close } = await openPage(url);
+let report;
+try {
+  await loadAndWaitForFirstPlot(page, url);
+  const firstPlotMs = await page.evaluate(() => window.forcetrack.firstPlotMs);
+
+  // Inputs arrive at random moments relative to the display's frames, as a
+  // user's do; each waits for the redraw it caused.
+  const inputs = await page.evaluate(async (count) => {
+    const slider = document.getElementById("fd-range");
+    const latency = [];
+    const sim = [];
+    const draw = [];
+    for (let i = 0; i < count; i += 1) {
+      await new Promise((done) => setTimeout(done, Math.random() * 17));
+      const drawn = new Promise((done) => window.addEventListener("forcetrack:frame", (e) => done(e.detail), { once: true }));
+      const start = performance.now();
+      slider.value = i % 2 === 0 ? "1.05" : "1";
+      slider.dispatchEvent(new Event("input", { bubbles: true }));
+      const frame = await drawn;
+      latency.push(performance.now() - start);
+      sim.push(frame.sim_ms);
+      draw.push(frame.draw_ms);
+    }
+    return { latency, sim, draw };
+  }, INPUTS);
+
+  const memory = await page.evaluate((count) => {
+    const { app, redrawNow, memoryBytes } = window.forcetrack;
+    redrawNow(); // warm: buffers at full size
+    const before = memoryBytes();
+    const start = performance.now();
+    for (let i = 0; i < count; i += 1) {
+      app.set_param("ke", i % 2 === 0 ? 51 : 50);
+      if (redrawNow() === null) throw new Error(`redraw ${i} failed`);
+    }
+    const elapsed = performance.now() - start;
+    return { before, after: memoryBytes(), perRedrawMs: elapsed / count };
+  }, REDRAWS);
+
+  const wasmBytes = statSync(wasmPath).size;
+  const wasmGzipBytes = gzipSync(readFileSync(wasmPath)).length;
+  const work = inputs.sim.map((s, i) => s + inputs.draw[i]);
+  report = {
+    first_plot_ms: firstPlotMs,
+    input_to_frame_median_ms: quantile(inputs.latency, 0.5),
+    input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
+    sim_median_ms: quantile(inputs.sim, 0.5),
+    draw_median_ms: quantile(inputs.draw, 0.5),
+    work_median_ms: quantile(work, 0.5),
+    redraw_mean_ms: memory.perRedrawMs,
+    memory_before_bytes: memory.before,
+    memory_after_bytes: memory.after,
+    wasm_bytes: wasmBytes,
+    wasm_gzip_bytes: wasmGzipBytes,
+  };
+  console.log(`first plot after navigation start:  ${ms(firstPlotMs)}`);
+  console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}`);
+  console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);
+  console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
+  console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);
+  console.log(`wasm size: ${(wasmBytes / 1024).toFixed(1)} KB (${(wasmGzipBytes / 1024).toFixed(1)} KB gzipped)`);
+  if (problems.length > 0) console.log(`page problems:\n  ${problems.join("\n  ")}`);
+  console.log(JSON.stringify(report));
+} finally {
+  await close();
+}
+process.exit(report && report.memory_after_bytes === report.memory_before_bytes && problems.length === 0 ? 0 : 1);

@@ -1,0 +1,96 @@
+// Shared set-up of the end-to-end test and the page benchmark: Debian's
+// Chromium (never a downloaded browser) driven by playwright-core, in a fresh
+// profile, with every console error, page error, failed response and request
+// to another origin recorded as a problem.
+import { accessSync, constants, mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { delimiter, join } from "node:path";
+import { chromium } from "playwright-core";
+
+/** Flags that keep Chromium quiet and offline apart from the page itself. */
+export const CHROMIUM_ARGS = [
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+];
+
+/** Like `command -v name`. */
+export function findOnPath(name) {
+  for (const dir of (process.env.PATH ?? "").split(delimiter)) {
+    if (!dir) continue;
+    const candidate = join(dir, name);
+    try {
+      accessSync(candidate, constants.X_OK);
+      return candidate;
+    } catch {
+      // not here
+    }
+  }
+  return null;
+}
+
+/** The page under test: `FORCETRACK_URL` or the first argument. */
+export function pageUrl() {
+  const url = process.env.FORCETRACK_URL ?? process.argv[2];
+  if (!url) {
+    console.error("usage: FORCETRACK_URL=http://127.0.0.1:PORT/ node test.mjs  (cargo xtask test does this)");
+    process.exit(2);
+  }
+  return url;
+}
+
+/**
+ * Launches Chromium with a fresh profile and opens a page that records
+ * problems. `close()` removes the profile again.
+ */
+export async function openPage(url, { viewport = { width: 1366, height: 768 }, deviceScaleFactor = 1 } = {}) {
+  const executablePath = process.env.CHROMIUM_PATH ?? findOnPath("chromium");
+  if (!executablePath) throw new Error("`chromium` is not on PATH (apt-get install chromium)");
+  const profile = mkdtempSync(join(tmpdir(), "forcetrack-e2e-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport,
+    deviceScaleFactor,
+  });
+  const origin = new URL(url).origin;
+  const problems = [];
+  const page = context.pages()[0] ?? (await context.newPage());
+  page.on("console", (message) => {
+    if (message.type() === "error") problems.push(`console error: ${message.text()}`);
+  });
+  page.on("pageerror", (error) => problems.push(`page error: ${error.message}`));
+  page.on("request", (request) => {
+    const requested = request.url();
+    if (requested.startsWith("data:") || requested.startsWith("blob:")) return;
+    if (new URL(requested).origin !== origin) problems.push(`request to another origin: ${requested}`);
+  });
+  page.on("response", (response) => {
+    if (response.status() >= 400) problems.push(`HTTP ${response.status()} for ${response.url()}`);
+  });
+  page.on("requestfailed", (request) => problems.push(`request failed: ${request.url()} (${request.failure()?.errorText})`));
+  const close = async () => {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  };
+  return { context, page, problems, close };
+}
+
+/** Loads the page and waits for its first plot (or its crash/failure text). */
+export async function loadAndWaitForFirstPlot(page, url) {
+  await page.goto(url);
+  await page.waitForFunction(
+    () => window.forcetrack?.firstPlotMs != null || document.querySelector("#status.failed, #crash:not([hidden])"),
+    null,
+    { timeout: 15_000 },
+  );
+  const failure = await page.evaluate(
+    () => document.querySelector("#status.failed, #crash:not([hidden])")?.textContent ?? null,
+  );
+  if (failure) throw new Error(`the page did not start: ${failure}`);
+}

@@ -1,0 +1,221 @@
+// End-to-end test of www/ in headless Chromium. `cargo xtask test` serves
+// www/ on a free port and runs this with FORCETRACK_URL set. Prints one line
+// per check and closes with `N passed, M failed` (CI reads that line); exits
+// non-zero on any failure.
+import { createHash } from "node:crypto";
+import { mkdirSync } from "node:fs";
+import { join } from "node:path";
+import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
+
+const url = pageUrl();
+const artifacts = process.env.FORCETRACK_ARTIFACTS ?? join(import.meta.dirname, "..", "e2e-artifacts");
+mkdirSync(artifacts, { recursive: true });
+
+const PANELS = ["plot-position", "plot-stiffness", "plot-force", "plot-energy"];
+const results = [];
+
+async function check(name, body) {
+  try {
+    await body();
+    results.push({ name, ok: true });
+    console.log(`ok    ${name}`);
+  } catch (error) {
+    results.push({ name, ok: false });
+    console.log(`FAIL  ${name}\n      ${String(error?.message ?? error).split("\n").join("\n      ")}`);
+  }
+}
+
+function assert(condition, message) {
+  if (!condition) throw new Error(message);
+}
+
+/** sha256 of every panel's pixels, so any redraw that changes a curve shows. */
+async function panelHashes(page) {
+  const urls = await page.evaluate((ids) => ids.map((id) => document.getElementById(id).toDataURL()), PANELS);
+  return urls.map((data) => createHash("sha256").update(data).digest("hex").slice(0, 16));
+}
+
+async function metricsText(page) {
+  return page.evaluate(() => document.getElementById("metrics").textContent.replace(/\s+/g, " ").trim());
+}
+
+/** Waits until the page has drawn more frames than `before`. */
+async function waitForFrameAfter(page, before) {
+  await page.waitForFunction((count) => window.forcetrack.frames > count, before, { timeout: 5_000 });
+}
+
+async function frames(page) {
+  return page.evaluate(() => window.forcetrack.frames);
+}
+
+/** Lets two animation frames pass (a queued redraw would have happened). */
+async function settle(page) {
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+}
+
+/** Presses ArrowRight on a slider with real key events and checks the redraw. */
+async function nudgeSlider(page, param, expectedValue) {
+  const hashesBefore = await panelHashes(page);
+  const metricsBefore = await metricsText(page);
+  const framesBefore = await frames(page);
+  await page.focus(`#${param}-range`);
+  await page.keyboard.press("ArrowRight");
+  await waitForFrameAfter(page, framesBefore);
+  const hashesAfter = await panelHashes(page);
+  const metricsAfter = await metricsText(page);
+  const numberBox = await page.inputValue(`input[type=number][data-param="${param}"]`);
+  assert(Number(numberBox) === expectedValue, `${param} number box shows ${numberBox}, expected ${expectedValue}`);
+  assert(hashesAfter.some((hash, i) => hash !== hashesBefore[i]), `no panel changed after ${param} ArrowRight`);
+  assert(metricsAfter !== metricsBefore, `metrics unchanged after ${param} ArrowRight: ${metricsAfter}`);
+  return { hashesBefore, hashesAfter };
+}
+
+const { page, problems, close } = await openPage(url);
+try {
+  let loaded = false;
+  await check("page loads and draws its first plot", async () => {
+    await loadAndWaitForFirstPlot(page, url);
+    loaded = true;
+    assert(await page.isHidden("#status"), "loading text still visible after the first plot");
+    const title = await page.title();
+    assert(title.includes("forcetrack"), `title: ${title}`);
+  });
+
+  await check("all four panels are drawn (canvas pixels not blank)", async () => {
+    assert(loaded, "page did not load");
+    const coverage = await page.evaluate((ids) => ids.map((id) => {
+      const canvas = document.getElementById(id);
+      const { data } = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height);
+      let ink = 0;
+      const colours = new Set();
+      for (let i = 0; i < data.length; i += 4) {
+        if (data[i] < 200 || data[i + 1] < 200 || data[i + 2] < 200) ink += 1;
+        if (i % 64 === 0) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+      }
+      return { id, ink: ink / (data.length / 4), colours: colours.size, width: canvas.width, css: canvas.clientWidth };
+    }), PANELS);
+    for (const panel of coverage) {
+      assert(panel.width === panel.css, `${panel.id}: backing width ${panel.width} != CSS width ${panel.css} at ratio 1`);
+      assert(panel.ink > 0.01, `${panel.id}: only ${(panel.ink * 100).toFixed(2)} % of pixels drawn`);
+      assert(panel.colours > 5, `${panel.id}: only ${panel.colours} colours (no curves?)`);
+    }
+  });
+
+  await check("trial B metrics are shown (F_e reaches F_d = 1 N)", async () => {
+    const finalError = await page.textContent('[data-metric="final_force_error"]');
+    const value = Number.parseFloat(finalError);
+    assert(Math.abs(value) < 1e-3, `final F_e − F_d = ${finalError}`);
+    const stats = await page.getAttribute("#frame-stats", "data-sim-ms");
+    assert(Number(stats) > 0, `frame-stats data-sim-ms = ${stats}`);
+  });
+
+  await check("F_d slider: ArrowRight redraws the plots and changes the metrics", async () => {
+    await nudgeSlider(page, "fd", 1.05);
+  });
+
+  await check("k_e slider: ArrowRight redraws the plots and changes the metrics", async () => {
+    await nudgeSlider(page, "ke", 51);
+  });
+
+  await check("n = 5 typed in its box: error names it and the plots stay", async () => {
+    const hashesBefore = await panelHashes(page);
+    await page.fill('input[type=number][data-param="n"]', "5");
+    await page.waitForSelector("#param-error:not([hidden])", { timeout: 5_000 });
+    await settle(page);
+    const message = await page.textContent("#param-error");
+    assert(message.includes("n = 5") && message.includes("allowed 1 to 2"), `error text: ${message}`);
+    const hashesAfter = await panelHashes(page);
+    assert(hashesAfter.every((hash, i) => hash === hashesBefore[i]), "plots changed after a refused value");
+    const invalid = await page.getAttribute('input[type=number][data-param="n"]', "aria-invalid");
+    assert(invalid === "true", `aria-invalid = ${invalid}`);
+    // A good value clears the message.
+    await page.fill('input[type=number][data-param="n"]', "1.8");
+    await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
+  });
+
+  await check("K_t slider: the cancellation note appears and the plots do not change", async () => {
+    await settle(page);
+    const hashesBefore = await panelHashes(page);
+    const framesBefore = await frames(page);
+    await page.focus("#kt-range");
+    await page.keyboard.press("ArrowRight");
+    await waitForFrameAfter(page, framesBefore);
+    assert(await page.isVisible("#kt-moved"), "K_t note not shown");
+    const hashesAfter = await panelHashes(page);
+    assert(hashesAfter.every((hash, i) => hash === hashesBefore[i]), "plots changed with K_t (it should cancel)");
+  });
+
+  await check("Trial A preset loads k_e = 40, F_d = 0.25 and says it is reconstructed", async () => {
+    const framesBefore = await frames(page);
+    await page.click('button[data-preset="trial-a"]');
+    await waitForFrameAfter(page, framesBefore);
+    assert((await page.inputValue('input[type=number][data-param="ke"]')) === "40", "k_e box");
+    assert((await page.inputValue('input[type=number][data-param="fd"]')) === "0.25", "F_d box");
+    assert(await page.isVisible("#preset-note"), "reconstruction note hidden");
+    const finalError = Number.parseFloat(await page.textContent('[data-metric="final_force_error"]'));
+    assert(Math.abs(finalError) < 1e-3, `trial A final force error ${finalError}`);
+  });
+
+  await check("ode45 integrator and frozen controller redraw; Reset restores trial B", async () => {
+    let before = await frames(page);
+    await page.selectOption("#integrator", "ode45");
+    await waitForFrameAfter(page, before);
+    before = await frames(page);
+    await page.selectOption("#controller", "frozen");
+    await waitForFrameAfter(page, before);
+    const frozenError = Number.parseFloat(await page.textContent('[data-metric="final_force_error"]'));
+    assert(frozenError > 0.01, `frozen estimates should miss F_d, final error ${frozenError}`);
+    before = await frames(page);
+    await page.click("#reset");
+    await waitForFrameAfter(page, before);
+    assert((await page.inputValue("#integrator")) === "accurate", "integrator not reset");
+    assert((await page.inputValue('input[type=number][data-param="ke"]')) === "50", "k_e not reset");
+  });
+
+  await check("screenshot at 1366×768 saved", async () => {
+    await settle(page);
+    await page.screenshot({ path: join(artifacts, "page-1366x768.png"), fullPage: true });
+    await page.screenshot({ path: join(artifacts, "viewport-1366x768.png") });
+  });
+
+  await check("phone width: one column, plots full width", async () => {
+    const before = await frames(page);
+    await page.setViewportSize({ width: 390, height: 844 });
+    await waitForFrameAfter(page, before); // the resize redraw
+    const layout = await page.evaluate(() => {
+      const boxes = ["plot-position", "plot-force"].map((id) => document.getElementById(id).getBoundingClientRect());
+      return { lefts: boxes.map((b) => b.left), widths: boxes.map((b) => b.width), scroll: document.documentElement.scrollWidth };
+    });
+    assert(layout.lefts[0] === layout.lefts[1], `plots side by side at phone width: ${JSON.stringify(layout)}`);
+    assert(layout.widths[0] > 300, `plot too narrow: ${layout.widths[0]}`);
+    assert(layout.scroll <= 390, `page scrolls sideways: ${layout.scroll}px`);
+    await page.screenshot({ path: join(artifacts, "phone-390.png"), fullPage: true });
+  });
+
+  await check("no console errors, page errors, failed or foreign requests", async () => {
+    assert(problems.length === 0, problems.join("\n"));
+  });
+} finally {
+  await close();
+}
+
+const hiDpi = await openPage(url, { deviceScaleFactor: 2 });
+try {
+  await check("hi-DPI (ratio 2): canvases backed at twice their CSS size", async () => {
+    await loadAndWaitForFirstPlot(hiDpi.page, url);
+    const sizes = await hiDpi.page.evaluate((ids) => ids.map((id) => {
+      const canvas = document.getElementById(id);
+      return [canvas.width, canvas.clientWidth, canvas.height, canvas.clientHeight];
+    }), PANELS);
+    for (const [width, cssWidth, height, cssHeight] of sizes) {
+      assert(width === 2 * cssWidth && height === 2 * cssHeight, `backing ${width}×${height} for CSS ${cssWidth}×${cssHeight}`);
+    }
+    assert(hiDpi.problems.length === 0, hiDpi.problems.join("\n"));
+  });
+} finally {
+  await hiDpi.close();
+}
+
+const failed = results.filter((r) => !r.ok).length;
+console.log(`${results.length - failed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);

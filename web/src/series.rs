@@ -1,0 +1,164 @@
+//! Pure helpers for the plots: decimation and axis ranges. No browser types
+//! here, so these are tested natively.
+
+use std::ops::Range;
+
+/// Reduces `(t, y)` to at most about two points per pixel column, keeping
+/// each column's minimum and maximum in time order, so peaks and the
+/// integrator's wiggles survive while canvas calls drop from thousands per
+/// series to a few hundred. `out` is cleared and reused (no allocation once
+/// it has grown).
+pub fn decimate_into(t: &[f64], y: &[f64], columns: usize, out: &mut Vec<(f64, f64)>) {
+    out.clear();
+    let len = t.len().min(y.len());
+    if len == 0 {
+        return;
+    }
+    let columns = columns.max(1);
+    if len <= 2 * columns {
+        out.extend(t[..len].iter().copied().zip(y[..len].iter().copied()));
+        return;
+    }
+    out.push((t[0], y[0]));
+    for column in 0..columns {
+        let start = column * len / columns;
+        let end = ((column + 1) * len / columns).min(len);
+        let Some(bucket) = y.get(start..end) else {
+            continue;
+        };
+        let (mut lowest, mut highest) = (start, start);
+        for (offset, value) in bucket.iter().enumerate() {
+            if *value < y[lowest] {
+                lowest = start + offset;
+            }
+            if *value > y[highest] {
+                highest = start + offset;
+            }
+        }
+        let (first, second) = (lowest.min(highest), lowest.max(highest));
+        out.push((t[first], y[first]));
+        if second != first {
+            out.push((t[second], y[second]));
+        }
+    }
+    out.push((t[len - 1], y[len - 1]));
+}
+
+/// A linear axis range covering every finite value of every series, with a
+/// small margin so curves do not touch the frame. A flat series gets a
+/// visible band around its value.
+pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for values in series {
+        for &value in values.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(value);
+            hi = hi.max(value);
+        }
+    }
+    if lo > hi {
+        return 0.0..1.0;
+    }
+    let span = hi - lo;
+    let pad = if span > 1e-12 * hi.abs().max(lo.abs()) {
+        0.06 * span
+    } else {
+        (0.05 * hi.abs()).max(1e-9)
+    };
+    (lo - pad)..(hi + pad)
+}
+
+/// A logarithmic axis range from the decade below the smallest positive value
+/// to the decade above the largest, at most `max_decades` deep (so a value
+/// that reaches 1e-30 does not squash the interesting part).
+pub fn decade_range(values: &[f64], max_decades: i32) -> Range<f64> {
+    let positive = values.iter().copied().filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = positive.fold((f64::INFINITY, 0.0_f64), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if hi <= 0.0 {
+        return 1e-12..1.0;
+    }
+    let top = hi.log10().ceil() as i32;
+    let top = if 10f64.powi(top) == hi { top + 1 } else { top };
+    let bottom = (lo.log10().floor() as i32)
+        .max(top - max_decades)
+        .min(top - 1);
+    10f64.powi(bottom)..10f64.powi(top)
+}
+
+/// Decimals that tell apart tick labels about `range / ticks` apart.
+pub fn tick_decimals(range: &Range<f64>, ticks: usize) -> usize {
+    let step = (range.end - range.start).abs() / ticks.max(1) as f64;
+    if !step.is_finite() || step <= 0.0 {
+        return 2;
+    }
+    (-step.log10().floor()).clamp(0.0, 9.0) as usize
+}
+
+/// A tick label with fixed decimals; a tiny negative shows as `0`, not `-0.00`.
+pub fn tick_label(value: f64, decimals: usize) -> String {
+    let text = format!("{value:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(magnitude) if magnitude.chars().all(|c| c == '0' || c == '.') => magnitude.to_owned(),
+        _ => text,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_extremes_and_both_ends() {
+        let t: Vec<f64> = (0..10_000).map(|i| i as f64 * 1e-3).collect();
+        let mut y = vec![0.0; t.len()];
+        y[4321] = 7.0; // a one-sample spike must survive
+        y[777] = -3.0;
+        let mut out = Vec::new();
+        decimate_into(&t, &y, 300, &mut out);
+        assert!(out.len() <= 2 * 300 + 2, "{}", out.len());
+        assert!(out.contains(&(t[4321], 7.0)));
+        assert!(out.contains(&(t[777], -3.0)));
+        assert_eq!(out.first(), Some(&(0.0, 0.0)));
+        assert_eq!(out.last(), Some(&(t[9999], 0.0)));
+        assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "time order");
+    }
+
+    #[test]
+    fn short_series_pass_through_unchanged() {
+        let mut out = vec![(9.0, 9.0)];
+        decimate_into(&[0.0, 1.0], &[2.0, 3.0], 100, &mut out);
+        assert_eq!(out, vec![(0.0, 2.0), (1.0, 3.0)]);
+        decimate_into(&[], &[], 100, &mut out);
+        assert!(out.is_empty());
+    }
+
+    #[test]
+    fn linear_range_pads_and_ignores_non_finite() {
+        let range = padded_range([&[0.0, 1.0][..], &[f64::NAN, 0.5][..]]);
+        assert!(range.start < 0.0 && range.end > 1.0 && range.end < 1.1);
+        let flat = padded_range([&[2.0, 2.0][..]]);
+        assert!(flat.start < 2.0 && flat.end > 2.0);
+        assert_eq!(padded_range([&[f64::NAN][..]]), 0.0..1.0);
+    }
+
+    #[test]
+    fn tick_labels_have_enough_decimals_and_no_negative_zero() {
+        assert_eq!(tick_decimals(&(-0.3..0.02), 6), 2);
+        assert_eq!(tick_decimals(&(37.0..51.0), 6), 0);
+        assert_eq!(tick_decimals(&(0.0..1.1), 6), 1);
+        assert_eq!(tick_label(-1e-17, 2), "0.00");
+        assert_eq!(tick_label(-0.1, 2), "-0.10");
+        assert_eq!(tick_label(45.0, 0), "45");
+    }
+
+    #[test]
+    fn log_range_spans_whole_decades_and_is_capped() {
+        assert_eq!(decade_range(&[3e-5, 0.04, 0.0, -1.0], 12), 1e-5..1e-1);
+        let capped = decade_range(&[1e-30, 2.0], 6);
+        assert_eq!(capped, 1e-5..10.0);
+        assert_eq!(decade_range(&[0.0], 6), 1e-12..1.0);
+        // An exact power of ten at the top still gets headroom.
+        assert_eq!(decade_range(&[1.0, 0.5], 6).end, 10.0);
+    }
+}
