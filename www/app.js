@@ -131,6 +131,11 @@ async function start() {
         changed = true;
       } catch (error) {
         errors.set(name, `${labelOf(name)}: ${messageOf(error)}`);
+        // The value in use did not change: the slider shows it, the box
+        // keeps what was typed so it can be corrected.
+        const range = controls.get(name)?.range;
+        const current = app.get_param(name);
+        if (range) range.value = String(isLog(name) ? Math.log10(current) : current);
       }
     }
     pendingParams.clear();
