@@ -29,20 +29,27 @@ try {
   const inputs = await page.evaluate(async (count) => {
     const slider = document.getElementById("fd-range");
     const latency = [];
+    const painted = [];
     const sim = [];
     const draw = [];
     for (let i = 0; i < count; i += 1) {
       await new Promise((done) => setTimeout(done, Math.random() * 17));
-      const drawn = new Promise((done) => window.addEventListener("forcetrack:frame", (e) => done(e.detail), { once: true }));
+      // Drawn: the redraw returned. Painted: a task queued from the redraw
+      // runs only after the browser has rendered that frame.
+      const drawn = new Promise((done) => window.addEventListener("forcetrack:frame", (e) => {
+        const drawnAt = performance.now();
+        setTimeout(() => done({ frame: e.detail, drawnAt, paintedAt: performance.now() }), 0);
+      }, { once: true }));
       const start = performance.now();
       slider.value = i % 2 === 0 ? "1.05" : "1";
       slider.dispatchEvent(new Event("input", { bubbles: true }));
-      const frame = await drawn;
-      latency.push(performance.now() - start);
+      const { frame, drawnAt, paintedAt } = await drawn;
+      latency.push(drawnAt - start);
+      painted.push(paintedAt - start);
       sim.push(frame.sim_ms);
       draw.push(frame.draw_ms);
     }
-    return { latency, sim, draw };
+    return { latency, painted, sim, draw };
   }, INPUTS);
 
   const memory = await page.evaluate((count) => {
@@ -65,6 +72,7 @@ try {
     first_plot_ms: firstPlotMs,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
     input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
+    input_to_paint_median_ms: quantile(inputs.painted, 0.5),
     sim_median_ms: quantile(inputs.sim, 0.5),
     draw_median_ms: quantile(inputs.draw, 0.5),
     work_median_ms: quantile(work, 0.5),
@@ -76,6 +84,7 @@ try {
   };
   console.log(`first plot after navigation start:  ${ms(firstPlotMs)}`);
   console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}`);
+  console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
   console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
   console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);

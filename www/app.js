@@ -227,11 +227,14 @@ async function start() {
     applySettings();
   });
 
-  // Canvas sizes follow the layout; the App re-fits them on each redraw.
-  window.addEventListener("resize", () => {
+  // Canvas sizes follow the layout: when the plots' box changes size (window
+  // resize, zoom, phone rotation), the App re-reads the sizes on the next
+  // redraw. Zoom also changes devicePixelRatio, which resizes the box.
+  new ResizeObserver(() => {
+    app.invalidate_layout();
     settingsChanged = true;
     schedule();
-  });
+  }).observe(document.querySelector(".plots"));
 
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = { app, redrawNow, memoryBytes: memory_bytes, firstPlotMs: null, frames: 0 };

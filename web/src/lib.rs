@@ -9,6 +9,24 @@
 //!
 //! No physics lives here: every number plotted comes from
 //! [`forcetrack_core::simulate_into`].
+//!
+//! ## Why it is built this way (measured in headless Chromium, see `e2e/bench.mjs`)
+//! - **Two result buffers, swapped on success**: a failed run (bad input,
+//!   divergence) leaves the last good plots and metrics in place, and no
+//!   buffer is ever reallocated once warm, so wasm memory stays flat.
+//! - **A fixed number of output rows** (`ROWS_PER_RUN`, whatever `t_end` is):
+//!   the core's cost is dominated by the per-row samples, not the
+//!   integration; 2,000 rows are still more than two per plotted pixel.
+//! - **Min/max decimation to the plot's pixel columns** keeps one-sample
+//!   peaks and the ode45 wiggles while capping canvas calls at about two per
+//!   pixel column and series.
+//! - **Text measured with the canvas's `measureText`** (`src/canvas.rs`):
+//!   plotters' own wasm text measurement appends a `<span>` to the page and
+//!   forces a layout per label, which made one redraw take 15–45 ms.
+//! - **Canvas sizes are read only after [`App::invalidate_layout`]**: reading
+//!   `clientWidth` forces a layout, and it only changes on resize.
+//! - **Backing store = CSS size × devicePixelRatio**, all plot sizes scaled by
+//!   the same ratio: crisp on hi-DPI screens.
 
 mod canvas;
 mod plot;
@@ -89,6 +107,10 @@ pub struct App {
     baseline: SimResult,
     show_baseline: bool,
     panels: Panels,
+    /// Device pixel ratio the canvases were last fitted at; `None` until the
+    /// first fit and after [`App::invalidate_layout`]. Reading the CSS size
+    /// forces a page layout, so it is done only when the layout changed.
+    fitted_scale: Option<f64>,
     scratch: Scratch,
 }
 
@@ -119,6 +141,7 @@ impl App {
             baseline: SimResult::default(),
             show_baseline: false,
             panels,
+            fitted_scale: None,
             scratch: Scratch::default(),
         };
         app.set_horizon(app.config.t_end);
@@ -188,6 +211,13 @@ impl App {
         self.show_baseline = show;
     }
 
+    /// Tells the App that the canvases' CSS size or the device pixel ratio
+    /// may have changed (call it from a resize observer); the next redraw
+    /// re-reads them.
+    pub fn invalidate_layout(&mut self) {
+        self.fitted_scale = None;
+    }
+
     /// Re-simulates and redraws all four panels. Returns a small object with
     /// the metrics and timings (`sim_ms`, `draw_ms`). Throws an `Error` whose
     /// message says what went wrong (bad parameters, divergence, a canvas
@@ -209,9 +239,15 @@ impl App {
         std::mem::swap(&mut self.shown, &mut self.candidate);
         let simulated = now_ms();
 
-        let look = Look {
-            scale: self.fit_canvases(),
+        let scale = match self.fitted_scale {
+            Some(scale) => scale,
+            None => {
+                let scale = self.fit_canvases();
+                self.fitted_scale = Some(scale);
+                scale
+            }
         };
+        let look = Look { scale };
         let frame = Frame {
             result: &self.shown,
             baseline: baseline_ok.then_some(&self.baseline),

@@ -140,9 +140,22 @@ fn test_all() -> TaskResult {
         ),
     )?;
     step("native tests", cargo_cmd(&cargo, &["test", "--workspace"]))?;
-    let mut doc = cargo_cmd(&cargo, &["doc", "--no-deps", "-p", "forcetrack-core"]);
+    let mut doc = cargo_cmd(
+        &cargo,
+        &[
+            "doc",
+            "--no-deps",
+            "-p",
+            "forcetrack-core",
+            "-p",
+            "forcetrack-web",
+        ],
+    );
     doc.env("RUSTDOCFLAGS", "-Dwarnings");
-    step("docs of forcetrack-core (warnings are errors)", doc)?;
+    step(
+        "docs of forcetrack-core and forcetrack-web (warnings are errors)",
+        doc,
+    )?;
 
     let wasm_bytes = build_web(&tools)?;
     if wasm_bytes > WASM_SIZE_BUDGET_BYTES {
