@@ -1,7 +1,7 @@
 // The page's only script: wires the controls to the wasm App and redraws at
 // most once per animation frame. All state and all drawing live in wasm; this
-// file only moves numbers and messages between the DOM and the App.
-import init, { App, init_panic_reporting, memory_bytes } from "./pkg/forcetrack_web.js";
+// file only moves numbers and messages between the DOM and the App. The wasm
+// module is ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -85,13 +85,20 @@ function messageOf(error) {
 }
 
 async function start() {
+  // Imported here, not at the top, so that a missing or broken build shows a
+  // readable message instead of a page stuck on "Loading…".
+  let wasm;
   try {
-    await init();
+    wasm = await import("./pkg/forcetrack_web.js");
+    await wasm.default();
   } catch (error) {
-    statusBox.textContent = `Could not load the simulation (WebAssembly): ${messageOf(error)}`;
+    statusBox.textContent =
+      `Could not load the simulation (WebAssembly): ${messageOf(error)}. ` +
+      "Build and serve the page with `cargo xtask serve`.";
     statusBox.classList.add("failed");
     return;
   }
+  const { App, init_panic_reporting, memory_bytes } = wasm;
   init_panic_reporting("crash");
   const app = new App("plot-position", "plot-stiffness", "plot-force", "plot-energy");
 
