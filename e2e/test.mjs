@@ -133,6 +133,22 @@ try {
     await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
   });
 
+  await check("a run that cannot be integrated (α = 1e-12) says why and keeps the last good plots", async () => {
+    await settle(page);
+    const hashesBefore = await panelHashes(page);
+    const metricsBefore = await metricsText(page);
+    await page.fill('input[type=number][data-param="alpha"]', "1e-12");
+    await page.waitForSelector("#param-error:not([hidden])", { timeout: 10_000 });
+    const message = await page.textContent("#param-error");
+    assert(message.includes("last good") && message.includes("t ="), `error text: ${message}`);
+    assert((await panelHashes(page)).every((hash, i) => hash === hashesBefore[i]), "plots changed after a failed run");
+    assert((await metricsText(page)) === metricsBefore, "metrics changed after a failed run");
+    const framesBefore = await frames(page);
+    await page.fill('input[type=number][data-param="alpha"]', "1e-7");
+    await waitForFrameAfter(page, framesBefore);
+    await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
+  });
+
   await check("K_t slider: the cancellation note appears and the plots do not change", async () => {
     await settle(page);
     const hashesBefore = await panelHashes(page);
