@@ -90,7 +90,9 @@ async function start() {
   let wasm;
   try {
     wasm = await import("./pkg/forcetrack_web.js");
+    performance.mark("forcetrack:glue-loaded");
     await wasm.default();
+    performance.mark("forcetrack:wasm-ready");
   } catch (error) {
     statusBox.textContent =
       `Could not load the simulation (WebAssembly): ${messageOf(error)}. ` +
@@ -248,7 +250,9 @@ async function start() {
 
   app.set_show_baseline(baseline.checked);
   syncControls();
+  performance.mark("forcetrack:app-ready");
   redrawNow();
+  performance.mark("forcetrack:first-plot");
   statusBox.hidden = true;
 }
 
