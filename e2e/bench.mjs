@@ -23,6 +23,14 @@ let report;
 try {
   await loadAndWaitForFirstPlot(page, url);
   const firstPlotMs = await page.evaluate(() => window.forcetrack.firstPlotMs);
+  // Where start-up time goes: app.js sets these marks (ms after navigation start).
+  const startup = await page.evaluate(() => {
+    const phases = { dom_content_loaded: performance.getEntriesByType("navigation")[0]?.domContentLoadedEventEnd };
+    for (const mark of performance.getEntriesByType("mark")) {
+      if (mark.name.startsWith("forcetrack:")) phases[mark.name.slice("forcetrack:".length)] = mark.startTime;
+    }
+    return phases;
+  });
 
   // Inputs arrive at random moments relative to the display's frames, as a
   // user's do; each waits for the redraw it caused.
@@ -70,6 +78,7 @@ try {
   const work = inputs.sim.map((s, i) => s + inputs.draw[i]);
   report = {
     first_plot_ms: firstPlotMs,
+    startup_ms: startup,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
     input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
     input_to_paint_median_ms: quantile(inputs.painted, 0.5),
@@ -83,6 +92,7 @@ try {
     wasm_gzip_bytes: wasmGzipBytes,
   };
   console.log(`first plot after navigation start:  ${ms(firstPlotMs)}`);
+  console.log(`  start-up phases (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
   console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}`);
   console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
   console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);
