@@ -53,8 +53,9 @@ const ROWS_PER_RUN: f64 = 2000.0;
 const T_END_MIN: f64 = 0.1;
 const T_END_MAX: f64 = 60.0;
 
-/// Step budget per run: a hopeless input fails in well under a frame budget
-/// of seconds instead of the core's default 200,000 steps.
+/// Step budget per run (the paper's trials need ~300 steps): a hopeless input
+/// fails after a fraction of a second, not after the core's default 200,000
+/// steps, so a slider drag never freezes the page for long.
 const MAX_STEPS: usize = 50_000;
 
 /// Installs a panic hook that logs to the console and also writes the panic
