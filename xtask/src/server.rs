@@ -27,8 +27,18 @@ pub fn serve_forever(listener: TcpListener, root: PathBuf) {
         let Ok(stream) = stream else { continue };
         let root = root.clone();
         thread::spawn(move || {
-            if let Err(e) = handle(stream, &root) {
-                eprintln!("serve: {e}");
+            match handle(stream, &root) {
+                // The browser went away mid-reply (page closed, preload
+                // cancelled): nothing is wrong with the server.
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        io::ErrorKind::BrokenPipe
+                            | io::ErrorKind::ConnectionReset
+                            | io::ErrorKind::ConnectionAborted
+                    ) => {}
+                Err(e) => eprintln!("serve: {e}"),
+                Ok(()) => {}
             }
         });
     }
