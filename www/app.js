@@ -129,8 +129,8 @@ async function start() {
     }
   }
 
-  function onFrame() {
-    frameRequested = false;
+  /** Applies the queued changes and redraws if any took effect. */
+  function applyChanges() {
     let changed = settingsChanged;
     settingsChanged = false;
     for (const [name, value] of pendingParams) {
@@ -152,11 +152,37 @@ async function start() {
     else showErrors();
   }
 
-  function schedule() {
+  // At most one redraw per display frame. The first change in a frame is
+  // drawn at once (no wait for the next frame: that wait would be most of
+  // the latency); later ones in the same frame are coalesced into one redraw
+  // at the next animation frame.
+  let drawnThisFrame = false;
+
+  function onAnimationFrame() {
+    frameRequested = false;
+    drawnThisFrame = false;
+    if (pendingParams.size > 0 || settingsChanged) {
+      drawnThisFrame = true;
+      applyChanges();
+      requestFrame();
+    }
+  }
+
+  function requestFrame() {
     if (!frameRequested) {
       frameRequested = true;
-      requestAnimationFrame(onFrame);
+      requestAnimationFrame(onAnimationFrame);
     }
+  }
+
+  function schedule() {
+    if (drawnThisFrame) {
+      requestFrame();
+      return;
+    }
+    drawnThisFrame = true;
+    applyChanges();
+    requestFrame();
   }
 
   function queueParam(name, value) {

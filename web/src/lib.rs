@@ -14,9 +14,8 @@
 //! - **Two result buffers, swapped on success**: a failed run (bad input,
 //!   divergence) leaves the last good plots and metrics in place, and no
 //!   buffer is ever reallocated once warm, so wasm memory stays flat.
-//! - **A fixed number of output rows** (`ROWS_PER_RUN`, whatever `t_end` is):
-//!   the core's cost is dominated by the per-row samples, not the
-//!   integration; 2,000 rows are still more than two per plotted pixel.
+//! - **At most 5,001 output rows**: 1 ms at the paper's 5 s horizon (the
+//!   CLI's resolution), coarser beyond 5 s; the baseline overlay uses 1,001.
 //! - **Min/max decimation to the plot's pixel columns** keeps one-sample
 //!   peaks and the ode45 wiggles while capping canvas calls at about two per
 //!   pixel column and series.
@@ -43,10 +42,18 @@ use web_sys::HtmlCanvasElement;
 
 use plot::{Frame, Look, Panels, Scratch};
 
-/// Output rows per run, whatever the horizon: ~2 points per plotted pixel
-/// column on a wide screen, and a constant size so memory does not grow when
-/// `t_end` changes. At the default 5 s this is the core's default dt = 1 ms.
-const ROWS_PER_RUN: f64 = 2000.0;
+/// Output interval at short horizons, s: the core's (and the CLI's) default,
+/// so the page's metrics have the CLI's 1 ms resolution at the paper's 5 s.
+const DT_FINEST: f64 = 0.001;
+
+/// Most output intervals per run: longer horizons coarsen `dt` instead, so
+/// the buffers never outgrow their first size (5,001 rows, flat memory).
+const MAX_INTERVALS: f64 = 5000.0;
+
+/// Output intervals of the frozen-estimate baseline: it is only overlaid on
+/// the force panel (a smooth curve) and its settled force read off its last
+/// row, so a coarser grid halves its cost without changing what is shown.
+const BASELINE_INTERVALS: f64 = 1000.0;
 
 /// Horizons the page allows, s: long enough to see the adaptation settle,
 /// short enough that a drag stays interactive.
@@ -232,6 +239,7 @@ impl App {
                 &self.params,
                 &SimConfig {
                     controller: ControllerKind::Fixed,
+                    dt: self.config.t_end / BASELINE_INTERVALS,
                     ..self.config
                 },
                 &mut self.baseline,
@@ -266,7 +274,7 @@ impl App {
 impl App {
     fn set_horizon(&mut self, t_end: f64) {
         self.config.t_end = t_end;
-        self.config.dt = t_end / ROWS_PER_RUN;
+        self.config.dt = DT_FINEST.max(t_end / MAX_INTERVALS);
     }
 
     /// Sizes every canvas's backing store to its CSS size times the device
