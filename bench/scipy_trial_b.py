@@ -4,8 +4,8 @@ with. Not part of the build or the tests; needs numpy and scipy.
 
     python3 bench/scipy_trial_b.py [runs]
 
-Same model as core/ (MODEL.md): state x, v, k_hat, b_hat; contact onset
-located as an event, as forcetrack does.
+Same model as core/ (MODEL.md): state x, v, k_hat, b_hat; timed with the
+contact onset located as an event (as forcetrack does) and without.
 """
 import sys
 import time
@@ -43,21 +43,22 @@ def contact(t, y):
     return y[0] - xe
 
 
-def solve():
+def solve(events):
     return solve_ivp(rhs, (0.0, 5.0), [0.09, 0.0, 37.5, 7.5], method="RK45",
-                     rtol=1e-3, atol=1e-6, events=contact)
+                     rtol=1e-3, atol=1e-6, events=contact if events else None)
 
 
 def main():
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 50
-    sol = solve()
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        solve()
-        times.append(time.perf_counter() - start)
-    print(f"runs={runs} per_run_us={np.median(times) * 1e6:.0f} rhs_evals={sol.nfev} "
-          f"x_end={sol.y[0][-1]:.6f}")
+    for events in (True, False):
+        sol = solve(events)
+        times = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            solve(events)
+            times.append(time.perf_counter() - start)
+        print(f"events={events} runs={runs} per_run_us={np.median(times) * 1e6:.0f} "
+              f"rhs_evals={sol.nfev} x_end={sol.y[0][-1]:.6f}")
 
 
 if __name__ == "__main__":

@@ -247,16 +247,20 @@ fn bench(params: &Params, config: &SimConfig, runs: usize) -> Result<(), Failure
         k_hat: result.trace.k_hat[mid],
         b_hat: result.trace.b_hat[mid],
     };
+    // Each evaluation takes its input from the previous one's output (by a
+    // negligible 1e-30 nudge), as the stages of a Runge–Kutta step do: this
+    // times the latency of one evaluation, not the throughput of many
+    // independent ones overlapped by the processor.
     let evals = 1_000_000;
     let mut batches = Vec::with_capacity(9);
     for _ in 0..9 {
         let start = Instant::now();
-        let mut acc = 0.0;
+        let mut input = state;
         for i in 0..evals {
-            let (rate, _, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&state));
-            acc += rate.v;
+            let (rate, _, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
+            input.v = state.v + 1e-30 * rate.v;
         }
-        black_box(acc);
+        black_box(input);
         batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
     }
     let rhs_ns = median(&mut batches);

@@ -143,8 +143,9 @@ pub struct Dopri5<const N: usize> {
     /// `f(t, y)`, the FSAL stage.
     f: [f64; N],
     h: f64,
-    /// Error norm of the last accepted step (PI controller memory).
-    previous_error: f64,
+    /// `err^β` of the last accepted step (PI controller memory), kept raised
+    /// to the power so that a step costs one `powf`, not two.
+    previous_error_pow: f64,
     /// The last attempt was rejected: do not grow the next step.
     just_rejected: bool,
     dense: Option<DenseStep<N>>,
@@ -180,7 +181,7 @@ impl<const N: usize> Dopri5<N> {
             y: y0,
             f: system.rhs(t0, &y0),
             h: 0.0,
-            previous_error: 1e-4,
+            previous_error_pow: 1e-4_f64.powf(PI_BETA),
             just_rejected: false,
             dense: None,
             stats: SolverStats {
@@ -326,13 +327,13 @@ impl<const N: usize> Dopri5<N> {
                 self.h = h / (err_pow / SAFETY).min(1.0 / FAC_MIN);
                 continue;
             }
-            let shrink = (err_pow / self.previous_error.powf(PI_BETA) / SAFETY)
-                .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let shrink =
+                (err_pow / self.previous_error_pow / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             let mut h_next = h / shrink;
             if self.just_rejected {
                 h_next = h_next.min(h);
             }
-            self.previous_error = err.max(1e-4);
+            self.previous_error_pow = err.max(1e-4).powf(PI_BETA);
             self.just_rejected = false;
 
             let mut dense = DenseStep {
