@@ -42,6 +42,7 @@ tasks:
 ";
 
 fn main() -> ExitCode {
+    tools::put_cargo_bin_on_path();
     let args: Vec<String> = env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("serve") => parse_port(&args[1..]).and_then(serve),

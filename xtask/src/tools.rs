@@ -170,6 +170,29 @@ fn json_string_field(json: &str, key: &str) -> Option<String> {
     Some(value[..value.find('"')?].to_owned())
 }
 
+/// Puts cargo's install directory (`$CARGO_HOME/bin`, else `~/.cargo/bin`)
+/// on this process's PATH if it is missing, so that a freshly installed
+/// `wasm-bindgen` and `wasm-bindgen-test-runner` are found by us and by the
+/// commands we start, whatever the caller's PATH.
+pub fn put_cargo_bin_on_path() {
+    let cargo_home = env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| env::var_os("HOME").map(|home| PathBuf::from(home).join(".cargo")));
+    let Some(bin) = cargo_home.map(|home| home.join("bin")) else {
+        return;
+    };
+    let mut paths: Vec<PathBuf> = env::var_os("PATH")
+        .map(|p| env::split_paths(&p).collect())
+        .unwrap_or_default();
+    if paths.contains(&bin) {
+        return;
+    }
+    paths.push(bin);
+    if let Ok(joined) = env::join_paths(paths) {
+        env::set_var("PATH", joined);
+    }
+}
+
 /// Like `command -v`: the first executable file called `name` on PATH.
 pub fn find_on_path(name: impl AsRef<OsStr>) -> Option<PathBuf> {
     let paths = env::var_os("PATH")?;
