@@ -265,6 +265,18 @@ fn draw_line(
         .map_err(failed)
 }
 
+/// Decimates one trace column to the plot's pixel columns and draws it.
+fn draw_trace(
+    chart: &mut LinearChart<'_>,
+    (t, y): (&[f64], &[f64]),
+    columns: usize,
+    points: &mut Vec<(f64, f64)>,
+    style: ShapeStyle,
+) -> Result<(), String> {
+    decimate_into(t, y, columns, points);
+    draw_line(chart, points, style)
+}
+
 fn draw_dashed(
     chart: &mut LinearChart<'_>,
     look: Look,
@@ -307,14 +319,29 @@ fn draw_position(
         boundary,
     )?;
     let ideal = look.thin(GREEN);
-    decimate_into(&trace.t, &trace.x_r_star, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, ideal)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.x_r_star),
+        columns,
+        &mut scratch.points,
+        ideal,
+    )?;
     let online = look.line(ORANGE);
-    decimate_into(&trace.t, &trace.x_r, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, online)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.x_r),
+        columns,
+        &mut scratch.points,
+        online,
+    )?;
     let robot = look.line(BLUE);
-    decimate_into(&trace.t, &trace.x, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, robot)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.x),
+        columns,
+        &mut scratch.points,
+        robot,
+    )?;
     let keys = [
         key("x  robot", robot),
         key("x_r  online reference (28)", online),
@@ -352,8 +379,13 @@ fn draw_stiffness(
     let truth = look.thin(INK);
     draw_dashed(&mut chart, look, &[(0.0, k_e), (frame.t_end, k_e)], truth)?;
     let estimate = look.line(VERMILION);
-    decimate_into(&trace.t, &trace.k_hat, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, estimate)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.k_hat),
+        columns,
+        &mut scratch.points,
+        estimate,
+    )?;
     let keys = [
         key("k̂_e  estimate, law (22)", estimate),
         dashed_key("k_e  true stiffness", truth),
@@ -397,20 +429,30 @@ fn draw_force(
     draw_dashed(&mut chart, look, &scratch.points, desired)?;
     let frozen = look.thin(PURPLE);
     if let Some(baseline) = frame.baseline {
-        decimate_into(
-            &baseline.trace.t,
-            &baseline.trace.f_e,
+        draw_trace(
+            &mut chart,
+            (&baseline.trace.t, &baseline.trace.f_e),
             columns,
             &mut scratch.points,
-        );
-        draw_line(&mut chart, &scratch.points, frozen)?;
+            frozen,
+        )?;
     }
     let estimate = look.thin(GREEN);
-    decimate_into(&trace.t, &trace.f_e_hat, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, estimate)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.f_e_hat),
+        columns,
+        &mut scratch.points,
+        estimate,
+    )?;
     let force = look.line(BLUE);
-    decimate_into(&trace.t, &trace.f_e, columns, &mut scratch.points);
-    draw_line(&mut chart, &scratch.points, force)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.f_e),
+        columns,
+        &mut scratch.points,
+        force,
+    )?;
     let all_keys = [
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
