@@ -18,13 +18,16 @@ fn in_range(min: f64, max: f64) -> BoxedStrategy<f64> {
     prop_oneof![8 => interior, 1 => Just(min), 1 => Just(max)].boxed()
 }
 
-/// One value per name of [`PARAM_SPECS`] except `k_hat0_pct` (drawn through
-/// `k_hat0`/`b_hat0` being explicit or not).
+/// One value per name of [`PARAM_SPECS`]; `k_hat0`/`b_hat0` explicit or left
+/// to follow the truth at `k_hat0_pct`.
 fn any_params() -> impl Strategy<Value = Params> {
     let values: Vec<_> = PARAM_SPECS.iter().map(|s| in_range(s.min, s.max)).collect();
     (values, any::<bool>(), any::<bool>()).prop_map(|(values, explicit_k, explicit_b)| {
         let mut params = Params::default();
-        for (spec, value) in PARAM_SPECS.iter().zip(values) {
+        // `k_hat0_pct` first: setting it forgets explicit estimates.
+        let mut assignments: Vec<_> = PARAM_SPECS.iter().zip(values).collect();
+        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
+        for (spec, value) in assignments {
             let skip =
                 (spec.name == "k_hat0" && !explicit_k) || (spec.name == "b_hat0" && !explicit_b);
             if !skip {
@@ -33,6 +36,9 @@ fn any_params() -> impl Strategy<Value = Params> {
                     .expect("in range by construction");
             }
         }
+        // The generator's own check: explicit estimates really are explicit.
+        assert_eq!(params.k_hat0.is_some(), explicit_k);
+        assert_eq!(params.b_hat0.is_some(), explicit_b);
         params
     })
 }
