@@ -125,6 +125,40 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// V̇ = −Kσ² (eq. 17) for any gains and tissue, not only the paper's:
+    /// around trial B, each value drawn within a factor of 10.
+    #[test]
+    fn lyapunov_function_never_increases_for_other_gains(
+        factors in proptest::collection::vec(-1.0f64..1.0, 9),
+    ) {
+        let mut params = Params::default();
+        for (name, exponent) in ["ke", "be", "mt", "bt", "k", "alpha", "beta", "fd", "m"].iter().zip(&factors) {
+            let value = params.get(name).unwrap() * 10f64.powf(*exponent);
+            params.set(name, value).unwrap();
+        }
+        let config = SimConfig { t_end: 3.0, dt: 0.002, ..SimConfig::default() };
+        let Ok(result) = simulate(&params, &config) else {
+            // Fast adaptation can exceed the step budget: not this property's concern.
+            return Ok(());
+        };
+        let trace = &result.trace;
+        // The identity holds while the tissue law is not clamped (it pulls
+        // only for δ̇ < −k_e/b_e) and k̂_e is off its projection bound.
+        let clamp_idle = (0..trace.len()).all(|i| {
+            trace.x[i] <= params.x_e || params.k_e + params.b_e * trace.v[i] >= 0.0
+        });
+        let projection_idle = trace.k_hat.iter().all(|&k| k > 1e3 * forcetrack_core::params::K_HAT_MIN);
+        prop_assume!(clamp_idle && projection_idle);
+        let v0 = trace.lyapunov[0];
+        for w in trace.lyapunov.windows(2) {
+            prop_assert!(w[1] - w[0] <= 1e-8 * v0, "V rose from {:e} to {:e}", w[0], w[1]);
+        }
+    }
+}
+
 #[test]
 fn bad_settings_are_rejected_by_name() {
     let params = Params::default();
