@@ -318,30 +318,21 @@ fn draw_position(
         &[(0.0, x_e), (frame.t_end, x_e)],
         boundary,
     )?;
-    let ideal = look.thin(GREEN);
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.x_r_star),
-        columns,
-        &mut scratch.points,
-        ideal,
-    )?;
-    let online = look.line(ORANGE);
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.x_r),
-        columns,
-        &mut scratch.points,
-        online,
-    )?;
-    let robot = look.line(BLUE);
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.x),
-        columns,
-        &mut scratch.points,
-        robot,
-    )?;
+    let (ideal, online, robot) = (look.thin(GREEN), look.line(ORANGE), look.line(BLUE));
+    // Drawn back to front: the robot's own position on top.
+    for (values, style) in [
+        (&trace.x_r_star, ideal),
+        (&trace.x_r, online),
+        (&trace.x, robot),
+    ] {
+        draw_trace(
+            &mut chart,
+            (&trace.t, values),
+            columns,
+            &mut scratch.points,
+            style,
+        )?;
+    }
     let keys = [
         key("x  robot", robot),
         key("x_r  online reference (28)", online),
@@ -437,22 +428,16 @@ fn draw_force(
             frozen,
         )?;
     }
-    let estimate = look.thin(GREEN);
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.f_e_hat),
-        columns,
-        &mut scratch.points,
-        estimate,
-    )?;
-    let force = look.line(BLUE);
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.f_e),
-        columns,
-        &mut scratch.points,
-        force,
-    )?;
+    let (estimate, force) = (look.thin(GREEN), look.line(BLUE));
+    for (values, style) in [(&trace.f_e_hat, estimate), (&trace.f_e, force)] {
+        draw_trace(
+            &mut chart,
+            (&trace.t, values),
+            columns,
+            &mut scratch.points,
+            style,
+        )?;
+    }
     let all_keys = [
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
