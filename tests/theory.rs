@@ -272,3 +272,36 @@ fn ode45_defaults_show_the_wiggles_the_accurate_run_does_not() {
     // MODEL.md: ±1 in k̂_e around t = 0.6–1.4 s at ode45's defaults.
     assert!(worst > 0.1 && worst < 5.0, "k̂_e deviation {worst}");
 }
+
+#[test]
+fn contact_onset_is_located_as_an_event() {
+    let params = Params::preset(Preset::TrialB);
+    let contact = |tolerance| {
+        let config = SimConfig {
+            tolerance,
+            ..accurate(0.001)
+        };
+        run(&params, &config).metrics.contact_time.expect("touches")
+    };
+    let accurate_time = contact(Tolerance::Accurate);
+    let tight_time = contact(Tolerance::Custom {
+        rtol: 1e-12,
+        atol: 1e-15,
+    });
+    let ode45_time = contact(Tolerance::Ode45);
+    // Located on the dense output, not read off the 1 ms output grid.
+    assert!(
+        (accurate_time - tight_time).abs() < 1e-9,
+        "{accurate_time} vs {tight_time}"
+    );
+    assert!(
+        (ode45_time - tight_time).abs() < 1e-4,
+        "{ode45_time} vs {tight_time}"
+    );
+    assert!((tight_time * 1000.0).fract() > 1e-3, "not on the grid");
+    // The trace agrees: outside before, inside after.
+    let trace = run(&params, &accurate(0.001)).trace;
+    let row = (tight_time / 0.001) as usize;
+    assert!(trace.x[row] <= params.x_e && trace.x[row + 1] > params.x_e);
+    assert_eq!(trace.f_e[row], 0.0);
+}

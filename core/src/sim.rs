@@ -404,8 +404,9 @@ fn check_state(t: f64, y: &[f64; 4]) -> Result<(), SimError> {
     Ok(())
 }
 
-/// Bisection-free root of the contact gap on the dense output of the last
-/// step, by the Illinois variant of regula falsi, to ~1e-13 s.
+/// Root of the contact gap on the dense output of the last
+/// step, by the Illinois variant of regula falsi (bisection when a secant
+/// step leaves the bracket), to ~1e-13 s.
 fn locate_contact(system: &ClosedLoop, solver: &Dopri5<4>, mut a: f64, mut b: f64) -> f64 {
     let gap = |t: f64| system.contact_gap(&solver.dense(t));
     let (mut ga, mut gb) = (gap(a), gap(b));
