@@ -1,11 +1,13 @@
 //! The closed loop (robot + tissue + controller), its simulation with contact
 //! events, and the columnar result.
 
-use crate::controller::{AdaptiveImpedance, ControlOutput, ControllerKind, Estimates, Measurement};
+use crate::controller::{
+    project_k_hat, AdaptiveImpedance, ControlOutput, ControllerKind, Estimates, Measurement,
+};
 use crate::error::{Error, ParamError, SimError};
 use crate::integrator::{Dopri5, OdeSystem, SolverOptions, SolverStats};
 use crate::metrics::Metrics;
-use crate::params::{check_range, Params, K_HAT_MAX, K_HAT_MIN};
+use crate::params::{check_range, Params};
 use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
@@ -502,7 +504,7 @@ pub fn simulate_into(
             };
             // The interpolant between two projected end points can still dip
             // outside the projection's bounds: show the projected estimate.
-            y[2] = y[2].clamp(K_HAT_MIN, K_HAT_MAX);
+            y[2] = project_k_hat(y[2]);
             trace.push(&system.sample(t, &State::from_array(&y)));
             *next_row += 1;
         }
@@ -543,7 +545,7 @@ pub fn simulate_into(
                 if in_contact && contact_time.is_none() {
                     contact_time = Some(t_event);
                 }
-                y_event[2] = y_event[2].clamp(K_HAT_MIN, K_HAT_MAX);
+                y_event[2] = project_k_hat(y_event[2]);
                 solver.restart(&system, t_event, y_event);
             }
             None => {
@@ -551,9 +553,9 @@ pub fn simulate_into(
                 // Projection of k̂_e (MODEL.md): an accepted step may overshoot
                 // the bound by its local error; put it back.
                 let k_hat = solver.y()[2];
-                if !(K_HAT_MIN..=K_HAT_MAX).contains(&k_hat) {
+                if project_k_hat(k_hat) != k_hat {
                     let mut y = *solver.y();
-                    y[2] = k_hat.clamp(K_HAT_MIN, K_HAT_MAX);
+                    y[2] = project_k_hat(k_hat);
                     solver.restart(&system, t1, y);
                 }
             }
