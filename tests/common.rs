@@ -48,26 +48,14 @@ impl Table {
         &self.columns[j]
     }
 
-    /// The trace's columns in the same order.
+    /// The trace's CSV columns, checked to be [`COLUMNS`] in that order.
     pub fn from_trace(trace: &Trace) -> Table {
-        let columns = [
-            &trace.t,
-            &trace.x,
-            &trace.v,
-            &trace.x_r,
-            &trace.x_r_star,
-            &trace.k_hat,
-            &trace.b_hat,
-            &trace.f_e,
-            &trace.f_e_hat,
-            &trace.f_in,
-            &trace.sigma,
-            &trace.lyapunov,
-        ]
-        .iter()
-        .map(|c| c.to_vec())
-        .collect();
-        Table { columns }
+        let named = trace.csv_columns();
+        let names: Vec<&str> = named.iter().map(|(name, _)| *name).collect();
+        assert_eq!(names, COLUMNS, "the trace's CSV columns");
+        Table {
+            columns: named.iter().map(|(_, values)| values.to_vec()).collect(),
+        }
     }
 }
 

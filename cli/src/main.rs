@@ -152,41 +152,25 @@ impl RunArgs {
             },
             ..default
         };
-        params
-            .validate()
-            .map_err(|e| Failure::Input(e.to_string()))?;
-        config
-            .validate()
-            .map_err(|e| Failure::Input(e.to_string()))?;
+        // `simulate` validates both; its parameter errors become exit code 2.
         Ok((params, config))
     }
 }
 
-const CSV_HEADER: &str = "t,x,v,x_r,x_r_star,k_hat,b_hat,f_e,f_e_hat,f_in,sigma,lyapunov";
-
 fn write_csv(result: &SimResult) -> io::Result<()> {
     let stdout = io::stdout();
     let mut out = BufWriter::new(stdout.lock());
-    writeln!(out, "{CSV_HEADER}")?;
-    let t = &result.trace;
-    for i in 0..t.len() {
-        // `{:?}` prints the shortest string that round-trips the f64 (exponent for tiny values).
-        writeln!(
-            out,
-            "{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            t.t[i],
-            t.x[i],
-            t.v[i],
-            t.x_r[i],
-            t.x_r_star[i],
-            t.k_hat[i],
-            t.b_hat[i],
-            t.f_e[i],
-            t.f_e_hat[i],
-            t.f_in[i],
-            t.sigma[i],
-            t.lyapunov[i]
-        )?;
+    let columns = result.trace.csv_columns();
+    let header: Vec<&str> = columns.iter().map(|(name, _)| *name).collect();
+    writeln!(out, "{}", header.join(","))?;
+    for row in 0..result.trace.len() {
+        for (j, (_, values)) in columns.iter().enumerate() {
+            let separator = if j == 0 { "" } else { "," };
+            // `{:?}` prints the shortest string that round-trips the f64
+            // (exponent for tiny values).
+            write!(out, "{separator}{:?}", values[row])?;
+        }
+        writeln!(out)?;
     }
     out.flush()
 }

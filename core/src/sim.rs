@@ -191,6 +191,25 @@ impl Trace {
         self.t.is_empty()
     }
 
+    /// The twelve columns of `forcetrack simulate`'s CSV and of the reference
+    /// trajectories, by name, in that order (every column but `f_d`).
+    pub fn csv_columns(&self) -> [(&'static str, &[f64]); 12] {
+        [
+            ("t", &self.t),
+            ("x", &self.x),
+            ("v", &self.v),
+            ("x_r", &self.x_r),
+            ("x_r_star", &self.x_r_star),
+            ("k_hat", &self.k_hat),
+            ("b_hat", &self.b_hat),
+            ("f_e", &self.f_e),
+            ("f_e_hat", &self.f_e_hat),
+            ("f_in", &self.f_in),
+            ("sigma", &self.sigma),
+            ("lyapunov", &self.lyapunov),
+        ]
+    }
+
     fn columns_mut(&mut self) -> [&mut Vec<f64>; 13] {
         [
             &mut self.t,
