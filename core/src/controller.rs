@@ -21,11 +21,11 @@ pub enum ControllerKind {
 }
 
 impl ControllerKind {
-    /// Parses `adaptive` or `fixed`.
+    /// Parses `adaptive`, or `fixed` (the CLI's word) / `frozen` (the page's).
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "adaptive" => Some(ControllerKind::Adaptive),
-            "fixed" => Some(ControllerKind::Fixed),
+            "fixed" | "frozen" => Some(ControllerKind::Fixed),
             _ => None,
         }
     }

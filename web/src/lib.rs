@@ -201,15 +201,11 @@ impl App {
     /// `adaptive` (the paper's controller) or `frozen` (estimates fixed at
     /// their initial guesses; `fixed` is accepted too).
     pub fn set_controller(&mut self, name: &str) -> Result<(), JsError> {
-        self.config.controller = match name {
-            "adaptive" => ControllerKind::Adaptive,
-            "frozen" | "fixed" => ControllerKind::Fixed,
-            other => {
-                return Err(JsError::new(&format!(
-                    "unknown controller '{other}': known names are adaptive frozen"
-                )))
-            }
-        };
+        self.config.controller = ControllerKind::from_name(name).ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown controller '{name}': known names are adaptive frozen"
+            ))
+        })?;
         Ok(())
     }
 
