@@ -2,10 +2,13 @@
 //! 29) and the frozen-estimate baseline it argues against.
 //!
 //! The controller is a component fed only with what it may measure: time,
-//! position and velocity ([`Measurement`]), and its own estimates. It never
-//! sees the tissue's true `k_e`, `b_e` or the contact force.
+//! position and velocity ([`Measurement`]), and its own estimates. It is
+//! built from a [`ControllerConfig`], which holds its own model of the plant
+//! (the robot's `m`, `b`, the tissue's `n`, `x_e`: the paper assumes them
+//! known, and they default to the plant's) and never `k_e`, `b_e` or the
+//! contact force. It computes the deformation from its measurement.
 
-use crate::params::{Params, K_HAT_MAX, K_HAT_MIN};
+use crate::params::Params;
 use crate::setpoint::Setpoint;
 use crate::tissue::Deformation;
 
@@ -27,6 +30,14 @@ impl ControllerKind {
             "adaptive" => Some(ControllerKind::Adaptive),
             "fixed" | "frozen" => Some(ControllerKind::Fixed),
             _ => None,
+        }
+    }
+
+    /// The name as the CLI spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Adaptive => "adaptive",
+            ControllerKind::Fixed => "fixed",
         }
     }
 }
@@ -93,22 +104,81 @@ pub struct AdaptationGains {
     pub beta: f64,
 }
 
+/// What the controller assumes about the plant (the paper: all known).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotModel {
+    /// Robot mass `m`, kg, eq. (6).
+    pub m: f64,
+    /// Robot damping `b`, N·s/m, eq. (6).
+    pub b: f64,
+    /// Tissue exponent `n`, eqs. (22), (23), (28).
+    pub n: f64,
+    /// Tissue boundary `x_e`, m, eqs. (5), (28).
+    pub x_e: f64,
+}
+
+/// Everything that configures the controller, and nothing of the plant's
+/// truth: its model, gains, adaptation weights, the projection interval of
+/// `k̂_e` and the set-point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerConfig {
+    /// Adaptive (the paper) or frozen estimates.
+    pub kind: ControllerKind,
+    /// Its model of the robot and the tissue geometry.
+    pub model: RobotModel,
+    /// Impedance gains.
+    pub gains: ImpedanceGains,
+    /// Adaptation weights `α`, `β` (unused when frozen).
+    pub adaptation: AdaptationGains,
+    /// Projection interval `[k_min, k_max]` of `k̂_e`, N/mⁿ.
+    pub k_hat_bounds: (f64, f64),
+    /// `F_d(t)`.
+    pub setpoint: Setpoint,
+}
+
+impl ControllerConfig {
+    /// The controller part of `params` (the model values, explicit or
+    /// following the plant; never `k_e`, `b_e`).
+    pub fn from_params(params: &Params, kind: ControllerKind) -> Self {
+        ControllerConfig {
+            kind,
+            model: RobotModel {
+                m: params.model_m(),
+                b: params.model_b(),
+                n: params.model_n(),
+                x_e: params.model_x_e(),
+            },
+            gains: ImpedanceGains {
+                m_t: params.m_t,
+                b_t: params.b_t,
+                k_t: params.k_t,
+                k: params.k,
+            },
+            adaptation: AdaptationGains {
+                alpha: params.alpha,
+                beta: params.beta,
+            },
+            k_hat_bounds: params.k_hat_bounds(),
+            setpoint: params.setpoint,
+        }
+    }
+}
+
 /// The adaptive impedance controller: gains apart from adaptive state.
 ///
-/// It knows the robot (`m`, `b`), the tissue boundary `x_e` and exponent `n`
-/// (the paper's assumptions), never `k_e` or `b_e`. Built by
-/// [`AdaptiveImpedance::new`], which also precomputes the constant ratios of
-/// the laws below: the right-hand side is evaluated ~1,000 times a run, and
-/// divisions are its dearest operations after `powf`.
+/// It knows its [`RobotModel`] (the paper's assumptions), never `k_e` or
+/// `b_e`. Built by [`AdaptiveImpedance::new`], which also precomputes the
+/// constant ratios of the laws below: the right-hand side is evaluated
+/// ~1,000 times a run, and divisions are its dearest operations after `powf`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveImpedance {
-    /// Robot mass `m`, kg (known to the controller).
+    /// Robot mass `m`, kg (assumed).
     m: f64,
-    /// Robot damping `b`, N·s/m (known to the controller).
+    /// Robot damping `b`, N·s/m (assumed).
     b: f64,
-    /// Tissue boundary `x_e`, m.
+    /// Tissue boundary `x_e`, m (assumed).
     x_e: f64,
-    /// Hertzian exponent `n`.
+    /// Hertzian exponent `n` (assumed).
     n: f64,
     /// `1/n`.
     inv_n: f64,
@@ -120,42 +190,38 @@ pub struct AdaptiveImpedance {
     adaptation_rates: (f64, f64),
     /// `m/M_t` of eq. (6).
     mass_ratio: f64,
+    /// Projection interval of `k̂_e`, N/mⁿ.
+    k_min: f64,
+    /// See `k_min`.
+    k_max: f64,
     /// `F_d(t)`.
     setpoint: Setpoint,
 }
 
 impl AdaptiveImpedance {
-    /// The controller described by `params`, adaptive or frozen.
-    pub fn new(params: &Params, kind: ControllerKind) -> Self {
-        let adaptation = match kind {
-            ControllerKind::Adaptive => Some(AdaptationGains {
-                alpha: params.alpha,
-                beta: params.beta,
-            }),
+    /// The controller described by `config`, adaptive or frozen.
+    pub fn new(config: &ControllerConfig) -> Self {
+        let adaptation = match config.kind {
+            ControllerKind::Adaptive => Some(config.adaptation),
             ControllerKind::Fixed => None,
         };
-        let adaptation_rates = adaptation.map_or((0.0, 0.0), |a| {
-            (
-                params.m_t / (params.m * a.alpha),
-                params.m_t / (params.m * a.beta),
-            )
-        });
+        let RobotModel { m, b, n, x_e } = config.model;
+        let m_t = config.gains.m_t;
+        let adaptation_rates =
+            adaptation.map_or((0.0, 0.0), |a| (m_t / (m * a.alpha), m_t / (m * a.beta)));
         AdaptiveImpedance {
-            m: params.m,
-            b: params.b,
-            x_e: params.x_e,
-            n: params.n,
-            inv_n: 1.0 / params.n,
-            gains: ImpedanceGains {
-                m_t: params.m_t,
-                b_t: params.b_t,
-                k_t: params.k_t,
-                k: params.k,
-            },
+            m,
+            b,
+            x_e,
+            n,
+            inv_n: 1.0 / n,
+            gains: config.gains,
             adaptation,
             adaptation_rates,
-            mass_ratio: params.m / params.m_t,
-            setpoint: params.setpoint,
+            mass_ratio: m / m_t,
+            k_min: config.k_hat_bounds.0,
+            k_max: config.k_hat_bounds.1,
+            setpoint: config.setpoint,
         }
     }
 
@@ -189,23 +255,57 @@ impl AdaptiveImpedance {
         &self.setpoint
     }
 
-    /// Online reference (28), `x_r = x_e + (F_d / k̂_e)^(1/n)`, m, with the
-    /// stiffness estimate projected onto `[K_HAT_MIN, K_HAT_MAX]`.
-    #[inline]
-    pub fn reference(&self, f_d: f64, k_hat: f64) -> f64 {
-        self.x_e + (f_d / project_k_hat(k_hat)).powf(self.inv_n)
+    /// Projection interval `[k_min, k_max]` of `k̂_e`, N/mⁿ.
+    pub fn k_hat_bounds(&self) -> (f64, f64) {
+        (self.k_min, self.k_max)
     }
 
-    /// One evaluation of the control law from measured `x`, `ẋ` and the
-    /// estimates.
+    /// `k̂_e` projected onto `[k_min, k_max]` (the projection operator of
+    /// robust adaptive control; MODEL.md): trial stages of an explicit
+    /// integrator, and the interpolant between two projected steps, may
+    /// leave the interval, where eq. (28) is undefined or far off.
+    #[inline]
+    pub fn project(&self, k_hat: f64) -> f64 {
+        k_hat.clamp(self.k_min, self.k_max)
+    }
+
+    /// Online reference (28), `x_r = x_e + (F_d / k̂_e)^(1/n)`, m, with the
+    /// stiffness estimate projected onto `[k_min, k_max]`.
+    #[inline]
+    pub fn reference(&self, f_d: f64, k_hat: f64) -> f64 {
+        self.x_e + (f_d / self.project(k_hat)).powf(self.inv_n)
+    }
+
+    /// The deformation (5) as the controller computes it from its
+    /// measurement and its model's `x_e`, `n`.
+    #[inline]
+    pub fn deformation(&self, measurement: &Measurement) -> Deformation {
+        Deformation::new(measurement.x, measurement.v, self.x_e, self.n)
+    }
+
+    /// One evaluation of the control law from the measurement alone; see
+    /// [`Self::control_with`].
+    #[inline]
+    pub fn control(&self, measurement: &Measurement, estimates: &Estimates) -> ControlOutput {
+        self.control_with(measurement, &self.deformation(measurement), estimates)
+    }
+
+    /// One evaluation of the control law from measured `x`, `ẋ`, the
+    /// deformation [`Self::deformation`] computed from them (passed in so a
+    /// caller that already has it, for the same measurement, `x_e` and `n`,
+    /// does not pay a second `powf`), and the estimates.
     ///
     /// - `δ, δ̇` from eq. (5); `F̂_e = k̂_e δⁿ + b̂_e δⁿ δ̇`.
     /// - `x_r` from eq. (28); `e = x − x_r`; `σ = M_t ẋ + B_t e`, eq. (9).
     /// - Adaptation, eqs. (22), (23): `k̂̇_e = −M_t σ δⁿ / (m α)`,
     ///   `b̂̇_e = −M_t σ δⁿ δ̇ / (m β)`; `k̂̇_e` is projected (set to 0 when it
-    ///   would push `k̂_e` out of `[K_HAT_MIN, K_HAT_MAX]`), the standard
+    ///   would push `k̂_e` out of `[k_min, k_max]`), the standard
     ///   projection operator of the adaptive-control literature the paper
-    ///   cites, which keeps `x_r` defined and does not increase V.
+    ///   cites, which keeps `x_r` defined and bounded,
+    ///   `x_r ≤ x_e + (F_d/k_min)^(1/n)`, and keeps `V̇ ≤ −Kσ² ≤ 0` whenever
+    ///   the true `k_e` lies in `[k_min, k_max]` (at the floor the law is
+    ///   held only while it pushes down, i.e. while `σδⁿ > 0`, and then
+    ///   `α k̃_e k̂̇_e ≤ 0` is dropped from V̇ with `k̃_e = k_e − k_min ≥ 0`).
     /// - Reference rate, eq. (29) generalised to `F_d(t)` (MODEL.md):
     ///   `ẋ_r = (1/n)(F_d/k̂_e)^(1/n−1)(Ḟ_d k̂_e − F_d k̂̇_e)/k̂_e²`; `ė = ẋ − ẋ_r`.
     /// - Control input (6) with γ of eq. (12), `γ = −Kσ + K_t e`:
@@ -213,14 +313,14 @@ impl AdaptiveImpedance {
     ///   as the paper does, so that its exact cancellation is visible here and
     ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
     #[inline]
-    pub fn control(
+    pub fn control_with(
         &self,
         measurement: &Measurement,
         deformation: &Deformation,
         estimates: &Estimates,
     ) -> ControlOutput {
         let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
-        let k_hat = project_k_hat(estimates.k_hat);
+        let k_hat = self.project(estimates.k_hat);
         let depth_pow_n = deformation.depth_pow_n;
         let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
 
@@ -236,8 +336,8 @@ impl AdaptiveImpedance {
             Some(_) => {
                 let (k_gain, b_gain) = self.adaptation_rates;
                 let raw = -k_gain * sigma * depth_pow_n;
-                let pushes_out = (estimates.k_hat <= K_HAT_MIN && raw < 0.0)
-                    || (estimates.k_hat >= K_HAT_MAX && raw > 0.0);
+                let pushes_out = (estimates.k_hat <= self.k_min && raw < 0.0)
+                    || (estimates.k_hat >= self.k_max && raw > 0.0);
                 let k_rate = if pushes_out { 0.0 } else { raw };
                 let b_rate = -b_gain * sigma * depth_pow_n * deformation.rate;
                 (k_rate, b_rate)
@@ -265,11 +365,4 @@ impl AdaptiveImpedance {
             f_d,
         }
     }
-}
-
-/// Projection of `k̂_e` onto `[K_HAT_MIN, K_HAT_MAX]` (MODEL.md): trial stages
-/// of an explicit integrator may cross zero, where eq. (28) is undefined.
-#[inline]
-pub fn project_k_hat(k_hat: f64) -> f64 {
-    k_hat.clamp(K_HAT_MIN, K_HAT_MAX)
 }

@@ -41,7 +41,7 @@ pub enum ParamError {
         /// What was asked for.
         name: String,
         /// The names that exist, space separated.
-        known: &'static str,
+        known: String,
     },
     /// Values that are each in range but not together.
     #[error("{what}")]
@@ -51,25 +51,32 @@ pub enum ParamError {
     },
 }
 
-/// A simulation that started but could not finish.
+/// A simulation that started but could not finish. Every message names the
+/// time reached and, in `cause`, what the state was doing then (k̂_e held at
+/// its floor, x_r far away, …) and what may help, never advice that is
+/// already at its limit.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// The integrator used its whole step budget before `t_end`.
-    #[error("step budget of {max_steps} steps exhausted at t = {} s: the solution is too fast for this tolerance (raise rtol, or lower K or 1/α)", number(*time))]
+    #[error("step budget of {max_steps} steps exhausted at t = {} s{cause}", number(*time))]
     StepBudget {
         /// Time reached, s.
         time: f64,
         /// The budget, accepted + rejected steps.
         max_steps: usize,
+        /// `": …"`: the state at that time and what may help (may be empty).
+        cause: String,
     },
     /// The step size fell below what floating point can resolve.
-    #[error("step size {} s too small at t = {} s: the solution changes too fast to integrate (lower K or 1/α, or raise rtol)", number(*step), number(*time))]
+    #[error("step size {} s too small at t = {} s{cause}", number(*step), number(*time))]
     StepSizeTooSmall {
         /// Time reached, s.
         time: f64,
         /// The step size, s.
         step: f64,
+        /// `": …"`: the state at that time and what may help (may be empty).
+        cause: String,
     },
     /// The state left every physically meaningful bound or became non-finite.
     #[error("simulation diverged at t = {} s: {reason}", number(*time))]
@@ -79,6 +86,36 @@ pub enum SimError {
         /// What exceeded which bound.
         reason: String,
     },
+}
+
+impl SimError {
+    /// Time reached, s.
+    pub fn time(&self) -> f64 {
+        match *self {
+            SimError::StepBudget { time, .. }
+            | SimError::StepSizeTooSmall { time, .. }
+            | SimError::Diverged { time, .. } => time,
+        }
+    }
+
+    /// The same error with `cause` (a `": …"` suffix) attached.
+    pub fn with_cause(self, new_cause: String) -> Self {
+        match self {
+            SimError::StepBudget {
+                time, max_steps, ..
+            } => SimError::StepBudget {
+                time,
+                max_steps,
+                cause: new_cause,
+            },
+            SimError::StepSizeTooSmall { time, step, .. } => SimError::StepSizeTooSmall {
+                time,
+                step,
+                cause: new_cause,
+            },
+            other => other,
+        }
+    }
 }
 
 /// Any error of [`crate::simulate`].
@@ -91,6 +128,12 @@ pub enum Error {
     /// The run failed part way; no partial result is returned as success.
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// An observer stopped the run (its output failed; it knows why).
+    #[error("stopped at t = {} s: the output failed", number(*time))]
+    Stopped {
+        /// Time reached, s.
+        time: f64,
+    },
 }
 
 /// A number for a message: integers plainly, very small or large values with
@@ -103,6 +146,33 @@ pub fn number(value: f64) -> String {
         format!("{value:e}")
     } else {
         format!("{value}")
+    }
+}
+
+/// A number rounded to what a person reads in a diagnosis: 4 significant
+/// digits (`2.16e-15`, `0.0375`, `18320`).
+pub fn rounded(value: f64) -> String {
+    if !value.is_finite() || value == 0.0 {
+        return format!("{value}");
+    }
+    let magnitude = value.abs();
+    if (1e-4..1e6).contains(&magnitude) {
+        let digits = (3 - magnitude.log10().floor() as i32).max(0) as usize;
+        let text = format!("{value:.digits$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        let text = format!("{value:.3e}");
+        match text.split_once('e') {
+            Some((mantissa, exponent)) if mantissa.contains('.') => format!(
+                "{}e{exponent}",
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            ),
+            _ => text,
+        }
     }
 }
 

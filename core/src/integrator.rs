@@ -92,8 +92,22 @@ const PI_EXPONENT: f64 = 0.2 - PI_BETA * 0.75;
 
 /// An ODE `y' = f(t, y)` on `N` real components.
 pub trait OdeSystem<const N: usize> {
-    /// The right-hand side `f(t, y)`.
-    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+    /// What an evaluation computes besides the rates (for the closed loop:
+    /// the contact force and the controller's outputs). The integrator keeps
+    /// the one of its current point (the FSAL stage), so observers of the
+    /// step ends get it without another evaluation.
+    type Aux: Copy + std::fmt::Debug;
+    /// The right-hand side `f(t, y)` and its by-products.
+    fn rhs(&self, t: f64, y: &[f64; N]) -> ([f64; N], Self::Aux);
+}
+
+/// Why [`Dopri5::step`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// One accepted step, ending before `t_stop`.
+    Step,
+    /// The accepted step ended exactly on `t_stop`.
+    StopReached,
 }
 
 /// Error control and budget of one solve.
@@ -122,9 +136,10 @@ pub struct SolverStats {
     pub rhs_evals: usize,
 }
 
-/// Coefficients of the continuous extension over the last accepted step.
-#[derive(Debug, Clone, Copy)]
-struct DenseStep<const N: usize> {
+/// The continuous extension of one accepted step (Hairer's `CONTD5`), a
+/// value that outlives the solver's next step or restart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseStep<const N: usize> {
     t_start: f64,
     h: f64,
     r1: [f64; N],
@@ -134,14 +149,36 @@ struct DenseStep<const N: usize> {
     r5: [f64; N],
 }
 
-/// Dormand–Prince 5(4) stepping state.
+impl<const N: usize> DenseStep<N> {
+    /// The interpolated state at `t` (4th order; exact at both ends).
+    #[inline]
+    pub fn at(&self, t: f64) -> [f64; N] {
+        let theta = (t - self.t_start) / self.h;
+        let theta1 = 1.0 - theta;
+        let mut out = [0.0; N];
+        for (i, value) in out.iter_mut().enumerate() {
+            *value = self.r1[i]
+                + theta
+                    * (self.r2[i]
+                        + theta1 * (self.r3[i] + theta * (self.r4[i] + theta1 * self.r5[i])));
+        }
+        out
+    }
+}
+
+/// Dormand–Prince 5(4) stepping state, for a system whose evaluations also
+/// produce an `A` (see [`OdeSystem::Aux`]).
 #[derive(Debug, Clone)]
-pub struct Dopri5<const N: usize> {
+pub struct Dopri5<const N: usize, A> {
     options: SolverOptions,
     t: f64,
     y: [f64; N],
     /// `f(t, y)`, the FSAL stage.
     f: [f64; N],
+    /// The by-products of the evaluation `f`.
+    aux: A,
+    /// State, rate and by-products at the start of the last accepted step.
+    start: ([f64; N], [f64; N], A),
     h: f64,
     /// `err^β` of the last accepted step (PI controller memory), kept raised
     /// to the power so that a step costs one `powf`, not two.
@@ -165,21 +202,24 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
     out
 }
 
-impl<const N: usize> Dopri5<N> {
+impl<const N: usize, A: Copy> Dopri5<N, A> {
     /// Starts at `(t0, y0)`, picking the first step by Hairer's `HINIT`
     /// heuristic, bounded by `t_span` (the length of the whole solve).
-    pub fn new<S: OdeSystem<N>>(
+    pub fn new<S: OdeSystem<N, Aux = A>>(
         system: &S,
         t0: f64,
         y0: [f64; N],
         t_span: f64,
         options: SolverOptions,
     ) -> Self {
+        let (f, aux) = system.rhs(t0, &y0);
         let mut solver = Dopri5 {
             options,
             t: t0,
             y: y0,
-            f: system.rhs(t0, &y0),
+            f,
+            aux,
+            start: (y0, f, aux),
             h: 0.0,
             previous_error_pow: 1e-4_f64.powf(PI_BETA),
             just_rejected: false,
@@ -203,6 +243,22 @@ impl<const N: usize> Dopri5<N> {
         &self.y
     }
 
+    /// `f(t, y)` at the current point.
+    pub fn rate(&self) -> &[f64; N] {
+        &self.f
+    }
+
+    /// The by-products of the evaluation at the current point.
+    pub fn aux(&self) -> &A {
+        &self.aux
+    }
+
+    /// State, rate and by-products at the start of the last accepted step
+    /// (before any step: the current point).
+    pub fn step_start_point(&self) -> &([f64; N], [f64; N], A) {
+        &self.start
+    }
+
     /// Counters so far.
     pub fn stats(&self) -> SolverStats {
         self.stats
@@ -222,7 +278,7 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Hairer's `HINIT` (HNW I, §II.4, "starting step size"); one evaluation.
-    fn initial_step<S: OdeSystem<N>>(&mut self, system: &S, t_span: f64) -> f64 {
+    fn initial_step<S: OdeSystem<N, Aux = A>>(&mut self, system: &S, t_span: f64) -> f64 {
         let h_max = self.options.h_max.min(t_span.abs());
         let d0 = self.error_norm(&self.y, &self.y, &self.y);
         let d1 = self.error_norm(&self.f, &self.y, &self.y);
@@ -233,7 +289,7 @@ impl<const N: usize> Dopri5<N> {
         }
         .min(h_max);
         let y1 = axpy(&self.y, h0, &[(1.0, &self.f)]);
-        let f1 = system.rhs(self.t + h0, &y1);
+        let (f1, _) = system.rhs(self.t + h0, &y1);
         self.stats.rhs_evals += 1;
         let mut diff = [0.0; N];
         for i in 0..N {
@@ -249,14 +305,20 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Takes one accepted step, never past `t_stop`, retrying with smaller
-    /// steps while the error estimate exceeds 1. Afterwards [`Self::dense`]
-    /// interpolates anywhere in the step just taken.
-    pub fn step<S: OdeSystem<N>>(&mut self, system: &S, t_stop: f64) -> Result<(), SimError> {
+    /// steps while the error estimate exceeds 1, and says whether it landed
+    /// on `t_stop`. Afterwards [`Self::dense`] interpolates anywhere in the
+    /// step just taken. Errors carry an empty `cause` for the caller to fill.
+    pub fn step<S: OdeSystem<N, Aux = A>>(
+        &mut self,
+        system: &S,
+        t_stop: f64,
+    ) -> Result<StepOutcome, SimError> {
         loop {
             if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
                 return Err(SimError::StepBudget {
                     time: self.t,
                     max_steps: self.options.max_steps,
+                    cause: String::new(),
                 });
             }
             let remaining = t_stop - self.t;
@@ -269,21 +331,22 @@ impl<const N: usize> Dopri5<N> {
                 return Err(SimError::StepSizeTooSmall {
                     time: self.t,
                     step: h,
+                    cause: String::new(),
                 });
             }
             let (t, y, k1) = (self.t, self.y, self.f);
-            let k2 = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
-            let k3 = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
-            let k4 = system.rhs(
+            let (k2, _) = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
+            let (k3, _) = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
+            let (k4, _) = system.rhs(
                 t + C4 * h,
                 &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
             );
-            let k5 = system.rhs(
+            let (k5, _) = system.rhs(
                 t + C5 * h,
                 &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
             );
             let t_new = if h == remaining { t_stop } else { t + h };
-            let k6 = system.rhs(
+            let (k6, _) = system.rhs(
                 t_new,
                 &axpy(
                     &y,
@@ -296,7 +359,7 @@ impl<const N: usize> Dopri5<N> {
                 h,
                 &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
             );
-            let k7 = system.rhs(t_new, &y_new);
+            let (k7, aux_new) = system.rhs(t_new, &y_new);
             self.stats.rhs_evals += 6;
 
             let error = axpy(
@@ -356,11 +419,17 @@ impl<const N: usize> Dopri5<N> {
             }
             self.dense = Some(dense);
             self.stats.steps += 1;
+            self.start = (y, k1, self.aux);
             self.t = t_new;
             self.y = y_new;
             self.f = k7;
+            self.aux = aux_new;
             self.h = h_next;
-            return Ok(());
+            return Ok(if t_new == t_stop {
+                StepOutcome::StopReached
+            } else {
+                StepOutcome::Step
+            });
         }
     }
 
@@ -371,18 +440,14 @@ impl<const N: usize> Dopri5<N> {
     pub fn dense(&self, t: f64) -> [f64; N] {
         match &self.dense {
             None => self.y,
-            Some(d) => {
-                let theta = (t - d.t_start) / d.h;
-                let theta1 = 1.0 - theta;
-                let mut out = [0.0; N];
-                for (i, value) in out.iter_mut().enumerate() {
-                    *value = d.r1[i]
-                        + theta
-                            * (d.r2[i] + theta1 * (d.r3[i] + theta * (d.r4[i] + theta1 * d.r5[i])));
-                }
-                out
-            }
+            Some(d) => d.at(t),
         }
+    }
+
+    /// The continuous extension of the last accepted step, `None` before
+    /// any step and right after a restart.
+    pub fn dense_step(&self) -> Option<DenseStep<N>> {
+        self.dense
     }
 
     /// Start of the last accepted step (its end is [`Self::t`]).
@@ -393,10 +458,13 @@ impl<const N: usize> Dopri5<N> {
     /// Discards the part of the last step after `t` and restarts from
     /// `(t, y)`: used at an event, so that no step straddles a kink of the
     /// right-hand side. Costs one evaluation.
-    pub fn restart<S: OdeSystem<N>>(&mut self, system: &S, t: f64, y: [f64; N]) {
+    pub fn restart<S: OdeSystem<N, Aux = A>>(&mut self, system: &S, t: f64, y: [f64; N]) {
+        let (f, aux) = system.rhs(t, &y);
         self.t = t;
         self.y = y;
-        self.f = system.rhs(t, &y);
+        self.f = f;
+        self.aux = aux;
+        self.start = (y, f, aux);
         self.stats.rhs_evals += 1;
         self.dense = None;
     }

@@ -4,8 +4,9 @@
 //! Hunt–Crossley tissue with a set-point force `F_d`, without a force sensor
 //! and without acceleration; `k_e`, `b_e` unknown and adapted by laws from a
 //! Lyapunov function), the tissue models, the robot, an adaptive
-//! Dormand–Prince 5(4) integrator with contact events, and the metrics.
-//! Pure Rust; no browser dependency. The model is `shared/MODEL.md`.
+//! Dormand–Prince 5(4) integrator with events, observers that make traces and
+//! metrics, and the one parameter table. Pure Rust; no browser dependency.
+//! The model is `shared/MODEL.md`.
 //!
 //! ```
 //! use forcetrack_core::{simulate, Params, Preset, SimConfig};
@@ -18,30 +19,48 @@
 //! |---|---|---|
 //! | (1) | Kelvin–Voigt tissue | [`tissue::Tissue::force`] |
 //! | (2)/(4) | Hunt–Crossley tissue | [`tissue::Tissue::force`] |
-//! | (3) | robot `m ẍ + b ẋ = F_in − F_e` | [`sim::ClosedLoop::rates`] |
+//! | (3) | robot `m ẍ + b ẋ = F_in − F_e` | [`plant::ClosedLoop::rates`] |
 //! | (5) | deformation `δ` | [`tissue::Deformation::new`] |
-//! | (6), (12) | control input, γ | [`controller::AdaptiveImpedance::control`] |
-//! | (9) | sliding variable σ | [`controller::AdaptiveImpedance::control`] |
-//! | (13) | Lyapunov function V | [`sim::ClosedLoop::sample`] |
-//! | (22), (23) | adaptation laws | [`controller::AdaptiveImpedance::control`] |
-//! | (27) | ideal reference `x*_r` | [`sim::ClosedLoop::sample`] |
+//! | (6), (12) | control input, γ | [`controller::AdaptiveImpedance::control_with`] |
+//! | (9) | sliding variable σ | [`controller::AdaptiveImpedance::control_with`] |
+//! | (13) | Lyapunov function V | [`plant::ClosedLoop::sample_from`] |
+//! | (22), (23) | adaptation laws, projection of `k̂_e` | [`controller::AdaptiveImpedance::control_with`] |
+//! | (27) | ideal reference `x*_r` | [`plant::ClosedLoop::ideal_reference`] |
 //! | (28) | online reference `x_r` | [`controller::AdaptiveImpedance::reference`] |
-//! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control`] |
+//! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
+//!
+//! Modules, each importing only those listed after it: `driver` (the
+//! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
+//! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
+//! `schema`, `tissue`, `error`.
 
 pub mod controller;
+pub mod driver;
 pub mod error;
+pub mod events;
 pub mod integrator;
 pub mod metrics;
+pub mod observer;
 pub mod params;
+pub mod plant;
+pub mod schema;
 pub mod setpoint;
-pub mod sim;
 pub mod tissue;
+pub mod trace;
 
-pub use controller::{AdaptiveImpedance, ControllerKind, Estimates, Measurement};
+pub use controller::{AdaptiveImpedance, ControllerConfig, ControllerKind, Estimates, Measurement};
+pub use driver::{
+    run, run_metrics, simulate, simulate_into, SimConfig, SimResult, Tolerance, MAX_ROWS,
+    MAX_STREAMED_ROWS,
+};
 pub use error::{Error, ParamError, SimError};
+pub use events::{Event, EventKind};
 pub use integrator::SolverStats;
-pub use metrics::Metrics;
-pub use params::{Params, Preset, PARAM_SPECS};
+pub use metrics::{Metrics, MetricsRecorder, METRICS};
+pub use observer::{Observer, Point, StepView};
+pub use params::{ParamValue, Params, Preset};
+pub use plant::{ClosedLoop, Plant, Sample, State};
+pub use schema::{ParamSpec, PARAMS};
 pub use setpoint::Setpoint;
-pub use sim::{simulate, simulate_into, ClosedLoop, SimConfig, SimResult, State, Tolerance, Trace};
 pub use tissue::TissueKind;
+pub use trace::{GridSampler, OutputGrid, RowSink, Trace};

@@ -1,70 +1,342 @@
-//! What a person tuning gains looks at, computed from a trace.
+//! What a person tuning gains looks at, computed while the run is integrated
+//! (an observer): at the resolution of the integrator's steps, not of an
+//! output grid, so a run with no trace at all costs one solve.
+//!
+//! How, per accepted step `[t₀, t₁]` (nothing here evaluates the closed loop):
+//! - `F_e − F_d` between the step's ends is the cubic Hermite interpolant of
+//!   its values and slopes there (`dF_e/dt` from the tissue law and the
+//!   acceleration the integrator already has, [`crate::tissue::Tissue::force_rate`]),
+//!   sampled at 8 sub-intervals.
+//! - The settling time is the located last entry into the ±2 % band: the
+//!   crossing is bracketed on those samples and found on the integrator's
+//!   interpolant of the state by [`crate::events::locate_root`].
+//! - The peak force: where the cubic of `F_e` peaks inside a step above every
+//!   value so far, the maximum of `F_e` on the integrator's interpolant is
+//!   found by golden-section search.
+//! - IAE `∫|F_e − F_d| dt`: trapezoids on the samples, split where the sign
+//!   changes.
 
-use crate::sim::Trace;
+use std::ops::ControlFlow;
+
+use crate::events::{locate_root, Event, EventKind};
+use crate::observer::{Observer, Point, StepView};
+use crate::plant::ClosedLoop;
 
 /// Band of the settling time: `|F_e − F_d| ≤ 2 % of F_d`.
 pub const SETTLING_BAND: f64 = 0.02;
 
-/// Summary numbers of one run. Times are read on the output grid, so their
-/// resolution is the output interval `dt`.
+/// Sub-intervals of each step on which `F_e − F_d` is sampled.
+const SUBSTEPS: usize = 8;
+
+/// Name, unit and meaning of each metric, in the order of [`Metrics::entries`].
+pub const METRICS: [(&str, &str, &str); 8] = [
+    ("contact_time", "s", "first time x reaches the tissue boundary x_e"),
+    (
+        "settling_time",
+        "s",
+        "time after which F_e stays within 2 % of F_d",
+    ),
+    ("peak_force", "N", "largest contact force F_e"),
+    ("overshoot_pct", "%", "largest (F_e − F_d)/F_d, 0 if F_e never exceeds F_d"),
+    ("final_force_error", "N", "F_e − F_d at the end of the run"),
+    (
+        "final_k_hat_error",
+        "N/mⁿ",
+        "k̂_e − the stiffness the controller can identify, at the end",
+    ),
+    ("iae", "N·s", "integral of |F_e − F_d| over the run"),
+    ("peak_abs_f_in", "N", "largest actuator force |F_in|"),
+];
+
+/// Summary numbers of one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Metrics {
-    /// First time `x` reaches `x_e` (located as an integrator event, not on
-    /// the grid), s; `None` if the robot never touches the tissue.
+    /// First time `x` reaches `x_e` (an integrator event), s; `None` if the
+    /// robot never touches the tissue.
     pub contact_time: Option<f64>,
-    /// First output time after which `F_e` stays within 2 % of `F_d(t)`, s;
-    /// `None` if it is outside the band at `t_end`.
+    /// Time after which `F_e` stays within 2 % of `F_d(t)` (the located last
+    /// entry into the band), s; `None` if it is outside the band at `t_end`.
     pub settling_time: Option<f64>,
-    /// Largest `F_e` on the grid, N.
+    /// Largest `F_e`, N, located on the integrator's interpolant.
     pub peak_force: f64,
-    /// Largest `(F_e − F_d)/F_d` on the grid, %, or 0 if `F_e` never exceeds `F_d`.
+    /// Largest `(F_e − F_d)/F_d`, %, at the step ends and force peaks; 0 if
+    /// `F_e` never exceeds `F_d`.
     pub overshoot_pct: f64,
     /// `F_e(t_end) − F_d(t_end)`, N.
     pub final_force_error: f64,
-    /// `k̂_e(t_end) − k_e`, N/mⁿ.
-    pub final_k_hat_error: f64,
+    /// `k̂_e(t_end)` minus the stiffness the controller can identify
+    /// (`k_e` for the paper's Hunt–Crossley tissue; for a tissue it models
+    /// wrongly, [`crate::tissue::Tissue::identifiable`]), N/mⁿ; `None` where
+    /// no such stiffness exists.
+    pub final_k_hat_error: Option<f64>,
+    /// Integral of absolute error `∫₀ᵀ |F_e − F_d| dt`, N·s.
+    pub iae: f64,
+    /// Largest actuator force `|F_in|` at the step ends, N.
+    pub peak_abs_f_in: f64,
 }
 
 impl Metrics {
-    /// Computes the metrics of a trace; `k_e` is the true stiffness, N/mⁿ.
-    pub fn from_trace(trace: &Trace, k_e: f64, contact_time: Option<f64>) -> Self {
-        let n = trace.len();
-        if n == 0 {
-            return Metrics {
-                contact_time,
-                ..Metrics::default()
-            };
+    /// `(name, value)` pairs in the order of [`METRICS`], `NaN`-free: a
+    /// missing value is `None`.
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 8] {
+        let values = [
+            self.contact_time,
+            self.settling_time,
+            Some(self.peak_force),
+            Some(self.overshoot_pct),
+            Some(self.final_force_error),
+            self.final_k_hat_error,
+            Some(self.iae),
+            Some(self.peak_abs_f_in),
+        ];
+        let mut out = [("", None); 8];
+        for (slot, ((name, _, _), value)) in out.iter_mut().zip(METRICS.iter().zip(values)) {
+            *slot = (*name, value);
         }
-        let outside =
-            |i: usize| (trace.f_e[i] - trace.f_d[i]).abs() > SETTLING_BAND * trace.f_d[i].abs();
-        let settling_time = match (0..n).rev().find(|&i| outside(i)) {
-            None => Some(trace.t[0]),
-            Some(last) if last + 1 < n => Some(trace.t[last + 1]),
-            Some(_) => None,
-        };
-        let peak_force = trace.f_e.iter().copied().fold(0.0, f64::max);
-        let overshoot = (0..n)
-            .map(|i| (trace.f_e[i] - trace.f_d[i]) / trace.f_d[i])
-            .fold(0.0, f64::max);
-        Metrics {
-            contact_time,
-            settling_time,
-            peak_force,
-            overshoot_pct: 100.0 * overshoot,
-            final_force_error: trace.f_e[n - 1] - trace.f_d[n - 1],
-            final_k_hat_error: trace.k_hat[n - 1] - k_e,
+        out
+    }
+}
+
+/// Values and slopes of `F_e` and `F_d` at one point.
+#[derive(Debug, Clone, Copy)]
+struct ForceTerms {
+    t: f64,
+    f_e: f64,
+    f_e_rate: f64,
+    f_d: f64,
+    f_d_rate: f64,
+}
+
+impl ForceTerms {
+    fn of(system: &ClosedLoop, point: &Point) -> Self {
+        ForceTerms {
+            t: point.t,
+            f_e: point.eval.f_e,
+            f_e_rate: system
+                .plant
+                .tissue
+                .force_rate(&point.eval.deformation, point.rate[1]),
+            f_d: point.eval.control.f_d,
+            f_d_rate: system.controller.setpoint().rate(point.t),
+        }
+    }
+}
+
+/// Cubic Hermite interpolation at `theta ∈ [0, 1]` of a step of length `h`.
+#[inline]
+fn hermite(theta: f64, h: f64, y0: f64, slope0: f64, y1: f64, slope1: f64) -> f64 {
+    let t2 = theta * theta;
+    let t3 = t2 * theta;
+    (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+        + (t3 - 2.0 * t2 + theta) * h * slope0
+        + (-2.0 * t3 + 3.0 * t2) * y1
+        + (t3 - t2) * h * slope1
+}
+
+/// Computes [`Metrics`] while observing a run.
+#[derive(Debug, Clone, Default)]
+pub struct MetricsRecorder {
+    metrics: Metrics,
+    /// Inside the band since this time (`None`: outside at the last point).
+    settled_since: Option<f64>,
+    /// The run reached its end.
+    finished: bool,
+}
+
+impl MetricsRecorder {
+    /// A recorder for one run.
+    pub fn new() -> Self {
+        MetricsRecorder::default()
+    }
+
+    /// The metrics of the observed run (complete once it finished).
+    pub fn metrics(&self) -> Metrics {
+        self.metrics
+    }
+
+    fn note_point(&mut self, point: &Point) {
+        self.note_force(point.eval.f_e, point.eval.control.f_d);
+        let f_in = point.eval.control.f_in.abs();
+        if f_in > self.metrics.peak_abs_f_in {
+            self.metrics.peak_abs_f_in = f_in;
         }
     }
 
-    /// `(name, value)` pairs, `NaN`-free: a missing time is `None`.
-    pub fn entries(&self) -> [(&'static str, Option<f64>); 6] {
-        [
-            ("contact_time", self.contact_time),
-            ("settling_time", self.settling_time),
-            ("peak_force", Some(self.peak_force)),
-            ("overshoot_pct", Some(self.overshoot_pct)),
-            ("final_force_error", Some(self.final_force_error)),
-            ("final_k_hat_error", Some(self.final_k_hat_error)),
-        ]
+    fn note_force(&mut self, f_e: f64, f_d: f64) {
+        if f_e > self.metrics.peak_force {
+            self.metrics.peak_force = f_e;
+        }
+        let overshoot = 100.0 * (f_e - f_d) / f_d;
+        if overshoot > self.metrics.overshoot_pct {
+            self.metrics.overshoot_pct = overshoot;
+        }
     }
+}
+
+/// `|F_e − F_d| − 2 % |F_d|`: positive outside the settling band.
+#[inline]
+fn band_excess(error: f64, f_d: f64) -> f64 {
+    error.abs() - SETTLING_BAND * f_d.abs()
+}
+
+impl Observer for MetricsRecorder {
+    fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
+        *self = MetricsRecorder::default();
+        if first.y[0] > system.plant.tissue.x_e {
+            self.metrics.contact_time = Some(first.t);
+        }
+        let f_d = first.eval.control.f_d;
+        if band_excess(first.eval.f_e - f_d, f_d) <= 0.0 {
+            self.settled_since = Some(first.t);
+        }
+        self.note_point(first);
+        ControlFlow::Continue(())
+    }
+
+    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        let system = step.system;
+        let setpoint = *system.controller.setpoint();
+        let (a, b) = (
+            ForceTerms::of(system, step.start),
+            ForceTerms::of(system, step.end),
+        );
+        let h = b.t - a.t;
+        if h <= 0.0 {
+            return ControlFlow::Continue(());
+        }
+        // Samples of F_e (Hermite) and F_d (exact) across the step.
+        let mut times = [0.0; SUBSTEPS + 1];
+        let mut forces = [0.0; SUBSTEPS + 1];
+        let mut targets = [0.0; SUBSTEPS + 1];
+        for k in 0..=SUBSTEPS {
+            let theta = k as f64 / SUBSTEPS as f64;
+            let (t, f_e, f_d) = match k {
+                0 => (a.t, a.f_e, a.f_d),
+                SUBSTEPS => (b.t, b.f_e, b.f_d),
+                _ => {
+                    let t = a.t + theta * h;
+                    let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate);
+                    let f_d = if a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d {
+                        a.f_d
+                    } else {
+                        setpoint.value(t)
+                    };
+                    (t, f_e.max(0.0), f_d)
+                }
+            };
+            times[k] = t;
+            forces[k] = f_e;
+            targets[k] = f_d;
+        }
+
+        // IAE: trapezoids on |e|, split at sign changes.
+        for k in 0..SUBSTEPS {
+            let (e0, e1) = (forces[k] - targets[k], forces[k + 1] - targets[k + 1]);
+            let width = times[k + 1] - times[k];
+            self.metrics.iae += if (e0 >= 0.0) == (e1 >= 0.0) {
+                0.5 * (e0.abs() + e1.abs()) * width
+            } else {
+                let root = e0 / (e0 - e1);
+                0.5 * (e0.abs() * root + e1.abs() * (1.0 - root)) * width
+            };
+        }
+
+        // Peak force: refine on the interpolant where the cubic peaks inside.
+        let (peak_k, peak_sampled) = forces[1..SUBSTEPS]
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (i, &f)| {
+                if f > best.1 {
+                    (i + 1, f)
+                } else {
+                    best
+                }
+            });
+        if peak_sampled > a.f_e.max(b.f_e) && peak_sampled > self.metrics.peak_force * (1.0 - 1e-9)
+        {
+            let (t_peak, f_peak) = maximise(
+                |t| step.force_at(t),
+                times[peak_k - 1],
+                times[peak_k + 1],
+            );
+            self.note_force(f_peak, setpoint.value(t_peak));
+        }
+
+        // Settling: the last entry into the band.
+        let excess = |k: usize| band_excess(forces[k] - targets[k], targets[k]);
+        if excess(SUBSTEPS) > 0.0 {
+            self.settled_since = None;
+        } else if let Some(last_out) = (0..SUBSTEPS).rev().find(|&k| excess(k) > 0.0) {
+            let real = |t: f64| band_excess(step.force_at(t) - setpoint.value(t), setpoint.value(t));
+            let (lo, hi) = (times[last_out], times[last_out + 1]);
+            let entry = match (real(lo) > 0.0, real(hi) > 0.0) {
+                (true, false) => locate_root(real, lo, hi),
+                (false, _) => lo,
+                (true, true) => hi,
+            };
+            self.settled_since = Some(entry);
+        } else if self.settled_since.is_none() {
+            self.settled_since = Some(a.t);
+        }
+
+        self.note_point(step.end);
+        ControlFlow::Continue(())
+    }
+
+    fn event(&mut self, event: &Event) -> ControlFlow<()> {
+        if event.kind == EventKind::ContactOnset && self.metrics.contact_time.is_none() {
+            self.metrics.contact_time = Some(event.t);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
+        let f_d = last.eval.control.f_d;
+        self.metrics.final_force_error = last.eval.f_e - f_d;
+        self.metrics.final_k_hat_error = system
+            .identifiable_stiffness(f_d)
+            .map(|k| system.controller.project(last.y[2]) - k);
+        self.metrics.settling_time = self.settled_since;
+        self.finished = true;
+        ControlFlow::Continue(())
+    }
+}
+
+/// Maximum of `f` on `[a, b]` by golden-section search, to ~1e-9 of the
+/// interval: `(argmax, max)`, the ends included.
+fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (lo, hi);
+    let width = b - a;
+    let (f_lo, f_hi) = (f(lo), f(hi));
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..60 {
+        if (b - a) <= 1e-9 * width {
+            break;
+        }
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = f(d);
+        }
+    }
+    [(lo, f_lo), (hi, f_hi), (c, fc), (d, fd)]
+        .into_iter()
+        .fold((lo, f64::NEG_INFINITY), |best, (t, v)| {
+            if v > best.1 {
+                (t, v)
+            } else {
+                best
+            }
+        })
 }

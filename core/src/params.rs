@@ -1,70 +1,84 @@
-//! Physical parameters, gains and initial state, with their units, symbols,
-//! equations and allowed ranges; presets for the paper's two trials.
+//! The parameters of one experiment (plant, the controller's model of it,
+//! gains, set-point, estimate bounds, initial state, horizon), read and
+//! written by the names of the one table in [`crate::schema`]; presets for
+//! the paper's two trials.
 
 use crate::error::ParamError;
+use crate::schema::{self, check, check_range, ParamSpec, K_HAT_LIMIT};
 use crate::setpoint::Setpoint;
 
-/// Lower bound of the projection that keeps `k̂_e` positive (MODEL.md,
-/// "k̂_e must stay positive or x_r is undefined"), N/mⁿ.
-pub const K_HAT_MIN: f64 = 1e-6;
-/// Upper bound of the same projection, N/mⁿ.
-pub const K_HAT_MAX: f64 = 1e9;
+/// Default floor of the `k̂_e` projection, as a fraction of `k̂_e(0)`: a
+/// known lower bound of `k_e` when the initial guess is within 10× of the
+/// truth (MODEL.md checked 3.75 = a tenth of trial B's `k̂_e(0)`).
+pub const DEFAULT_FLOOR_FRACTION: f64 = 0.1;
 
 /// Every parameter of one simulated trial.
 ///
 /// Fields are public for reading and for direct construction; [`Params::set`]
 /// is the checked way to change one by its name, and [`Params::validate`]
-/// checks all of them against the ranges in [`PARAM_SPECS`].
+/// checks all of them against the ranges of [`schema::PARAMS`]. `Option`
+/// fields are "derived unless set": `None` follows what the schema's default
+/// names (the plant's value, a fraction of the truth, …).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
-    /// Robot mass `m`, kg, eq. (3). Allowed 1e-3 to 1e3.
+    /// Robot mass `m`, kg, eq. (3).
     pub m: f64,
-    /// Robot viscous damping `b`, N·s/m, eq. (3). Allowed 0 to 1e3.
+    /// Robot viscous damping `b`, N·s/m, eq. (3).
     pub b: f64,
     /// Tissue stiffness `k_e`, N/mⁿ, eqs. (2)/(4) (N/m for Kelvin–Voigt, eq. 1).
-    /// Unknown to the controller. Allowed 1e-2 to 1e5.
+    /// Unknown to the controller.
     pub k_e: f64,
     /// Tissue damping `b_e`, N·s/mⁿ⁺¹, eqs. (2)/(4) (N·s/m for Kelvin–Voigt).
-    /// Unknown to the controller. Allowed 0 to 1e4.
+    /// Unknown to the controller.
     pub b_e: f64,
-    /// Hertzian exponent `n`, dimensionless, eq. (2); known to the controller.
-    /// Allowed 1 to 2 (the paper uses 1.8).
+    /// Hertzian exponent `n` of the tissue, dimensionless, eq. (2) (1.8 in the paper).
     pub n: f64,
-    /// Tissue boundary `x_e`, m, eq. (5); known to the controller. Allowed −10 to 10.
+    /// Tissue boundary `x_e`, m, eq. (5).
     pub x_e: f64,
-    /// Target inertia `M_t`, kg, eq. (6). Allowed 1e-3 to 1e3.
+    /// Robot mass the controller assumes, kg (`None`: the plant's `m`).
+    pub m_model: Option<f64>,
+    /// Robot damping the controller assumes, N·s/m (`None`: the plant's `b`).
+    pub b_model: Option<f64>,
+    /// Exponent the controller assumes (`None`: the plant's `n`).
+    pub n_model: Option<f64>,
+    /// Boundary the controller assumes, m (`None`: the plant's `x_e`).
+    pub x_e_model: Option<f64>,
+    /// Target inertia `M_t`, kg, eq. (6).
     pub m_t: f64,
-    /// Target damping `B_t`, N·s/m, eqs. (6), (9). Allowed 1e-3 to 1e4.
+    /// Target damping `B_t`, N·s/m, eqs. (6), (9).
     pub b_t: f64,
     /// Target stiffness `K_t`, N/m, eqs. (6), (12). It cancels exactly in the
     /// closed loop (MODEL.md): kept so that the page can show that it does.
-    /// Allowed 0 to 1e4.
     pub k_t: f64,
     /// Sliding-surface gain `K`, 1/s, eq. (12): `σ̇ = −Kσ − (M_t/m)F̃_e`.
-    /// Allowed 1e-3 to 1e4.
     pub k: f64,
     /// Stiffness adaptation weight `α`, s²·m²ⁿ, eqs. (13), (22); the adaptation
-    /// gain is `1/α`. Allowed 1e-12 to 1e2.
+    /// gain is `1/α`.
     pub alpha: f64,
-    /// Damping adaptation weight `β`, m²ⁿ⁺², eqs. (13), (23). Allowed 1e-12 to 1e2.
+    /// Damping adaptation weight `β`, m²ⁿ⁺², eqs. (13), (23).
     pub beta: f64,
-    /// Force set-point `F_d(t)`, N, eq. (28). Its `f_d` allowed 1e-3 to 1e3.
+    /// Force set-point `F_d(t)`, N, eq. (28).
     pub setpoint: Setpoint,
-    /// Initial position `x(0)`, m. Allowed −10 to 10.
+    /// Floor of the `k̂_e` projection, N/mⁿ (`None`: a tenth of `k̂_e(0)`).
+    pub k_hat_min: Option<f64>,
+    /// Ceiling of the `k̂_e` projection, N/mⁿ (`None`: unbounded).
+    pub k_hat_max: Option<f64>,
+    /// Initial position `x(0)`, m.
     pub x0: f64,
-    /// Initial velocity `ẋ(0)`, m/s. Allowed −100 to 100.
+    /// Initial velocity `ẋ(0)`, m/s.
     pub v0: f64,
     /// Initial stiffness estimate `k̂_e(0)`, N/mⁿ. `None`: the fraction
     /// [`Params::initial_estimate_fraction`] of `k_e` (75 % in the paper),
-    /// recomputed whenever `k_e` changes. Allowed 1e-6 to 1e9.
+    /// recomputed whenever `k_e` changes.
     pub k_hat0: Option<f64>,
     /// Initial damping estimate `b̂_e(0)`, N·s/mⁿ⁺¹. `None`: the same fraction
-    /// of `b_e`. Allowed −1e5 to 1e5.
+    /// of `b_e`.
     pub b_hat0: Option<f64>,
     /// Fraction of the truth used for estimates not given explicitly,
-    /// dimensionless (0.75 in the paper's Table II). Allowed 0.01 to 5
-    /// (set as `k_hat0_pct`, 1 to 500 %).
+    /// dimensionless (0.75 in the paper's Table II); set as `k_hat0_pct`.
     pub initial_estimate_fraction: f64,
+    /// Horizon `T`, s (5 s in the paper).
+    pub t_end: f64,
 }
 
 /// The paper's two simulated trials (Table II, MODEL.md).
@@ -79,16 +93,18 @@ pub enum Preset {
 }
 
 impl Preset {
+    /// Every preset, in menu order.
+    pub const ALL: [Preset; 2] = [Preset::TrialA, Preset::TrialB];
+
     /// Parses `trial-a` or `trial-b`.
     pub fn from_name(name: &str) -> Result<Self, ParamError> {
-        match name {
-            "trial-a" => Ok(Preset::TrialA),
-            "trial-b" => Ok(Preset::TrialB),
-            other => Err(ParamError::Unknown {
-                name: other.to_string(),
-                known: "trial-a trial-b",
-            }),
-        }
+        Preset::ALL
+            .into_iter()
+            .find(|preset| preset.name() == name)
+            .ok_or_else(|| ParamError::Unknown {
+                name: name.to_string(),
+                known: "trial-a trial-b".to_string(),
+            })
     }
 
     /// The preset's name as the CLI spells it.
@@ -115,103 +131,33 @@ impl Default for Params {
     }
 }
 
-/// Name, unit and allowed closed range of one settable parameter.
+/// A parameter's value, and whether the user set it or it follows others.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ParamSpec {
-    /// CLI / page name.
-    pub name: &'static str,
-    /// The paper's symbol.
-    pub symbol: &'static str,
-    /// Unit.
-    pub unit: &'static str,
-    /// Smallest allowed value.
-    pub min: f64,
-    /// Largest allowed value.
-    pub max: f64,
+pub enum ParamValue {
+    /// Set explicitly (or a plain parameter, which always is).
+    Explicit(f64),
+    /// Derived from other parameters (the schema's default says how); setting
+    /// it makes it explicit, [`Params::unset`] makes it follow again.
+    /// `k_hat_max`'s "unbounded" is `f64::INFINITY`.
+    Derived(f64),
 }
 
-const fn spec(
-    name: &'static str,
-    symbol: &'static str,
-    unit: &'static str,
-    min: f64,
-    max: f64,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        symbol,
-        unit,
-        min,
-        max,
+impl ParamValue {
+    /// The value in use.
+    pub fn value(self) -> f64 {
+        match self {
+            ParamValue::Explicit(v) | ParamValue::Derived(v) => v,
+        }
+    }
+
+    /// True when derived from other parameters.
+    pub fn is_derived(self) -> bool {
+        matches!(self, ParamValue::Derived(_))
     }
 }
 
-/// Every name accepted by [`Params::set`] and [`Params::get`], in CLI order.
-pub const PARAM_SPECS: [ParamSpec; 18] = [
-    spec("m", "m", "kg", 1e-3, 1e3),
-    spec("b", "b", "N·s/m", 0.0, 1e3),
-    spec("ke", "k_e", "N/m^n", 1e-2, 1e5),
-    spec("be", "b_e", "N·s/m^(n+1)", 0.0, 1e4),
-    spec("n", "n", "", 1.0, 2.0),
-    spec("mt", "M_t", "kg", 1e-3, 1e3),
-    spec("bt", "B_t", "N·s/m", 1e-3, 1e4),
-    spec("kt", "K_t", "N/m", 0.0, 1e4),
-    spec("alpha", "α", "s²·m^(2n)", 1e-12, 1e2),
-    spec("beta", "β", "m^(2n+2)", 1e-12, 1e2),
-    spec("k", "K", "1/s", 1e-3, 1e4),
-    spec("xe", "x_e", "m", -10.0, 10.0),
-    spec("fd", "F_d", "N", 1e-3, 1e3),
-    spec("x0", "x(0)", "m", -10.0, 10.0),
-    spec("v0", "ẋ(0)", "m/s", -100.0, 100.0),
-    spec("k_hat0", "k̂_e(0)", "N/m^n", K_HAT_MIN, K_HAT_MAX),
-    spec("b_hat0", "b̂_e(0)", "N·s/m^(n+1)", -1e5, 1e5),
-    spec("k_hat0_pct", "k̂_e(0)/k_e", "%", 1.0, 500.0),
-];
-
-const KNOWN_NAMES: &str = "m b ke be n mt bt kt alpha beta k xe fd x0 v0 k_hat0 b_hat0 k_hat0_pct";
-
-/// Looks up the spec of a parameter name.
-pub fn param_spec(name: &str) -> Result<&'static ParamSpec, ParamError> {
-    PARAM_SPECS
-        .iter()
-        .find(|s| s.name == name)
-        .ok_or_else(|| ParamError::Unknown {
-            name: name.to_string(),
-            known: KNOWN_NAMES,
-        })
-}
-
-/// Checks a value against a closed range, naming it in the error.
-pub fn check_range(
-    name: &'static str,
-    value: f64,
-    min: f64,
-    max: f64,
-    unit: &'static str,
-) -> Result<f64, ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::NotFinite {
-            name,
-            value,
-            min,
-            max,
-            unit,
-        });
-    }
-    if value < min || value > max {
-        return Err(ParamError::OutOfRange {
-            name,
-            value,
-            min,
-            max,
-            unit,
-        });
-    }
-    Ok(value)
-}
-
-fn check(spec: &ParamSpec, value: f64) -> Result<f64, ParamError> {
-    check_range(spec.name, value, spec.min, spec.max, spec.unit)
+fn explicit_or(value: Option<f64>, derived: f64) -> ParamValue {
+    value.map_or(ParamValue::Derived(derived), ParamValue::Explicit)
 }
 
 impl Params {
@@ -224,6 +170,10 @@ impl Params {
             b_e: 10.0,
             n: 1.8,
             x_e: 0.1,
+            m_model: None,
+            b_model: None,
+            n_model: None,
+            x_e_model: None,
             m_t: 1.0,
             b_t: 2.0,
             k_t: 1.0,
@@ -231,11 +181,14 @@ impl Params {
             alpha: 1e-7,
             beta: 1e-5,
             setpoint: Setpoint::Constant { f_d: 1.0 },
+            k_hat_min: None,
+            k_hat_max: None,
             x0: 0.09,
             v0: 0.0,
             k_hat0: None,
             b_hat0: None,
             initial_estimate_fraction: 0.75,
+            t_end: 5.0,
         };
         match preset {
             Preset::TrialB => trial_b,
@@ -259,91 +212,215 @@ impl Params {
             .unwrap_or(self.initial_estimate_fraction * self.b_e)
     }
 
-    /// Sets one parameter by its CLI name (see [`PARAM_SPECS`]), after
-    /// checking its range. Nothing changes on error.
+    /// The projection interval `[k_hat_min, k_hat_max]` of `k̂_e`, N/mⁿ.
+    pub fn k_hat_bounds(&self) -> (f64, f64) {
+        (
+            self.k_hat_min
+                .unwrap_or(DEFAULT_FLOOR_FRACTION * self.k_hat_initial()),
+            self.k_hat_max.unwrap_or(f64::INFINITY),
+        )
+    }
+
+    /// Robot mass the controller assumes, kg.
+    pub fn model_m(&self) -> f64 {
+        self.m_model.unwrap_or(self.m)
+    }
+
+    /// Robot damping the controller assumes, N·s/m.
+    pub fn model_b(&self) -> f64 {
+        self.b_model.unwrap_or(self.b)
+    }
+
+    /// Exponent the controller assumes.
+    pub fn model_n(&self) -> f64 {
+        self.n_model.unwrap_or(self.n)
+    }
+
+    /// Boundary the controller assumes, m.
+    pub fn model_x_e(&self) -> f64 {
+        self.x_e_model.unwrap_or(self.x_e)
+    }
+
+    /// True when the controller's model of the robot and tissue geometry is
+    /// the plant's (the paper's assumption).
+    pub fn model_is_exact(&self) -> bool {
+        self.m_model.is_none_or(|v| v == self.m)
+            && self.b_model.is_none_or(|v| v == self.b)
+            && self.n_model.is_none_or(|v| v == self.n)
+            && self.x_e_model.is_none_or(|v| v == self.x_e)
+    }
+
+    fn slot(&mut self, name: &str) -> Option<&mut Option<f64>> {
+        Some(match name {
+            "m_model" => &mut self.m_model,
+            "b_model" => &mut self.b_model,
+            "n_model" => &mut self.n_model,
+            "xe_model" => &mut self.x_e_model,
+            "k_hat_min" => &mut self.k_hat_min,
+            "k_hat_max" => &mut self.k_hat_max,
+            "k_hat0" => &mut self.k_hat0,
+            "b_hat0" => &mut self.b_hat0,
+            _ => return None,
+        })
+    }
+
+    /// Sets one parameter by its name in [`schema::PARAMS`], after checking
+    /// its range. Nothing changes on error. A derived parameter becomes
+    /// explicit.
     ///
     /// `k_hat0_pct` sets the fraction of the truth used for both initial
     /// estimates and forgets explicit `k_hat0`/`b_hat0`, so they follow
     /// `k_e`/`b_e` again.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        let spec = param_spec(name)?;
+        let spec = schema::spec(name)?;
         let value = check(spec, value)?;
+        if let Some(slot) = self.slot(spec.name) {
+            *slot = Some(value);
+            return Ok(());
+        }
         match spec.name {
             "m" => self.m = value,
             "b" => self.b = value,
             "ke" => self.k_e = value,
             "be" => self.b_e = value,
             "n" => self.n = value,
+            "xe" => self.x_e = value,
             "mt" => self.m_t = value,
             "bt" => self.b_t = value,
             "kt" => self.k_t = value,
             "alpha" => self.alpha = value,
             "beta" => self.beta = value,
             "k" => self.k = value,
-            "xe" => self.x_e = value,
             "fd" => self.setpoint.set_level(value),
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
-            "k_hat0" => self.k_hat0 = Some(value),
-            "b_hat0" => self.b_hat0 = Some(value),
             "k_hat0_pct" => {
                 self.initial_estimate_fraction = value / 100.0;
                 self.k_hat0 = None;
                 self.b_hat0 = None;
             }
-            _ => unreachable!("every name in PARAM_SPECS is matched"),
+            "t_end" => self.t_end = value,
+            other => unreachable_name(other),
         }
         Ok(())
     }
 
-    /// Reads one parameter by its CLI name; `k_hat0`/`b_hat0` give the value
-    /// in use (explicit or the fraction of the truth).
-    pub fn get(&self, name: &str) -> Result<f64, ParamError> {
-        let spec = param_spec(name)?;
+    /// Makes a derived parameter follow again (`m_model` the plant's `m`,
+    /// `k_hat_min` a tenth of `k̂_e(0)`, `k_hat_max` unbounded, …). A plain
+    /// parameter is refused by name.
+    pub fn unset(&mut self, name: &str) -> Result<(), ParamError> {
+        let spec = schema::spec(name)?;
+        match self.slot(spec.name) {
+            Some(slot) => {
+                *slot = None;
+                Ok(())
+            }
+            None => Err(ParamError::Inconsistent {
+                what: format!("{name} is not a derived parameter: it has no value to follow"),
+            }),
+        }
+    }
+
+    /// Reads one parameter by its name: the value in use, and whether it is
+    /// explicit or derived.
+    pub fn get(&self, name: &str) -> Result<ParamValue, ParamError> {
+        let spec = schema::spec(name)?;
+        use ParamValue::Explicit;
         Ok(match spec.name {
-            "m" => self.m,
-            "b" => self.b,
-            "ke" => self.k_e,
-            "be" => self.b_e,
-            "n" => self.n,
-            "mt" => self.m_t,
-            "bt" => self.b_t,
-            "kt" => self.k_t,
-            "alpha" => self.alpha,
-            "beta" => self.beta,
-            "k" => self.k,
-            "xe" => self.x_e,
-            "fd" => self.setpoint.level(),
-            "x0" => self.x0,
-            "v0" => self.v0,
-            "k_hat0" => self.k_hat_initial(),
-            "b_hat0" => self.b_hat_initial(),
-            "k_hat0_pct" => self.initial_estimate_fraction * 100.0,
-            _ => unreachable!("every name in PARAM_SPECS is matched"),
+            "m" => Explicit(self.m),
+            "b" => Explicit(self.b),
+            "ke" => Explicit(self.k_e),
+            "be" => Explicit(self.b_e),
+            "n" => Explicit(self.n),
+            "xe" => Explicit(self.x_e),
+            "m_model" => explicit_or(self.m_model, self.m),
+            "b_model" => explicit_or(self.b_model, self.b),
+            "n_model" => explicit_or(self.n_model, self.n),
+            "xe_model" => explicit_or(self.x_e_model, self.x_e),
+            "mt" => Explicit(self.m_t),
+            "bt" => Explicit(self.b_t),
+            "kt" => Explicit(self.k_t),
+            "k" => Explicit(self.k),
+            "alpha" => Explicit(self.alpha),
+            "beta" => Explicit(self.beta),
+            "fd" => Explicit(self.setpoint.level()),
+            "k_hat_min" => explicit_or(self.k_hat_min, self.k_hat_bounds().0),
+            "k_hat_max" => explicit_or(self.k_hat_max, f64::INFINITY),
+            "x0" => Explicit(self.x0),
+            "v0" => Explicit(self.v0),
+            "k_hat0" => explicit_or(self.k_hat0, self.k_hat_initial()),
+            "b_hat0" => explicit_or(self.b_hat0, self.b_hat_initial()),
+            "k_hat0_pct" => Explicit(self.initial_estimate_fraction * 100.0),
+            "t_end" => Explicit(self.t_end),
+            other => unreachable_name(other),
         })
     }
 
-    /// Checks every value against its range in [`PARAM_SPECS`] and the
-    /// set-point's own constraints.
+    /// Checks every explicit value against its range in [`schema::PARAMS`],
+    /// the set-point's own constraints, and that the projection interval
+    /// holds the initial estimate: `k_hat_min ≤ k̂_e(0) ≤ k_hat_max`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for spec in &PARAM_SPECS {
-            let value = match spec.name {
-                // Only explicit values are the user's; derived ones are checked below.
-                "k_hat0" => match self.k_hat0 {
-                    Some(v) => v,
-                    None => continue,
-                },
-                "b_hat0" => match self.b_hat0 {
-                    Some(v) => v,
-                    None => continue,
-                },
-                "fd" => continue, // checked by the set-point itself
-                name => self.get(name)?,
-            };
-            check(spec, value)?;
+        for spec in schema::PARAMS {
+            if spec.name == "fd" {
+                continue; // checked by the set-point itself
+            }
+            if let ParamValue::Explicit(value) = self.get(spec.name)? {
+                check(spec, value)?;
+            }
         }
+        self.setpoint.validate()?;
         // Derived estimates cannot leave their ranges: 1 % of the smallest k_e
-        // is above K_HAT_MIN and 500 % of the largest b_e is inside ±1e5.
-        self.setpoint.validate()
+        // is 1e-4 ≥ 1e-6 and 500 % of the largest b_e is inside ±1e5.
+        let k_hat0 = self.k_hat_initial();
+        let (k_min, k_max) = self.k_hat_bounds();
+        let unit = "N/mⁿ";
+        if let Some(explicit_min) = self.k_hat_min {
+            check_range("k_hat_min", explicit_min, 1e-6, k_hat0, unit)
+                .map_err(|e| with_reason(e, "at most the initial estimate k̂_e(0)"))?;
+        }
+        if self.k_hat_max.is_some() {
+            check_range("k_hat_max", k_max, k_hat0.max(k_min), K_HAT_LIMIT, unit)
+                .map_err(|e| with_reason(e, "at least k̂_e(0) and k_hat_min"))?;
+        }
+        Ok(())
+    }
+}
+
+/// Adds why the range is what it is to an out-of-range message.
+fn with_reason(error: ParamError, reason: &str) -> ParamError {
+    ParamError::Inconsistent {
+        what: format!("{error} ({reason})"),
+    }
+}
+
+/// The schema and the `match` arms above list the same names; a name in one
+/// and not the other is a programming error caught by the unit test below.
+fn unreachable_name(name: &str) -> ! {
+    unreachable!("parameter '{name}' is in the schema but not in Params")
+}
+
+/// The specs of every parameter, in the schema's order (for callers that
+/// only need the table).
+pub fn specs() -> &'static [ParamSpec] {
+    schema::PARAMS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_schema_name_can_be_read_and_written() {
+        for spec in schema::PARAMS {
+            let mut params = Params::default();
+            let value = params.get(spec.name).unwrap().value();
+            let target = if value.is_finite() && check(spec, value).is_ok() {
+                value
+            } else {
+                spec.min.max(1e-3)
+            };
+            params.set(spec.name, target).unwrap();
+            assert_eq!(params.get(spec.name).unwrap(), ParamValue::Explicit(target));
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! time-varying extension in MODEL.md).
 
 use crate::error::ParamError;
-use crate::params::check_range;
+use crate::schema::check_range;
 
 /// Force set-point `F_d(t)`, N.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +68,13 @@ impl Setpoint {
         match self {
             Setpoint::Constant { f_d } | Setpoint::Sine { f_d, .. } => *f_d = level,
         }
+    }
+
+    /// Times (s) where `F_d(t)` or `Ḟ_d(t)` has a kink or jump: time events
+    /// of the driver, which restarts the integrator there so that no step
+    /// straddles one. None for the smooth shapes of today.
+    pub fn breakpoints(&self) -> &'static [f64] {
+        &[]
     }
 
     /// Checks the ranges given on each field.

@@ -7,9 +7,10 @@ pub enum TissueKind {
     #[default]
     HuntCrossley,
     /// `F_e = k_e δ + b_e δ̇`, eq. (1): linear, for comparison. The controller
-    /// still assumes Hunt–Crossley with the known `n`, so this is a model
+    /// still assumes Hunt–Crossley with its `n`, so this is a model
     /// mismatch: force tracking survives (σ → 0 forces `F̂_e → F_e = F_d`), but
-    /// `k̂_e` converges to whatever makes `k̂_e δⁿ = k_e δ`, not to `k_e`.
+    /// `k̂_e` converges to whatever makes `k̂_e δⁿ = k_e δ`, not to `k_e`
+    /// (see [`Tissue::identifiable`]).
     KelvinVoigt,
 }
 
@@ -22,9 +23,18 @@ impl TissueKind {
             _ => None,
         }
     }
+
+    /// The name as the CLI spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TissueKind::HuntCrossley => "hunt-crossley",
+            TissueKind::KelvinVoigt => "kelvin-voigt",
+        }
+    }
 }
 
-/// Deformation of the tissue, eq. (5).
+/// Deformation of the tissue, eq. (5), for one boundary `x_e` and exponent `n`
+/// (the plant's true ones, or the controller's assumed ones).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deformation {
     /// `δ = x − x_e` in contact (`x > x_e`), else 0; m. (The paper prints
@@ -33,7 +43,7 @@ pub struct Deformation {
     /// `δ̇ = ẋ` in contact, else 0; m/s.
     pub rate: f64,
     /// `δⁿ`, mⁿ: computed once, used by the tissue, the estimate `F̂_e` and
-    /// both adaptation laws.
+    /// both adaptation laws when they share `x_e` and `n`.
     pub depth_pow_n: f64,
 }
 
@@ -66,7 +76,8 @@ impl Deformation {
 }
 
 /// The simulated tissue: its law and its true parameters (unknown to the
-/// controller).
+/// controller, except where the paper assumes `n` and `x_e` known: the
+/// controller has its own copies of those, see `controller::RobotModel`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tissue {
     /// Contact law.
@@ -75,10 +86,21 @@ pub struct Tissue {
     pub k_e: f64,
     /// Damping `b_e`, N·s/mⁿ⁺¹ (N·s/m for Kelvin–Voigt).
     pub b_e: f64,
+    /// Hertzian exponent `n`, eq. (2) (unused by Kelvin–Voigt).
+    pub n: f64,
+    /// Boundary `x_e`, m, eq. (5).
+    pub x_e: f64,
 }
 
 impl Tissue {
-    /// Contact force `F_e`, N, eq. (2)/(4) or eq. (1), for a deformation.
+    /// The tissue's deformation (5) at position `x` (m) and velocity `v` (m/s).
+    #[inline]
+    pub fn deform(&self, x: f64, v: f64) -> Deformation {
+        Deformation::new(x, v, self.x_e, self.n)
+    }
+
+    /// Contact force `F_e`, N, eq. (2)/(4) or eq. (1), for a deformation of
+    /// this tissue.
     ///
     /// Never negative: like every trusted contact library (Drake, Simbody,
     /// RigidBodyDynamics.jl, Modelica) the tissue pushes but never pulls. For
@@ -86,15 +108,82 @@ impl Tissue {
     /// B), so it never acts in the paper's trials (MODEL.md).
     #[inline]
     pub fn force(&self, deformation: &Deformation) -> f64 {
+        self.unclamped_force(deformation).max(0.0)
+    }
+
+    /// The contact law before the `F_e ≥ 0` clamp, N (negative where the
+    /// law alone would pull): tells when the clamp acts.
+    #[inline]
+    pub fn unclamped_force(&self, deformation: &Deformation) -> f64 {
         if !deformation.in_contact() {
             return 0.0;
         }
-        let force = match self.kind {
+        match self.kind {
             TissueKind::HuntCrossley => {
                 deformation.depth_pow_n * (self.k_e + self.b_e * deformation.rate)
             }
             TissueKind::KelvinVoigt => self.k_e * deformation.depth + self.b_e * deformation.rate,
+        }
+    }
+
+    /// `dF_e/dt`, N/s, along a motion with acceleration `a` (m/s²), for a
+    /// deformation of this tissue: the time derivative of eq. (2)
+    /// `nδⁿ⁻¹δ̇(k_e + b_e δ̇) + δⁿ b_e δ̈` or of eq. (1) `k_e δ̇ + b_e δ̈`;
+    /// 0 out of contact and while the clamp holds `F_e` at 0. Used by the
+    /// metrics to interpolate `F_e` between steps without evaluating it.
+    #[inline]
+    pub fn force_rate(&self, deformation: &Deformation, a: f64) -> f64 {
+        if !deformation.in_contact() || self.unclamped_force(deformation) < 0.0 {
+            return 0.0;
+        }
+        let rate = deformation.rate;
+        match self.kind {
+            TissueKind::HuntCrossley => {
+                let depth_pow_n_minus_1 = deformation.depth_pow_n / deformation.depth;
+                self.n * depth_pow_n_minus_1 * rate * (self.k_e + self.b_e * rate)
+                    + deformation.depth_pow_n * self.b_e * a
+            }
+            TissueKind::KelvinVoigt => self.k_e * rate + self.b_e * a,
+        }
+    }
+
+    /// Depth `δ*` at which the tissue at rest pushes with `f_d` (N): the
+    /// inverse of eq. (2) at `δ̇ = 0`, `(F_d/k_e)^(1/n)`, or of eq. (1),
+    /// `F_d/k_e`; m.
+    pub fn rest_depth(&self, f_d: f64) -> f64 {
+        match self.kind {
+            TissueKind::HuntCrossley => (f_d / self.k_e).powf(1.0 / self.n),
+            TissueKind::KelvinVoigt => f_d / self.k_e,
+        }
+    }
+
+    /// The Hunt–Crossley stiffness and damping `(k, b)` that a controller
+    /// assuming boundary `model_x_e` and exponent `model_n` can identify at the
+    /// rest depth of `f_d`: those for which its model `k δ̂ⁿ̂ + b δ̂ⁿ̂ δ̇`
+    /// matches this tissue's force and its slope in `δ̇` there. They are what
+    /// `k̂_e`, `b̂_e` can converge to, what `V` (13) measures the estimates
+    /// against, and what `final_k_hat_error` compares with. For Hunt–Crossley
+    /// tissue and a controller that knows `x_e`, `n` (the paper's case) they
+    /// are exactly `(k_e, b_e)`. `None` when the controller's boundary lies
+    /// beyond that depth (it would not see contact there).
+    pub fn identifiable(&self, f_d: f64, model_x_e: f64, model_n: f64) -> Option<(f64, f64)> {
+        let exact_model = self.kind == TissueKind::HuntCrossley
+            && model_x_e.to_bits() == self.x_e.to_bits()
+            && model_n.to_bits() == self.n.to_bits();
+        if exact_model {
+            return Some((self.k_e, self.b_e));
+        }
+        let depth = self.rest_depth(f_d);
+        // The same position x seen from the controller's boundary.
+        let model_depth = depth + self.x_e - model_x_e;
+        if !(model_depth > 0.0 && depth.is_finite()) {
+            return None;
+        }
+        let model_pow = model_depth.powf(model_n);
+        let damping_weight = match self.kind {
+            TissueKind::HuntCrossley => depth.powf(self.n),
+            TissueKind::KelvinVoigt => 1.0,
         };
-        force.max(0.0)
+        Some((f_d / model_pow, self.b_e * damping_weight / model_pow))
     }
 }

@@ -1,0 +1,300 @@
+//! The closed loop as one ODE: the plant (robot, eq. 3, pressing the tissue,
+//! eqs. 1/2) driven by the controller (eqs. 6–29), and everything derived
+//! from one instant of it.
+
+use crate::controller::{
+    AdaptiveImpedance, ControlOutput, ControllerConfig, ControllerKind, Estimates, Measurement,
+};
+use crate::error::SimError;
+use crate::integrator::OdeSystem;
+use crate::params::Params;
+use crate::setpoint::Setpoint;
+use crate::tissue::{Deformation, Tissue, TissueKind};
+
+/// The simulated state: robot position and velocity, controller estimates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Position `x`, m.
+    pub x: f64,
+    /// Velocity `ẋ`, m/s.
+    pub v: f64,
+    /// Stiffness estimate `k̂_e`, N/mⁿ.
+    pub k_hat: f64,
+    /// Damping estimate `b̂_e`, N·s/mⁿ⁺¹.
+    pub b_hat: f64,
+}
+
+impl State {
+    /// `[x, v, k̂_e, b̂_e]`, the integrator's layout.
+    pub fn to_array(self) -> [f64; 4] {
+        [self.x, self.v, self.k_hat, self.b_hat]
+    }
+
+    /// The inverse of [`State::to_array`].
+    pub fn from_array(y: &[f64; 4]) -> Self {
+        State {
+            x: y[0],
+            v: y[1],
+            k_hat: y[2],
+            b_hat: y[3],
+        }
+    }
+}
+
+/// The robot and the tissue as they really are (the controller has only its
+/// own model of them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plant {
+    /// True robot mass `m`, kg, eq. (3).
+    pub m: f64,
+    /// True robot damping `b`, N·s/m, eq. (3).
+    pub b: f64,
+    /// The tissue with its true parameters.
+    pub tissue: Tissue,
+}
+
+impl Plant {
+    /// The plant part of `params`.
+    pub fn from_params(params: &Params, kind: TissueKind) -> Self {
+        Plant {
+            m: params.m,
+            b: params.b,
+            tissue: Tissue {
+                kind,
+                k_e: params.k_e,
+                b_e: params.b_e,
+                n: params.n,
+                x_e: params.x_e,
+            },
+        }
+    }
+}
+
+/// What one evaluation of the closed loop computes besides the rates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// The tissue's true deformation.
+    pub deformation: Deformation,
+    /// Contact force `F_e`, N (never negative).
+    pub f_e: f64,
+    /// The contact law before the `F_e ≥ 0` clamp, N.
+    pub f_e_unclamped: f64,
+    /// The controller's outputs.
+    pub control: ControlOutput,
+}
+
+/// One instant of the closed loop with everything derived from the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// The state.
+    pub state: State,
+    /// Time derivative of the state.
+    pub rate: State,
+    /// Contact force `F_e`, N.
+    pub f_e: f64,
+    /// The controller's outputs.
+    pub control: ControlOutput,
+    /// Ideal reference `x*_r = x_e + δ*`, eq. (27), m: where the robot rests
+    /// when `F_e = F_d` (Hunt–Crossley `δ* = (F_d/k_e)^(1/n)`, Kelvin–Voigt
+    /// `δ* = F_d/k_e`).
+    pub x_r_star: f64,
+    /// Lyapunov function `V`, eq. (13), N²·s².
+    pub lyapunov: f64,
+}
+
+/// Robot (eq. 3) + tissue (eq. 2/4 or 1) + controller, as one ODE.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedLoop {
+    /// The controller (sees only measurements and its estimates).
+    pub controller: AdaptiveImpedance,
+    /// The simulated robot and tissue (true parameters).
+    pub plant: Plant,
+    /// Lyapunov weights `α`, `β` of eq. (13) (also used with the frozen baseline).
+    pub alpha: f64,
+    /// See `alpha`.
+    pub beta: f64,
+    /// The controller's model has the tissue's `x_e` and `n`: its measured
+    /// deformation is the tissue's, so one `powf` serves both.
+    shares_deformation: bool,
+    /// `(x*_r, k, b)` when `F_d` is constant: the ideal reference and the
+    /// identifiable stiffness and damping V measures against, computed once.
+    constant_targets: Option<(f64, Option<(f64, f64)>)>,
+}
+
+impl ClosedLoop {
+    /// The closed loop described by the parameters and settings.
+    pub fn new(params: &Params, controller: ControllerKind, tissue: TissueKind) -> Self {
+        let config = ControllerConfig::from_params(params, controller);
+        let plant = Plant::from_params(params, tissue);
+        ClosedLoop::from_parts(&config, plant)
+    }
+
+    /// The closed loop of a controller configuration and a plant.
+    pub fn from_parts(config: &ControllerConfig, plant: Plant) -> Self {
+        let controller = AdaptiveImpedance::new(config);
+        let shares_deformation = controller.x_e().to_bits() == plant.tissue.x_e.to_bits()
+            && controller.n().to_bits() == plant.tissue.n.to_bits();
+        let mut system = ClosedLoop {
+            controller,
+            plant,
+            alpha: config.adaptation.alpha,
+            beta: config.adaptation.beta,
+            shares_deformation,
+            constant_targets: None,
+        };
+        if let Setpoint::Constant { f_d } = config.setpoint {
+            system.constant_targets = Some(system.targets(f_d));
+        }
+        system
+    }
+
+    /// `x*_r` and the identifiable `(k, b)` for the set-point value `f_d`.
+    fn targets(&self, f_d: f64) -> (f64, Option<(f64, f64)>) {
+        let tissue = &self.plant.tissue;
+        (
+            self.ideal_reference(f_d),
+            tissue.identifiable(f_d, self.controller.x_e(), self.controller.n()),
+        )
+    }
+
+    /// The state and its rate at time `t`: the controller computes `F_in`
+    /// from the measurement, the tissue `F_e` from the true deformation, and
+    /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
+    #[inline]
+    pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
+        let measurement = Measurement {
+            t,
+            x: state.x,
+            v: state.v,
+        };
+        let controller = &self.controller;
+        let measured = controller.deformation(&measurement);
+        let deformation = if self.shares_deformation {
+            measured
+        } else {
+            self.plant.tissue.deform(state.x, state.v)
+        };
+        let f_e_unclamped = self.plant.tissue.unclamped_force(&deformation);
+        let f_e = f_e_unclamped.max(0.0);
+        let control = controller.control_with(
+            &measurement,
+            &measured,
+            &Estimates {
+                k_hat: state.k_hat,
+                b_hat: state.b_hat,
+            },
+        );
+        let rate = State {
+            x: state.v,
+            v: (control.f_in - f_e - self.plant.b * state.v) / self.plant.m,
+            k_hat: control.k_hat_rate,
+            b_hat: control.b_hat_rate,
+        };
+        (
+            rate,
+            Evaluation {
+                deformation,
+                f_e,
+                f_e_unclamped,
+                control,
+            },
+        )
+    }
+
+    /// Everything at one instant, from the state and one evaluation of it,
+    /// with the ideal reference (27) and the Lyapunov function (13)
+    /// `V = ½σ² + ½α k̃_e² + ½β b̃_e²`, `k̃_e = k_e − k̂_e`. For a tissue the
+    /// controller cannot model exactly (Kelvin–Voigt, or another `n`, `x_e`)
+    /// `k_e`, `b_e` here are the identifiable values
+    /// ([`Tissue::identifiable`]), or the true ones where none exist.
+    pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
+        let control = eval.control;
+        let (x_r_star, identifiable) = self
+            .constant_targets
+            .unwrap_or_else(|| self.targets(control.f_d));
+        let tissue = &self.plant.tissue;
+        let (k_e, b_e) = identifiable.unwrap_or((tissue.k_e, tissue.b_e));
+        let k_error = k_e - state.k_hat;
+        let b_error = b_e - state.b_hat;
+        Sample {
+            t,
+            state: *state,
+            rate,
+            f_e: eval.f_e,
+            control,
+            x_r_star,
+            lyapunov: 0.5 * control.sigma * control.sigma
+                + 0.5 * self.alpha * k_error * k_error
+                + 0.5 * self.beta * b_error * b_error,
+        }
+    }
+
+    /// Everything at one instant; see [`ClosedLoop::sample_from`].
+    pub fn sample(&self, t: f64, state: &State) -> Sample {
+        let (rate, eval) = self.rates(t, state);
+        self.sample_from(t, state, rate, &eval)
+    }
+
+    /// The stiffness `k̂_e` can converge to at set-point `f_d`, N/mⁿ: `k_e`
+    /// for the paper's exactly modelled tissue, else the identifiable value.
+    pub fn identifiable_stiffness(&self, f_d: f64) -> Option<f64> {
+        let (_, identifiable) = self
+            .constant_targets
+            .unwrap_or_else(|| self.targets(f_d));
+        identifiable.map(|(k, _)| k)
+    }
+
+    /// Ideal reference (27), `x*_r = x_e + δ*`, m, with the tissue's rest
+    /// depth `δ*` for `f_d` ([`Tissue::rest_depth`]).
+    pub fn ideal_reference(&self, f_d: f64) -> f64 {
+        self.plant.tissue.x_e + self.plant.tissue.rest_depth(f_d)
+    }
+
+    /// The places where the right-hand side has a kink in `x`: the tissue's
+    /// boundary, and the controller's if it assumes another, m.
+    pub fn boundaries(&self) -> (f64, Option<f64>) {
+        let tissue = self.plant.tissue.x_e;
+        let model = self.controller.x_e();
+        (tissue, (model.to_bits() != tissue.to_bits()).then_some(model))
+    }
+}
+
+impl OdeSystem<4> for ClosedLoop {
+    type Aux = Evaluation;
+
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> ([f64; 4], Evaluation) {
+        let (rate, eval) = self.rates(t, &State::from_array(y));
+        (rate.to_array(), eval)
+    }
+}
+
+/// Bounds past which a run is called diverged: far outside anything a 1-DOF
+/// robot on tissue does, small enough to stop before overflow.
+pub const MAX_ABS_POSITION: f64 = 1e3;
+/// See [`MAX_ABS_POSITION`], m/s.
+pub const MAX_ABS_VELOCITY: f64 = 1e5;
+
+/// Refuses a state that is non-finite or beyond the divergence bounds.
+pub fn check_state(t: f64, y: &[f64; 4]) -> Result<(), SimError> {
+    let diverged = |reason: String| Err(SimError::Diverged { time: t, reason });
+    if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+        let name = ["x", "v", "k_hat", "b_hat"][i];
+        return diverged(format!("{name} became {}", y[i]));
+    }
+    if y[0].abs() > MAX_ABS_POSITION {
+        return diverged(format!(
+            "|x| = {} m exceeds {MAX_ABS_POSITION} m",
+            crate::error::rounded(y[0].abs())
+        ));
+    }
+    if y[1].abs() > MAX_ABS_VELOCITY {
+        return diverged(format!(
+            "|v| = {} m/s exceeds {MAX_ABS_VELOCITY} m/s",
+            crate::error::rounded(y[1].abs())
+        ));
+    }
+    Ok(())
+}

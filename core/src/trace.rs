@@ -1,0 +1,231 @@
+//! The output grid (`t = i·dt`, plus `t_end`) and what is sampled on it: the
+//! columnar [`Trace`] and any other per-row consumer (the CLI's streaming
+//! CSV writer), both observers of a run.
+
+use std::ops::ControlFlow;
+
+use crate::observer::{Observer, Point, StepView};
+use crate::plant::{ClosedLoop, Sample, State};
+
+/// The output times `t = i·dt` for `i·dt ≤ t_end`, plus `t_end` itself when
+/// it is not on that grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputGrid {
+    /// Horizon, s.
+    pub t_end: f64,
+    /// Interval, s.
+    pub dt: f64,
+    /// Number of rows.
+    pub rows: u64,
+}
+
+impl OutputGrid {
+    /// The grid of `t_end` and `dt` (both positive, checked by the caller).
+    pub fn new(t_end: f64, dt: f64) -> Self {
+        let steps = t_end / dt;
+        // Tolerate rounding: 5 / 0.001 may be 4999.999…
+        let whole = (steps + 1e-9 * steps.max(1.0)).floor();
+        let on_grid = (whole * dt - t_end).abs() <= 1e-9 * t_end;
+        OutputGrid {
+            t_end,
+            dt,
+            rows: whole as u64 + 1 + u64::from(!on_grid),
+        }
+    }
+
+    /// The `i`-th output time.
+    pub fn time(&self, i: u64) -> f64 {
+        if i + 1 == self.rows {
+            self.t_end
+        } else {
+            i as f64 * self.dt
+        }
+    }
+}
+
+/// Takes the rows of an output grid, one [`Sample`] at a time.
+pub trait RowSink {
+    /// One row; `Break` stops the run (an output that failed).
+    fn row(&mut self, sample: &Sample) -> ControlFlow<()>;
+}
+
+impl RowSink for Trace {
+    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
+        self.push(sample);
+        ControlFlow::Continue(())
+    }
+}
+
+impl<S: RowSink + ?Sized> RowSink for &mut S {
+    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
+        (**self).row(sample)
+    }
+}
+
+/// Hands a sink the [`Sample`] at every output time, as the run passes it:
+/// rows are produced while integrating, so memory does not depend on their
+/// number.
+#[derive(Debug)]
+pub struct GridSampler<S> {
+    grid: OutputGrid,
+    next_row: u64,
+    sink: S,
+}
+
+impl<S: RowSink> GridSampler<S> {
+    /// A sampler on `grid` handing each row to `sink`.
+    pub fn new(grid: OutputGrid, sink: S) -> Self {
+        GridSampler {
+            grid,
+            next_row: 0,
+            sink,
+        }
+    }
+
+    /// Rows handed over so far.
+    pub fn rows_emitted(&self) -> u64 {
+        self.next_row
+    }
+
+    /// The sink (to recover what it collected, or its error).
+    pub fn into_sink(self) -> S {
+        self.sink
+    }
+}
+
+impl<S: RowSink> Observer for GridSampler<S> {
+    fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
+        self.next_row = 0;
+        if self.grid.rows > 0 && self.grid.time(0) <= first.t {
+            let mut y = first.y;
+            y[2] = system.controller.project(y[2]);
+            self.sink
+                .row(&system.sample(first.t, &State::from_array(&y)))?;
+            self.next_row = 1;
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        while self.next_row < self.grid.rows {
+            let t = self.grid.time(self.next_row);
+            if t > step.end.t {
+                break;
+            }
+            self.sink.row(&step.sample_at(t))?;
+            self.next_row += 1;
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// Columnar traces at the output times; every column has the same length.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Position `x`, m.
+    pub x: Vec<f64>,
+    /// Velocity `ẋ`, m/s.
+    pub v: Vec<f64>,
+    /// Online reference `x_r`, eq. (28), m.
+    pub x_r: Vec<f64>,
+    /// Ideal reference `x*_r = x_e + (F_d/k_e)^(1/n)`, eq. (27), m.
+    pub x_r_star: Vec<f64>,
+    /// Stiffness estimate `k̂_e`, N/mⁿ.
+    pub k_hat: Vec<f64>,
+    /// Damping estimate `b̂_e`, N·s/mⁿ⁺¹.
+    pub b_hat: Vec<f64>,
+    /// Contact force `F_e`, N.
+    pub f_e: Vec<f64>,
+    /// Estimated contact force `F̂_e`, N.
+    pub f_e_hat: Vec<f64>,
+    /// Set-point `F_d(t)`, N.
+    pub f_d: Vec<f64>,
+    /// Actuator force `F_in`, eq. (6), N.
+    pub f_in: Vec<f64>,
+    /// Sliding variable `σ`, eq. (9), N·s.
+    pub sigma: Vec<f64>,
+    /// Lyapunov function `V`, eq. (13), N²·s².
+    pub lyapunov: Vec<f64>,
+}
+
+impl Trace {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The twelve columns of `forcetrack simulate`'s CSV and of the reference
+    /// trajectories, by name, in that order (every column but `f_d`).
+    pub fn csv_columns(&self) -> [(&'static str, &[f64]); 12] {
+        [
+            ("t", &self.t),
+            ("x", &self.x),
+            ("v", &self.v),
+            ("x_r", &self.x_r),
+            ("x_r_star", &self.x_r_star),
+            ("k_hat", &self.k_hat),
+            ("b_hat", &self.b_hat),
+            ("f_e", &self.f_e),
+            ("f_e_hat", &self.f_e_hat),
+            ("f_in", &self.f_in),
+            ("sigma", &self.sigma),
+            ("lyapunov", &self.lyapunov),
+        ]
+    }
+
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 13] {
+        [
+            &mut self.t,
+            &mut self.x,
+            &mut self.v,
+            &mut self.x_r,
+            &mut self.x_r_star,
+            &mut self.k_hat,
+            &mut self.b_hat,
+            &mut self.f_e,
+            &mut self.f_e_hat,
+            &mut self.f_d,
+            &mut self.f_in,
+            &mut self.sigma,
+            &mut self.lyapunov,
+        ]
+    }
+
+    /// Empties every column, keeping the allocations for the next run.
+    pub fn clear_and_reserve(&mut self, rows: usize) {
+        for column in self.columns_mut() {
+            column.clear();
+            column.reserve(rows);
+        }
+    }
+
+    /// Appends one row.
+    pub fn push(&mut self, sample: &Sample) {
+        let values = [
+            sample.t,
+            sample.state.x,
+            sample.state.v,
+            sample.control.x_r,
+            sample.x_r_star,
+            sample.state.k_hat,
+            sample.state.b_hat,
+            sample.f_e,
+            sample.control.f_e_hat,
+            sample.control.f_d,
+            sample.control.f_in,
+            sample.control.sigma,
+            sample.lyapunov,
+        ];
+        for (column, value) in self.columns_mut().into_iter().zip(values) {
+            column.push(value);
+        }
+    }
+}
+
