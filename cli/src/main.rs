@@ -1,19 +1,28 @@
 //! `forcetrack`: simulate the paper's adaptive impedance controller from the
-//! command line (CSV traces, metrics, timing).
+//! command line (CSV traces, metrics, the parameter table, timing).
 //!
-//! Exit codes: 0 success, 2 bad input (one line on stderr naming what was
-//! wrong), 1 a simulation that failed (step budget, divergence).
+//! Exit codes: 0 success (also when stdout's reader closes early), 2 bad
+//! input (one line on stderr naming what was wrong, the value and the
+//! allowed range), 1 a simulation that failed (its reason and the time
+//! reached) or an output that could not be written. No command panics.
 
-use std::hint::black_box;
-use std::io::{self, BufWriter, Write};
+mod bench;
+mod output;
+
+use std::io::{self, Write};
+use std::ops::ControlFlow;
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use forcetrack_core::error::number;
+use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    simulate, simulate_into, ClosedLoop, ControllerKind, Error, Params, Preset, SimConfig,
-    SimResult, State, TissueKind, Tolerance,
+    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample,
+    SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
+
+use output::{Output, OutputError};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -28,17 +37,29 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Write the traces as CSV to stdout, one row per output time.
-    Simulate(RunArgs),
-    /// Print the metrics, one `name=value` a line.
+    /// Write the traces as CSV, one row per output time, streamed as the run
+    /// goes (to stdout, or atomically to --output).
+    Simulate {
+        #[command(flatten)]
+        run: RunArgs,
+        /// Write to FILE instead of stdout: nothing is left there unless the
+        /// whole run succeeded.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Print the metrics, one `name=value` a line (computed at the
+    /// integrator's resolution: --dt does not change them).
     Metrics(RunArgs),
-    /// Time whole simulations and one right-hand-side evaluation.
+    /// Print the parameter table: name, unit, allowed min and max, default, meaning.
+    Params,
+    /// Time whole simulations (with trace, metrics only, bare solve) and one
+    /// right-hand-side evaluation.
     Bench {
         #[command(flatten)]
         run: RunArgs,
-        /// Number of timed simulations.
+        /// Number of timed simulations of each kind, 1 to 1,000,000.
         #[arg(long, default_value_t = 2000)]
-        runs: usize,
+        runs: u64,
     },
 }
 
@@ -60,18 +81,24 @@ enum TissueArg {
     KelvinVoigt,
 }
 
+/// The `--set` help: every name of the schema.
+fn set_help() -> String {
+    format!(
+        "Override a parameter: NAME=VALUE, NAME one of {} (`forcetrack params` lists units, ranges and meanings)",
+        schema::known_names()
+    )
+}
+
 #[derive(Args, Debug)]
 struct RunArgs {
     /// Start from one of the paper's trials (trial A is a reconstruction).
     #[arg(long, value_enum, default_value = "trial-b")]
     preset: PresetArg,
-    /// Override a parameter: NAME=VALUE, NAME one of
-    /// m b ke be n mt bt kt alpha beta k xe fd x0 v0 k_hat0 b_hat0.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    #[arg(long = "set", value_name = "NAME=VALUE", help = set_help())]
     set: Vec<String>,
-    /// Horizon, s.
-    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
-    t_end: f64,
+    /// Horizon, s (the same as --set t_end=S; default 5).
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
     /// Output interval, s.
     #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
     dt: f64,
@@ -87,16 +114,18 @@ struct RunArgs {
     /// Adaptive controller or the frozen-estimate baseline.
     #[arg(long, value_enum, default_value = "adaptive")]
     controller: ControllerArg,
-    /// Tissue contact law.
+    /// Tissue contact law of the plant (the controller always assumes Hunt–Crossley).
     #[arg(long, value_enum, default_value = "hunt-crossley")]
     tissue: TissueArg,
 }
 
-/// Bad input (exit 2) or a failed run (exit 1).
+/// Why a command did not succeed.
 enum Failure {
+    /// Bad input: exit 2.
     Input(String),
+    /// A failed run or output: exit 1.
     Run(String),
-    /// stdout was closed by its reader: stop quietly.
+    /// stdout was closed by its reader: stop quietly, exit 0.
     ReaderClosed,
 }
 
@@ -109,24 +138,40 @@ impl From<Error> for Failure {
     }
 }
 
+impl From<OutputError> for Failure {
+    fn from(error: OutputError) -> Self {
+        match error.0 {
+            None => Failure::ReaderClosed,
+            Some(message) => Failure::Run(message),
+        }
+    }
+}
+
 impl RunArgs {
     fn build(&self) -> Result<(Params, SimConfig), Failure> {
         let mut params = Params::preset(match self.preset {
             PresetArg::TrialA => Preset::TrialA,
             PresetArg::TrialB => Preset::TrialB,
         });
+        if let Some(t_end) = self.t_end {
+            params
+                .set("t_end", t_end)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+        }
         for assignment in &self.set {
             let (name, value) = assignment.split_once('=').ok_or_else(|| {
                 Failure::Input(format!("--set {assignment}: expected NAME=VALUE"))
             })?;
-            let value: f64 = value.trim().parse().map_err(|_| {
+            let (name, value) = (name.trim(), value.trim());
+            // The name first, so an unknown one is reported as such.
+            schema::spec(name).map_err(|e| Failure::Input(e.to_string()))?;
+            let value: f64 = value.parse().map_err(|_| {
                 Failure::Input(format!("--set {name}={value}: '{value}' is not a number"))
             })?;
             params
-                .set(name.trim(), value)
+                .set(name, value)
                 .map_err(|e| Failure::Input(e.to_string()))?;
         }
-        let default = SimConfig::default();
         let (accurate_rtol, accurate_atol) = Tolerance::Accurate.rtol_atol();
         let tolerance = if self.ode45 {
             Tolerance::Ode45
@@ -139,7 +184,6 @@ impl RunArgs {
             }
         };
         let config = SimConfig {
-            t_end: self.t_end,
             dt: self.dt,
             tolerance,
             controller: match self.controller {
@@ -150,163 +194,187 @@ impl RunArgs {
                 TissueArg::HuntCrossley => TissueKind::HuntCrossley,
                 TissueArg::KelvinVoigt => TissueKind::KelvinVoigt,
             },
-            ..default
+            max_steps: None,
         };
-        // `simulate` validates both; its parameter errors become exit code 2.
+        // The run validates both; its parameter errors become exit code 2.
+        params.validate().map_err(|e| Failure::Input(e.to_string()))?;
+        config.validate().map_err(|e| Failure::Input(e.to_string()))?;
         Ok((params, config))
     }
 }
 
-fn write_csv(result: &SimResult) -> io::Result<()> {
-    let stdout = io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    let columns = result.trace.csv_columns();
-    let header: Vec<&str> = columns.iter().map(|(name, _)| *name).collect();
-    writeln!(out, "{}", header.join(","))?;
-    for row in 0..result.trace.len() {
-        for (j, (_, values)) in columns.iter().enumerate() {
-            let separator = if j == 0 { "" } else { "," };
-            // `{:?}` prints the shortest string that round-trips the f64
-            // (exponent for tiny values).
-            write!(out, "{separator}{:?}", values[row])?;
-        }
-        writeln!(out)?;
-    }
-    out.flush()
+/// Streams CSV rows; the first write error stops the run and is kept.
+struct CsvRows<'a> {
+    out: &'a mut Output,
+    error: Option<io::Error>,
 }
 
-fn write_metrics(result: &SimResult) -> io::Result<()> {
-    let stdout = io::stdout();
-    let mut out = stdout.lock();
-    for (name, value) in result.metrics.entries() {
+impl RowSink for CsvRows<'_> {
+    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
+        let mut write = || -> io::Result<()> {
+            for (j, value) in sample.csv_values().iter().enumerate() {
+                let separator = if j == 0 { "" } else { "," };
+                // `{:?}` prints the shortest string that round-trips the f64
+                // (exponent for tiny values).
+                write!(self.out, "{separator}{value:?}")?;
+            }
+            writeln!(self.out)
+        };
+        match write() {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(error) => {
+                self.error = Some(error);
+                ControlFlow::Break(())
+            }
+        }
+    }
+}
+
+fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
+    let (params, config) = args.build()?;
+    let grid = config
+        .grid(params.t_end, MAX_STREAMED_ROWS)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let mut out = Output::open(path.as_deref()).map_err(Failure::Input)?;
+    let name = out.name();
+    let header = writeln!(out, "{}", CSV_COLUMNS.join(","));
+    if let Err(error) = header {
+        out.discard();
+        return Err(OutputError::from_io(&error, &name).into());
+    }
+    let mut rows = GridSampler::new(
+        grid,
+        CsvRows {
+            out: &mut out,
+            error: None,
+        },
+    );
+    let result = run(&params, &config, &mut [&mut rows]);
+    let write_error = rows.into_sink().error;
+    match (result, write_error) {
+        (Ok(_), _) => Ok(out.commit()?),
+        (Err(_), Some(error)) => {
+            out.discard();
+            Err(OutputError::from_io(&error, &name).into())
+        }
+        (Err(error), None) => {
+            // On stdout the rows so far stay (they were streamed); a file is removed.
+            let _ = out.flush();
+            out.discard();
+            Err(error.into())
+        }
+    }
+}
+
+fn metrics(args: &RunArgs) -> Result<(), Failure> {
+    let (params, config) = args.build()?;
+    let (metrics, stats) = run_metrics(&params, &config)?;
+    let mut out = Output::open(None).map_err(Failure::Input)?;
+    let mut text = String::new();
+    for (name, value) in metrics.entries() {
         match value {
-            Some(v) => writeln!(out, "{name}={v}")?,
-            None => writeln!(out, "{name}=none")?,
+            Some(v) => text.push_str(&format!("{name}={v}\n")),
+            None => text.push_str(&format!("{name}=none\n")),
         }
     }
-    let stats = result.stats;
-    writeln!(out, "steps={}", stats.steps)?;
-    writeln!(out, "rejected_steps={}", stats.rejected_steps)?;
-    writeln!(out, "rhs_evals={}", stats.rhs_evals)?;
-    out.flush()
+    text.push_str(&format!(
+        "steps={}\nrejected_steps={}\nrhs_evals={}\n",
+        stats.steps, stats.rejected_steps, stats.rhs_evals
+    ));
+    out.write_all(text.as_bytes())
+        .map_err(|e| OutputError::from_io(&e, "stdout"))?;
+    Ok(out.commit()?)
 }
 
-/// A reader that stops early (`forcetrack simulate | head`) is not an error.
-fn output_error(error: io::Error) -> Failure {
-    if error.kind() == io::ErrorKind::BrokenPipe {
-        Failure::ReaderClosed
-    } else {
-        Failure::Run(format!("writing to stdout: {error}"))
-    }
-}
-
-/// Median of wall-clock samples, µs.
-fn median(samples: &mut [f64]) -> f64 {
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
-}
-
-fn bench(params: &Params, config: &SimConfig, runs: usize) -> Result<(), Failure> {
-    if runs == 0 {
-        return Err(Failure::Input(
-            "--runs 0 is out of range: allowed at least 1".into(),
+fn params_table() -> Result<(), Failure> {
+    let mut out = Output::open(None).map_err(Failure::Input)?;
+    let mut text = String::from("name unit min max default meaning\n");
+    for spec in schema::PARAMS {
+        let unit = if spec.unit.is_empty() { "-" } else { spec.unit };
+        let default = match spec.default {
+            SchemaDefault::Value(v) => number(v),
+            SchemaDefault::Derived(how) => format!("({how})"),
+        };
+        text.push_str(&format!(
+            "{} {unit} {} {} {default} {}\n",
+            spec.name,
+            number(spec.min),
+            number(spec.max),
+            spec.meaning
         ));
     }
-    let mut result = simulate(params, config)?; // warm-up, and sizes the buffers
-    let mut per_run = Vec::with_capacity(runs);
-    for _ in 0..runs {
-        let start = Instant::now();
-        simulate_into(black_box(params), black_box(config), &mut result)?;
-        per_run.push(start.elapsed().as_secs_f64() * 1e6);
-    }
-    let per_run_us = median(&mut per_run);
-
-    // One right-hand-side evaluation alone, in contact (the expensive branch),
-    // at the state the trial reaches at t = 1 s.
-    let system = ClosedLoop::new(params, config.controller, config.tissue);
-    let mid = result.trace.len() / 5;
-    let state = State {
-        x: result.trace.x[mid].max(params.x_e + 0.01),
-        v: result.trace.v[mid],
-        k_hat: result.trace.k_hat[mid],
-        b_hat: result.trace.b_hat[mid],
-    };
-    // Each evaluation takes its input from the previous one's output (by a
-    // negligible 1e-30 nudge), as the stages of a Runge–Kutta step do: this
-    // times the latency of one evaluation, not the throughput of many
-    // independent ones overlapped by the processor.
-    let evals = 1_000_000;
-    let mut batches = Vec::with_capacity(9);
-    for _ in 0..9 {
-        let start = Instant::now();
-        let mut input = state;
-        for i in 0..evals {
-            let (rate, _, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
-            input.v = state.v + 1e-30 * rate.v;
-        }
-        black_box(input);
-        batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
-    }
-    let rhs_ns = median(&mut batches);
-    let stats = result.stats;
-    println!(
-        "runs={runs} per_run_us={per_run_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rows={} overhead={:.2}",
-        stats.steps,
-        stats.rejected_steps,
-        stats.rhs_evals,
-        result.trace.len(),
-        per_run_us * 1e3 / (stats.rhs_evals as f64 * rhs_ns)
-    );
-    Ok(())
+    out.write_all(text.as_bytes())
+        .map_err(|e| OutputError::from_io(&e, "stdout"))?;
+    Ok(out.commit()?)
 }
 
-fn run(cli: Cli) -> Result<(), Failure> {
+fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {
-        Command::Simulate(args) => {
-            let (params, config) = args.build()?;
-            // The whole run finishes before the first byte is written: a failed
-            // run never leaves a partial CSV behind.
-            let result = simulate(&params, &config)?;
-            write_csv(&result).map_err(output_error)
-        }
-        Command::Metrics(args) => {
-            let (params, config) = args.build()?;
-            write_metrics(&simulate(&params, &config)?).map_err(output_error)
-        }
+        Command::Simulate { run, output } => simulate(&run, output),
+        Command::Metrics(args) => metrics(&args),
+        Command::Params => params_table(),
         Command::Bench { run, runs } => {
             let (params, config) = run.build()?;
-            bench(&params, &config, runs)
+            bench::bench(&params, &config, runs)
         }
     }
+}
+
+/// One line on stderr; a closed stderr is not worth a panic.
+fn report(message: &str) {
+    let _ = writeln!(io::stderr(), "error: {message}");
 }
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
-            // --help, --version
-            let _ = e.print();
+            // --help, --version: a closed stdout is not an error either.
+            let _ = write!(io::stdout(), "{}", e.render());
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // Bad input is one line on stderr; `--help` has the rest.
+            // Bad input is one line on stderr: clap's message with its hint
+            // (possible values, a similar name) folded in; `--help` has the rest.
             let rendered = e.render().to_string();
-            eprintln!(
-                "{}",
-                rendered.lines().next().unwrap_or("error: bad arguments")
-            );
+            let line = rendered
+                .lines()
+                .map(str::trim)
+                .take_while(|line| !line.starts_with("Usage:") && !line.starts_with("For more"))
+                .filter(|line| !line.is_empty())
+                .collect::<Vec<_>>()
+                .join(" ");
+            let line = line.strip_prefix("error: ").unwrap_or(&line).to_string();
+            report(if line.is_empty() { "bad arguments" } else { &line });
             return ExitCode::from(2);
         }
     };
-    match run(cli) {
+    match dispatch(cli) {
         Ok(()) | Err(Failure::ReaderClosed) => ExitCode::SUCCESS,
         Err(Failure::Input(message)) => {
-            eprintln!("error: {message}");
+            report(&message);
             ExitCode::from(2)
         }
         Err(Failure::Run(message)) => {
-            eprintln!("error: {message}");
+            report(&message);
             ExitCode::from(1)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_set_help_names_every_schema_parameter() {
+        let help = set_help();
+        let listed: Vec<&str> = help
+            .split_whitespace()
+            .skip_while(|word| *word != "of")
+            .collect();
+        for spec in schema::PARAMS {
+            assert!(listed.contains(&spec.name), "{}", spec.name);
         }
     }
 }

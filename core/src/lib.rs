@@ -63,4 +63,4 @@ pub use plant::{ClosedLoop, Plant, Sample, State};
 pub use schema::{ParamSpec, PARAMS};
 pub use setpoint::Setpoint;
 pub use tissue::TissueKind;
-pub use trace::{GridSampler, OutputGrid, RowSink, Trace};
+pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS};

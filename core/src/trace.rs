@@ -43,6 +43,33 @@ impl OutputGrid {
     }
 }
 
+/// The twelve columns of `forcetrack simulate`'s CSV and of the reference
+/// trajectories, in that order.
+pub const CSV_COLUMNS: [&str; 12] = [
+    "t", "x", "v", "x_r", "x_r_star", "k_hat", "b_hat", "f_e", "f_e_hat", "f_in", "sigma",
+    "lyapunov",
+];
+
+impl Sample {
+    /// This instant's values in the order of [`CSV_COLUMNS`].
+    pub fn csv_values(&self) -> [f64; 12] {
+        [
+            self.t,
+            self.state.x,
+            self.state.v,
+            self.control.x_r,
+            self.x_r_star,
+            self.state.k_hat,
+            self.state.b_hat,
+            self.f_e,
+            self.control.f_e_hat,
+            self.control.f_in,
+            self.control.sigma,
+            self.lyapunov,
+        ]
+    }
+}
+
 /// Takes the rows of an output grid, one [`Sample`] at a time.
 pub trait RowSink {
     /// One row; `Break` stops the run (an output that failed).
@@ -164,20 +191,25 @@ impl Trace {
     /// The twelve columns of `forcetrack simulate`'s CSV and of the reference
     /// trajectories, by name, in that order (every column but `f_d`).
     pub fn csv_columns(&self) -> [(&'static str, &[f64]); 12] {
-        [
-            ("t", &self.t),
-            ("x", &self.x),
-            ("v", &self.v),
-            ("x_r", &self.x_r),
-            ("x_r_star", &self.x_r_star),
-            ("k_hat", &self.k_hat),
-            ("b_hat", &self.b_hat),
-            ("f_e", &self.f_e),
-            ("f_e_hat", &self.f_e_hat),
-            ("f_in", &self.f_in),
-            ("sigma", &self.sigma),
-            ("lyapunov", &self.lyapunov),
-        ]
+        let columns: [&[f64]; 12] = [
+            &self.t,
+            &self.x,
+            &self.v,
+            &self.x_r,
+            &self.x_r_star,
+            &self.k_hat,
+            &self.b_hat,
+            &self.f_e,
+            &self.f_e_hat,
+            &self.f_in,
+            &self.sigma,
+            &self.lyapunov,
+        ];
+        let mut out: [(&'static str, &[f64]); 12] = [("", &[]); 12];
+        for (slot, (name, column)) in out.iter_mut().zip(CSV_COLUMNS.iter().zip(columns)) {
+            *slot = (name, column);
+        }
+        out
     }
 
     fn columns_mut(&mut self) -> [&mut Vec<f64>; 13] {

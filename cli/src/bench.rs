@@ -1,0 +1,103 @@
+//! `forcetrack bench`: whole simulations timed three ways, interleaved so
+//! that the machine's drift affects each alike, and one right-hand-side
+//! evaluation.
+
+use std::hint::black_box;
+use std::io::Write;
+use std::time::Instant;
+
+use forcetrack_core::metrics::MetricsRecorder;
+use forcetrack_core::{run, simulate, simulate_into, ClosedLoop, Params, SimConfig, State};
+
+use crate::output::{Output, OutputError};
+use crate::Failure;
+
+/// Most timed runs of each kind: a million trial-B solves take about a
+/// minute and a half at ode45's tolerances.
+pub const MAX_RUNS: u64 = 1_000_000;
+
+/// Median of samples (sorted in place).
+fn median(samples: &mut [f64]) -> f64 {
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// Times `runs` simulations of each kind (with the output-grid trace and
+/// metrics, as `simulate`; metrics only, as `metrics`; no observer at all,
+/// the bare solve), one of each in turn, and one evaluation of the
+/// right-hand side; prints one line of `key=value`.
+pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failure> {
+    if !(1..=MAX_RUNS).contains(&runs) {
+        return Err(Failure::Input(format!(
+            "--runs {runs} is out of range: allowed 1 to {MAX_RUNS}"
+        )));
+    }
+    // Warm-up, and sizes the buffers; also refuses a grid too large to hold.
+    let mut result = simulate(params, config)?;
+    let capacity = runs as usize;
+    let (mut traced, mut metrics_only, mut bare) = (
+        Vec::with_capacity(capacity),
+        Vec::with_capacity(capacity),
+        Vec::with_capacity(capacity),
+    );
+    for _ in 0..runs {
+        let start = Instant::now();
+        simulate_into(black_box(params), black_box(config), &mut result)?;
+        traced.push(start.elapsed().as_secs_f64() * 1e6);
+
+        let start = Instant::now();
+        let mut recorder = MetricsRecorder::new();
+        run(black_box(params), black_box(config), &mut [&mut recorder])?;
+        black_box(recorder.metrics());
+        metrics_only.push(start.elapsed().as_secs_f64() * 1e6);
+
+        let start = Instant::now();
+        black_box(run(black_box(params), black_box(config), &mut [])?);
+        bare.push(start.elapsed().as_secs_f64() * 1e6);
+    }
+    let per_run_us = median(&mut traced);
+    let metrics_us = median(&mut metrics_only);
+    let solve_us = median(&mut bare);
+
+    // One right-hand-side evaluation alone, in contact (the expensive branch),
+    // at the state the trial reaches at a fifth of its horizon.
+    let system = ClosedLoop::new(params, config.controller, config.tissue);
+    let mid = result.trace.len() / 5;
+    let state = State {
+        x: result.trace.x[mid].max(params.x_e + 0.01),
+        v: result.trace.v[mid],
+        k_hat: result.trace.k_hat[mid],
+        b_hat: result.trace.b_hat[mid],
+    };
+    // Each evaluation takes its input from the previous one's output (by a
+    // negligible 1e-30 nudge), as the stages of a Runge–Kutta step do: this
+    // times the latency of one evaluation, not the throughput of many
+    // independent ones overlapped by the processor.
+    let evals = 1_000_000;
+    let mut batches = Vec::with_capacity(9);
+    for _ in 0..9 {
+        let start = Instant::now();
+        let mut input = state;
+        for i in 0..evals {
+            let (rate, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
+            input.v = state.v + 1e-30 * rate.v;
+        }
+        black_box(input);
+        batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
+    }
+    let rhs_ns = median(&mut batches);
+    let stats = result.stats;
+    let line = format!(
+        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
+        stats.steps,
+        stats.rejected_steps,
+        stats.rhs_evals,
+        result.trace.len(),
+        per_run_us * 1e3 / (stats.rhs_evals as f64 * rhs_ns),
+        metrics_us / solve_us,
+    );
+    let mut out = Output::open(None).map_err(Failure::Input)?;
+    out.write_all(line.as_bytes())
+        .map_err(|e| OutputError::from_io(&e, "stdout"))?;
+    Ok(out.commit()?)
+}
