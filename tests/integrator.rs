@@ -6,8 +6,9 @@ use forcetrack_core::SimError;
 
 struct Decay;
 impl OdeSystem<1> for Decay {
-    fn rhs(&self, _t: f64, y: &[f64; 1]) -> [f64; 1] {
-        [-y[0]]
+    type Aux = ();
+    fn rhs(&self, _t: f64, y: &[f64; 1]) -> ([f64; 1], ()) {
+        ([-y[0]], ())
     }
 }
 
@@ -16,16 +17,18 @@ struct Oscillator {
     omega: f64,
 }
 impl OdeSystem<2> for Oscillator {
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-        [y[1], -self.omega * self.omega * y[0]]
+    type Aux = ();
+    fn rhs(&self, _t: f64, y: &[f64; 2]) -> ([f64; 2], ()) {
+        ([y[1], -self.omega * self.omega * y[0]], ())
     }
 }
 
 /// `y' = 5t⁴`: a quintic solution, which a 5th-order method integrates exactly.
 struct Quartic;
 impl OdeSystem<1> for Quartic {
-    fn rhs(&self, t: f64, _y: &[f64; 1]) -> [f64; 1] {
-        [5.0 * t.powi(4)]
+    type Aux = ();
+    fn rhs(&self, t: f64, _y: &[f64; 1]) -> ([f64; 1], ()) {
+        ([5.0 * t.powi(4)], ())
     }
 }
 
@@ -47,13 +50,13 @@ fn max_diff<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
 
 /// Integrates to `t_end`, checking the dense output against `exact` at 7
 /// points inside every step; returns the largest end-point and dense errors.
-fn solve<const N: usize, S: OdeSystem<N>>(
+fn solve<const N: usize, S: OdeSystem<N, Aux = ()>>(
     system: &S,
     y0: [f64; N],
     t_end: f64,
     opts: SolverOptions,
     exact: impl Fn(f64) -> [f64; N],
-) -> (f64, f64, Dopri5<N>) {
+) -> (f64, f64, Dopri5<N, ()>) {
     let mut solver = Dopri5::new(system, 0.0, y0, t_end, opts);
     let (mut step_err, mut dense_err) = (0.0_f64, 0.0_f64);
     while solver.t() < t_end {
@@ -139,12 +142,14 @@ fn step_budget_is_an_error_naming_the_time_reached() {
     let mut solver = Dopri5::new(&Oscillator { omega: 50.0 }, 0.0, [1.0, 0.0], 100.0, opts);
     let error = loop {
         match solver.step(&Oscillator { omega: 50.0 }, 100.0) {
-            Ok(()) => continue,
+            Ok(_) => continue,
             Err(e) => break e,
         }
     };
     match error {
-        SimError::StepBudget { time, max_steps } => {
+        SimError::StepBudget {
+            time, max_steps, ..
+        } => {
             assert_eq!(max_steps, 5);
             assert!(time > 0.0 && time < 100.0);
             assert_eq!(time, solver.t());

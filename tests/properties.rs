@@ -1,13 +1,21 @@
 //! Properties over the whole allowed parameter space: every run is `Ok` with
-//! only finite values, or a typed error; never a panic, never a NaN.
+//! only finite values, or a typed error; never a panic, never a NaN. Each
+//! property counts the cases it really checked (a case it had to leave out,
+//! e.g. a run that could not be integrated for a property about runs, is
+//! counted as such), prints the count and fails below 90 %.
 
-use forcetrack_core::params::PARAM_SPECS;
+use std::cell::Cell;
+
+use forcetrack_core::schema::{self, ParamSpec, PARAMS};
 use forcetrack_core::{
-    simulate, ControllerKind, Error, ParamError, Params, SimConfig, TissueKind, Tolerance,
+    simulate, ControllerKind, Error, ParamError, Params, SimConfig, SimResult, TissueKind,
+    Tolerance,
 };
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-/// A value anywhere in a spec's range: log-uniform across decades where the
+/// A value anywhere in `[min, max]`: log-uniform across decades where the
 /// range is positive and wide, uniform otherwise, and the end points too.
 fn in_range(min: f64, max: f64) -> BoxedStrategy<f64> {
     let interior = if min > 0.0 && max / min > 100.0 {
@@ -18,35 +26,39 @@ fn in_range(min: f64, max: f64) -> BoxedStrategy<f64> {
     prop_oneof![8 => interior, 1 => Just(min), 1 => Just(max)].boxed()
 }
 
-/// One value per name of [`PARAM_SPECS`]; `k_hat0`/`b_hat0` explicit or left
-/// to follow the truth at `k_hat0_pct`.
-fn any_params() -> impl Strategy<Value = Params> {
-    let values: Vec<_> = PARAM_SPECS.iter().map(|s| in_range(s.min, s.max)).collect();
-    (values, any::<bool>(), any::<bool>()).prop_map(|(values, explicit_k, explicit_b)| {
+/// A value for one schema parameter, or `None` to leave a derived one
+/// following (half the time).
+fn any_value(spec: &'static ParamSpec) -> BoxedStrategy<Option<f64>> {
+    let value = in_range(spec.min, spec.max).prop_map(Some);
+    if spec.is_derived() {
+        prop_oneof![Just(None), value].boxed()
+    } else {
+        value.boxed()
+    }
+}
+
+/// One value per name of [`PARAMS`] (the horizon from `horizon`), set in
+/// the schema's order except `k_hat0_pct` first (setting it forgets explicit
+/// estimates).
+fn params_from(horizon: BoxedStrategy<f64>) -> impl Strategy<Value = Params> {
+    let values: Vec<_> = PARAMS.iter().map(any_value).collect();
+    (values, horizon).prop_map(|(values, t_end)| {
         let mut params = Params::default();
-        // `k_hat0_pct` first: setting it forgets explicit estimates.
-        let mut assignments: Vec<_> = PARAM_SPECS.iter().zip(values).collect();
+        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
         assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
         for (spec, value) in assignments {
-            let skip =
-                (spec.name == "k_hat0" && !explicit_k) || (spec.name == "b_hat0" && !explicit_b);
-            if !skip {
-                params
-                    .set(spec.name, value)
-                    .expect("in range by construction");
+            if let Some(value) = value {
+                params.set(spec.name, value).expect("in range by construction");
             }
         }
-        // The generator's own check: explicit estimates really are explicit.
-        assert_eq!(params.k_hat0.is_some(), explicit_k);
-        assert_eq!(params.b_hat0.is_some(), explicit_b);
+        params.t_end = t_end;
         params
     })
 }
 
 fn any_config() -> impl Strategy<Value = SimConfig> {
     (
-        in_range(1e-3, 10.0),
-        1usize..2000,
+        1u64..1000,
         prop_oneof![
             Just(Tolerance::Accurate),
             Just(Tolerance::Ode45),
@@ -59,126 +71,358 @@ fn any_config() -> impl Strategy<Value = SimConfig> {
             Just(TissueKind::KelvinVoigt)
         ],
     )
-        .prop_map(|(t_end, rows, tolerance, controller, tissue)| SimConfig {
-            t_end,
-            dt: t_end / rows as f64,
+        .prop_map(|(rows, tolerance, controller, tissue)| SimConfig {
+            // Replaced by t_end / rows once the horizon is known.
+            dt: rows as f64,
             tolerance,
             controller,
             tissue,
             // A smaller budget than the default keeps hopeless cases quick;
             // the mechanism is the same.
-            max_steps: 20_000,
+            max_steps: Some(20_000),
         })
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
-
-    #[test]
-    fn any_allowed_input_gives_finite_values_or_a_typed_error(
-        params in any_params(),
-        config in any_config(),
-    ) {
-        match simulate(&params, &config) {
-            Ok(result) => {
-                let trace = &result.trace;
-                prop_assert!(trace.len() >= 2);
-                prop_assert_eq!(trace.t[trace.len() - 1], config.t_end);
-                for column in [
-                    &trace.t, &trace.x, &trace.v, &trace.x_r, &trace.x_r_star, &trace.k_hat,
-                    &trace.b_hat, &trace.f_e, &trace.f_e_hat, &trace.f_in, &trace.sigma,
-                    &trace.lyapunov,
-                ] {
-                    prop_assert_eq!(column.len(), trace.len());
-                    prop_assert!(column.iter().all(|v| v.is_finite()));
-                }
-                prop_assert!(trace.f_e.iter().all(|&f| f >= 0.0), "F_e < 0");
-                prop_assert!(trace.k_hat.iter().all(|&k| k > 0.0), "k̂_e ≤ 0");
-                for (name, value) in result.metrics.entries() {
-                    prop_assert!(value.is_none_or(f64::is_finite), "metric {} not finite", name);
-                }
-            }
-            // Allowed inputs never fail validation; a run may still fail,
-            // with its reason and the time reached.
-            Err(Error::Param(e)) => prop_assert!(false, "in-range input rejected: {}", e),
-            Err(Error::Sim(e)) => prop_assert!(!e.to_string().is_empty()),
-            Err(other) => prop_assert!(false, "unexpected error {}", other),
-        }
-    }
-
-    #[test]
-    fn out_of_range_or_non_finite_values_are_rejected_by_name(
-        index in 0..PARAM_SPECS.len(),
-        pick in 0..5usize,
-    ) {
-        let spec = PARAM_SPECS[index];
-        let span = (spec.max - spec.min).max(1.0);
-        let value = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, spec.min - 0.5 * span, spec.max + span][pick];
-        let mut params = Params::default();
-        let before = params.clone();
-        let error = params.set(spec.name, value).expect_err("must be rejected");
-        prop_assert_eq!(&params, &before, "nothing changes on error");
-        let message = error.to_string();
-        prop_assert!(message.starts_with(spec.name), "{}", message);
-        let typed = matches!(error, ParamError::OutOfRange { .. } | ParamError::NotFinite { .. });
-        prop_assert!(typed, "untyped error {}", message);
-    }
+/// A runner with a fixed seed: CI and a developer see the same cases, and a
+/// failure names a case that reproduces.
+fn runner(config: Config) -> TestRunner {
+    TestRunner::new_with_rng(
+        Config {
+            failure_persistence: None,
+            ..config
+        },
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    )
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+/// Runs `cases` cases of `strategy` through `check`, which returns whether
+/// it really checked the case; prints and asserts the count.
+fn property<S: Strategy>(
+    name: &str,
+    cases: u32,
+    strategy: S,
+    check: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) where
+    S::Value: std::fmt::Debug,
+{
+    let checked = Cell::new(0u32);
+    let total = Cell::new(0u32);
+    let mut runner = runner(Config {
+        cases,
+        // No shrinking detour through thousands of variants on a failure:
+        // the failing case is printed as found.
+        max_shrink_iters: 64,
+        ..Config::default()
+    });
+    let outcome = runner.run(&strategy, |value| {
+        total.set(total.get() + 1);
+        if check(value)? {
+            checked.set(checked.get() + 1);
+        }
+        Ok(())
+    });
+    if let Err(error) = outcome {
+        panic!("{name}: {error}");
+    }
+    let (checked, total) = (checked.get(), total.get());
+    println!("{name}: checked {checked} of {total} cases");
+    assert!(total >= cases, "{name}: ran {total} of {cases} cases");
+    assert!(
+        f64::from(checked) >= 0.9 * f64::from(total),
+        "{name}: only {checked} of {total} cases were really checked"
+    );
+}
 
-    /// V̇ = −Kσ² (eq. 17) for any gains and tissue, not only the paper's:
-    /// around trial B, each value drawn within a factor of 10.
-    #[test]
-    fn lyapunov_function_never_increases_for_other_gains(
-        factors in proptest::collection::vec(-1.0f64..1.0, 9),
-    ) {
+/// Every value of a successful run is finite, `F_e ≥ 0`, `k̂_e` inside its
+/// projection interval.
+fn assert_sound(params: &Params, result: &SimResult) -> Result<(), TestCaseError> {
+    let trace = &result.trace;
+    for (name, column) in trace.csv_columns() {
+        prop_assert!(column.iter().all(|v| v.is_finite()), "{name} not finite");
+    }
+    prop_assert!(trace.f_e.iter().all(|&f| f >= 0.0), "F_e < 0");
+    let (k_min, k_max) = params.k_hat_bounds();
+    prop_assert!(
+        trace.k_hat.iter().all(|&k| (k_min..=k_max).contains(&k)),
+        "k̂_e left [{k_min}, {k_max}]"
+    );
+    for (name, value) in result.metrics.entries() {
+        prop_assert!(value.is_none_or(f64::is_finite), "metric {name} = {value:?}");
+    }
+    Ok(())
+}
+
+/// The whole allowed space: 10,000 cases (the bulk of `cargo xtask test`'s
+/// proptest cases). An `Err` is checked too: it must be typed and name what
+/// was wrong (a parameter and its range, or the time a run reached).
+#[test]
+fn any_allowed_input_gives_finite_values_or_a_typed_error() {
+    let strategy = (
+        params_from(in_range(1e-3, 1e4)),
+        any_config(),
+    );
+    property(
+        "any allowed input",
+        10_000,
+        strategy,
+        |(params, mut config)| {
+            config.dt = params.t_end / config.dt;
+            match simulate(&params, &config) {
+                Ok(result) => assert_sound(&params, &result)?,
+                Err(Error::Param(error)) => {
+                    let message = error.to_string();
+                    prop_assert!(
+                        PARAMS.iter().any(|spec| message.contains(spec.name))
+                            && message.contains("allowed"),
+                        "{message}"
+                    );
+                }
+                Err(Error::Sim(error)) => {
+                    let message = error.to_string();
+                    prop_assert!(message.contains("t = "), "{message}");
+                    prop_assert!(error.time() >= 0.0 && error.time() <= params.t_end);
+                }
+                Err(other) => prop_assert!(false, "unexpected error {other}"),
+            }
+            Ok(true)
+        },
+    );
+}
+
+/// Out-of-range and non-finite values are refused with the parameter's name
+/// and its allowed range, and leave the parameters unchanged.
+#[test]
+fn out_of_range_or_non_finite_values_are_rejected_by_name() {
+    let strategy = (
+        0..PARAMS.len(),
+        prop_oneof![
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            (1.0001f64..1e6),
+            (-1e6f64..-1e-4),
+        ],
+    );
+    property(
+        "out of range refused",
+        2_000,
+        strategy,
+        |(index, factor)| {
+            let spec = &PARAMS[index];
+            let value = if !factor.is_finite() {
+                factor
+            } else if factor > 0.0 {
+                spec.max + (spec.max.abs().max(1.0)) * factor
+            } else {
+                spec.min + (spec.min.abs().max(1.0)) * factor
+            };
+            let mut params = Params::default();
+            let before = params.clone();
+            let error = params.set(spec.name, value).unwrap_err();
+            prop_assert_eq!(&params, &before);
+            let message = error.to_string();
+            prop_assert!(message.starts_with(spec.name), "{}", message);
+            let range = format!(
+                "allowed {} to {}",
+                forcetrack_core::error::number(spec.min),
+                forcetrack_core::error::number(spec.max)
+            );
+            prop_assert!(message.contains(&range), "{} lacks '{}'", message, range);
+            let kind_ok = matches!(
+                (&error, value.is_finite()),
+                (ParamError::OutOfRange { .. }, true) | (ParamError::NotFinite { .. }, false)
+            );
+            prop_assert!(kind_ok, "{:?}", error);
+            Ok(true)
+        },
+    );
+}
+
+/// A multiplier `10^u`, `u ∈ [−1, 1]`.
+fn within_10x() -> BoxedStrategy<f64> {
+    (-1.0f64..=1.0).prop_map(|u| 10f64.powf(u)).boxed()
+}
+
+/// The Lyapunov function never increases (eq. 17, V̇ = −Kσ² with the
+/// projection's V̇ ≤ −Kσ²) for gains, tissue and initial estimates within
+/// 10× of trial B, where the proof's conditions hold: the tissue's clamp
+/// idle (checked on the run), `k_e` inside the projection interval (true by
+/// construction: the floor is a tenth of `k̂_e(0)` ≤ `k_e`). A case whose
+/// run fails to integrate or whose clamp acted is counted as unchecked.
+#[test]
+fn lyapunov_function_never_increases_for_other_gains() {
+    let names = ["ke", "be", "mt", "bt", "k", "alpha", "beta", "fd"];
+    let strategy = (
+        proptest::collection::vec(within_10x(), names.len()),
+        10.0f64..=100.0,
+    );
+    property("V non-increasing", 300, strategy, |(factors, pct)| {
         let mut params = Params::default();
-        for (name, exponent) in ["ke", "be", "mt", "bt", "k", "alpha", "beta", "fd", "m"].iter().zip(&factors) {
-            let value = params.get(name).unwrap() * 10f64.powf(*exponent);
+        for (name, factor) in names.iter().zip(&factors) {
+            let value = params.get(name).unwrap().value() * factor;
             params.set(name, value).unwrap();
         }
-        let config = SimConfig { t_end: 3.0, dt: 0.002, ..SimConfig::default() };
+        params.set("k_hat0_pct", pct).unwrap();
+        params.t_end = 5.0;
+        let config = SimConfig {
+            dt: 0.005,
+            max_steps: Some(50_000),
+            ..SimConfig::default()
+        };
         let Ok(result) = simulate(&params, &config) else {
-            // Fast adaptation can exceed the step budget: not this property's concern.
-            return Ok(());
+            return Ok(false);
         };
         let trace = &result.trace;
-        // The identity holds while the tissue law is not clamped (it pulls
-        // only for δ̇ < −k_e/b_e) and k̂_e is off its projection bound.
         let clamp_idle = (0..trace.len()).all(|i| {
             trace.x[i] <= params.x_e || params.k_e + params.b_e * trace.v[i] >= 0.0
         });
-        let projection_idle = trace.k_hat.iter().all(|&k| k > 1e3 * forcetrack_core::params::K_HAT_MIN);
-        prop_assume!(clamp_idle && projection_idle);
+        if !clamp_idle {
+            return Ok(false);
+        }
+        let (k_min, _) = params.k_hat_bounds();
+        prop_assert!(k_min <= params.k_e);
         let v0 = trace.lyapunov[0];
-        for w in trace.lyapunov.windows(2) {
-            prop_assert!(w[1] - w[0] <= 1e-8 * v0, "V rose from {:e} to {:e}", w[0], w[1]);
+        for pair in trace.lyapunov.windows(2) {
+            // At rtol 1e-9 a rise can only be integration error.
+            prop_assert!(
+                pair[1] <= pair[0] + 1e-8 * v0,
+                "V rose from {:e} to {:e}",
+                pair[0],
+                pair[1]
+            );
+        }
+        Ok(true)
+    });
+}
+
+/// Largest difference of two traces on the same grid, per column, relative
+/// to that column's largest magnitude.
+fn worst_relative_difference(a: &SimResult, b: &SimResult) -> (f64, &'static str) {
+    let mut worst = (0.0, "");
+    for ((name, x), (_, y)) in a.trace.csv_columns().iter().zip(b.trace.csv_columns()) {
+        let scale = x.iter().chain(y).fold(0.0_f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 {
+            continue;
+        }
+        let diff = x
+            .iter()
+            .zip(y)
+            .fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+        if diff / scale > worst.0 {
+            worst = (diff / scale, name);
         }
     }
+    worst
+}
+
+/// Settings a person explores: every parameter with a slider anywhere on
+/// it (log-uniform on log sliders), the controller's model left following
+/// the plant or within ±20 % of it, the rest as trial B; horizon as the
+/// slider.
+fn explorable_params() -> impl Strategy<Value = Params> {
+    let sliders: Vec<_> = PARAMS
+        .iter()
+        .map(|spec| match spec.slider {
+            Some(slider) if slider.scale == schema::Scale::Log => {
+                (slider.min.ln()..=slider.max.ln()).prop_map(f64::exp).boxed()
+            }
+            Some(slider) => (slider.min..=slider.max).boxed(),
+            None => Just(f64::NAN).boxed(),
+        })
+        .collect();
+    let model = proptest::collection::vec(prop_oneof![Just(None), (0.8f64..1.2).prop_map(Some)], 4);
+    (sliders, model).prop_map(|(values, model)| {
+        let mut params = Params::default();
+        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
+        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
+        for (spec, value) in assignments {
+            if spec.slider.is_some() {
+                params.set(spec.name, value).expect("slider inside the allowed range");
+            }
+        }
+        for (name, factor) in ["m_model", "b_model", "n_model", "xe_model"].iter().zip(model) {
+            if let Some(factor) = factor {
+                let plant = params.get(name).unwrap().value();
+                let spec = schema::spec(name).unwrap();
+                params.set(name, (plant * factor).clamp(spec.min, spec.max)).unwrap();
+            }
+        }
+        params
+    })
+}
+
+/// A run whose answer depends on the tolerance is a defect: for random
+/// settings a person explores ([`explorable_params`]),
+/// every run that succeeds at the default tolerance and at rtol 1e-11 gives
+/// the same trace to 1e-4 of each column's largest magnitude. It keeps
+/// drawing until 200 settings succeeded both ways, and fails if fewer than
+/// 90 % of the draws that succeeded at the default tolerance also succeeded
+/// at 1e-11 (a run that only the looser tolerance "completes" is suspect too).
+#[test]
+fn default_tolerance_agrees_with_a_tighter_one() {
+    let strategy = explorable_params();
+    let mut runner = runner(Config::default());
+    let (mut agreed, mut default_only, mut drawn) = (0, 0, 0);
+    let accurate = SimConfig {
+        dt: 0.01,
+        max_steps: Some(200_000),
+        ..SimConfig::default()
+    };
+    let tight = SimConfig {
+        tolerance: Tolerance::Custom {
+            rtol: 1e-11,
+            atol: 1e-14,
+        },
+        max_steps: Some(2_000_000),
+        ..accurate
+    };
+    while agreed < 200 && drawn < 20_000 {
+        drawn += 1;
+        let params = strategy
+            .new_tree(&mut runner)
+            .expect("strategy draws")
+            .current();
+        let mut config = accurate;
+        config.dt = params.t_end / 200.0;
+        let Ok(coarse) = simulate(&params, &config) else {
+            continue;
+        };
+        let Ok(fine) = simulate(&params, &SimConfig { dt: config.dt, ..tight }) else {
+            default_only += 1;
+            println!("succeeds only at the default tolerance: {params:?}");
+            continue;
+        };
+        let (worst, column) = worst_relative_difference(&coarse, &fine);
+        assert!(
+            worst <= 1e-4,
+            "{column} differs by {worst:e} of its magnitude between rtol 1e-9 and 1e-11: {params:?}"
+        );
+        agreed += 1;
+    }
+    println!(
+        "tolerance agreement: {agreed} settings agreed, {default_only} succeeded only at the default tolerance, {drawn} drawn"
+    );
+    assert!(agreed >= 200, "only {agreed} of {drawn} draws succeeded");
+    assert!(
+        f64::from(agreed) >= 0.9 * f64::from(agreed + default_only),
+        "{default_only} runs succeeded only at the default tolerance"
+    );
 }
 
 #[test]
 fn bad_settings_are_rejected_by_name() {
     let params = Params::default();
+    let with_horizon = |t_end: f64| {
+        let mut p = params.clone();
+        p.t_end = t_end;
+        p
+    };
     let cases = [
-        (
-            "t_end",
-            SimConfig {
-                t_end: 0.0,
-                ..SimConfig::default()
-            },
-        ),
-        (
-            "t_end",
-            SimConfig {
-                t_end: f64::NAN,
-                ..SimConfig::default()
-            },
-        ),
+        ("t_end", with_horizon(0.0), SimConfig::default()),
+        ("t_end", with_horizon(f64::NAN), SimConfig::default()),
         (
             "dt",
+            params.clone(),
             SimConfig {
                 dt: -1.0,
                 ..SimConfig::default()
@@ -186,6 +430,7 @@ fn bad_settings_are_rejected_by_name() {
         ),
         (
             "dt",
+            params.clone(),
             SimConfig {
                 dt: 10.0,
                 ..SimConfig::default()
@@ -193,6 +438,7 @@ fn bad_settings_are_rejected_by_name() {
         ),
         (
             "rtol",
+            params.clone(),
             SimConfig {
                 tolerance: Tolerance::Custom {
                     rtol: 0.0,
@@ -203,6 +449,7 @@ fn bad_settings_are_rejected_by_name() {
         ),
         (
             "atol",
+            params.clone(),
             SimConfig {
                 tolerance: Tolerance::Custom {
                     rtol: 1e-6,
@@ -212,18 +459,19 @@ fn bad_settings_are_rejected_by_name() {
             },
         ),
     ];
-    for (name, config) in cases {
-        match simulate(&params, &config) {
+    for (name, p, config) in cases {
+        match simulate(&p, &config) {
             Err(Error::Param(e)) => assert!(e.to_string().starts_with(name), "{e}"),
             other => panic!("{name}: expected a parameter error, got {other:?}"),
         }
     }
     let too_many_rows = SimConfig {
-        t_end: 1e4,
         dt: 1e-7,
         ..SimConfig::default()
     };
-    let message = simulate(&params, &too_many_rows).unwrap_err().to_string();
+    let message = simulate(&with_horizon(1e4), &too_many_rows)
+        .unwrap_err()
+        .to_string();
     assert!(
         message.contains("rows") && message.contains("dt"),
         "{message}"
@@ -233,67 +481,105 @@ fn bad_settings_are_rejected_by_name() {
 #[test]
 fn unknown_parameter_names_are_listed() {
     let error = Params::default().set("stiffness", 1.0).unwrap_err();
-    assert!(error.to_string().contains("'stiffness'"));
-    assert!(error.to_string().contains("ke"));
+    let message = error.to_string();
+    assert!(message.contains("'stiffness'"), "{message}");
+    for spec in PARAMS {
+        assert!(
+            message.split_whitespace().any(|word| word == spec.name),
+            "{message} lacks {}",
+            spec.name
+        );
+    }
 }
 
-/// Regression: `k_hat0_pct` must re-derive both estimates after an explicit
-/// `k_hat0`, and the default estimates must follow `ke`/`be` (75 % of truth).
+/// `k_hat0_pct` re-derives both estimates after an explicit `k_hat0`; the
+/// default estimates follow `ke`/`be` (75 % of truth); `get` says which is
+/// which, so a get → set round trip is visible.
 #[test]
 fn initial_estimates_follow_the_truth_unless_given() {
+    use forcetrack_core::ParamValue::{Derived, Explicit};
     let mut params = Params::default();
     params.set("ke", 80.0).unwrap();
     params.set("be", 4.0).unwrap();
-    assert_eq!(params.get("k_hat0").unwrap(), 60.0);
-    assert_eq!(params.get("b_hat0").unwrap(), 3.0);
+    assert_eq!(params.get("k_hat0").unwrap(), Derived(60.0));
+    assert_eq!(params.get("b_hat0").unwrap(), Derived(3.0));
+    assert_eq!(params.get("k_hat_min").unwrap(), Derived(6.0));
     params.set("k_hat0", 10.0).unwrap();
     params.set("ke", 100.0).unwrap();
-    assert_eq!(params.get("k_hat0").unwrap(), 10.0);
+    assert_eq!(params.get("k_hat0").unwrap(), Explicit(10.0));
+    assert_eq!(params.get("k_hat_min").unwrap(), Derived(1.0));
     params.set("k_hat0_pct", 50.0).unwrap();
-    assert_eq!(params.get("k_hat0").unwrap(), 50.0);
-    assert_eq!(params.get("b_hat0").unwrap(), 2.0);
+    assert_eq!(params.get("k_hat0").unwrap(), Derived(50.0));
+    assert_eq!(params.get("b_hat0").unwrap(), Derived(2.0));
+    // The model follows the plant until set, and again after unset.
+    assert_eq!(params.get("m_model").unwrap(), Derived(1.0));
+    params.set("m", 2.0).unwrap();
+    assert_eq!(params.get("m_model").unwrap(), Derived(2.0));
+    params.set("m_model", 1.5).unwrap();
+    params.set("m", 3.0).unwrap();
+    assert_eq!(params.get("m_model").unwrap(), Explicit(1.5));
+    params.unset("m_model").unwrap();
+    assert_eq!(params.get("m_model").unwrap(), Derived(3.0));
+    assert!(params.unset("ke").is_err());
+    assert_eq!(params.get("k_hat_max").unwrap(), Derived(f64::INFINITY));
+}
+
+/// The projection interval must hold the initial estimate.
+#[test]
+fn a_floor_above_the_initial_estimate_is_refused() {
+    let mut params = Params::default();
+    params.set("k_hat_min", 40.0).unwrap(); // k̂_e(0) = 37.5
+    let message = params.validate().unwrap_err().to_string();
+    assert!(
+        message.starts_with("k_hat_min = 40") && message.contains("37.5"),
+        "{message}"
+    );
+    params.set("k_hat_min", 5.0).unwrap();
+    params.set("k_hat_max", 20.0).unwrap();
+    let message = params.validate().unwrap_err().to_string();
+    assert!(message.starts_with("k_hat_max = 20"), "{message}");
+    params.set("k_hat_max", 60.0).unwrap();
+    params.validate().unwrap();
+    let _ = schema::spec("k_hat_max").unwrap();
 }
 
 /// Regression (found by the property above): with a loose atol the dense
-/// output between two projected step ends dipped below zero, and the trace
-/// showed a negative k̂_e.
+/// output between two projected step ends dipped below the floor, and the
+/// trace showed an estimate outside the projection interval.
 #[test]
 fn regression_interpolated_k_hat_stays_projected() {
-    let params = Params {
-        m: 498.72075190261427,
-        b: 0.0,
-        k_e: 1.0,
-        b_e: 8162.582635619534,
-        n: 2.0,
-        x_e: -3.0626136256704086,
-        m_t: 30.222367297743844,
-        b_t: 0.012207985708318374,
-        k_t: 827.9835889430925,
-        k: 0.0724530247917514,
-        alpha: 9.042432715139208e-6,
-        beta: 1.0,
-        setpoint: forcetrack_core::Setpoint::Constant {
-            f_d: 0.9865135979432533,
-        },
-        x0: 0.0,
-        v0: -46.78186166482614,
-        k_hat0: None,
-        b_hat0: None,
-        initial_estimate_fraction: 0.08011343359798243,
-    };
+    let mut params = Params::default();
+    for (name, value) in [
+        ("m", 498.72075190261427),
+        ("b", 0.0),
+        ("ke", 1.0),
+        ("be", 8162.582635619534),
+        ("n", 2.0),
+        ("xe", -3.0626136256704086),
+        ("mt", 30.222367297743844),
+        ("bt", 0.012207985708318374),
+        ("kt", 827.9835889430925),
+        ("k", 0.0724530247917514),
+        ("alpha", 9.042432715139208e-6),
+        ("beta", 1.0),
+        ("fd", 0.9865135979432533),
+        ("x0", 0.0),
+        ("v0", -46.78186166482614),
+        ("k_hat0_pct", 8.011343359798243),
+        ("k_hat_min", 1e-6),
+        ("t_end", 0.2677999422996373),
+    ] {
+        params.set(name, value).unwrap();
+    }
     let config = SimConfig {
-        t_end: 0.2677999422996373,
         dt: 0.003347499278745466,
         tolerance: Tolerance::Custom {
             rtol: 7.364533341532073e-10,
             atol: 1.0,
         },
-        max_steps: 20000,
+        max_steps: Some(20000),
         ..SimConfig::default()
     };
     let trace = simulate(&params, &config).expect("runs").trace;
-    assert!(trace
-        .k_hat
-        .iter()
-        .all(|&k| k >= forcetrack_core::params::K_HAT_MIN));
+    assert!(trace.k_hat.iter().all(|&k| k >= 1e-6));
 }

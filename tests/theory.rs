@@ -1,6 +1,9 @@
 //! What the theory promises (MODEL.md), checked on simulations.
 
-use forcetrack_core::{ControllerKind, Params, Preset, Setpoint, SimConfig, TissueKind, Tolerance};
+use forcetrack_core::{
+    ClosedLoop, ControllerConfig, ControllerKind, Params, Preset, Setpoint, SimConfig, TissueKind,
+    Tolerance,
+};
 use forcetrack_tests::{max_abs, run, simpson, Table};
 
 fn accurate(dt: f64) -> SimConfig {
@@ -99,18 +102,27 @@ fn contact_force_is_never_negative() {
     // start deep in the tissue moving out at 8 m/s.
     params.x0 = 0.15;
     params.v0 = -8.0;
+    params.t_end = 1.0;
     for tissue in [TissueKind::HuntCrossley, TissueKind::KelvinVoigt] {
         let config = SimConfig {
             tissue,
-            t_end: 1.0,
             dt: 1e-4,
             ..SimConfig::default()
         };
         let trace = run(&params, &config).trace;
         assert!(trace.f_e.iter().all(|&f| f >= 0.0), "{tissue:?}");
-        // The clamp acted: at the start the raw law would pull.
-        assert!(params.k_e * (0.05_f64).powf(1.8) * (1.0 + params.b_e / params.k_e * -8.0) < 0.0);
-        assert_eq!(trace.f_e[0], 0.0);
+        // The clamp really acted in this run: rows in contact where the
+        // tissue's law alone, at the run's own state, would pull.
+        let plant = ClosedLoop::new(&params, ControllerKind::Adaptive, tissue).plant;
+        let clamped_rows = (0..trace.len())
+            .filter(|&i| {
+                let deformation = plant.tissue.deform(trace.x[i], trace.v[i]);
+                deformation.in_contact()
+                    && plant.tissue.unclamped_force(&deformation) < 0.0
+                    && trace.f_e[i] == 0.0
+            })
+            .count();
+        assert!(clamped_rows > 0, "{tissue:?}: the clamp never acted");
     }
 }
 
@@ -143,7 +155,6 @@ fn target_stiffness_k_t_has_no_effect() {
 
 #[test]
 fn target_stiffness_cancels_in_the_control_law_itself() {
-    use forcetrack_core::tissue::Deformation;
     use forcetrack_core::{AdaptiveImpedance, Estimates, Measurement};
     let mut params = Params::preset(Preset::TrialB);
     let measurement = Measurement {
@@ -151,23 +162,16 @@ fn target_stiffness_cancels_in_the_control_law_itself() {
         x: 0.19,
         v: 0.08,
     };
-    let deformation = Deformation::new(measurement.x, measurement.v, params.x_e, params.n);
     let estimates = Estimates {
         k_hat: 46.0,
         b_hat: 7.7,
     };
-    let reference = AdaptiveImpedance::new(&params, ControllerKind::Adaptive).control(
-        &measurement,
-        &deformation,
-        &estimates,
-    );
+    let controller =
+        |p: &Params| AdaptiveImpedance::new(&ControllerConfig::from_params(p, ControllerKind::Adaptive));
+    let reference = controller(&params).control(&measurement, &estimates);
     for k_t in [0.0, 3.0, 1e4] {
         params.k_t = k_t;
-        let out = AdaptiveImpedance::new(&params, ControllerKind::Adaptive).control(
-            &measurement,
-            &deformation,
-            &estimates,
-        );
+        let out = controller(&params).control(&measurement, &estimates);
         // Rounding of −K_t e + K_t e only: a few ulps of the terms involved.
         let ulps = 8.0 * f64::EPSILON * (1.0 + k_t * 0.1);
         assert!((out.f_in - reference.f_in).abs() <= ulps * reference.f_in.abs().max(1.0));
@@ -208,11 +212,12 @@ fn frozen_estimates_settle_where_the_algebra_says() {
             preset.name()
         );
         let config = SimConfig {
-            t_end: 20.0,
             dt: 0.01,
             controller: ControllerKind::Fixed,
             ..SimConfig::default()
         };
+        let mut params = params;
+        params.t_end = 20.0;
         let result = run(&params, &config);
         let trace = &result.trace;
         let last = trace.len() - 1;

@@ -69,6 +69,9 @@ pub struct ControlOutput {
     pub f_in: f64,
     /// `k̂̇_e`, N/(mⁿ·s), eq. (22) after projection.
     pub k_hat_rate: f64,
+    /// `k̂̇_e` of the law (22) before projection, N/(mⁿ·s): its sign tells
+    /// when an estimate held at a bound is released.
+    pub k_hat_law: f64,
     /// `b̂̇_e`, N·s/(mⁿ⁺¹·s), eq. (23).
     pub b_hat_rate: f64,
     /// Online reference position `x_r`, m, eq. (28).
@@ -332,7 +335,7 @@ impl AdaptiveImpedance {
         let error = measurement.x - x_r;
         let sigma = m_t * measurement.v + b_t * error;
 
-        let (k_hat_rate, b_hat_rate) = match self.adaptation {
+        let (k_hat_rate, k_hat_law, b_hat_rate) = match self.adaptation {
             Some(_) => {
                 let (k_gain, b_gain) = self.adaptation_rates;
                 let raw = -k_gain * sigma * depth_pow_n;
@@ -340,9 +343,9 @@ impl AdaptiveImpedance {
                     || (estimates.k_hat >= self.k_max && raw > 0.0);
                 let k_rate = if pushes_out { 0.0 } else { raw };
                 let b_rate = -b_gain * sigma * depth_pow_n * deformation.rate;
-                (k_rate, b_rate)
+                (k_rate, raw, b_rate)
             }
-            None => (0.0, 0.0),
+            None => (0.0, 0.0, 0.0),
         };
 
         // (F_d/k̂)^(1/n − 1) = (F_d/k̂)^(1/n) / (F_d/k̂): saves a powf.
@@ -358,6 +361,7 @@ impl AdaptiveImpedance {
         ControlOutput {
             f_in,
             k_hat_rate,
+            k_hat_law,
             b_hat_rate,
             x_r,
             sigma,

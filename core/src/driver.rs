@@ -13,7 +13,8 @@ use std::ops::ControlFlow;
 
 use crate::controller::ControllerKind;
 use crate::error::{number, rounded, Error, ParamError, SimError};
-use crate::events::{first_crossing, Boundary, Event, EventKind, TimeEvents};
+use crate::controller::{Estimates, Measurement};
+use crate::events::{Event, EventKind, StateEvents, TimeEvents};
 use crate::integrator::{Dopri5, SolverOptions, SolverStats, StepOutcome};
 use crate::metrics::{Metrics, MetricsRecorder};
 use crate::observer::{Observer, Point, StepView};
@@ -174,6 +175,7 @@ pub fn simulate_into(
     config: &SimConfig,
     result: &mut SimResult,
 ) -> Result<(), Error> {
+    params.validate()?;
     let grid = config.grid(params.t_end, MAX_ROWS)?;
     result.trace.clear_and_reserve(grid.rows as usize);
     let mut rows = GridSampler::new(grid, &mut result.trace);
@@ -222,20 +224,27 @@ pub fn run(
     .to_array();
 
     let mut solver = Dopri5::new(&system, 0.0, y0, t_end, options);
+    // The law's k̂̇_e before projection, for the release from a bound.
+    let law = |t: f64, y: &[f64; 4]| {
+        system
+            .controller
+            .control(
+                &Measurement { t, x: y[0], v: y[1] },
+                &Estimates {
+                    k_hat: y[2],
+                    b_hat: y[3],
+                },
+            )
+            .k_hat_law
+    };
     let (tissue_boundary, model_boundary) = system.boundaries();
-    let mut boundaries = [
-        Boundary {
-            at: tissue_boundary,
-            beyond: y0[0] > tissue_boundary,
-            is_tissue: true,
-        },
-        Boundary {
-            at: model_boundary.unwrap_or(tissue_boundary),
-            beyond: y0[0] > model_boundary.unwrap_or(tissue_boundary),
-            is_tissue: false,
-        },
-    ];
-    let boundaries = &mut boundaries[..if model_boundary.is_some() { 2 } else { 1 }];
+    let mut state_events = StateEvents::new(
+        &y0,
+        tissue_boundary,
+        model_boundary,
+        system.controller.k_hat_bounds(),
+        solver.aux().control.k_hat_law,
+    );
     let mut time_events = TimeEvents::new(params.setpoint.breakpoints(), t_end);
 
     let mut start = current_point(&solver);
@@ -250,10 +259,11 @@ pub fn run(
             Some(dense) => dense,
             None => unreachable!("an accepted step always leaves its dense output"),
         };
-        let event = match first_crossing(&dense, start.t, solver.t(), solver.y(), boundaries) {
+        let event = match state_events.first_crossing(&dense, start.t, solver.t(), solver.y(), law)
+        {
             Some(event) => {
                 let mut y = dense.at(event.t);
-                y[2] = system.controller.project(y[2]);
+                y[2] = state_events.k_hat_after(event.kind, system.controller.project(y[2]));
                 solver.restart(&system, event.t, y);
                 Some(event)
             }

@@ -15,8 +15,28 @@ pub enum EventKind {
     /// `x` crossed the boundary the controller assumes (when it differs
     /// from the tissue's): a kink of the control law.
     ModelBoundary,
+    /// `k̂_e` fell to the floor of its projection interval: from here it is
+    /// held there while the law (22) pushes it down.
+    FloorReached,
+    /// The law turned to push `k̂_e` up from the floor: it is free again.
+    FloorReleased,
+    /// `k̂_e` rose to the ceiling of its projection interval.
+    CeilingReached,
+    /// The law turned to push `k̂_e` down from the ceiling.
+    CeilingReleased,
     /// A time given in advance (a set-point breakpoint).
     Time,
+}
+
+/// Where `k̂_e` is with respect to its projection interval `[k_min, k_max]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Projection {
+    /// Inside: the law (22) acts.
+    Free,
+    /// Held at `k_min` while the law pushes it down.
+    AtFloor,
+    /// Held at `k_max` while the law pushes it up.
+    AtCeiling,
 }
 
 /// One located event.
@@ -51,42 +71,168 @@ impl Boundary {
     }
 }
 
-/// The first crossing of any of `boundaries` inside the step `[t0, t1]`,
-/// also one that goes in and out again within it (the interpolant is
-/// sampled at quarter steps), located to ~1e-13 s; the crossed boundary's
-/// side is flipped. `None` if no boundary is crossed.
-pub fn first_crossing(
-    dense: &DenseStep<4>,
-    t0: f64,
-    t1: f64,
-    end: &[f64; 4],
-    boundaries: &mut [Boundary],
-) -> Option<Event> {
-    let mut t_prev = t0;
-    for quarter in 1..=4 {
-        let (t, x) = if quarter == 4 {
-            (t1, end[0])
-        } else {
-            let t = t0 + (t1 - t0) * quarter as f64 / 4.0;
-            (t, dense.at(t)[0])
+/// The state events of a run: the boundaries in `x`, and the projection of
+/// `k̂_e` (reaching a bound, and being released from it, are events: the
+/// right-hand side has a kink at each, and locating them keeps the
+/// integrator's order, so the run does not depend on the tolerance there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateEvents {
+    boundaries: [Boundary; 2],
+    boundary_count: usize,
+    /// Projection interval of `k̂_e`, N/mⁿ.
+    k_bounds: (f64, f64),
+    /// Where `k̂_e` is now.
+    pub projection: Projection,
+}
+
+impl StateEvents {
+    /// The events of a run starting from `y0`, with the tissue's boundary,
+    /// the controller's (when it assumes another) and the projection
+    /// interval `k_bounds` of `k̂_e`. `law0` is the law's `k̂̇_e` at the start.
+    pub fn new(
+        y0: &[f64; 4],
+        tissue_boundary: f64,
+        model_boundary: Option<f64>,
+        k_bounds: (f64, f64),
+        law0: f64,
+    ) -> Self {
+        let boundary = |at: f64, is_tissue| Boundary {
+            at,
+            beyond: y0[0] > at,
+            is_tissue,
         };
-        let mut first: Option<(usize, f64)> = None;
-        for (i, boundary) in boundaries.iter().enumerate() {
-            if (x > boundary.at) != boundary.beyond {
-                let t_event = locate_root(|s| dense.at(s)[0] - boundary.at, t_prev, t);
+        let projection = if y0[2] <= k_bounds.0 && law0 <= 0.0 {
+            Projection::AtFloor
+        } else if y0[2] >= k_bounds.1 && law0 >= 0.0 {
+            Projection::AtCeiling
+        } else {
+            Projection::Free
+        };
+        StateEvents {
+            boundaries: [
+                boundary(tissue_boundary, true),
+                boundary(model_boundary.unwrap_or(tissue_boundary), false),
+            ],
+            boundary_count: if model_boundary.is_some() { 2 } else { 1 },
+            k_bounds,
+            projection,
+        }
+    }
+
+    /// Has any event function changed side at `(t, y)`? Returns the first
+    /// index that did.
+    fn flipped(&self, t: f64, y: &[f64; 4], law: &impl Fn(f64, &[f64; 4]) -> f64) -> Option<usize> {
+        for (i, boundary) in self.boundaries[..self.boundary_count].iter().enumerate() {
+            if (y[0] > boundary.at) != boundary.beyond {
+                return Some(i);
+            }
+        }
+        let projection_flipped = match self.projection {
+            Projection::Free => y[2] < self.k_bounds.0 || y[2] > self.k_bounds.1,
+            Projection::AtFloor => law(t, y) > 0.0,
+            Projection::AtCeiling => law(t, y) < 0.0,
+        };
+        projection_flipped.then_some(2)
+    }
+
+    /// The signed event function `i` at `(t, y)`, positive on the side the
+    /// run is on now.
+    fn event_function(&self, i: usize, t: f64, y: &[f64; 4], law: &impl Fn(f64, &[f64; 4]) -> f64) -> f64 {
+        if i < 2 {
+            let boundary = &self.boundaries[i];
+            let gap = y[0] - boundary.at;
+            return if boundary.beyond { gap } else { -gap };
+        }
+        match self.projection {
+            Projection::Free => {
+                // Distance to the nearer bound, positive inside.
+                (y[2] - self.k_bounds.0).min(self.k_bounds.1 - y[2])
+            }
+            Projection::AtFloor => -law(t, y),
+            Projection::AtCeiling => law(t, y),
+        }
+    }
+
+    /// Records that event `i` happened (in state `y`) and names it.
+    fn cross(&mut self, i: usize, y: &[f64; 4]) -> EventKind {
+        if i < 2 {
+            let kind = self.boundaries[i].kind();
+            self.boundaries[i].beyond = !self.boundaries[i].beyond;
+            return kind;
+        }
+        let (kind, projection) = match self.projection {
+            Projection::Free if y[2] <= self.k_bounds.0 => {
+                (EventKind::FloorReached, Projection::AtFloor)
+            }
+            Projection::Free => (EventKind::CeilingReached, Projection::AtCeiling),
+            Projection::AtFloor => (EventKind::FloorReleased, Projection::Free),
+            Projection::AtCeiling => (EventKind::CeilingReleased, Projection::Free),
+        };
+        self.projection = projection;
+        kind
+    }
+
+    /// The value `k̂_e` takes right after an event of this kind: exactly the
+    /// bound when it was reached or released.
+    pub fn k_hat_after(&self, kind: EventKind, k_hat: f64) -> f64 {
+        match kind {
+            EventKind::FloorReached | EventKind::FloorReleased => self.k_bounds.0,
+            EventKind::CeilingReached | EventKind::CeilingReleased => self.k_bounds.1,
+            _ => k_hat,
+        }
+    }
+
+    /// The first event inside the step `[t0, t1]` whose interpolant is
+    /// `dense` and whose end state is `end`, also one that goes in and out
+    /// again within it (the interpolant is sampled at quarter steps), located
+    /// to ~1e-13 s; the event's side is flipped. `law(t, y)` is the law's
+    /// `k̂̇_e` (22) before projection. `None` if nothing happened.
+    pub fn first_crossing(
+        &mut self,
+        dense: &DenseStep<4>,
+        t0: f64,
+        t1: f64,
+        end: &[f64; 4],
+        law: impl Fn(f64, &[f64; 4]) -> f64,
+    ) -> Option<Event> {
+        let mut t_prev = t0;
+        for quarter in 1..=4 {
+            let (t, y) = if quarter == 4 {
+                (t1, *end)
+            } else {
+                let t = t0 + (t1 - t0) * quarter as f64 / 4.0;
+                (t, dense.at(t))
+            };
+            if self.flipped(t, &y, &law).is_none() {
+                t_prev = t;
+                continue;
+            }
+            // Locate every function that flipped in [t_prev, t]; the earliest wins.
+            let mut first: Option<(usize, f64)> = None;
+            for i in 0..3 {
+                if i < 2 && i >= self.boundary_count {
+                    continue;
+                }
+                if self.event_function(i, t, &y, &law) >= 0.0 {
+                    continue;
+                }
+                let t_event = locate_root(
+                    |s| self.event_function(i, s, &dense.at(s), &law),
+                    t_prev,
+                    t,
+                );
                 if first.is_none_or(|(_, best)| t_event < best) {
                     first = Some((i, t_event));
                 }
             }
+            if let Some((i, t_event)) = first {
+                let kind = self.cross(i, &dense.at(t_event));
+                return Some(Event { t: t_event, kind });
+            }
+            t_prev = t;
         }
-        if let Some((i, t_event)) = first {
-            let kind = boundaries[i].kind();
-            boundaries[i].beyond = !boundaries[i].beyond;
-            return Some(Event { t: t_event, kind });
-        }
-        t_prev = t;
+        None
     }
-    None
 }
 
 /// Root of `g` in `[a, b]`, where `g(a)` and `g(b)` differ in sign, by the
