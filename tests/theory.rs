@@ -166,8 +166,9 @@ fn target_stiffness_cancels_in_the_control_law_itself() {
         k_hat: 46.0,
         b_hat: 7.7,
     };
-    let controller =
-        |p: &Params| AdaptiveImpedance::new(&ControllerConfig::from_params(p, ControllerKind::Adaptive));
+    let controller = |p: &Params| {
+        AdaptiveImpedance::new(&ControllerConfig::from_params(p, ControllerKind::Adaptive))
+    };
     let reference = controller(&params).control(&measurement, &estimates);
     for k_t in [0.0, 3.0, 1e4] {
         params.k_t = k_t;

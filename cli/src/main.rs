@@ -197,8 +197,12 @@ impl RunArgs {
             max_steps: None,
         };
         // The run validates both; its parameter errors become exit code 2.
-        params.validate().map_err(|e| Failure::Input(e.to_string()))?;
-        config.validate().map_err(|e| Failure::Input(e.to_string()))?;
+        params
+            .validate()
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        config
+            .validate()
+            .map_err(|e| Failure::Input(e.to_string()))?;
         Ok((params, config))
     }
 }
@@ -345,7 +349,11 @@ fn main() -> ExitCode {
                 .collect::<Vec<_>>()
                 .join(" ");
             let line = line.strip_prefix("error: ").unwrap_or(&line).to_string();
-            report(if line.is_empty() { "bad arguments" } else { &line });
+            report(if line.is_empty() {
+                "bad arguments"
+            } else {
+                &line
+            });
             return ExitCode::from(2);
         }
     };

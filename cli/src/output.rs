@@ -56,8 +56,12 @@ impl Output {
         temporary_name.push(name);
         temporary_name.push(format!(".{}.tmp", std::process::id()));
         let temporary = target.with_file_name(temporary_name);
-        let file = File::create(&temporary)
-            .map_err(|e| format!("--output {}: cannot create a file there: {e}", target.display()))?;
+        let file = File::create(&temporary).map_err(|e| {
+            format!(
+                "--output {}: cannot create a file there: {e}",
+                target.display()
+            )
+        })?;
         Ok(Output::File {
             writer: BufWriter::with_capacity(1 << 16, file),
             temporary,
@@ -77,9 +81,9 @@ impl Output {
     pub fn commit(self) -> Result<(), OutputError> {
         let name = self.name();
         match self {
-            Output::Stdout(mut writer) => writer
-                .flush()
-                .map_err(|e| OutputError::from_io(&e, &name)),
+            Output::Stdout(mut writer) => {
+                writer.flush().map_err(|e| OutputError::from_io(&e, &name))
+            }
             Output::File {
                 writer,
                 temporary,

@@ -66,9 +66,10 @@ fn simulate_options_change_what_is_simulated() {
         k_hat.iter().all(|&k| k == 30.0),
         "frozen at 75 % of trial A's 40"
     );
-    // x*_r uses the set F_d = 0.3 and k_e = 40.
+    // x*_r is where Kelvin–Voigt tissue rests with F_e = F_d = 0.3 N:
+    // x_e + F_d/k_e (not the Hunt–Crossley (F_d/k_e)^(1/n)).
     let x_r_star = table.column("x_r_star")[0];
-    assert!((x_r_star - (0.1 + (0.3f64 / 40.0).powf(1.0 / 1.8))).abs() < 1e-12);
+    assert!((x_r_star - (0.1 + 0.3 / 40.0)).abs() < 1e-12, "{x_r_star}");
 }
 
 #[test]
@@ -133,8 +134,39 @@ fn bad_input_exits_2_with_one_line_naming_it() {
         (&["simulate", "--rtol", "0"], "rtol = 0 is out of range"),
         (&["metrics", "--atol=-1e-6"], "atol = -1e-6 is out of range"),
         (&["simulate", "--dt", "fast"], "fast"),
-        (&["simulate", "--preset", "trial-c"], "trial-c"),
-        (&["bench", "--runs", "0"], "--runs 0"),
+        (
+            &["simulate", "--preset", "trial-c"],
+            "[possible values: trial-a, trial-b]",
+        ),
+        (
+            &["simulate", "--tissue", "jelly"],
+            "[possible values: hunt-crossley, kelvin-voigt]",
+        ),
+        (
+            &["bench", "--runs", "0"],
+            "--runs 0 is out of range: allowed 1 to 1000000",
+        ),
+        (
+            &["bench", "--runs", "1000001"],
+            "--runs 1000001 is out of range: allowed 1 to 1000000",
+        ),
+        (
+            &["bench", "--runs", "18446744073709551615"],
+            "allowed 1 to 1000000",
+        ),
+        (&["bench", "--runs", "18446744073709551616"], "--runs"),
+        (
+            &["simulate", "--t-end", "10000", "--dt", "1e-7"],
+            "rows: allowed at most 100000000",
+        ),
+        (
+            &["simulate", "--set", "k_hat_min=40"],
+            "k_hat_min = 40 N/mⁿ is out of range: allowed 1e-6 to 37.5 N/mⁿ",
+        ),
+        (
+            &["simulate", "--set", "t_end=0"],
+            "t_end = 0 s is out of range",
+        ),
     ];
     for (args, expected) in cases {
         let output = forcetrack(args);
@@ -155,12 +187,189 @@ fn bad_input_exits_2_with_one_line_naming_it() {
 }
 
 #[test]
-fn failed_run_exits_1_with_its_reason_and_no_partial_csv() {
+fn failed_run_exits_1_with_its_reason_and_leaves_no_file() {
     // An adaptation gain of 1/α = 1e12 rings faster than any step can follow.
-    let output = forcetrack(&["simulate", "--set", "alpha=1e-12"]);
+    let dir = std::env::temp_dir().join(format!("forcetrack-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("run.csv");
+    let output = forcetrack(&[
+        "simulate",
+        "--set",
+        "alpha=1e-12",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
     let message = stderr(&output);
     assert_eq!(output.status.code(), Some(1), "{message}");
     assert!(message.contains("t = "), "{message}");
+    // The cause, and only the remedy that addresses it.
+    assert!(message.contains("raise α (now 1e-12"), "{message}");
+    assert!(!message.contains("lower K"), "{message}");
     assert_eq!(message.lines().count(), 1);
-    assert!(output.stdout.is_empty(), "no partial CSV");
+    assert!(!path.exists(), "a failed run left {path:?}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "temporary left"
+    );
+    // On stdout the rows streamed so far stay, and the exit code says it failed.
+    let output = forcetrack(&["simulate", "--set", "alpha=1e-12"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(stdout(&output).starts_with("t,x,v,"));
+    // A good run writes the file whole, equal to stdout's output.
+    let output = forcetrack(&[
+        "simulate",
+        "--dt",
+        "0.01",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(output.stdout.is_empty());
+    let streamed = forcetrack(&["simulate", "--dt", "0.01"]);
+    assert_eq!(std::fs::read(&path).unwrap(), streamed.stdout);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_unwritable_output_path_is_bad_input() {
+    let output = forcetrack(&["simulate", "--output", "/nonexistent-dir/run.csv"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(stderr(&output).contains("/nonexistent-dir/run.csv"));
+}
+
+/// The issue's acceptance runs: K = 1 over 20 s and k_e = 2 complete, with
+/// the floor of k̂_e keeping x_r defined (before it, both failed with "step
+/// size too small" as k̂_e fell to ~0).
+#[test]
+fn low_gain_and_soft_tissue_runs_complete() {
+    let metric = |text: &str, name: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{name}=")))
+            .unwrap_or_else(|| panic!("no {name} in {text}"));
+        line[name.len() + 1..].parse().unwrap()
+    };
+    let output = forcetrack(&["metrics", "--set", "k=1", "--t-end", "20"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let error = metric(&stdout(&output), "final_force_error");
+    assert!(error.abs() < 0.01, "|F_e − F_d| = {error} at 20 s");
+    for args in [["--set", "ke=2"], ["--set", "ke=1"]] {
+        let mut all = vec!["metrics"];
+        all.extend(args);
+        let output = forcetrack(&all);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+    }
+}
+
+/// Every horizon the schema allows is reachable for both presets: the step
+/// budget grows with the horizon.
+#[test]
+fn the_longest_allowed_horizon_is_reachable() {
+    for preset in ["trial-a", "trial-b"] {
+        let output = forcetrack(&["metrics", "--preset", preset, "--t-end", "10000"]);
+        assert!(output.status.success(), "{preset}: {}", stderr(&output));
+    }
+}
+
+/// Metrics come from the integrator's steps, not the output grid: `--dt`
+/// changes nothing, and a two-row grid still has a settling time.
+#[test]
+fn metrics_do_not_depend_on_the_output_grid() {
+    let fine = forcetrack(&["metrics"]);
+    let coarse = forcetrack(&["metrics", "--dt", "5"]);
+    assert!(fine.status.success() && coarse.status.success());
+    assert_eq!(stdout(&fine), stdout(&coarse));
+    assert!(!stdout(&coarse).contains("settling_time=none"));
+}
+
+#[test]
+fn params_lists_every_schema_parameter_with_unit_range_default_and_meaning() {
+    let output = forcetrack(&["params"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    for spec in forcetrack_core::schema::PARAMS {
+        let line = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(spec.name))
+            .unwrap_or_else(|| panic!("{} missing", spec.name));
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        let unit = if spec.unit.is_empty() { "-" } else { spec.unit };
+        assert_eq!(fields[1], unit, "{line}");
+        assert_eq!(fields[2].parse::<f64>().unwrap(), spec.min, "{line}");
+        assert_eq!(fields[3].parse::<f64>().unwrap(), spec.max, "{line}");
+        assert!(line.ends_with(spec.meaning), "{line}");
+    }
+    // --help lists the names too (from the same table).
+    let help = stdout(&forcetrack(&["simulate", "--help"]));
+    assert!(
+        help.contains("k_hat0_pct") && help.contains("xe_model"),
+        "{help}"
+    );
+}
+
+/// A reader that goes away (`forcetrack simulate | head -2`) ends the
+/// command quietly, at once: rows are streamed, not held until the end.
+#[test]
+fn a_closed_stdout_ends_quietly_for_every_command() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    // 10⁷ rows: held in memory first, this would take seconds and a GB.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+        .args(["simulate", "--t-end", "100", "--dt", "1e-5"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut reader = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    reader.read_line(&mut line).unwrap();
+    assert!(line.starts_with("t,x,v"));
+    drop(reader);
+    let output = child.wait_with_output().unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+    // Every command, with its stdout closed before it writes.
+    for args in [
+        &["simulate", "--dt", "0.01"][..],
+        &["metrics"],
+        &["params"],
+        &["bench", "--runs", "2", "--dt", "5"],
+        &["--help"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let output = child.wait_with_output().unwrap();
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        assert!(!stderr(&output).contains("panicked"), "{args:?}");
+    }
+}
+
+/// A full disk is an error of one line and exit 1, never a panic.
+#[test]
+fn a_full_stdout_is_an_error_of_one_line() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        panic!("/dev/full is needed for this test (Linux)");
+    };
+    for args in [
+        &["simulate", "--dt", "0.01"][..],
+        &["metrics"],
+        &["params"],
+        &["bench", "--runs", "2", "--dt", "5"],
+    ] {
+        let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+            .args(args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{args:?}: {message}");
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        assert!(message.contains("No space left"), "{args:?}: {message}");
+    }
 }

@@ -12,8 +12,8 @@
 use std::ops::ControlFlow;
 
 use crate::controller::ControllerKind;
-use crate::error::{number, rounded, Error, ParamError, SimError};
 use crate::controller::{Estimates, Measurement};
+use crate::error::{number, rounded, Error, ParamError, SimError};
 use crate::events::{Event, EventKind, StateEvents, TimeEvents};
 use crate::integrator::{Dopri5, SolverOptions, SolverStats, StepOutcome};
 use crate::metrics::{Metrics, MetricsRecorder};
@@ -229,7 +229,11 @@ pub fn run(
         system
             .controller
             .control(
-                &Measurement { t, x: y[0], v: y[1] },
+                &Measurement {
+                    t,
+                    x: y[0],
+                    v: y[1],
+                },
                 &Estimates {
                     k_hat: y[2],
                     b_hat: y[3],
@@ -360,19 +364,33 @@ fn diagnose(
             rounded(k_max)
         );
     }
-    let limit = |name: &str| {
-        let spec = schema::spec(name).ok();
-        spec.map_or((f64::NEG_INFINITY, f64::INFINITY), |s| (s.min, s.max))
+    // Only remedies that address the cause, and only for a value outside
+    // what a person normally explores (the schema's slider range): K = 1
+    // failing says nothing about K.
+    let slider = |name: &str| {
+        schema::spec(name)
+            .ok()
+            .and_then(|spec| spec.slider)
+            .map_or((f64::NEG_INFINITY, f64::INFINITY), |s| (s.min, s.max))
     };
     let mut remedies = Vec::new();
     if at_floor && k_min < params.k_hat_initial() {
         remedies.push("raise k_hat_min towards a known lower bound of k_e".to_string());
     }
-    if params.alpha < limit("alpha").1 {
-        remedies.push("raise α (slower stiffness adaptation)".to_string());
+    if params.alpha < slider("alpha").0 {
+        remedies.push(format!(
+            "raise α (now {} s²·m²ⁿ: a very fast stiffness adaptation)",
+            rounded(params.alpha)
+        ));
     }
-    if params.k > limit("k").0 {
-        remedies.push("lower K".to_string());
+    if params.beta < slider("beta").0 {
+        remedies.push(format!(
+            "raise β (now {} m²ⁿ⁺²: a very fast damping adaptation)",
+            rounded(params.beta)
+        ));
+    }
+    if params.k > slider("k").1 {
+        remedies.push(format!("lower K (now {} 1/s)", rounded(params.k)));
     }
     if let SimError::StepBudget { .. } = error {
         if rtol < 1e-3 {

@@ -137,7 +137,13 @@ impl StateEvents {
 
     /// The signed event function `i` at `(t, y)`, positive on the side the
     /// run is on now.
-    fn event_function(&self, i: usize, t: f64, y: &[f64; 4], law: &impl Fn(f64, &[f64; 4]) -> f64) -> f64 {
+    fn event_function(
+        &self,
+        i: usize,
+        t: f64,
+        y: &[f64; 4],
+        law: &impl Fn(f64, &[f64; 4]) -> f64,
+    ) -> f64 {
         if i < 2 {
             let boundary = &self.boundaries[i];
             let gap = y[0] - boundary.at;
@@ -216,11 +222,8 @@ impl StateEvents {
                 if self.event_function(i, t, &y, &law) >= 0.0 {
                     continue;
                 }
-                let t_event = locate_root(
-                    |s| self.event_function(i, s, &dense.at(s), &law),
-                    t_prev,
-                    t,
-                );
+                let t_event =
+                    locate_root(|s| self.event_function(i, s, &dense.at(s), &law), t_prev, t);
                 if first.is_none_or(|(_, best)| t_event < best) {
                     first = Some((i, t_event));
                 }

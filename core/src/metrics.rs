@@ -30,14 +30,22 @@ const SUBSTEPS: usize = 8;
 
 /// Name, unit and meaning of each metric, in the order of [`Metrics::entries`].
 pub const METRICS: [(&str, &str, &str); 8] = [
-    ("contact_time", "s", "first time x reaches the tissue boundary x_e"),
+    (
+        "contact_time",
+        "s",
+        "first time x reaches the tissue boundary x_e",
+    ),
     (
         "settling_time",
         "s",
         "time after which F_e stays within 2 % of F_d",
     ),
     ("peak_force", "N", "largest contact force F_e"),
-    ("overshoot_pct", "%", "largest (F_e − F_d)/F_d, 0 if F_e never exceeds F_d"),
+    (
+        "overshoot_pct",
+        "%",
+        "largest (F_e − F_d)/F_d, 0 if F_e never exceeds F_d",
+    ),
     ("final_force_error", "N", "F_e − F_d at the end of the run"),
     (
         "final_k_hat_error",
@@ -242,23 +250,21 @@ impl Observer for MetricsRecorder {
         }
 
         // Peak force: refine on the interpolant where the cubic peaks inside.
-        let (peak_k, peak_sampled) = forces[1..SUBSTEPS]
-            .iter()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |best, (i, &f)| {
-                if f > best.1 {
-                    (i + 1, f)
-                } else {
-                    best
-                }
-            });
+        let (peak_k, peak_sampled) =
+            forces[1..SUBSTEPS]
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |best, (i, &f)| {
+                    if f > best.1 {
+                        (i + 1, f)
+                    } else {
+                        best
+                    }
+                });
         if peak_sampled > a.f_e.max(b.f_e) && peak_sampled > self.metrics.peak_force * (1.0 - 1e-9)
         {
-            let (t_peak, f_peak) = maximise(
-                |t| step.force_at(t),
-                times[peak_k - 1],
-                times[peak_k + 1],
-            );
+            let (t_peak, f_peak) =
+                maximise(|t| step.force_at(t), times[peak_k - 1], times[peak_k + 1]);
             self.note_force(f_peak, setpoint.value(t_peak));
         }
 
@@ -267,7 +273,8 @@ impl Observer for MetricsRecorder {
         if excess(SUBSTEPS) > 0.0 {
             self.settled_since = None;
         } else if let Some(last_out) = (0..SUBSTEPS).rev().find(|&k| excess(k) > 0.0) {
-            let real = |t: f64| band_excess(step.force_at(t) - setpoint.value(t), setpoint.value(t));
+            let real =
+                |t: f64| band_excess(step.force_at(t) - setpoint.value(t), setpoint.value(t));
             let (lo, hi) = (times[last_out], times[last_out + 1]);
             let entry = match (real(lo) > 0.0, real(hi) > 0.0) {
                 (true, false) => locate_root(real, lo, hi),
@@ -330,13 +337,14 @@ fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
             fd = f(d);
         }
     }
-    [(lo, f_lo), (hi, f_hi), (c, fc), (d, fd)]
-        .into_iter()
-        .fold((lo, f64::NEG_INFINITY), |best, (t, v)| {
+    [(lo, f_lo), (hi, f_hi), (c, fc), (d, fd)].into_iter().fold(
+        (lo, f64::NEG_INFINITY),
+        |best, (t, v)| {
             if v > best.1 {
                 (t, v)
             } else {
                 best
             }
-        })
+        },
+    )
 }

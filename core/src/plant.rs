@@ -240,9 +240,7 @@ impl ClosedLoop {
     /// The stiffness `k̂_e` can converge to at set-point `f_d`, N/mⁿ: `k_e`
     /// for the paper's exactly modelled tissue, else the identifiable value.
     pub fn identifiable_stiffness(&self, f_d: f64) -> Option<f64> {
-        let (_, identifiable) = self
-            .constant_targets
-            .unwrap_or_else(|| self.targets(f_d));
+        let (_, identifiable) = self.constant_targets.unwrap_or_else(|| self.targets(f_d));
         identifiable.map(|(k, _)| k)
     }
 
@@ -257,7 +255,10 @@ impl ClosedLoop {
     pub fn boundaries(&self) -> (f64, Option<f64>) {
         let tissue = self.plant.tissue.x_e;
         let model = self.controller.x_e();
-        (tissue, (model.to_bits() != tissue.to_bits()).then_some(model))
+        (
+            tissue,
+            (model.to_bits() != tissue.to_bits()).then_some(model),
+        )
     }
 }
 

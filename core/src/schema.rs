@@ -387,7 +387,8 @@ pub const PARAMS: &[ParamSpec] = &[
         name: "k_hat0_pct",
         symbol: "k̂_e(0)/k_e",
         unit: "%",
-        meaning: "initial estimates in % of the truth, when k_hat0/b_hat0 are not set (75 in the paper)",
+        meaning:
+            "initial estimates in % of the truth, when k_hat0/b_hat0 are not set (75 in the paper)",
         min: 1.0,
         max: 500.0,
         slider: slider(10.0, 200.0, 5.0),
