@@ -1,0 +1,285 @@
+//! The engine's parts against what they promise: streaming metrics against
+//! a fine trace, events in and out of contact and at the estimate's bounds,
+//! the controller's model apart from the plant, Kelvin–Voigt's meanings.
+
+use std::ops::ControlFlow;
+
+use forcetrack_core::events::TimeEvents;
+use forcetrack_core::{
+    run, run_metrics, ClosedLoop, ControllerKind, Event, EventKind, Observer, Params, Point,
+    Preset, SimConfig, StepView, TissueKind,
+};
+use forcetrack_tests::{max_abs, run as simulate_ok};
+
+/// Collects the events of a run.
+#[derive(Default)]
+struct Events(Vec<Event>);
+
+impl Observer for Events {
+    fn start(&mut self, _: &ClosedLoop, _: &Point) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    fn step(&mut self, _: &StepView) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    fn event(&mut self, event: &Event) -> ControlFlow<()> {
+        self.0.push(*event);
+        ControlFlow::Continue(())
+    }
+}
+
+fn events_of(params: &Params, config: &SimConfig) -> Vec<Event> {
+    let mut events = Events::default();
+    run(params, config, &mut [&mut events]).expect("runs");
+    events.0
+}
+
+fn fine(dt: f64) -> SimConfig {
+    SimConfig {
+        dt,
+        ..SimConfig::default()
+    }
+}
+
+/// The streaming metrics (at step resolution, no trace) against the same
+/// quantities read off a 10 µs trace, for both trials and the frozen
+/// baseline.
+#[test]
+fn streaming_metrics_agree_with_a_fine_trace() {
+    let dt = 1e-5;
+    for (preset, controller) in [
+        (Preset::TrialA, ControllerKind::Adaptive),
+        (Preset::TrialB, ControllerKind::Adaptive),
+        (Preset::TrialB, ControllerKind::Fixed),
+    ] {
+        let params = Params::preset(preset);
+        let config = SimConfig {
+            controller,
+            ..fine(dt)
+        };
+        let result = simulate_ok(&params, &config);
+        let trace = &result.trace;
+        let (metrics, _) = run_metrics(&params, &SimConfig { dt: 5.0, ..config }).unwrap();
+        let name = format!("{} {controller:?}", preset.name());
+        // The same observer ran with and without a trace: identical.
+        assert_eq!(metrics, result.metrics, "{name}");
+
+        let peak = trace.f_e.iter().copied().fold(0.0, f64::max);
+        // Located on the interpolant: at least the grid's maximum, and the
+        // grid (10 µs) misses the true peak by less than 1e-6 N here.
+        assert!(
+            metrics.peak_force >= peak - 1e-12,
+            "{name}: {} < {peak}",
+            metrics.peak_force
+        );
+        assert!(
+            metrics.peak_force - peak < 1e-6,
+            "{name}: {} vs {peak}",
+            metrics.peak_force
+        );
+
+        let errors: Vec<f64> = (0..trace.len())
+            .map(|i| (trace.f_e[i] - trace.f_d[i]).abs())
+            .collect();
+        let iae = forcetrack_tests::simpson(&errors, dt);
+        assert!(
+            (metrics.iae - iae).abs() < 1e-5 * iae,
+            "{name}: IAE {} vs {iae}",
+            metrics.iae
+        );
+
+        let peak_f_in = max_abs(&trace.f_in);
+        assert!(
+            (metrics.peak_abs_f_in - peak_f_in).abs() < 1e-3 * peak_f_in,
+            "{name}: peak |F_in| {} vs {peak_f_in}",
+            metrics.peak_abs_f_in
+        );
+
+        // Settling: the last time outside the ±2 % band on the fine grid.
+        let outside = |i: usize| (trace.f_e[i] - trace.f_d[i]).abs() > 0.02 * trace.f_d[i].abs();
+        match (0..trace.len()).rev().find(|&i| outside(i)) {
+            Some(last) if last + 1 < trace.len() => {
+                let grid_settling = trace.t[last + 1];
+                let located = metrics.settling_time.expect("settles");
+                assert!(
+                    located <= grid_settling && grid_settling - located <= dt * 1.0001,
+                    "{name}: located {located} vs grid {grid_settling}"
+                );
+            }
+            _ => assert!(metrics.settling_time.is_none(), "{name}"),
+        }
+        if controller == ControllerKind::Fixed {
+            assert!(metrics.settling_time.is_none(), "{name}: misses F_d");
+        }
+    }
+}
+
+/// A robot that starts inside the tissue moving out leaves contact and comes
+/// back: both are located events, and the trace agrees on which side of
+/// `x_e` each output row lies.
+#[test]
+fn contact_loss_and_onset_are_events() {
+    let mut params = Params::preset(Preset::TrialB);
+    params.x0 = 0.15;
+    params.v0 = -2.0;
+    params.t_end = 3.0;
+    let config = fine(1e-4);
+    let events = events_of(&params, &config);
+    let kinds: Vec<EventKind> = events.iter().map(|e| e.kind).collect();
+    assert!(
+        kinds.starts_with(&[EventKind::ContactLoss, EventKind::ContactOnset]),
+        "{kinds:?}"
+    );
+    let trace = simulate_ok(&params, &config).trace;
+    for event in &events[..2] {
+        let row = (event.t / 1e-4) as usize;
+        let (before, after) = (trace.x[row] > params.x_e, trace.x[row + 1] > params.x_e);
+        assert_ne!(before, after, "{event:?}: rows {row}, {}", row + 1);
+    }
+}
+
+/// With `K = 1`, trial B's `k̂_e` falls towards 0 (MODEL.md); the floor at a
+/// tenth of `k̂_e(0)` holds it (located events, reached then released),
+/// `V` keeps falling, and the run converges.
+#[test]
+fn the_floor_holds_k_hat_and_v_keeps_falling() {
+    let mut params = Params::preset(Preset::TrialB);
+    params.k = 1.0;
+    params.t_end = 20.0;
+    let config = fine(0.001);
+    let events = events_of(&params, &config);
+    let reached = events
+        .iter()
+        .filter(|e| e.kind == EventKind::FloorReached)
+        .count();
+    let released = events
+        .iter()
+        .filter(|e| e.kind == EventKind::FloorReleased)
+        .count();
+    assert!(reached >= 1 && released == reached, "{events:?}");
+    let result = simulate_ok(&params, &config);
+    let trace = &result.trace;
+    let (k_min, _) = params.k_hat_bounds();
+    assert_eq!(k_min, 3.75);
+    let held_rows = trace.k_hat.iter().filter(|&&k| k == k_min).count();
+    assert!(held_rows > 10, "held for {held_rows} rows");
+    assert!(trace.k_hat.iter().all(|&k| k >= k_min));
+    let v0 = trace.lyapunov[0];
+    for pair in trace.lyapunov.windows(2) {
+        assert!(
+            pair[1] <= pair[0] + 1e-9 * v0,
+            "V rose {} → {}",
+            pair[0],
+            pair[1]
+        );
+    }
+    let last = trace.len() - 1;
+    assert!((trace.f_e[last] - 1.0).abs() < 0.01);
+    assert!((trace.k_hat[last] - params.k_e).abs() < 0.01 * params.k_e);
+    // x_r stayed where the floor bounds it: x_e + (F_d/k_min)^(1/n).
+    let bound = params.x_e + (1.0f64 / k_min).powf(1.0 / params.n);
+    assert!(trace.x_r.iter().all(|&x| x <= bound + 1e-12));
+}
+
+/// The controller's model is its own: setting it to the plant's values
+/// explicitly changes nothing, bit for bit; a wrong mass changes the run but
+/// not the plant (the tissue still pushes by its true law).
+#[test]
+fn the_controllers_model_is_apart_from_the_plant() {
+    let base = Params::preset(Preset::TrialB);
+    let config = fine(0.01);
+    let reference = simulate_ok(&base, &config);
+    let mut explicit = base.clone();
+    for (name, value) in [
+        ("m_model", 1.0),
+        ("b_model", 0.05),
+        ("n_model", 1.8),
+        ("xe_model", 0.1),
+    ] {
+        explicit.set(name, value).unwrap();
+    }
+    assert_eq!(simulate_ok(&explicit, &config), reference);
+
+    // A lighter assumed mass (0.9 kg for 1 kg) still tracks the force; a
+    // heavier one (1.1 kg) does not (measured: F_e ends 4.2 N off).
+    let mut lighter = base.clone();
+    lighter.set("m_model", 0.9).unwrap();
+    let wrong = simulate_ok(&lighter, &config);
+    assert_ne!(wrong.trace.x, reference.trace.x);
+    let last = wrong.trace.len() - 1;
+    assert!(
+        (wrong.trace.f_e[last] - 1.0).abs() < 0.01,
+        "{}",
+        wrong.trace.f_e[last]
+    );
+    let mut heavier = base.clone();
+    heavier.set("m_model", 1.1).unwrap();
+    let off = simulate_ok(&heavier, &config);
+    assert!(
+        (off.trace.f_e[last] - 1.0).abs() > 1.0,
+        "{}",
+        off.trace.f_e[last]
+    );
+
+    // A boundary the controller misplaces is a kink of its law: located.
+    let mut shifted = base.clone();
+    shifted.set("xe_model", 0.105).unwrap();
+    let events = events_of(&shifted, &config);
+    assert!(
+        events.iter().any(|e| e.kind == EventKind::ModelBoundary),
+        "{events:?}"
+    );
+    assert!(events.iter().any(|e| e.kind == EventKind::ContactOnset));
+}
+
+/// Kelvin–Voigt tissue: `x*_r = x_e + F_d/k_e`; `k̂_e` converges to the
+/// stiffness the Hunt–Crossley model can identify, `k_e δ*^(1−n)`, which is
+/// what `final_k_hat_error` is measured against.
+#[test]
+fn kelvin_voigt_columns_mean_what_they_say() {
+    let mut params = Params::preset(Preset::TrialB);
+    // The mismatched model adapts slowly: k̂_e is within 1e-4 % after 60 s.
+    params.t_end = 60.0;
+    let config = SimConfig {
+        tissue: TissueKind::KelvinVoigt,
+        ..fine(0.01)
+    };
+    let result = simulate_ok(&params, &config);
+    let trace = &result.trace;
+    let depth = 1.0 / params.k_e;
+    assert!(trace
+        .x_r_star
+        .iter()
+        .all(|&x| (x - (params.x_e + depth)).abs() < 1e-15));
+    let last = trace.len() - 1;
+    assert!((trace.x[last] - trace.x_r_star[last]).abs() < 1e-4);
+    let identifiable = params.k_e * depth.powf(1.0 - params.n);
+    assert!((trace.k_hat[last] - identifiable).abs() < 1e-5 * identifiable);
+    let error = result.metrics.final_k_hat_error.expect("defined");
+    assert!((error - (trace.k_hat[last] - identifiable)).abs() < 1e-9);
+    assert!(error.abs() < 1e-5 * identifiable, "{error}");
+    // Against the true k_e = 50 it would read 1093: meaningless for this tissue.
+    assert!((trace.k_hat[last] - params.k_e).abs() > 1000.0);
+}
+
+/// Time events are consumed in order, and only those inside the run.
+#[test]
+fn time_events_are_sorted_and_bounded() {
+    let mut events = TimeEvents::new(&[3.0, -1.0, 1.0, 5.0, 1.0, 0.0, 2.5], 5.0);
+    let mut seen = Vec::new();
+    while let Some(t) = events.peek() {
+        seen.push(t);
+        events.pop();
+    }
+    assert_eq!(seen, [1.0, 2.5, 3.0]);
+}
+
+/// A run with no observer integrates exactly what the others do.
+#[test]
+fn observers_do_not_change_the_solution() {
+    let params = Params::preset(Preset::TrialB);
+    let config = fine(0.001);
+    let bare = run(&params, &config, &mut []).unwrap();
+    let traced = simulate_ok(&params, &config);
+    assert_eq!(bare, traced.stats);
+}
