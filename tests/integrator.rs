@@ -7,7 +7,7 @@ use forcetrack_core::SimError;
 struct Decay;
 impl OdeSystem<1> for Decay {
     type Aux = ();
-    fn rhs(&self, _t: f64, y: &[f64; 1]) -> ([f64; 1], ()) {
+    fn rhs_aux(&self, _t: f64, y: &[f64; 1]) -> ([f64; 1], ()) {
         ([-y[0]], ())
     }
 }
@@ -18,7 +18,7 @@ struct Oscillator {
 }
 impl OdeSystem<2> for Oscillator {
     type Aux = ();
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> ([f64; 2], ()) {
+    fn rhs_aux(&self, _t: f64, y: &[f64; 2]) -> ([f64; 2], ()) {
         ([y[1], -self.omega * self.omega * y[0]], ())
     }
 }
@@ -27,7 +27,7 @@ impl OdeSystem<2> for Oscillator {
 struct Quartic;
 impl OdeSystem<1> for Quartic {
     type Aux = ();
-    fn rhs(&self, t: f64, _y: &[f64; 1]) -> ([f64; 1], ()) {
+    fn rhs_aux(&self, t: f64, _y: &[f64; 1]) -> ([f64; 1], ()) {
         ([5.0 * t.powi(4)], ())
     }
 }

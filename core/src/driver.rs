@@ -251,59 +251,81 @@ pub fn run(
     );
     let mut time_events = TimeEvents::new(params.setpoint.breakpoints(), t_end);
 
-    let mut start = current_point(&solver);
-    notify(observers, start.t, |o| o.start(&system, &start))?;
+    // The step's start and end points live in two slots that swap roles,
+    // so a step copies its end point once, not three times.
+    let mut points = [current_point(&solver); 2];
+    let mut start_slot = 0;
+    notify(observers, 0.0, |o| o.start(&system, &points[0]))?;
     while solver.t() < t_end {
         let t_stop = time_events.peek().unwrap_or(t_end);
         let outcome = solver
             .step(&system, t_stop)
             .map_err(|error| diagnose(error, &system, &solver, rtol, params))?;
         check_state(solver.t(), solver.y())?;
-        let dense = match solver.dense_step() {
-            Some(dense) => dense,
-            None => unreachable!("an accepted step always leaves its dense output"),
+        let Some(dense) = solver.dense_step() else {
+            unreachable!("an accepted step always leaves its dense output")
         };
-        let event = match state_events.first_crossing(&dense, start.t, solver.t(), solver.y(), law)
-        {
-            Some(event) => {
-                let mut y = dense.at(event.t);
-                y[2] = state_events.k_hat_after(event.kind, system.controller.project(y[2]));
-                solver.restart(&system, event.t, y);
-                Some(event)
-            }
-            None => {
-                let at_time_event = outcome == StepOutcome::StopReached && solver.t() < t_end;
-                let mut y = *solver.y();
-                let projected = system.controller.project(y[2]);
-                // Projection of k̂_e (MODEL.md): an accepted step may overshoot
-                // the bound by its local error; put it back.
-                if at_time_event || projected != y[2] {
-                    y[2] = projected;
-                    solver.restart(&system, solver.t(), y);
+        let t0 = points[start_slot].t;
+        // Where to restart the integrator, if anywhere, and why.
+        let (restart, event) =
+            match state_events.first_crossing(dense, t0, solver.t(), solver.y(), law) {
+                Some(event) => {
+                    let mut y = dense.at(event.t);
+                    y[2] = state_events.k_hat_after(event.kind, system.controller.project(y[2]));
+                    (Some((event.t, y)), Some(event))
                 }
-                at_time_event.then(|| {
-                    time_events.pop();
-                    Event {
-                        t: solver.t(),
-                        kind: EventKind::Time,
-                    }
-                })
+                None => {
+                    let at_time_event = outcome == StepOutcome::StopReached && solver.t() < t_end;
+                    let mut y = *solver.y();
+                    let projected = system.controller.project(y[2]);
+                    // Projection of k̂_e (MODEL.md): an accepted step may overshoot
+                    // the bound by its local error; put it back.
+                    let restart = (at_time_event || projected != y[2]).then(|| {
+                        y[2] = projected;
+                        (solver.t(), y)
+                    });
+                    let event = at_time_event.then(|| {
+                        time_events.pop();
+                        Event {
+                            t: solver.t(),
+                            kind: EventKind::Time,
+                        }
+                    });
+                    (restart, event)
+                }
+            };
+        // A restart discards the solver's interpolant: keep a copy for the observers.
+        let kept_dense = match restart {
+            Some((t, y)) => {
+                let kept = *dense;
+                solver.restart(&system, t, y);
+                Some(kept)
             }
+            None => None,
         };
-        let end = current_point(&solver);
+        let end_slot = 1 - start_slot;
+        points[end_slot] = current_point(&solver);
+        let (start, end) = (&points[start_slot], &points[end_slot]);
+        let dense = match &kept_dense {
+            Some(kept) => kept,
+            None => solver
+                .dense_step()
+                .unwrap_or_else(|| unreachable!("no restart, so the interpolant is there")),
+        };
         let view = StepView {
             system: &system,
-            start: &start,
-            end: &end,
-            dense: &dense,
+            start,
+            end,
+            dense,
         };
         notify(observers, end.t, |o| o.step(&view))?;
         if let Some(event) = event {
             notify(observers, end.t, |o| o.event(&event))?;
         }
-        start = end;
+        start_slot = end_slot;
     }
-    notify(observers, start.t, |o| o.finish(&system, &start))?;
+    let last = &points[start_slot];
+    notify(observers, last.t, |o| o.finish(&system, last))?;
     Ok(solver.stats())
 }
 

@@ -97,8 +97,15 @@ pub trait OdeSystem<const N: usize> {
     /// the one of its current point (the FSAL stage), so observers of the
     /// step ends get it without another evaluation.
     type Aux: Copy + std::fmt::Debug;
-    /// The right-hand side `f(t, y)` and its by-products.
-    fn rhs(&self, t: f64, y: &[f64; N]) -> ([f64; N], Self::Aux);
+    /// The right-hand side `f(t, y)` and its by-products (evaluated at the
+    /// end of each step, and at restarts).
+    fn rhs_aux(&self, t: f64, y: &[f64; N]) -> ([f64; N], Self::Aux);
+    /// The right-hand side alone (the inner stages); override it when the
+    /// by-products cost something to return.
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self.rhs_aux(t, y).0
+    }
 }
 
 /// Why [`Dopri5::step`] returned.
@@ -177,8 +184,6 @@ pub struct Dopri5<const N: usize, A> {
     f: [f64; N],
     /// The by-products of the evaluation `f`.
     aux: A,
-    /// State, rate and by-products at the start of the last accepted step.
-    start: ([f64; N], [f64; N], A),
     h: f64,
     /// `err^β` of the last accepted step (PI controller memory), kept raised
     /// to the power so that a step costs one `powf`, not two.
@@ -212,14 +217,13 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         t_span: f64,
         options: SolverOptions,
     ) -> Self {
-        let (f, aux) = system.rhs(t0, &y0);
+        let (f, aux) = system.rhs_aux(t0, &y0);
         let mut solver = Dopri5 {
             options,
             t: t0,
             y: y0,
             f,
             aux,
-            start: (y0, f, aux),
             h: 0.0,
             previous_error_pow: 1e-4_f64.powf(PI_BETA),
             just_rejected: false,
@@ -253,12 +257,6 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         &self.aux
     }
 
-    /// State, rate and by-products at the start of the last accepted step
-    /// (before any step: the current point).
-    pub fn step_start_point(&self) -> &([f64; N], [f64; N], A) {
-        &self.start
-    }
-
     /// Counters so far.
     pub fn stats(&self) -> SolverStats {
         self.stats
@@ -289,7 +287,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         }
         .min(h_max);
         let y1 = axpy(&self.y, h0, &[(1.0, &self.f)]);
-        let (f1, _) = system.rhs(self.t + h0, &y1);
+        let f1 = system.rhs(self.t + h0, &y1);
         self.stats.rhs_evals += 1;
         let mut diff = [0.0; N];
         for i in 0..N {
@@ -335,18 +333,18 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 });
             }
             let (t, y, k1) = (self.t, self.y, self.f);
-            let (k2, _) = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
-            let (k3, _) = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
-            let (k4, _) = system.rhs(
+            let k2 = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
+            let k3 = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
+            let k4 = system.rhs(
                 t + C4 * h,
                 &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
             );
-            let (k5, _) = system.rhs(
+            let k5 = system.rhs(
                 t + C5 * h,
                 &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
             );
             let t_new = if h == remaining { t_stop } else { t + h };
-            let (k6, _) = system.rhs(
+            let k6 = system.rhs(
                 t_new,
                 &axpy(
                     &y,
@@ -359,7 +357,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 h,
                 &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
             );
-            let (k7, aux_new) = system.rhs(t_new, &y_new);
+            let (k7, aux_new) = system.rhs_aux(t_new, &y_new);
             self.stats.rhs_evals += 6;
 
             let error = axpy(
@@ -419,7 +417,6 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             }
             self.dense = Some(dense);
             self.stats.steps += 1;
-            self.start = (y, k1, self.aux);
             self.t = t_new;
             self.y = y_new;
             self.f = k7;
@@ -446,8 +443,8 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
 
     /// The continuous extension of the last accepted step, `None` before
     /// any step and right after a restart.
-    pub fn dense_step(&self) -> Option<DenseStep<N>> {
-        self.dense
+    pub fn dense_step(&self) -> Option<&DenseStep<N>> {
+        self.dense.as_ref()
     }
 
     /// Start of the last accepted step (its end is [`Self::t`]).
@@ -459,12 +456,11 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
     /// `(t, y)`: used at an event, so that no step straddles a kink of the
     /// right-hand side. Costs one evaluation.
     pub fn restart<S: OdeSystem<N, Aux = A>>(&mut self, system: &S, t: f64, y: [f64; N]) {
-        let (f, aux) = system.rhs(t, &y);
+        let (f, aux) = system.rhs_aux(t, &y);
         self.t = t;
         self.y = y;
         self.f = f;
         self.aux = aux;
-        self.start = (y, f, aux);
         self.stats.rhs_evals += 1;
         self.dense = None;
     }

@@ -13,8 +13,10 @@
 //! - The peak force: where the cubic of `F_e` peaks inside a step above every
 //!   value so far, the maximum of `F_e` on the integrator's interpolant is
 //!   found by golden-section search.
-//! - IAE `∫|F_e − F_d| dt`: trapezoids on the samples, split where the sign
-//!   changes.
+//! - IAE `∫|F_e − F_d| dt`: the cubic's integral in closed form where a
+//!   coarse look (quarters) sees no sign change, no band crossing and no
+//!   interior peak (most steps); else trapezoids on the 8 samples, split
+//!   where the sign changes.
 
 use std::ops::ControlFlow;
 
@@ -212,29 +214,62 @@ impl Observer for MetricsRecorder {
         if h <= 0.0 {
             return ControlFlow::Continue(());
         }
-        // Samples of F_e (Hermite) and F_d (exact) across the step.
-        let mut times = [0.0; SUBSTEPS + 1];
-        let mut forces = [0.0; SUBSTEPS + 1];
-        let mut targets = [0.0; SUBSTEPS + 1];
-        for k in 0..=SUBSTEPS {
-            let theta = k as f64 / SUBSTEPS as f64;
-            let (t, f_e, f_d) = match k {
+        let constant_target = a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d;
+        // F_e (Hermite) and F_d (exact) at θ = k/SUBSTEPS.
+        let sample = |k: usize| -> (f64, f64, f64) {
+            match k {
                 0 => (a.t, a.f_e, a.f_d),
                 SUBSTEPS => (b.t, b.f_e, b.f_d),
                 _ => {
+                    let theta = k as f64 / SUBSTEPS as f64;
                     let t = a.t + theta * h;
-                    let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate);
-                    let f_d = if a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d {
+                    let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate).max(0.0);
+                    let f_d = if constant_target {
                         a.f_d
                     } else {
                         setpoint.value(t)
                     };
-                    (t, f_e.max(0.0), f_d)
+                    (t, f_e, f_d)
                 }
-            };
-            times[k] = t;
-            forces[k] = f_e;
-            targets[k] = f_d;
+            }
+        };
+        // A coarse look (the midpoint and quarters) decides whether the step
+        // needs the fine one: a sign change of F_e − F_d, a band crossing, an
+        // interior peak of F_e.
+        let (e0, e1) = (a.f_e - a.f_d, b.f_e - b.f_d);
+        let excess_end = band_excess(e1, b.f_d);
+        let mut smooth = (e0 > 0.0) == (e1 > 0.0)
+            && (band_excess(e0, a.f_d) > 0.0) == (excess_end > 0.0)
+            && !(a.f_e_rate > 0.0 && b.f_e_rate < 0.0);
+        if smooth {
+            for k in [SUBSTEPS / 4, SUBSTEPS / 2, 3 * SUBSTEPS / 4] {
+                let (_, f_e, f_d) = sample(k);
+                let e = f_e - f_d;
+                if (e > 0.0) != (e1 > 0.0) || (band_excess(e, f_d) > 0.0) != (excess_end > 0.0) {
+                    smooth = false;
+                    break;
+                }
+            }
+        }
+        if smooth && constant_target {
+            // No sign change and no band crossing: the integral of |e| is the
+            // Hermite cubic's, in closed form.
+            let integral = h * 0.5 * (e0 + e1) + h * h * (a.f_e_rate - b.f_e_rate) / 12.0;
+            self.metrics.iae += integral.abs();
+            if excess_end > 0.0 {
+                self.settled_since = None;
+            } else if self.settled_since.is_none() {
+                self.settled_since = Some(a.t);
+            }
+            self.note_point(step.end);
+            return ControlFlow::Continue(());
+        }
+
+        let mut times = [0.0; SUBSTEPS + 1];
+        let mut forces = [0.0; SUBSTEPS + 1];
+        let mut targets = [0.0; SUBSTEPS + 1];
+        for k in 0..=SUBSTEPS {
+            (times[k], forces[k], targets[k]) = sample(k);
         }
 
         // IAE: trapezoids on |e|, split at sign changes.
