@@ -5,9 +5,12 @@
 //! - `bench-page`: the browser benchmark of the demo page (input→frame, memory, load).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
 //!
-//! Std only, so the task runner builds before anything else does. Every tool it
-//! needs and finds missing (wasm target, wasm-bindgen-cli, Chromium, npm packages)
-//! it installs, and it skips what is already there.
+//! Two small dependencies (`tiny_http` for the static server, `serde_json` for
+//! `cargo metadata` and `e2e/package-lock.json`), so the task runner builds in
+//! seconds before anything else does. Every tool it needs and finds missing
+//! (wasm target, wasm-bindgen-cli, Chromium, npm packages) it installs, and it
+//! skips what is already there. Build outputs are looked for in cargo's own
+//! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
 mod server;
 mod tools;
@@ -90,13 +93,13 @@ fn serve(port: u16) -> TaskResult {
     let tools = Tools::new()?;
     build_web(&tools)?;
     let www = repo_root().join("www");
-    let listener = server::bind(port)?;
-    let addr = listener.local_addr().map_err(|e| e.to_string())?;
+    let server = server::bind(port)?;
+    let addr = server::local_addr(&server)?;
     println!(
         "\nServing {} at http://{addr}/  (Ctrl-C to stop)",
         www.display()
     );
-    server::serve_forever(listener, www);
+    server::serve_forever(server, www);
     Ok(())
 }
 
@@ -123,6 +126,8 @@ fn test_all() -> TaskResult {
             ],
         ),
     )?;
+    // Before the first wasm32 compilation (see `Tools::wasm_target`).
+    tools.wasm_target()?;
     step(
         "clippy (forcetrack-web on wasm32)",
         cargo_cmd(
@@ -230,7 +235,10 @@ fn build_web(tools: &Tools) -> TaskResult<u64> {
         ),
     )?;
     let root = repo_root();
-    let wasm_in = root.join(format!("target/{WASM_TARGET}/release/forcetrack_web.wasm"));
+    let wasm_in = tools
+        .target_dir()
+        .join(WASM_TARGET)
+        .join("release/forcetrack_web.wasm");
     let mut bindgen = Command::new(wasm_bindgen);
     bindgen
         .current_dir(&root)
@@ -249,10 +257,10 @@ fn build_web(tools: &Tools) -> TaskResult<u64> {
 /// node against it. Streams the script's output and returns it.
 fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String> {
     let root = repo_root();
-    let listener = server::bind(0)?;
-    let addr: SocketAddr = listener.local_addr().map_err(|e| e.to_string())?;
+    let server = server::bind(0)?;
+    let addr: SocketAddr = server::local_addr(&server)?;
     let www = root.join("www");
-    std::thread::spawn(move || server::serve_forever(listener, www));
+    std::thread::spawn(move || server::serve_forever(server, www));
     let url = format!("http://{addr}/");
 
     println!("\n==> e2e/{script} against {url}");

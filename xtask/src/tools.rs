@@ -13,6 +13,7 @@ use crate::{repo_root, step, TaskResult, WASM_TARGET};
 #[derive(Debug)]
 pub struct Tools {
     cargo: PathBuf,
+    target_dir: PathBuf,
 }
 
 /// Paths of the browser and its WebDriver.
@@ -25,24 +26,47 @@ pub struct Browser {
 impl Tools {
     pub fn new() -> TaskResult<Self> {
         let cargo = env::var_os("CARGO").map_or_else(|| PathBuf::from("cargo"), PathBuf::from);
-        Ok(Self { cargo })
+        let target_dir = target_directory(&cargo)?;
+        Ok(Self { cargo, target_dir })
     }
 
     pub fn cargo(&self) -> PathBuf {
         self.cargo.clone()
     }
 
-    /// `rustup target add wasm32-unknown-unknown` unless already installed.
+    /// Cargo's target directory for this workspace, as cargo itself resolves
+    /// it (`CARGO_TARGET_DIR`, `build.target-dir` in a config file, else
+    /// `<workspace>/target`): where to look for build outputs.
+    pub fn target_dir(&self) -> &Path {
+        &self.target_dir
+    }
+
+    /// Makes sure the wasm32 standard library is installed, with `rustup
+    /// target add` when it is not. Every task calls this before its first
+    /// wasm32 compilation: `rust-toolchain.toml` lists the target, but rustup
+    /// (1.29) adds a listed target to an already-installed toolchain only
+    /// when it may auto-install; with `RUSTUP_AUTO_INSTALL=0` (set on the dev
+    /// machine) it does not, and the build fails with E0463 "can't find crate
+    /// for `core`". A toolchain not managed by rustup never gets it.
     pub fn wasm_target(&self) -> TaskResult {
-        let installed = capture(Command::new("rustup").args(["target", "list", "--installed"]))
-            .map_err(|e| format!("rustup is needed to add the {WASM_TARGET} target: {e}"))?;
-        if installed.lines().any(|line| line.trim() == WASM_TARGET) {
+        if wasm_std_installed() {
             return Ok(());
         }
+        // Same directory and environment as our cargo (rustup's proxies pass
+        // RUSTUP_TOOLCHAIN down), so the target goes to the toolchain in use.
         let mut add = Command::new("rustup");
         add.current_dir(repo_root())
             .args(["target", "add", WASM_TARGET]);
-        step("install the wasm32 target", add)
+        step(&format!("install the {WASM_TARGET} target"), add).map_err(|e| {
+            format!("{e}\n    (without rustup, install the {WASM_TARGET} standard library for this rustc by hand)")
+        })?;
+        if wasm_std_installed() {
+            Ok(())
+        } else {
+            Err(format!(
+                "`rustup target add {WASM_TARGET}` succeeded but rustc still has no {WASM_TARGET} `core`"
+            ))
+        }
     }
 
     /// wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock (the
@@ -57,8 +81,20 @@ impl Tools {
         }
         let lock =
             fs::read_to_string(&lock_path).map_err(|e| format!("{}: {e}", lock_path.display()))?;
-        let wanted = locked_version(&lock, "wasm-bindgen")
-            .ok_or("Cargo.lock has no `wasm-bindgen` package (is forcetrack-web a member?)")?;
+        let wanted = match locked_versions(&lock, "wasm-bindgen").as_slice() {
+            [one] => one.clone(),
+            [] => {
+                return Err(
+                    "Cargo.lock has no `wasm-bindgen` package (is forcetrack-web a member?)".into(),
+                )
+            }
+            several => {
+                return Err(format!(
+                    "Cargo.lock has several wasm-bindgen versions ({}); wasm-bindgen-cli can match only one",
+                    several.join(", ")
+                ))
+            }
+        };
 
         let installed = find_on_path("wasm-bindgen")
             .and_then(|path| capture(Command::new(&path).arg("--version")).ok())
@@ -99,20 +135,21 @@ impl Tools {
         })
     }
 
-    /// `npm ci` in `e2e/` unless the pinned playwright-core is already there.
+    /// `npm ci` in `e2e/` unless playwright-core is already installed at the
+    /// version `e2e/package-lock.json` locks (what `npm ci` would install).
     pub fn npm_packages(&self) -> TaskResult {
         if find_on_path("node").is_none() || find_on_path("npm").is_none() {
             apt_install(&["nodejs", "npm"])?;
         }
         let e2e = repo_root().join("e2e");
-        let manifest = e2e.join("package.json");
-        let manifest_text =
-            fs::read_to_string(&manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
-        let wanted = json_string_field(&manifest_text, "playwright-core");
-        let installed = fs::read_to_string(e2e.join("node_modules/playwright-core/package.json"))
+        let lock_path = e2e.join("package-lock.json");
+        let wanted = read_json(&lock_path)
+            .and_then(|lock| npm_locked_version(&lock, "playwright-core"))
+            .map_err(|e| format!("{}: {e}", lock_path.display()))?;
+        let installed = read_json(&e2e.join("node_modules/playwright-core/package.json"))
             .ok()
-            .and_then(|text| json_string_field(&text, "version"));
-        if installed.is_some() && installed == wanted {
+            .and_then(|manifest| manifest["version"].as_str().map(str::to_owned));
+        if installed.as_deref() == Some(wanted.as_str()) {
             return Ok(());
         }
         let mut ci = Command::new("npm");
@@ -144,30 +181,105 @@ fn apt_install(packages: &[&str]) -> TaskResult {
     )
 }
 
-/// The version of `package` in a Cargo.lock (the first one, if several).
-pub fn locked_version(lock: &str, package: &str) -> Option<String> {
-    let wanted_name = format!("name = \"{package}\"");
-    let mut lines = lock.lines().map(str::trim);
-    while let Some(line) = lines.next() {
-        if line == wanted_name {
-            let version = lines
-                .next()?
-                .strip_prefix("version = \"")?
-                .strip_suffix('"')?;
-            return Some(version.to_owned());
+/// Every version of `package` in a Cargo.lock, in file order.
+///
+/// A line reader rather than the `toml` crate: cargo writes Cargo.lock itself,
+/// one `key = "value"` per line inside each `[[package]]` table, and this
+/// reads two of those keys; `toml` 0.9 would add six crates (toml_parser,
+/// toml_datetime, toml_writer, serde_spanned, two winnows) to the task runner,
+/// which has to build before anything else.
+pub fn locked_versions(lock: &str, package: &str) -> Vec<String> {
+    let mut versions = Vec::new();
+    for table in lock.split("[[package]]").skip(1) {
+        let mut name = None;
+        let mut version = None;
+        // The table ends at the next header (`[[patch.unused]]`, `[metadata]`).
+        for line in table
+            .lines()
+            .skip(1)
+            .take_while(|line| !line.starts_with('['))
+        {
+            let Some((key, value)) = line.split_once('=') else {
+                continue;
+            };
+            let value = value
+                .trim()
+                .strip_prefix('"')
+                .and_then(|v| v.strip_suffix('"'));
+            match key.trim() {
+                "name" => name = value,
+                "version" => version = value,
+                _ => {}
+            }
+        }
+        if let (Some(name), Some(version)) = (name, version) {
+            if name == package && !versions.iter().any(|v| v == version) {
+                versions.push(version.to_owned());
+            }
         }
     }
-    None
+    versions
 }
 
-/// The string value of the first `"key": "value"` in a JSON text. Enough for
-/// package.json files; avoids a JSON dependency in the task runner.
-fn json_string_field(json: &str, key: &str) -> Option<String> {
-    let quoted_key = format!("\"{key}\"");
-    let after_key = &json[json.find(&quoted_key)? + quoted_key.len()..];
-    let after_colon = after_key.trim_start().strip_prefix(':')?.trim_start();
-    let value = after_colon.strip_prefix('"')?;
-    Some(value[..value.find('"')?].to_owned())
+/// The version npm locked for `package` (`packages["node_modules/<package>"]`
+/// in a v2/v3 package-lock.json, the format npm 7 and later write).
+fn npm_locked_version(lock: &serde_json::Value, package: &str) -> TaskResult<String> {
+    lock["packages"][format!("node_modules/{package}")]["version"]
+        .as_str()
+        .map(str::to_owned)
+        .ok_or_else(|| {
+            format!("no locked version of `{package}` (expected packages.\"node_modules/{package}\".version)")
+        })
+}
+
+fn read_json(path: &Path) -> TaskResult<serde_json::Value> {
+    let text = fs::read_to_string(path).map_err(|e| e.to_string())?;
+    serde_json::from_str(&text).map_err(|e| format!("not valid JSON: {e}"))
+}
+
+/// `target_directory` from `cargo metadata --format-version 1 --no-deps`
+/// run in the repository root: cargo's own answer, whatever the user's
+/// environment or config says.
+fn target_directory(cargo: &Path) -> TaskResult<PathBuf> {
+    let json = capture(Command::new(cargo).current_dir(repo_root()).args([
+        "metadata",
+        "--format-version",
+        "1",
+        "--no-deps",
+    ]))
+    .map_err(|e| format!("`cargo metadata --format-version 1 --no-deps` failed: {e}"))?;
+    parse_target_directory(&json)
+}
+
+fn parse_target_directory(metadata_json: &str) -> TaskResult<PathBuf> {
+    let metadata: serde_json::Value = serde_json::from_str(metadata_json)
+        .map_err(|e| format!("cargo metadata printed invalid JSON: {e}"))?;
+    metadata["target_directory"]
+        .as_str()
+        .map(PathBuf::from)
+        .ok_or_else(|| "cargo metadata has no `target_directory` string".into())
+}
+
+/// Whether this rustc has the wasm32 `core` (`rustc --print target-libdir`
+/// names the directory even when it is missing, so look inside it). Uses
+/// `$RUSTC` like cargo does, else `rustc` run from the repository root.
+fn wasm_std_installed() -> bool {
+    let rustc = env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+    let Ok(libdir) = capture(Command::new(rustc).current_dir(repo_root()).args([
+        "--print",
+        "target-libdir",
+        "--target",
+        WASM_TARGET,
+    ])) else {
+        return false;
+    };
+    fs::read_dir(libdir.trim()).is_ok_and(|entries| {
+        entries.flatten().any(|entry| {
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            name.starts_with("libcore-") && name.ends_with(".rlib")
+        })
+    })
 }
 
 /// Puts cargo's install directory (`$CARGO_HOME/bin`, else `~/.cargo/bin`)
@@ -218,7 +330,8 @@ fn is_executable(path: &Path) -> bool {
 fn capture(command: &mut Command) -> Result<String, String> {
     let output = command.output().map_err(|e| e.to_string())?;
     if !output.status.success() {
-        return Err(format!("exited with {}", output.status));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        return Err(format!("exited with {}: {}", output.status, stderr.trim()));
     }
     String::from_utf8(output.stdout).map_err(|e| e.to_string())
 }
@@ -230,6 +343,9 @@ mod tests {
     #[test]
     fn reads_the_wasm_bindgen_version_not_a_similarly_named_crate() {
         let lock = r#"
+# This file is automatically @generated by Cargo.
+version = 4
+
 [[package]]
 name = "wasm-bindgen-backend"
 version = "0.2.99"
@@ -238,21 +354,75 @@ version = "0.2.99"
 name = "wasm-bindgen"
 version = "0.2.130"
 source = "registry+https://github.com/rust-lang/crates.io-index"
+dependencies = [
+ "wasm-bindgen-macro",
+]
 "#;
-        assert_eq!(
-            locked_version(lock, "wasm-bindgen").as_deref(),
-            Some("0.2.130")
-        );
-        assert_eq!(locked_version(lock, "js-sys"), None);
+        assert_eq!(locked_versions(lock, "wasm-bindgen"), ["0.2.130"]);
+        assert!(locked_versions(lock, "js-sys").is_empty());
     }
 
     #[test]
-    fn reads_pinned_npm_versions() {
-        let manifest = r#"{ "dependencies": { "playwright-core" : "1.66.0" } }"#;
+    fn sees_every_locked_version_of_a_crate() {
+        let lock = "[[package]]\nname = \"log\"\nversion = \"0.4.1\"\n\n\
+                    [[package]]\nname = \"log\"\nversion = \"0.3.9\"\n";
+        assert_eq!(locked_versions(lock, "log"), ["0.4.1", "0.3.9"]);
+        let unused_patch = "[[package]]\nname = \"a\"\nversion = \"1.0.0\"\n\n\
+                            [[patch.unused]]\nname = \"a\"\nversion = \"2.0.0\"\n";
+        assert_eq!(locked_versions(unused_patch, "a"), ["1.0.0"]);
+    }
+
+    #[test]
+    fn reads_the_npm_version_from_package_lock() {
+        // The shape npm writes (lockfileVersion 3), with the same name also
+        // appearing elsewhere, where a text search would find it first.
+        let lock: serde_json::Value = serde_json::from_str(
+            r#"{
+              "name": "forcetrack-e2e",
+              "lockfileVersion": 3,
+              "packages": {
+                "": { "dependencies": { "playwright-core": "^1.60.0" } },
+                "node_modules/playwright-core": { "version": "1.66.0", "bin": { "playwright-core": "cli.js" } }
+              }
+            }"#,
+        )
+        .unwrap();
         assert_eq!(
-            json_string_field(manifest, "playwright-core").as_deref(),
-            Some("1.66.0")
+            npm_locked_version(&lock, "playwright-core").as_deref(),
+            Ok("1.66.0")
         );
-        assert_eq!(json_string_field(manifest, "left-pad"), None);
+        assert!(npm_locked_version(&lock, "left-pad").is_err());
+    }
+
+    #[test]
+    fn the_committed_package_lock_pins_playwright_core() {
+        let lock = read_json(&repo_root().join("e2e/package-lock.json")).unwrap();
+        let version = npm_locked_version(&lock, "playwright-core").unwrap();
+        assert!(version.split('.').count() == 3, "{version}");
+    }
+
+    #[test]
+    fn target_directory_comes_from_cargo_metadata() {
+        let json = r#"{"packages":[],"target_directory":"/tmp/other target","version":1}"#;
+        assert_eq!(
+            parse_target_directory(json),
+            Ok(PathBuf::from("/tmp/other target"))
+        );
+        assert!(parse_target_directory("{}").is_err());
+        assert!(parse_target_directory("not json").is_err());
+    }
+
+    #[test]
+    fn cargo_metadata_honours_cargo_target_dir() {
+        let cargo = env::var_os("CARGO").map_or_else(|| PathBuf::from("cargo"), PathBuf::from);
+        let wanted = env::temp_dir().join("xtask-metadata-probe");
+        let json = capture(
+            Command::new(&cargo)
+                .current_dir(repo_root())
+                .env("CARGO_TARGET_DIR", &wanted)
+                .args(["metadata", "--format-version", "1", "--no-deps"]),
+        )
+        .unwrap();
+        assert_eq!(parse_target_directory(&json), Ok(wanted));
     }
 }
