@@ -104,21 +104,84 @@ impl Tools {
             if let Some(other) = &installed {
                 println!("    wasm-bindgen {other} is installed; Cargo.lock wants {wanted}");
             }
-            // Not `--locked`: the CLI's own lockfile pins crates the registry
-            // here lacks (see /work/shared/TOOLCHAIN.md).
-            let mut install = Command::new(&self.cargo);
-            install.args([
-                "install",
-                "wasm-bindgen-cli",
-                "--version",
-                &wanted,
-                "--force",
-            ]);
-            step(&format!("install wasm-bindgen-cli {wanted}"), install)?;
+            self.install_wasm_bindgen_cli(&wanted)?;
         }
         find_on_path("wasm-bindgen").ok_or_else(|| {
             "wasm-bindgen was installed but is not on PATH (add ~/.cargo/bin)".into()
         })
+    }
+
+    /// `cargo install wasm-bindgen-cli --version <version>`, and when that
+    /// fails, the same crate installed from a copy of its source without its
+    /// packaged Cargo.lock, so that its dependencies resolve afresh against
+    /// the registry in use.
+    ///
+    /// Why the second way: cargo 1.95 resolved `cargo install` (without
+    /// `--locked`) against the Cargo.lock inside wasm-bindgen-cli 0.2.130's
+    /// package, which locks webpki-roots 1.0.11; the registry mirror on the
+    /// dev machine has only up to 1.0.10, so the plain install failed with
+    /// "failed to select a version for the requirement `webpki-roots =
+    /// \"^1.0.10\"` (locked to 1.0.11)". A fresh resolution picks 1.0.10.
+    fn install_wasm_bindgen_cli(&self, version: &str) -> TaskResult {
+        let mut install = Command::new(&self.cargo);
+        install.current_dir(repo_root()).args([
+            "install",
+            "wasm-bindgen-cli",
+            "--version",
+            version,
+            "--force",
+        ]);
+        let Err(first) = step(&format!("install wasm-bindgen-cli {version}"), install) else {
+            return Ok(());
+        };
+        println!(
+            "    {first}\n    retrying from the crate's source with its dependencies resolved afresh"
+        );
+        let scratch = env::temp_dir().join(format!(
+            "xtask-wasm-bindgen-cli-{version}-{}",
+            std::process::id()
+        ));
+        let result = self.install_fresh(version, &scratch);
+        fs::remove_dir_all(&scratch).ok();
+        result.map_err(|second| format!("{first}\n  and then: {second}"))
+    }
+
+    fn install_fresh(&self, version: &str, scratch: &Path) -> TaskResult {
+        // A throwaway package depending on exactly this version makes cargo
+        // download it; `cargo metadata` then says where its source is.
+        let probe = scratch.join("probe");
+        fs::create_dir_all(probe.join("src")).map_err(|e| format!("{}: {e}", probe.display()))?;
+        let manifest = format!(
+            "[package]\nname = \"xtask-probe\"\nversion = \"0.0.0\"\nedition = \"2021\"\n\
+             publish = false\n\n[dependencies]\nwasm-bindgen-cli = \"={version}\"\n\n[workspace]\n"
+        );
+        fs::write(probe.join("Cargo.toml"), manifest)
+            .and_then(|()| fs::write(probe.join("src/lib.rs"), ""))
+            .map_err(|e| format!("{}: {e}", probe.display()))?;
+        let metadata = capture(
+            Command::new(&self.cargo)
+                .current_dir(&probe)
+                .args(["metadata", "--format-version", "1", "--manifest-path"])
+                .arg(probe.join("Cargo.toml")),
+        )
+        .map_err(|e| format!("`cargo metadata` for wasm-bindgen-cli {version}: {e}"))?;
+        let metadata: serde_json::Value = serde_json::from_str(&metadata)
+            .map_err(|e| format!("cargo metadata printed invalid JSON: {e}"))?;
+        let source = package_source_dir(&metadata, "wasm-bindgen-cli", version)?;
+
+        let copy = scratch.join(format!("wasm-bindgen-cli-{version}"));
+        copy_dir(&source, &copy)
+            .map_err(|e| format!("copying {} to {}: {e}", source.display(), copy.display()))?;
+        fs::remove_file(copy.join("Cargo.lock")).ok();
+        let mut install = Command::new(&self.cargo);
+        install
+            .current_dir(repo_root())
+            .args(["install", "--force", "--path"])
+            .arg(&copy);
+        step(
+            &format!("install wasm-bindgen-cli {version} (dependencies resolved afresh)"),
+            install,
+        )
     }
 
     /// Debian's `chromium` and `chromedriver`, installed with apt when missing.
@@ -235,6 +298,38 @@ fn npm_locked_version(lock: &serde_json::Value, package: &str) -> TaskResult<Str
 fn read_json(path: &Path) -> TaskResult<serde_json::Value> {
     let text = fs::read_to_string(path).map_err(|e| e.to_string())?;
     serde_json::from_str(&text).map_err(|e| format!("not valid JSON: {e}"))
+}
+
+/// The directory holding `name`'s source at `version`, from the `packages`
+/// of a `cargo metadata` output.
+fn package_source_dir(
+    metadata: &serde_json::Value,
+    name: &str,
+    version: &str,
+) -> TaskResult<PathBuf> {
+    metadata["packages"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|package| package["name"] == name && package["version"] == version)
+        .and_then(|package| package["manifest_path"].as_str())
+        .and_then(|manifest| Path::new(manifest).parent().map(Path::to_path_buf))
+        .ok_or_else(|| format!("cargo metadata lists no {name} {version}"))
+}
+
+/// Copies a directory tree (files and directories; a crate's unpacked source).
+fn copy_dir(from: &Path, to: &Path) -> std::io::Result<()> {
+    fs::create_dir_all(to)?;
+    for entry in fs::read_dir(from)? {
+        let entry = entry?;
+        let target = to.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_dir(&entry.path(), &target)?;
+        } else {
+            fs::copy(entry.path(), &target)?;
+        }
+    }
+    Ok(())
 }
 
 /// `target_directory` from `cargo metadata --format-version 1 --no-deps`
@@ -399,6 +494,27 @@ dependencies = [
         let lock = read_json(&repo_root().join("e2e/package-lock.json")).unwrap();
         let version = npm_locked_version(&lock, "playwright-core").unwrap();
         assert!(version.split('.').count() == 3, "{version}");
+    }
+
+    #[test]
+    fn finds_a_package_source_in_cargo_metadata() {
+        let metadata: serde_json::Value = serde_json::from_str(
+            r#"{"packages": [
+                {"name": "wasm-bindgen", "version": "0.2.130",
+                 "manifest_path": "/reg/wasm-bindgen-0.2.130/Cargo.toml"},
+                {"name": "wasm-bindgen-cli", "version": "0.2.129",
+                 "manifest_path": "/reg/wasm-bindgen-cli-0.2.129/Cargo.toml"},
+                {"name": "wasm-bindgen-cli", "version": "0.2.130",
+                 "manifest_path": "/reg/wasm-bindgen-cli-0.2.130/Cargo.toml"}
+            ]}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            package_source_dir(&metadata, "wasm-bindgen-cli", "0.2.130"),
+            Ok(PathBuf::from("/reg/wasm-bindgen-cli-0.2.130"))
+        );
+        assert!(package_source_dir(&metadata, "wasm-bindgen-cli", "0.2.1").is_err());
+        assert!(package_source_dir(&serde_json::Value::Null, "x", "1.0.0").is_err());
     }
 
     #[test]
