@@ -4,6 +4,8 @@
 //! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
 //! - `bench-page`: the browser benchmark of the demo page (input→frame, memory, load).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
+//! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
+//!   medians (`bench_core.rs`).
 //!
 //! Two small dependencies (`tiny_http` for the static server, `serde_json` for
 //! `cargo metadata` and `e2e/package-lock.json`), so the task runner builds in
@@ -12,6 +14,7 @@
 //! skips what is already there. Build outputs are looked for in cargo's own
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
+mod bench_core;
 mod server;
 mod tools;
 
@@ -42,6 +45,9 @@ tasks:
                      wasm-bindgen tests in headless Chromium, end-to-end test
   bench-page         build, serve on a free port and run the browser benchmark
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
+  bench-core [--rounds N]
+                     scipy and forcetrack on trial B, interleaved N rounds (default 5):
+                     minima of medians, ratio, overhead
 ";
 
 fn main() -> ExitCode {
@@ -51,6 +57,7 @@ fn main() -> ExitCode {
         Some("serve") => parse_port(&args[1..]).and_then(serve),
         Some("test") => test_all(),
         Some("bench-page") => bench_page(),
+        Some("bench-core") => bench_core::parse_rounds(&args[1..]).and_then(bench_core::bench_core),
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
         Some("help" | "--help" | "-h") | None => {
             print!("{USAGE}");

@@ -1,0 +1,229 @@
+//! `cargo xtask bench-core`: the core's speed measured so that a noisy
+//! machine cannot flatter it. scipy's `solve_ivp` (`bench/scipy_trial_b.py`)
+//! and `forcetrack bench` run interleaved, round after round (scipy,
+//! forcetrack, scipy, forcetrack, …); each side's figure is the minimum over
+//! rounds of its per-round median, and the spread over rounds is printed
+//! beside it. This machine's speed drifts by up to 1.7× from one minute to
+//! the next; a single pair of medians can read anything from 80× to 140×.
+//!
+//! numpy and scipy are installed (once) into a virtual environment in
+//! cargo's target directory when the system Python lacks them.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::tools::Tools;
+use crate::{cargo_cmd, repo_root, step, TaskResult};
+
+/// Rounds by default, and the least allowed.
+const DEFAULT_ROUNDS: usize = 5;
+const MIN_ROUNDS: usize = 3;
+/// scipy solves per round (each ~7–15 ms) and forcetrack solves per round.
+const SCIPY_RUNS: &str = "60";
+const FORCETRACK_RUNS: &str = "3000";
+
+/// `key=value` words of one line.
+fn parse_keys(line: &str) -> BTreeMap<String, String> {
+    line.split_whitespace()
+        .filter_map(|word| word.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect()
+}
+
+fn number(keys: &BTreeMap<String, String>, key: &str, what: &str) -> TaskResult<f64> {
+    keys.get(key)
+        .and_then(|v| v.parse().ok())
+        .ok_or_else(|| format!("{what}: no number for `{key}` in its output"))
+}
+
+/// Minimum and maximum of a side's per-round figures.
+fn spread(values: &[f64]) -> (f64, f64) {
+    values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+/// A Python with numpy and scipy: the system's if it has them, else a venv
+/// made (once) in the target directory.
+fn python_with_scipy(tools: &Tools) -> TaskResult<PathBuf> {
+    let has_scipy = |python: &Path| {
+        Command::new(python)
+            .args(["-c", "import numpy, scipy"])
+            .output()
+            .is_ok_and(|out| out.status.success())
+    };
+    let system = PathBuf::from("python3");
+    if has_scipy(&system) {
+        return Ok(system);
+    }
+    let venv = tools.target_dir().join("bench-venv");
+    let python = venv.join("bin").join("python3");
+    if !has_scipy(&python) {
+        let mut make = Command::new("python3");
+        make.args(["-m", "venv"]).arg(&venv);
+        step("create a Python venv for the scipy baseline", make)?;
+        let mut install = Command::new(&python);
+        install.args(["-m", "pip", "install", "--quiet", "numpy", "scipy"]);
+        step("pip install numpy scipy (the baseline only)", install)?;
+    }
+    Ok(python)
+}
+
+fn capture(mut command: Command, what: &str) -> TaskResult<String> {
+    let output = command
+        .output()
+        .map_err(|e| format!("{what}: could not start: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "{what} failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr).trim()
+        ));
+    }
+    Ok(String::from_utf8_lossy(&output.stdout).into_owned())
+}
+
+/// Parses `--rounds N`.
+pub fn parse_rounds(args: &[String]) -> TaskResult<usize> {
+    let mut rounds = DEFAULT_ROUNDS;
+    let mut rest = args.iter();
+    while let Some(arg) = rest.next() {
+        let value = match arg.strip_prefix("--rounds=") {
+            Some(value) => value,
+            None if arg == "--rounds" => rest.next().ok_or("`--rounds` needs a number")?,
+            None => return Err(format!("unknown argument `{arg}` for `bench-core`")),
+        };
+        rounds = value
+            .parse()
+            .ok()
+            .filter(|n| (MIN_ROUNDS..=100).contains(n))
+            .ok_or_else(|| {
+                format!("`--rounds {value}` is out of range: allowed {MIN_ROUNDS} to 100")
+            })?;
+    }
+    Ok(rounds)
+}
+
+/// Per-round figures of each side.
+#[derive(Debug, Default)]
+struct Rounds {
+    scipy_event_us: Vec<f64>,
+    scipy_plain_us: Vec<f64>,
+    per_run_us: Vec<f64>,
+    solve_us: Vec<f64>,
+    metrics_us: Vec<f64>,
+    rhs_ns: Vec<f64>,
+    rhs_evals: f64,
+}
+
+pub fn bench_core(rounds: usize) -> TaskResult {
+    let tools = Tools::new()?;
+    step(
+        "release build of the CLI",
+        cargo_cmd(
+            &tools.cargo(),
+            &["build", "--release", "-p", "forcetrack-cli"],
+        ),
+    )?;
+    let forcetrack = tools.target_dir().join("release").join("forcetrack");
+    let python = python_with_scipy(&tools)?;
+    let script = repo_root().join("bench").join("scipy_trial_b.py");
+
+    let mut seen = Rounds::default();
+    for round in 1..=rounds {
+        let mut scipy = Command::new(&python);
+        scipy.arg(&script).arg(SCIPY_RUNS);
+        for line in capture(scipy, "scipy baseline")?.lines() {
+            let keys = parse_keys(line);
+            let us = number(&keys, "per_run_us", "scipy baseline")?;
+            match keys.get("events").map(String::as_str) {
+                Some("True") => seen.scipy_event_us.push(us),
+                Some("False") => seen.scipy_plain_us.push(us),
+                _ => {}
+            }
+        }
+        let mut native = Command::new(&forcetrack);
+        native.args([
+            "bench",
+            "--preset",
+            "trial-b",
+            "--ode45",
+            "--dt",
+            "5",
+            "--runs",
+            FORCETRACK_RUNS,
+        ]);
+        let line = capture(native, "forcetrack bench")?;
+        let keys = parse_keys(&line);
+        let what = "forcetrack bench";
+        seen.per_run_us.push(number(&keys, "per_run_us", what)?);
+        seen.solve_us.push(number(&keys, "solve_us", what)?);
+        seen.metrics_us.push(number(&keys, "metrics_us", what)?);
+        seen.rhs_ns.push(number(&keys, "rhs_ns", what)?);
+        seen.rhs_evals = number(&keys, "rhs_evals", what)?;
+        println!(
+            "round {round}/{rounds}: scipy {:.0} µs (event) / {:.0} µs (none); forcetrack {} µs per run, {} µs solve, rhs {} ns",
+            seen.scipy_event_us.last().copied().unwrap_or(f64::NAN),
+            seen.scipy_plain_us.last().copied().unwrap_or(f64::NAN),
+            keys["per_run_us"],
+            keys["solve_us"],
+            keys["rhs_ns"],
+        );
+    }
+    if seen.scipy_event_us.len() != rounds || seen.scipy_plain_us.len() != rounds {
+        return Err(
+            "scipy baseline: expected one line with and one without events per round".into(),
+        );
+    }
+
+    let (scipy_event, scipy_event_hi) = spread(&seen.scipy_event_us);
+    let (scipy_plain, scipy_plain_hi) = spread(&seen.scipy_plain_us);
+    let (per_run, per_run_hi) = spread(&seen.per_run_us);
+    let (solve, solve_hi) = spread(&seen.solve_us);
+    let (metrics, metrics_hi) = spread(&seen.metrics_us);
+    let (rhs, rhs_hi) = spread(&seen.rhs_ns);
+    let overhead = per_run * 1e3 / (seen.rhs_evals * rhs);
+    println!(
+        "\nTrial B at ode45's tolerances, min over {rounds} interleaved rounds of each side's median (spread min–max):"
+    );
+    println!("  scipy solve_ivp RK45, contact event: {scipy_event:.0} µs ({scipy_event:.0}–{scipy_event_hi:.0})");
+    println!("  scipy solve_ivp RK45, no event:      {scipy_plain:.0} µs ({scipy_plain:.0}–{scipy_plain_hi:.0})");
+    println!("  forcetrack per run (2-row trace + metrics): {per_run:.1} µs ({per_run:.1}–{per_run_hi:.1})");
+    println!("  forcetrack bare solve: {solve:.1} µs ({solve:.1}–{solve_hi:.1}); metrics only: {metrics:.1} µs ({metrics:.1}–{metrics_hi:.1})");
+    println!(
+        "  one right-hand side: {rhs:.1} ns ({rhs:.1}–{rhs_hi:.1}); {} evaluations",
+        seen.rhs_evals
+    );
+    println!(
+        "ratio_vs_scipy_no_event={:.0} ratio_vs_scipy_event={:.0} overhead={overhead:.2} metrics_overhead={:.3}",
+        scipy_plain / per_run,
+        scipy_event / per_run,
+        metrics / solve
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounds_default_and_bounds() {
+        assert_eq!(parse_rounds(&[]).unwrap(), DEFAULT_ROUNDS);
+        assert_eq!(parse_rounds(&["--rounds".into(), "7".into()]).unwrap(), 7);
+        assert_eq!(parse_rounds(&["--rounds=3".into()]).unwrap(), 3);
+        assert!(parse_rounds(&["--rounds".into(), "2".into()]).is_err());
+        assert!(parse_rounds(&["--rounds".into(), "x".into()]).is_err());
+    }
+
+    #[test]
+    fn keys_and_spread() {
+        let keys = parse_keys("runs=3 per_run_us=76.5 rhs_ns=55");
+        assert_eq!(number(&keys, "per_run_us", "t").unwrap(), 76.5);
+        assert!(number(&keys, "solve_us", "t").is_err());
+        assert_eq!(spread(&[3.0, 1.0, 2.0]), (1.0, 3.0));
+    }
+}
