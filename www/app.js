@@ -1,84 +1,26 @@
-// The page's only script: wires the controls to the wasm App and redraws at
-// most once per animation frame. All state and all drawing live in wasm; this
-// file only moves numbers and messages between the DOM and the App. The wasm
-// module is ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
+// The page's entry point: wires the controls to a wasm Model, keeps the Runs
+// on screen and draws them with a Figure, at most once per animation frame.
+// All state and all drawing live in wasm; this file only moves numbers and
+// messages between the DOM and the handles. The wasm module is
+// ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
+import { Controls } from "./controls.js";
+import { MetricsStrip } from "./metrics.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
+const staleBox = document.getElementById("stale");
+const plotsBox = document.querySelector(".plots");
 const frameStats = document.getElementById("frame-stats");
 const ktMoved = document.getElementById("kt-moved");
 const presetNote = document.getElementById("preset-note");
+const integrator = document.getElementById("integrator");
+const controller = document.getElementById("controller");
+const baselineBox = document.getElementById("baseline");
 
-
-/** Sliders and number boxes by parameter name. */
-const controls = new Map();
-for (const input of document.querySelectorAll("input[data-param]")) {
-  const name = input.dataset.param;
-  const pair = controls.get(name) ?? {};
-  if (input.type === "range") pair.range = input;
-  else pair.number = input;
-  controls.set(name, pair);
-}
-
-const isLog = (name) => controls.get(name)?.range?.dataset.scale === "log";
-
-/** The label text of a parameter, for error messages ("F_d desired force (N)"). */
-function labelOf(name) {
-  const range = controls.get(name)?.range;
-  const label = range ? document.querySelector(`label[for="${range.id}"]`) : null;
-  return label ? label.textContent.replace(/\s+/g, " ").trim() : name;
-}
-
-function formatValue(name, value) {
-  if (!Number.isFinite(value)) return "";
-  if (isLog(name)) return Number(value.toPrecision(3)).toExponential();
-  return String(Number(value.toPrecision(5)));
-}
-
-function fmt(value, digits, unit) {
-  if (value === null || value === undefined || !Number.isFinite(value)) return "—";
-  const text = Math.abs(value) !== 0 && Math.abs(value) < 10 ** -digits
-    ? value.toExponential(1)
-    : value.toFixed(digits);
-  return unit ? `${text} ${unit}` : text;
-}
-
-const METRIC_FORMATS = {
-  contact_time: (v) => (v === null ? "never" : fmt(v, 3, "s")),
-  settling_time: (v) => (v === null ? "not within T" : fmt(v, 3, "s")),
-  peak_force: (v) => fmt(v, 4, "N"),
-  overshoot_pct: (v) => fmt(v, 2, "%"),
-  final_force_error: (v) => fmt(v, 5, "N"),
-  final_k_hat_error: (v) => fmt(v, 3, "N/mⁿ"),
-  final_b_hat: (v) => fmt(v, 3, "N·s/mⁿ⁺¹"),
-  baseline_final_force: (v) => (v === null ? "off" : fmt(v, 4, "N")),
-};
-
-function showMetrics(frame) {
-  for (const cell of document.querySelectorAll("[data-metric]")) {
-    const key = cell.dataset.metric;
-    const format = METRIC_FORMATS[key];
-    if (format) cell.textContent = format(frame[key] ?? null);
-  }
-  frameStats.dataset.simMs = frame.sim_ms.toFixed(3);
-  frameStats.dataset.drawMs = frame.draw_ms.toFixed(3);
-  frameStats.textContent =
-    `simulated in ${frame.sim_ms.toFixed(1)} ms (${frame.steps} steps, ${frame.rhs_evals} evaluations, ` +
-    `${frame.rows} rows) · drawn in ${frame.draw_ms.toFixed(1)} ms`;
-}
+const controls = new Controls(document);
 
 /** Errors by parameter name, plus "run" for a failed simulation. */
 const errors = new Map();
-
-function showErrors() {
-  const messages = [...errors.values()];
-  paramErrorBox.textContent = messages.join("\n");
-  paramErrorBox.hidden = messages.length === 0;
-  for (const [name, pair] of controls) {
-    const bad = errors.has(name);
-    pair.number?.setAttribute("aria-invalid", String(bad));
-  }
-}
 
 function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
@@ -100,68 +42,146 @@ async function start() {
     statusBox.classList.add("failed");
     return;
   }
-  const { App, init_panic_reporting, memory_bytes } = wasm;
+  const { Model, Run, Figure, init_panic_reporting, memory_bytes } = wasm;
   init_panic_reporting("crash");
-  const app = new App("plot-position", "plot-stiffness", "plot-force", "plot-energy");
+  const schema = Model.schema();
+  const model = new Model();
+  const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
+  const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
+  controls.describe(schema);
+
+  // Two Runs for the adaptive result, swapped when a run succeeds (a failed
+  // run leaves `shown` as it was), and one for the frozen-estimate overlay,
+  // which always belongs to `shown`. Their buffers are reused: no allocation
+  // once warm.
+  let shown = new Run();
+  let next = new Run();
+  const baseline = new Run();
+  let baselineShown = false;
+  let lastSimMs = 0;
+
+  /** Simulates the Model's inputs; true when `shown` changed. */
+  function simulateNow() {
+    const started = performance.now();
+    try {
+      model.simulate_into(next);
+    } catch (error) {
+      errors.set("run", `This run failed, the plots show the last good one: ${messageOf(error)}`);
+      return false;
+    }
+    [shown, next] = [next, shown];
+    errors.delete("run");
+    baselineShown = baselineBox.checked && model.controller() === "adaptive";
+    if (baselineShown) {
+      try {
+        model.simulate_baseline_into(baseline);
+      } catch {
+        baselineShown = false; // the overlay is left out; the run itself is fine
+      }
+    }
+    lastSimMs = performance.now() - started;
+    return true;
+  }
+
+  let framesDrawn = 0;
+
+  /** Draws `shown` (never simulates); returns what the frame showed. */
+  function drawNow(simulated) {
+    if (shown.is_empty()) return null;
+    const drawMs = baselineShown ? figure.draw_with_baseline(shown, baseline) : figure.draw(shown);
+    const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
+    metrics.show(values);
+    const stats = shown.stats();
+    const simMs = simulated ? lastSimMs : 0;
+    frameStats.dataset.simMs = lastSimMs.toFixed(3);
+    frameStats.dataset.drawMs = drawMs.toFixed(3);
+    frameStats.textContent =
+      `simulated in ${lastSimMs.toFixed(1)} ms (${stats.steps} steps, ${stats.rhs_evals} evaluations, ` +
+      `${stats.rows} rows) · drawn in ${drawMs.toFixed(1)} ms`;
+    framesDrawn += 1;
+    window.forcetrack.frames = framesDrawn;
+    if (framesDrawn === 1) window.forcetrack.firstPlotMs = performance.now();
+    const frame = { ...values, ...stats, sim_ms: simMs, draw_ms: drawMs, simulated };
+    window.dispatchEvent(new CustomEvent("forcetrack:frame", { detail: frame }));
+    return frame;
+  }
+
+  /** Says so over the plots whenever they show other inputs than the controls'. */
+  function showStale() {
+    const parts = [];
+    if (!shown.is_empty()) {
+      const difference = shown.describe_difference(model);
+      if (difference) parts.push(difference);
+      // A refused value left the Model as it was: the control shows what
+      // was typed, the plots the value in use.
+      for (const name of errors.keys()) {
+        if (controls.has(name) && shown.param(name) === model.get_param(name)) {
+          parts.push(shown.describe_param(name));
+        }
+      }
+    }
+    staleBox.hidden = parts.length === 0;
+    staleBox.textContent = parts.length === 0
+      ? ""
+      : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`;
+    plotsBox.classList.toggle("stale", parts.length > 0);
+  }
+
+  function showErrors() {
+    const messages = [...errors.values()];
+    paramErrorBox.textContent = messages.join("\n");
+    paramErrorBox.hidden = messages.length === 0;
+    controls.markInvalid(errors);
+    showStale();
+  }
 
   /** Changes waiting for the next animation frame, coalesced by name. */
   const pendingParams = new Map();
   let settingsChanged = true;
-  let frameRequested = false;
-  let framesDrawn = 0;
+  let layoutChanged = false;
 
-  function redrawNow() {
-    try {
-      const frame = app.redraw();
-      errors.delete("run");
-      showMetrics(frame);
-      framesDrawn += 1;
-      window.forcetrack.frames = framesDrawn;
-      if (framesDrawn === 1) window.forcetrack.firstPlotMs = performance.now();
-      window.dispatchEvent(new CustomEvent("forcetrack:frame", { detail: frame }));
-      return frame;
-    } catch (error) {
-      // The App kept the last good plots; say why this run was refused.
-      errors.set("run", `This run failed, the plots show the last good one: ${messageOf(error)}`);
-      return null;
-    } finally {
-      showErrors();
-    }
-  }
-
-  /** Applies the queued changes and redraws if any took effect. */
+  /** Applies the queued changes; simulates if any took effect, draws if needed. */
   function applyChanges() {
     let changed = settingsChanged;
     settingsChanged = false;
     for (const [name, value] of pendingParams) {
       try {
-        app.set_param(name, value);
+        model.set_param(name, value);
         errors.delete(name);
         changed = true;
       } catch (error) {
-        errors.set(name, `${labelOf(name)}: ${messageOf(error)}`);
+        errors.set(name, `${controls.label(name)}: ${messageOf(error)}`);
         // The value in use did not change: the slider shows it, the box
         // keeps what was typed so it can be corrected.
-        const range = controls.get(name)?.range;
-        const current = app.get_param(name);
-        if (range) range.value = String(isLog(name) ? Math.log10(current) : current);
+        controls.show(name, model.get_param(name), { sliderOnly: true });
       }
     }
     pendingParams.clear();
-    if (changed) redrawNow();
-    else showErrors();
+    const simulated = changed && simulateNow();
+    if (simulated || layoutChanged) {
+      layoutChanged = false;
+      try {
+        drawNow(simulated);
+        errors.delete("draw");
+      } catch (error) {
+        errors.set("draw", `Drawing failed: ${messageOf(error)}`);
+      }
+    }
+    showErrors();
+    return simulated;
   }
 
   // At most one redraw per display frame. The first change in a frame is
   // drawn at once (no wait for the next frame: that wait would be most of
   // the latency); later ones in the same frame are coalesced into one redraw
   // at the next animation frame.
+  let frameRequested = false;
   let drawnThisFrame = false;
 
   function onAnimationFrame() {
     frameRequested = false;
     drawnThisFrame = false;
-    if (pendingParams.size > 0 || settingsChanged) {
+    if (pendingParams.size > 0 || settingsChanged || layoutChanged) {
       drawnThisFrame = true;
       applyChanges();
       requestFrame();
@@ -185,98 +205,89 @@ async function start() {
     requestFrame();
   }
 
-  function queueParam(name, value) {
-    pendingParams.set(name, value);
-    if (name === "kt") {
-      ktMoved.hidden = false;
-    }
-    schedule();
-  }
+  controls.listen(
+    (name, value) => {
+      pendingParams.set(name, value);
+      if (name === "kt") ktMoved.hidden = false;
+      schedule();
+    },
+    (name, text) => {
+      errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
+      showErrors();
+    },
+  );
 
-  /** Puts every control back in line with the App's values. */
+  /** Puts every control in line with the Model and forgets their errors. */
   function syncControls() {
-    for (const [name, pair] of controls) {
-      const value = app.get_param(name);
-      if (pair.range) pair.range.value = String(isLog(name) ? Math.log10(value) : value);
-      if (pair.number) pair.number.value = formatValue(name, value);
-    }
-    for (const name of [...errors.keys()]) if (name !== "run") errors.delete(name);
+    pendingParams.clear();
+    controls.syncWith(model);
+    for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
     ktMoved.hidden = true;
-  }
-
-  for (const [name, pair] of controls) {
-    pair.range?.addEventListener("input", () => {
-      const position = Number(pair.range.value);
-      const value = isLog(name) ? 10 ** position : position;
-      if (pair.number) pair.number.value = formatValue(name, value);
-      queueParam(name, value);
-    });
-    pair.number?.addEventListener("input", () => {
-      const text = pair.number.value.trim();
-      const value = Number(text);
-      if (text === "" || !Number.isFinite(value)) {
-        errors.set(name, `${labelOf(name)}: "${pair.number.value}" is not a number`);
-        showErrors();
-        return;
-      }
-      // The slider follows as far as it can; the App decides what is allowed.
-      if (pair.range) pair.range.value = String(isLog(name) ? Math.log10(Math.max(value, 1e-300)) : value);
-      queueParam(name, value);
-    });
   }
 
   for (const button of document.querySelectorAll("button[data-preset]")) {
     button.addEventListener("click", () => {
-      app.load_preset(button.dataset.preset);
+      model.load_preset(button.dataset.preset);
       presetNote.hidden = button.dataset.preset !== "trial-a";
-      pendingParams.clear();
       syncControls();
       settingsChanged = true;
       schedule();
     });
   }
 
-  const integrator = document.getElementById("integrator");
-  const controller = document.getElementById("controller");
-  const baseline = document.getElementById("baseline");
   const applySettings = () => {
-    app.set_integrator(integrator.value);
-    app.set_controller(controller.value);
-    app.set_show_baseline(baseline.checked);
+    model.set_integrator(integrator.value);
+    model.set_controller(controller.value);
     settingsChanged = true;
     schedule();
   };
   integrator.addEventListener("change", applySettings);
   controller.addEventListener("change", applySettings);
-  baseline.addEventListener("change", applySettings);
+  baselineBox.addEventListener("change", applySettings);
 
   document.getElementById("reset").addEventListener("click", () => {
-    app.load_preset("trial-b");
-    app.set_param("t_end", 5);
+    model.load_preset("trial-b");
+    model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
     integrator.value = "accurate";
     controller.value = "adaptive";
-    baseline.checked = true;
+    baselineBox.checked = true;
     presetNote.hidden = true;
-    pendingParams.clear();
     syncControls();
     applySettings();
   });
 
   // Canvas sizes follow the layout: when the plots' box changes size (window
-  // resize, zoom, phone rotation), the App re-reads the sizes on the next
-  // redraw. Zoom also changes devicePixelRatio, which resizes the box.
+  // resize, zoom, phone rotation), the Figure re-reads the sizes and redraws
+  // the Run on screen; nothing is re-simulated. Zoom also changes
+  // devicePixelRatio, which resizes the box.
   new ResizeObserver(() => {
-    app.invalidate_layout();
-    settingsChanged = true;
+    figure.invalidate_layout();
+    layoutChanged = true;
     schedule();
-  }).observe(document.querySelector(".plots"));
+  }).observe(plotsBox);
+
+  /** Simulates and draws at once (for the page benchmark); null if the run failed. */
+  function redrawNow() {
+    if (!simulateNow()) {
+      showErrors();
+      return null;
+    }
+    const frame = drawNow(true);
+    showErrors();
+    return frame;
+  }
 
   // For the end-to-end test and the page benchmark (see e2e/).
-  window.forcetrack = { app, redrawNow, memoryBytes: memory_bytes, firstPlotMs: null, frames: 0 };
+  window.forcetrack = {
+    model, figure, schema, redrawNow, memoryBytes: memory_bytes,
+    shown: () => shown, firstPlotMs: null, frames: 0,
+  };
 
-  app.set_show_baseline(baseline.checked);
-  syncControls();
+  model.set_integrator(integrator.value);
+  model.set_controller(controller.value);
+  controls.syncWith(model);
   performance.mark("forcetrack:app-ready");
+  settingsChanged = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
   statusBox.hidden = true;

@@ -1,15 +1,18 @@
 //! The web layer in a real browser (headless Chromium through
-//! wasm-bindgen-test-runner; `cargo xtask test` runs these):
-//! the core's numbers survive compilation to wasm, errors reach JavaScript
-//! with the parameter named, and the App draws on canvases.
+//! wasm-bindgen-test-runner; `cargo xtask test` runs these): the core's
+//! numbers survive compilation to wasm, errors reach JavaScript with the
+//! parameter named, a Run says which inputs made it, the Figure draws on
+//! canvases without simulating, and the page's controls agree with the
+//! schema. `tests/worker.rs` runs a Model in a Web Worker.
 #![cfg(target_arch = "wasm32")]
 
-use forcetrack_core::{simulate, Params, Preset, SimConfig};
-use forcetrack_web::{memory_bytes, App};
+use forcetrack_core::schema::{Default as SchemaDefault, Scale, PARAMS};
+use forcetrack_core::{simulate, Params, Preset, SimConfig, METRICS};
+use forcetrack_web::{memory_bytes, Figure, Model, Run};
 use js_sys::Reflect;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+use web_sys::{CanvasRenderingContext2d, DomParser, Element, HtmlCanvasElement, SupportedType};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -20,6 +23,9 @@ const F_E_AT_5S: f64 = 0.999908;
 const TOLERANCE: f64 = 1e-4;
 
 const PANEL_IDS: [&str; 4] = ["t-position", "t-stiffness", "t-force", "t-energy"];
+
+/// The page, as served (checked against the schema below).
+const INDEX_HTML: &str = include_str!("../../www/index.html");
 
 /// Adds (once) four laid-out 480×300 canvases with the given ids.
 fn ensure_canvases() -> Vec<HtmlCanvasElement> {
@@ -48,17 +54,32 @@ fn ensure_canvases() -> Vec<HtmlCanvasElement> {
         .collect()
 }
 
-fn new_app() -> App {
+fn new_figure() -> Figure {
     ensure_canvases();
-    App::new(PANEL_IDS[0], PANEL_IDS[1], PANEL_IDS[2], PANEL_IDS[3])
-        .unwrap_or_else(|_| panic!("App::new failed"))
+    Figure::new(PANEL_IDS[0], PANEL_IDS[1], PANEL_IDS[2], PANEL_IDS[3])
+        .unwrap_or_else(|e| panic!("Figure::new: {}", message(e)))
 }
 
-fn number(frame: &JsValue, key: &str) -> f64 {
-    Reflect::get(frame, &JsValue::from_str(key))
-        .ok()
-        .and_then(|value| value.as_f64())
-        .unwrap_or_else(|| panic!("frame has no number `{key}`"))
+fn simulate_model(model: &mut Model) -> Run {
+    model
+        .simulate()
+        .unwrap_or_else(|e| panic!("simulate: {}", message(e)))
+}
+
+fn field(object: &JsValue, key: &str) -> JsValue {
+    Reflect::get(object, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
+fn number(object: &JsValue, key: &str) -> f64 {
+    field(object, key)
+        .as_f64()
+        .unwrap_or_else(|| panic!("no number `{key}`"))
+}
+
+fn text(object: &JsValue, key: &str) -> String {
+    field(object, key)
+        .as_string()
+        .unwrap_or_else(|| panic!("no string `{key}`"))
 }
 
 /// The message of an error thrown towards JavaScript.
@@ -110,40 +131,156 @@ fn trial_b_simulated_in_wasm_matches_the_reference_at_5_s() {
 }
 
 #[wasm_bindgen_test]
-fn app_redraw_reports_trial_b_metrics_and_timings() {
-    let mut app = new_app();
-    let frame = app
-        .redraw()
-        .unwrap_or_else(|e| panic!("redraw: {}", message(e)));
-    assert!((number(&frame, "final_force") - F_E_AT_5S).abs() < TOLERANCE);
-    assert!(number(&frame, "final_force_error").abs() < 1e-3);
-    assert!(number(&frame, "sim_ms") >= 0.0 && number(&frame, "draw_ms") >= 0.0);
-    assert!(number(&frame, "contact_time") > 0.0);
+fn a_run_of_trial_b_reports_its_metrics_finals_and_counters() {
+    let mut model = Model::new();
+    let run = simulate_model(&mut model);
+    assert!(!run.is_empty());
+    assert!((run.final_force().unwrap_or(f64::NAN) - F_E_AT_5S).abs() < TOLERANCE);
+    let finals: JsValue = run.finals().into();
+    assert!((number(&finals, "x") - X_AT_5S).abs() < TOLERANCE);
+    assert_eq!(number(&finals, "t"), 5.0);
+    let metrics: JsValue = run.metrics().into();
+    // Every metric of the core's table is there, the new ones included.
+    for (name, _, _) in METRICS {
+        assert!(
+            Reflect::has(&metrics, &JsValue::from_str(name)).unwrap_or(false),
+            "{name}"
+        );
+    }
+    assert!(number(&metrics, "final_force_error").abs() < 1e-3);
+    assert!(number(&metrics, "contact_time") > 0.0);
+    assert!(number(&metrics, "iae") > 0.0);
+    assert!(number(&metrics, "peak_abs_f_in") > 0.0);
+    let stats: JsValue = run.stats().into();
+    assert_eq!(number(&stats, "rows"), 5001.0);
+    assert!(number(&stats, "steps") > 100.0 && number(&stats, "sim_ms") >= 0.0);
+    assert_eq!(run.preset(), "trial-b");
+    assert_eq!(run.integrator(), "accurate");
+    assert_eq!(run.controller(), "adaptive");
+    // What is shown is what is set.
+    assert_eq!(run.describe_difference(&model), "");
+    let specs = Run::metric_specs();
+    assert_eq!(specs.length() as usize, METRICS.len());
+    assert_eq!(text(&specs.get(6), "unit"), "N·s");
 }
 
 #[wasm_bindgen_test]
-fn out_of_range_parameter_is_refused_with_its_name_and_range() {
-    let mut app = new_app();
-    let error = message(app.set_param("n", 5.0).expect_err("n = 5 must be refused"));
+fn out_of_range_values_are_refused_with_the_schemas_range() {
+    let mut model = Model::new();
+    let error = message(
+        model
+            .set_param("n", 5.0)
+            .expect_err("n = 5 must be refused"),
+    );
     assert!(error.contains("n = 5"), "{error}");
     assert!(error.contains("allowed 1 to 2"), "{error}");
     // Nothing changed.
-    assert_eq!(app.get_param("n").ok(), Some(1.8));
+    assert_eq!(model.get_param("n").ok(), Some(1.8));
 
-    let error = message(app.set_param("t_end", 1e6).expect_err("t_end too long"));
-    assert!(error.contains("t_end"), "{error}");
-    let error = message(app.set_param("warp", 1.0).expect_err("unknown name"));
+    // The horizon has one range, the schema's (0.001 to 10000 s).
+    let error = message(model.set_param("t_end", 1e6).expect_err("t_end too long"));
+    assert!(
+        error.contains("t_end") && error.contains("allowed 0.001 to 10000 s"),
+        "{error}"
+    );
+    for t_end in [0.001, 60.5, 10_000.0] {
+        model
+            .set_param("t_end", t_end)
+            .unwrap_or_else(|e| panic!("t_end = {t_end}: {}", message(e)));
+        assert_eq!(model.get_param("t_end").ok(), Some(t_end));
+    }
+    let error = message(model.set_param("warp", 1.0).expect_err("unknown name"));
     assert!(error.contains("warp"), "{error}");
-    let error = message(app.set_integrator("euler").expect_err("unknown integrator"));
+    let error = message(
+        model
+            .set_integrator("euler")
+            .expect_err("unknown integrator"),
+    );
     assert!(error.contains("euler"), "{error}");
+    let error = message(model.set_controller("pid").expect_err("unknown controller"));
+    assert!(error.contains("pid"), "{error}");
 }
 
 #[wasm_bindgen_test]
-fn redraw_paints_all_four_canvases_at_their_css_size() {
-    let mut app = new_app();
-    app.set_show_baseline(true);
-    app.redraw()
-        .unwrap_or_else(|e| panic!("redraw: {}", message(e)));
+fn derived_parameters_follow_until_set() {
+    let mut model = Model::new();
+    assert_eq!(model.is_derived("k_hat0").ok(), Some(true));
+    assert_eq!(model.get_param("k_hat0").ok(), Some(37.5));
+    assert_eq!(model.is_derived("ke").ok(), Some(false));
+    assert_eq!(model.get_param("k_hat_max").ok(), Some(f64::INFINITY));
+    model
+        .set_param("k_hat0", 40.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(model.is_derived("k_hat0").ok(), Some(false));
+    assert!(model.is_derived("nope").is_err());
+}
+
+#[wasm_bindgen_test]
+fn a_failed_run_leaves_its_target_empty_and_the_shown_run_says_what_made_it() {
+    let mut model = Model::new();
+    let mut shown = Run::new();
+    model
+        .simulate_into(&mut shown)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    let mut next = Run::new();
+    model
+        .set_param("alpha", 1e-12)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    let error = message(model.simulate_into(&mut next).expect_err("α = 1e-12 fails"));
+    assert!(error.contains("t ="), "{error}");
+    assert!(next.is_empty());
+    assert!(!shown.is_empty());
+    assert_eq!(shown.describe_difference(&model), "α = 1e-7 s²·m²ⁿ");
+    assert_eq!(
+        shown.describe_param("alpha").ok().as_deref(),
+        Some("α = 1e-7 s²·m²ⁿ")
+    );
+    assert_eq!(shown.param("alpha").ok(), Some(1e-7));
+
+    model
+        .set_param("alpha", 1e-7)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(shown.describe_difference(&model), "");
+    model
+        .set_param("k", 6.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    model
+        .set_param("bt", 3.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    model
+        .set_integrator("ode45")
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(
+        shown.describe_difference(&model),
+        "B_t = 2 N·s/m, K = 25 1/s, accurate integrator"
+    );
+    // A copy (a pinned run) keeps its inputs while the model moves on.
+    let pinned = shown.copy();
+    model
+        .simulate_into(&mut shown)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(shown.describe_difference(&model), "");
+    assert_eq!(pinned.param("k").ok(), Some(25.0));
+}
+
+#[wasm_bindgen_test]
+fn the_figure_paints_all_four_canvases_at_their_css_size_and_never_simulates() {
+    let mut model = Model::new();
+    let run = simulate_model(&mut model);
+    let mut baseline = Run::new();
+    model
+        .simulate_baseline_into(&mut baseline)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(baseline.controller(), "frozen");
+    let stats: JsValue = baseline.stats().into();
+    assert_eq!(number(&stats, "rows"), 1001.0);
+    let simulations = model.simulations();
+
+    let mut figure = new_figure();
+    let draw_ms = figure
+        .draw_with_baseline(&run, &baseline)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    assert!(draw_ms >= 0.0);
     let ratio = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
     for canvas in ensure_canvases() {
         let expected = (480.0 * ratio).round() as u32;
@@ -156,36 +293,66 @@ fn redraw_paints_all_four_canvases_at_their_css_size() {
             100.0 * share
         );
     }
+    // A resize redraws the same Run.
+    figure.invalidate_layout();
+    figure
+        .draw(&run)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    assert_eq!(model.simulations(), simulations);
+    // An empty Run is refused, not drawn.
+    let error = message(figure.draw(&Run::new()).expect_err("empty run"));
+    assert!(error.contains("no result"), "{error}");
 }
 
 #[wasm_bindgen_test]
 fn presets_and_settings_change_the_run() {
-    let mut app = new_app();
-    app.load_preset("trial-a")
+    let mut model = Model::new();
+    model
+        .set_param("t_end", 4.0)
         .unwrap_or_else(|e| panic!("{}", message(e)));
-    assert_eq!(app.get_param("ke").ok(), Some(40.0));
-    assert_eq!(app.get_param("fd").ok(), Some(0.25));
-    app.set_controller("frozen")
+    model
+        .load_preset("trial-a")
         .unwrap_or_else(|e| panic!("{}", message(e)));
-    let frame = app
-        .redraw()
-        .unwrap_or_else(|e| panic!("redraw: {}", message(e)));
+    assert_eq!(model.get_param("ke").ok(), Some(40.0));
+    assert_eq!(model.get_param("fd").ok(), Some(0.25));
+    assert_eq!(model.preset(), "trial-a");
+    // The horizon stays as chosen.
+    assert_eq!(model.get_param("t_end").ok(), Some(4.0));
+    model
+        .set_param("t_end", 5.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    model
+        .set_controller("frozen")
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    assert_eq!(model.controller(), "frozen");
+    let run = simulate_model(&mut model);
     // MODEL.md: frozen estimates settle at 0.31975 N in trial A, +27.9 %.
-    assert!((number(&frame, "final_force") - 0.31975).abs() < 1e-3);
-    assert!(app.load_preset("trial-c").is_err());
+    assert!((run.final_force().unwrap_or(f64::NAN) - 0.31975).abs() < 1e-3);
+    assert_eq!(run.preset(), "trial-a");
+    assert!(model.load_preset("trial-c").is_err());
 }
 
 #[wasm_bindgen_test]
-fn redraws_do_not_grow_wasm_memory() {
-    let mut app = new_app();
-    app.set_show_baseline(true);
+fn simulating_and_drawing_into_reused_runs_does_not_grow_wasm_memory() {
+    let mut model = Model::new();
+    let mut figure = new_figure();
+    let (mut shown, mut next, mut baseline) = (Run::new(), Run::new(), Run::new());
     let mut redraw_alternating = |count: usize| {
         for i in 0..count {
             let k_e = if i % 2 == 0 { 51.0 } else { 50.0 };
-            app.set_param("ke", k_e)
+            model
+                .set_param("ke", k_e)
                 .unwrap_or_else(|e| panic!("{}", message(e)));
-            app.redraw()
-                .unwrap_or_else(|e| panic!("redraw: {}", message(e)));
+            model
+                .simulate_into(&mut next)
+                .unwrap_or_else(|e| panic!("{}", message(e)));
+            std::mem::swap(&mut shown, &mut next);
+            model
+                .simulate_baseline_into(&mut baseline)
+                .unwrap_or_else(|e| panic!("{}", message(e)));
+            figure
+                .draw_with_baseline(&shown, &baseline)
+                .unwrap_or_else(|e| panic!("draw: {}", message(e)));
         }
     };
     // Warm up: every buffer reaches its working size.
@@ -194,4 +361,157 @@ fn redraws_do_not_grow_wasm_memory() {
     redraw_alternating(300);
     let after = memory_bytes();
     assert_eq!(after, before, "grew from {before} to {after} bytes");
+}
+
+#[wasm_bindgen_test]
+fn the_schema_reaches_javascript_whole() {
+    let schema = Model::schema();
+    assert_eq!(schema.length() as usize, PARAMS.len());
+    for (i, spec) in PARAMS.iter().enumerate() {
+        let entry = schema.get(i as u32);
+        assert_eq!(text(&entry, "name"), spec.name);
+        assert_eq!(text(&entry, "symbol"), spec.symbol);
+        assert_eq!(text(&entry, "unit"), spec.unit);
+        assert_eq!(number(&entry, "min"), spec.min);
+        assert_eq!(number(&entry, "max"), spec.max);
+        assert_eq!(text(&entry, "group"), spec.group.name());
+        let slider = field(&entry, "slider");
+        match spec.slider {
+            Some(s) => {
+                assert_eq!(number(&slider, "min"), s.min, "{}", spec.name);
+                assert_eq!(number(&slider, "step"), s.step, "{}", spec.name);
+                assert_eq!(text(&slider, "scale"), s.scale.name(), "{}", spec.name);
+            }
+            None => assert!(slider.is_null(), "{}", spec.name),
+        }
+        match spec.default {
+            SchemaDefault::Value(v) => assert_eq!(number(&entry, "default"), v),
+            SchemaDefault::Derived(how) => {
+                assert!(field(&entry, "default").is_null());
+                assert_eq!(text(&entry, "derived"), how);
+            }
+        }
+    }
+}
+
+fn attribute(element: &Element, name: &str) -> Option<f64> {
+    element.get_attribute(name).and_then(|v| v.parse().ok())
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// Every `input[data-param]` of `www/index.html` against the schema: the
+/// name exists; a slider's min/max/step/scale are the schema's slider (log
+/// sliders in log₁₀ units) and it starts at the default; a number box's
+/// min/max are the allowed range; the label shows the unit; and every
+/// parameter with a slider has both controls.
+#[wasm_bindgen_test]
+fn the_pages_controls_agree_with_the_schema() {
+    let parser = DomParser::new().expect("DOMParser");
+    let page = parser
+        .parse_from_string(INDEX_HTML, SupportedType::TextHtml)
+        .expect("index.html parses");
+    let inputs = page.query_selector_all("input[data-param]").expect("query");
+    let mut problems = Vec::new();
+    let mut seen: Vec<(String, String)> = Vec::new();
+    for i in 0..inputs.length() {
+        let Some(input) = inputs.get(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
+            continue;
+        };
+        let name = input.get_attribute("data-param").unwrap_or_default();
+        let kind = input.get_attribute("type").unwrap_or_default();
+        let Some(spec) = PARAMS.iter().find(|s| s.name == name) else {
+            problems.push(format!("data-param=\"{name}\" is not in the schema"));
+            continue;
+        };
+        seen.push((name.clone(), kind.clone()));
+        let differs = |what: &str, found: Option<f64>, wanted: f64| {
+            (!found.is_some_and(|f| close(f, wanted)))
+                .then(|| format!("{name} {kind}: {what} is {found:?}, the schema says {wanted}"))
+        };
+        match kind.as_str() {
+            "range" => {
+                let Some(slider) = spec.slider else {
+                    problems.push(format!("{name} has a slider, the schema none"));
+                    continue;
+                };
+                let log = slider.scale == Scale::Log;
+                let position = |v: f64| if log { v.log10() } else { v };
+                let scale = input
+                    .get_attribute("data-scale")
+                    .unwrap_or_else(|| "linear".into());
+                if scale != slider.scale.name() {
+                    problems.push(format!(
+                        "{name}: data-scale {scale}, the schema {}",
+                        slider.scale.name()
+                    ));
+                }
+                problems.extend(differs(
+                    "min",
+                    attribute(&input, "min"),
+                    position(slider.min),
+                ));
+                problems.extend(differs(
+                    "max",
+                    attribute(&input, "max"),
+                    position(slider.max),
+                ));
+                problems.extend(differs("step", attribute(&input, "step"), slider.step));
+                if let SchemaDefault::Value(v) = spec.default {
+                    problems.extend(differs("value", attribute(&input, "value"), position(v)));
+                }
+                problems.extend(unit_problem(&page, &input, spec.name, spec.unit));
+            }
+            "number" => {
+                problems.extend(differs("min", attribute(&input, "min"), spec.min));
+                problems.extend(differs("max", attribute(&input, "max"), spec.max));
+                if let SchemaDefault::Value(v) = spec.default {
+                    problems.extend(differs("value", attribute(&input, "value"), v));
+                }
+            }
+            other => problems.push(format!("{name}: input of type {other}")),
+        }
+    }
+    for spec in PARAMS.iter().filter(|s| s.slider.is_some()) {
+        for kind in ["range", "number"] {
+            if !seen.iter().any(|(n, k)| n == spec.name && k == kind) {
+                problems.push(format!("{} has no {kind} input", spec.name));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// The `.unit` of the slider's label: the schema's unit, first (`(N/mⁿ)`,
+/// `(% of the truth)`, `(s²·m²ⁿ, log slider)`), or "no unit" when it has none.
+fn unit_problem(
+    page: &web_sys::Document,
+    input: &Element,
+    name: &str,
+    unit: &str,
+) -> Option<String> {
+    let selector = format!("label[for=\"{}\"] .unit", input.id());
+    let Some(shown) = page
+        .query_selector(&selector)
+        .ok()
+        .flatten()
+        .and_then(|e| e.text_content())
+    else {
+        return Some(format!("{name}: no label with a .unit for #{}", input.id()));
+    };
+    let inner = shown
+        .trim()
+        .trim_start_matches('(')
+        .trim_end_matches(')')
+        .to_owned();
+    let ok = if unit.is_empty() {
+        inner.starts_with("no unit")
+    } else {
+        inner == unit
+            || inner.starts_with(&format!("{unit} "))
+            || inner.starts_with(&format!("{unit},"))
+    };
+    (!ok).then(|| format!("{name}: label shows unit \"{shown}\", the schema \"{unit}\""))
 }

@@ -1,0 +1,282 @@
+//! [`Model`]: the inputs of the next run (parameters and settings) and the
+//! entry points that simulate them. No DOM here, so a Web Worker can own one.
+
+use forcetrack_core::driver::BUDGET_STEPS_PER_SECOND;
+use forcetrack_core::schema::{Default as SchemaDefault, PARAMS};
+use forcetrack_core::{simulate_into, ControllerKind, Params, Preset, SimConfig, Tolerance};
+use js_sys::{Array, Object};
+use wasm_bindgen::prelude::*;
+
+use crate::js::{js_error, now_ms, put};
+use crate::run::Run;
+
+/// Output interval at short horizons, s: the core's (and the CLI's) default,
+/// so the page's metrics have the CLI's 1 ms resolution at the paper's 5 s.
+const DT_FINEST: f64 = 0.001;
+
+/// Most output intervals per run: longer horizons coarsen `dt` instead, so
+/// the buffers never outgrow their first size (5,001 rows, flat memory).
+const MAX_INTERVALS: f64 = 5000.0;
+
+/// Output intervals of the frozen-estimate baseline: it is only overlaid on
+/// the force panel (a smooth curve) and its settled force read off its last
+/// row, so a coarser grid halves its cost without changing what is shown.
+const BASELINE_INTERVALS: f64 = 1000.0;
+
+/// Smallest step budget per run (the paper's trials need ~300 steps): a
+/// hopeless input at a short horizon fails after a fraction of a second, not
+/// after the core's 200,000 steps, so a slider drag never freezes the page
+/// for long. Longer horizons get the core's 100 steps per simulated second.
+const MIN_STEPS: usize = 50_000;
+
+/// The integrator settings the page offers, by name.
+pub(crate) fn integrator_name(tolerance: Tolerance) -> &'static str {
+    match tolerance {
+        Tolerance::Ode45 => "ode45",
+        Tolerance::Accurate | Tolerance::Custom { .. } => "accurate",
+    }
+}
+
+/// The controller names the page offers (`frozen` for the core's `fixed`).
+pub(crate) fn controller_name(kind: ControllerKind) -> &'static str {
+    match kind {
+        ControllerKind::Adaptive => "adaptive",
+        ControllerKind::Fixed => "frozen",
+    }
+}
+
+/// The settings of one run of the page at horizon `t_end`: the output grid
+/// and the step budget follow the horizon.
+pub(crate) fn page_config(settings: SimConfig, t_end: f64) -> SimConfig {
+    SimConfig {
+        dt: DT_FINEST.max(t_end / MAX_INTERVALS),
+        max_steps: Some(MIN_STEPS.max((BUDGET_STEPS_PER_SECOND * t_end).ceil() as usize)),
+        ..settings
+    }
+}
+
+/// The frozen-estimate run overlaid on the force panel: the same inputs, no
+/// adaptation, a coarser grid.
+pub(crate) fn baseline_config(settings: SimConfig, t_end: f64) -> SimConfig {
+    SimConfig {
+        controller: ControllerKind::Fixed,
+        dt: t_end / BASELINE_INTERVALS,
+        ..page_config(settings, t_end)
+    }
+}
+
+/// The inputs of the next run: every parameter of [`forcetrack_core::schema::PARAMS`]
+/// (the horizon `t_end` among them), the integrator and the controller.
+/// Simulating returns (or fills) a [`Run`], which keeps a copy of these
+/// inputs, so what is on screen can always say what made it.
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub(crate) params: Params,
+    /// Integrator tolerance and controller; the output grid and the step
+    /// budget are set per run from the horizon ([`page_config`]).
+    pub(crate) settings: SimConfig,
+    pub(crate) preset: Preset,
+    simulations: u32,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model {
+            params: Params::preset(Preset::TrialB),
+            settings: SimConfig::default(),
+            preset: Preset::TrialB,
+            simulations: 0,
+        }
+    }
+}
+
+#[wasm_bindgen]
+impl Model {
+    /// Trial B, the accurate integrator and the adaptive controller.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Model {
+        Model::default()
+    }
+
+    /// Sets one parameter by its schema name (`ke`, `fd`, `t_end`, …). On
+    /// error nothing changes and the message names the parameter, the value
+    /// and the schema's allowed range.
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), JsError> {
+        self.params.set(name, value).map_err(js_error)
+    }
+
+    /// The value in use of one parameter (derived ones included; an
+    /// unbounded `k_hat_max` is `Infinity`).
+    pub fn get_param(&self, name: &str) -> Result<f64, JsError> {
+        self.params
+            .get(name)
+            .map(|value| value.value())
+            .map_err(js_error)
+    }
+
+    /// True when the parameter follows others (`k_hat0` follows `ke` until set).
+    pub fn is_derived(&self, name: &str) -> Result<bool, JsError> {
+        self.params
+            .get(name)
+            .map(|value| value.is_derived())
+            .map_err(js_error)
+    }
+
+    /// Loads `trial-a` or `trial-b`: its parameters, except the horizon
+    /// `t_end`, which stays as chosen (as do the integrator and controller).
+    pub fn load_preset(&mut self, name: &str) -> Result<(), JsError> {
+        let preset = Preset::from_name(name).map_err(js_error)?;
+        let t_end = self.params.t_end;
+        self.params = Params::preset(preset);
+        self.params.t_end = t_end;
+        self.preset = preset;
+        Ok(())
+    }
+
+    /// The preset last loaded (`trial-b` at first).
+    pub fn preset(&self) -> String {
+        self.preset.name().to_owned()
+    }
+
+    /// `accurate` (rtol 1e-9) or `ode45` (MATLAB's defaults, as in the paper).
+    pub fn set_integrator(&mut self, name: &str) -> Result<(), JsError> {
+        self.settings.tolerance = match name {
+            "accurate" => Tolerance::Accurate,
+            "ode45" => Tolerance::Ode45,
+            other => {
+                return Err(JsError::new(&format!(
+                    "unknown integrator '{other}': known names are accurate ode45"
+                )))
+            }
+        };
+        Ok(())
+    }
+
+    /// `accurate` or `ode45`.
+    pub fn integrator(&self) -> String {
+        integrator_name(self.settings.tolerance).to_owned()
+    }
+
+    /// `adaptive` (the paper's controller) or `frozen` (estimates fixed at
+    /// their initial guesses; `fixed` is accepted too).
+    pub fn set_controller(&mut self, name: &str) -> Result<(), JsError> {
+        self.settings.controller = ControllerKind::from_name(name).ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown controller '{name}': known names are adaptive frozen"
+            ))
+        })?;
+        Ok(())
+    }
+
+    /// `adaptive` or `frozen`.
+    pub fn controller(&self) -> String {
+        controller_name(self.settings.controller).to_owned()
+    }
+
+    /// Simulates the current inputs into a new [`Run`]. Throws an `Error`
+    /// naming what went wrong (bad input, divergence with the time reached).
+    /// A page redrawing every frame should use [`Model::simulate_into`],
+    /// which reuses a Run's buffers.
+    pub fn simulate(&mut self) -> Result<Run, JsError> {
+        let mut run = Run::default();
+        self.simulate_into(&mut run)?;
+        Ok(run)
+    }
+
+    /// Simulates the current inputs into `run`, reusing its buffers (no
+    /// allocation once they have grown). On error `run` is left empty
+    /// ([`Run::is_empty`]): keep the last good Run in another handle.
+    pub fn simulate_into(&mut self, run: &mut Run) -> Result<(), JsError> {
+        let config = page_config(self.settings, self.params.t_end);
+        self.fill(run, config)
+    }
+
+    /// Simulates the frozen-estimate baseline of the current inputs into
+    /// `run` (the same parameters and integrator, no adaptation, 1,001
+    /// rows): the overlay of the force panel.
+    pub fn simulate_baseline_into(&mut self, run: &mut Run) -> Result<(), JsError> {
+        let config = baseline_config(self.settings, self.params.t_end);
+        self.fill(run, config)
+    }
+
+    /// How many runs this Model has simulated (for tests that check a
+    /// redraw did not re-simulate).
+    pub fn simulations(&self) -> u32 {
+        self.simulations
+    }
+
+    /// The parameter table, as an array of plain objects
+    /// `{name, symbol, unit, meaning, min, max, slider, default, derived, group}`:
+    /// `slider` is `null` or `{min, max, step, scale}` (`scale` is `linear`
+    /// or `log`; a log slider's `step` is in log₁₀ units, its `min`/`max` in
+    /// the parameter's unit); `default` is the value, or `null` when the
+    /// parameter is derived, and then `derived` says from what.
+    pub fn schema() -> Array {
+        PARAMS
+            .iter()
+            .map(|spec| {
+                let object = Object::new();
+                put(&object, "name", spec.name.into());
+                put(&object, "symbol", spec.symbol.into());
+                put(&object, "unit", spec.unit.into());
+                put(&object, "meaning", spec.meaning.into());
+                put(&object, "min", spec.min.into());
+                put(&object, "max", spec.max.into());
+                let slider = spec.slider.map_or(JsValue::NULL, |slider| {
+                    let object = Object::new();
+                    put(&object, "min", slider.min.into());
+                    put(&object, "max", slider.max.into());
+                    put(&object, "step", slider.step.into());
+                    put(&object, "scale", slider.scale.name().into());
+                    object.into()
+                });
+                put(&object, "slider", slider);
+                let (default, derived) = match spec.default {
+                    SchemaDefault::Value(value) => (value.into(), JsValue::NULL),
+                    SchemaDefault::Derived(how) => (JsValue::NULL, how.into()),
+                };
+                put(&object, "default", default);
+                put(&object, "derived", derived);
+                put(&object, "group", spec.group.name().into());
+                JsValue::from(object)
+            })
+            .collect()
+    }
+}
+
+impl Model {
+    fn fill(&mut self, run: &mut Run, config: SimConfig) -> Result<(), JsError> {
+        self.simulations += 1;
+        let started = now_ms();
+        run.clear();
+        simulate_into(&self.params, &config, &mut run.result).map_err(js_error)?;
+        run.record(&self.params, config, self.preset, now_ms() - started);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_output_grid_and_budget_follow_the_horizon() {
+        let settings = SimConfig::default();
+        let short = page_config(settings, 5.0);
+        assert_eq!(short.dt, 0.001);
+        assert_eq!(short.max_steps, Some(MIN_STEPS));
+        let long = page_config(settings, 1e4);
+        assert_eq!(long.dt, 2.0);
+        assert_eq!(long.max_steps, Some(1_000_000));
+        let baseline = baseline_config(settings, 5.0);
+        assert_eq!(baseline.controller, ControllerKind::Fixed);
+        assert_eq!(baseline.dt, 0.005);
+        // The smallest horizon the schema allows still has a valid grid.
+        let t_min = forcetrack_core::schema::spec("t_end")
+            .map(|s| s.min)
+            .unwrap_or(f64::NAN);
+        assert!(page_config(settings, t_min).grid(t_min, 10_000).is_ok());
+        assert!(baseline_config(settings, t_min).grid(t_min, 10_000).is_ok());
+    }
+}

@@ -1,0 +1,340 @@
+//! [`Run`]: one result and the inputs that made it. JavaScript holds Runs as
+//! handles (the shown run, the next run's buffers, the baseline overlay, a
+//! pinned run); their traces stay in wasm memory and only small numbers and
+//! strings cross the boundary. No DOM here.
+
+use forcetrack_core::schema::{self, ParamSpec, PARAMS};
+use forcetrack_core::{Params, Preset, SimConfig, SimResult, METRICS};
+use js_sys::{Array, Object};
+use wasm_bindgen::prelude::*;
+
+use crate::js::{js_error, optional, put};
+use crate::model::{controller_name, integrator_name, Model};
+
+/// A simulated run: its trace, counters and metrics, plus a copy of the
+/// parameters and settings that made it and the preset they started from.
+/// Filled by [`Model::simulate`], [`Model::simulate_into`] or
+/// [`Model::simulate_baseline_into`]; drawn by [`crate::Figure::draw`].
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub(crate) result: SimResult,
+    pub(crate) params: Params,
+    pub(crate) config: SimConfig,
+    preset: Preset,
+    filled: bool,
+    sim_ms: f64,
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        Run {
+            result: SimResult::default(),
+            params: Params::preset(Preset::TrialB),
+            config: SimConfig::default(),
+            preset: Preset::TrialB,
+            filled: false,
+            sim_ms: 0.0,
+        }
+    }
+}
+
+impl Run {
+    /// Marks the Run empty before its buffers are refilled.
+    pub(crate) fn clear(&mut self) {
+        self.filled = false;
+    }
+
+    /// Records the inputs of the result just simulated into it.
+    pub(crate) fn record(&mut self, params: &Params, config: SimConfig, preset: Preset, ms: f64) {
+        self.params.clone_from(params);
+        self.config = config;
+        self.preset = preset;
+        self.sim_ms = ms;
+        self.filled = true;
+    }
+
+    /// True when the Run holds a result.
+    pub(crate) fn is_filled(&self) -> bool {
+        self.filled
+    }
+
+    /// The inputs that differ between this run and `params`/`settings`, as
+    /// "symbol = value unit" of this run's values, comma separated.
+    pub(crate) fn difference(&self, params: &Params, settings: &SimConfig) -> String {
+        let mut parts = Vec::new();
+        for spec in PARAMS {
+            let (Ok(ours), Ok(theirs)) = (self.params.get(spec.name), params.get(spec.name)) else {
+                continue;
+            };
+            // Both follow other parameters: any difference shows there.
+            if ours.is_derived() && theirs.is_derived() {
+                continue;
+            }
+            if ours.value() != theirs.value() {
+                parts.push(describe(spec, ours.value()));
+            }
+        }
+        if integrator_name(self.config.tolerance) != integrator_name(settings.tolerance) {
+            parts.push(format!(
+                "{} integrator",
+                integrator_name(self.config.tolerance)
+            ));
+        }
+        if self.config.controller != settings.controller {
+            parts.push(format!(
+                "{} controller",
+                controller_name(self.config.controller)
+            ));
+        }
+        parts.join(", ")
+    }
+}
+
+/// `symbol = value unit`, as the page shows an input (`B_t = 3 N·s/m`).
+pub(crate) fn describe(spec: &ParamSpec, value: f64) -> String {
+    let value = significant(value);
+    if spec.unit.is_empty() {
+        format!("{} = {value}", spec.symbol)
+    } else {
+        format!("{} = {value} {}", spec.symbol, spec.unit)
+    }
+}
+
+/// Six significant digits, trailing zeros dropped; an exponent below 1e-4 and
+/// from 1e6 (`1e-7`, `0.0375`, `25`, `∞`).
+pub(crate) fn significant(value: f64) -> String {
+    if value.is_nan() {
+        return "NaN".to_owned();
+    }
+    if value.is_infinite() {
+        return if value > 0.0 { "∞" } else { "−∞" }.to_owned();
+    }
+    if value == 0.0 {
+        return "0".to_owned();
+    }
+    let trim = |text: &str| -> String {
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            text.to_owned()
+        }
+    };
+    let magnitude = value.abs();
+    if (1e-4..1e6).contains(&magnitude) {
+        let digits = (5 - magnitude.log10().floor() as i32).max(0) as usize;
+        trim(&format!("{value:.digits$}"))
+    } else {
+        let text = format!("{value:.5e}");
+        match text.split_once('e') {
+            Some((mantissa, exponent)) => format!("{}e{exponent}", trim(mantissa)),
+            None => text,
+        }
+    }
+}
+
+#[wasm_bindgen]
+impl Run {
+    /// An empty Run, to be filled by [`Model::simulate_into`] (a page keeps
+    /// two, swapping them when a run succeeds, so nothing is reallocated).
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Run {
+        Run::default()
+    }
+
+    /// True when the Run holds no result (new, or its last fill failed).
+    pub fn is_empty(&self) -> bool {
+        !self.filled
+    }
+
+    /// A copy of this Run (to pin it while the shown runs go on).
+    pub fn copy(&self) -> Run {
+        self.clone()
+    }
+
+    /// The metrics as a plain object, one key per metric of
+    /// [`Run::metric_specs`] (`contact_time`, …, `iae`, `peak_abs_f_in`);
+    /// a value that does not exist (no contact, not settled) is `null`.
+    pub fn metrics(&self) -> Object {
+        let object = Object::new();
+        for (name, value) in self.result.metrics.entries() {
+            put(&object, name, optional(value.filter(|_| self.filled)));
+        }
+        object
+    }
+
+    /// The last row, as a plain object: `t`, `x`, `f_e`, `k_hat`, `b_hat`,
+    /// `lyapunov` (all `null` when empty).
+    pub fn finals(&self) -> Object {
+        let object = Object::new();
+        let trace = &self.result.trace;
+        let last = |column: &[f64]| column.last().copied().filter(|_| self.filled);
+        for (key, column) in [
+            ("t", &trace.t),
+            ("x", &trace.x),
+            ("f_e", &trace.f_e),
+            ("k_hat", &trace.k_hat),
+            ("b_hat", &trace.b_hat),
+            ("lyapunov", &trace.lyapunov),
+        ] {
+            put(&object, key, optional(last(column)));
+        }
+        object
+    }
+
+    /// `F_e` at the end of the run, N (`undefined` when empty).
+    pub fn final_force(&self) -> Option<f64> {
+        self.result
+            .trace
+            .f_e
+            .last()
+            .copied()
+            .filter(|_| self.filled)
+    }
+
+    /// Counters as a plain object: `steps`, `rejected_steps`, `rhs_evals`,
+    /// `rows`, and `sim_ms` (wall time of the simulation).
+    pub fn stats(&self) -> Object {
+        let object = Object::new();
+        let stats = &self.result.stats;
+        put(&object, "steps", (stats.steps as f64).into());
+        put(
+            &object,
+            "rejected_steps",
+            (stats.rejected_steps as f64).into(),
+        );
+        put(&object, "rhs_evals", (stats.rhs_evals as f64).into());
+        put(&object, "rows", (self.result.trace.len() as f64).into());
+        put(&object, "sim_ms", self.sim_ms.into());
+        object
+    }
+
+    /// Wall time of the simulation, ms.
+    pub fn sim_ms(&self) -> f64 {
+        self.sim_ms
+    }
+
+    /// The value this run used for one parameter (schema name).
+    pub fn param(&self, name: &str) -> Result<f64, JsError> {
+        self.params
+            .get(name)
+            .map(|value| value.value())
+            .map_err(js_error)
+    }
+
+    /// The value this run used for one parameter with its symbol and unit
+    /// (`n = 1.8`, `B_t = 3 N·s/m`).
+    pub fn describe_param(&self, name: &str) -> Result<String, JsError> {
+        let spec = schema::spec(name).map_err(js_error)?;
+        let value = self.params.get(name).map_err(js_error)?;
+        Ok(describe(spec, value.value()))
+    }
+
+    /// What differs between the inputs of this run and the model's current
+    /// ones, as this run's values: `K = 6 1/s, B_t = 3 N·s/m, ode45
+    /// integrator`. Empty when they agree (what is shown is what is set).
+    pub fn describe_difference(&self, model: &Model) -> String {
+        self.difference(&model.params, &model.settings)
+    }
+
+    /// `accurate` or `ode45`.
+    pub fn integrator(&self) -> String {
+        integrator_name(self.config.tolerance).to_owned()
+    }
+
+    /// `adaptive` or `frozen`.
+    pub fn controller(&self) -> String {
+        controller_name(self.config.controller).to_owned()
+    }
+
+    /// The preset the run's parameters started from.
+    pub fn preset(&self) -> String {
+        self.preset.name().to_owned()
+    }
+
+    /// Name, unit and meaning of every metric, in the order of
+    /// [`Run::metrics`]: an array of `{name, unit, meaning}`.
+    pub fn metric_specs() -> Array {
+        METRICS
+            .iter()
+            .map(|(name, unit, meaning)| {
+                let object = Object::new();
+                put(&object, "name", (*name).into());
+                put(&object, "unit", (*unit).into());
+                put(&object, "meaning", (*meaning).into());
+                JsValue::from(object)
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcetrack_core::{simulate_into, ControllerKind, Tolerance};
+
+    fn run_of(params: &Params) -> Run {
+        let mut run = Run::default();
+        let config = crate::model::page_config(SimConfig::default(), params.t_end);
+        simulate_into(params, &config, &mut run.result).expect("simulates");
+        run.record(params, config, Preset::TrialB, 0.0);
+        run
+    }
+
+    #[test]
+    fn a_run_agrees_with_the_inputs_that_made_it() {
+        let params = Params::preset(Preset::TrialB);
+        let run = run_of(&params);
+        assert!(run.is_filled());
+        assert_eq!(run.difference(&params, &SimConfig::default()), "");
+    }
+
+    #[test]
+    fn the_difference_names_the_runs_values_with_symbols_and_units() {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("k", 6.0).expect("K");
+        params.set("bt", 3.0).expect("B_t");
+        let run = run_of(&params);
+        let mut now = params.clone();
+        now.set("k", 7.0).expect("K");
+        now.set("bt", 2.5).expect("B_t");
+        now.set("n", 1.5).expect("n");
+        let settings = SimConfig {
+            tolerance: Tolerance::Ode45,
+            controller: ControllerKind::Fixed,
+            ..SimConfig::default()
+        };
+        assert_eq!(
+            run.difference(&now, &settings),
+            "n = 1.8, B_t = 3 N·s/m, K = 6 1/s, accurate integrator, adaptive controller"
+        );
+    }
+
+    #[test]
+    fn derived_values_that_follow_a_change_are_not_named_twice() {
+        let params = Params::preset(Preset::TrialB);
+        let run = run_of(&params);
+        let mut now = params.clone();
+        now.set("ke", 60.0).expect("k_e");
+        // k̂_e(0) and k̂_min follow k_e in both: only k_e is named.
+        assert_eq!(run.difference(&now, &SimConfig::default()), "k_e = 50 N/mⁿ");
+        now.set("ke", 50.0).expect("k_e");
+        now.set("k_hat0", 40.0).expect("k̂_e(0)");
+        assert_eq!(
+            run.difference(&now, &SimConfig::default()),
+            "k̂_e(0) = 37.5 N/mⁿ"
+        );
+    }
+
+    #[test]
+    fn numbers_have_six_significant_digits_at_most() {
+        assert_eq!(significant(25.0), "25");
+        assert_eq!(significant(1e-7), "1e-7");
+        assert_eq!(significant(1.122_018_454_3e-7), "1.12202e-7");
+        assert_eq!(significant(0.0375), "0.0375");
+        assert_eq!(significant(1.05), "1.05");
+        assert_eq!(significant(-2.5), "-2.5");
+        assert_eq!(significant(1e9), "1e9");
+        assert_eq!(significant(f64::INFINITY), "∞");
+    }
+}

@@ -1,0 +1,103 @@
+// The parameter controls: every `input[data-param]` of the page (a slider and
+// a number box per parameter, named by the schema), how their positions map
+// to values, and putting them in line with a Model. No wasm import: the
+// caller hands in the Model.
+
+/** A slider and a number box per parameter name. */
+export class Controls {
+  constructor(root) {
+    /** @type {Map<string, {range?: HTMLInputElement, number?: HTMLInputElement}>} */
+    this.byName = new Map();
+    for (const input of root.querySelectorAll("input[data-param]")) {
+      const name = input.dataset.param;
+      const pair = this.byName.get(name) ?? {};
+      if (input.type === "range") pair.range = input;
+      else pair.number = input;
+      this.byName.set(name, pair);
+    }
+  }
+
+  has(name) {
+    return this.byName.has(name);
+  }
+
+  /** True for a logarithmic slider (its position is log₁₀ of the value). */
+  isLog(name) {
+    return this.byName.get(name)?.range?.dataset.scale === "log";
+  }
+
+  /** The label text of a parameter, for messages ("F_d desired force (N)"). */
+  label(name) {
+    const range = this.byName.get(name)?.range;
+    const label = range ? range.ownerDocument.querySelector(`label[for="${range.id}"]`) : null;
+    return label ? label.textContent.replace(/\s+/g, " ").trim() : name;
+  }
+
+  /** A value as the number box shows it. */
+  format(name, value) {
+    if (!Number.isFinite(value)) return "";
+    if (this.isLog(name)) return Number(value.toPrecision(3)).toExponential();
+    return String(Number(value.toPrecision(5)));
+  }
+
+  /** The value at a slider position. */
+  valueAt(name, position) {
+    return this.isLog(name) ? 10 ** position : position;
+  }
+
+  /** The slider position of a value (as far as the slider reaches). */
+  positionOf(name, value) {
+    return this.isLog(name) ? Math.log10(Math.max(value, 1e-300)) : value;
+  }
+
+  /** Moves the slider to `value`; also the number box unless `sliderOnly`. */
+  show(name, value, { sliderOnly = false } = {}) {
+    const pair = this.byName.get(name);
+    if (pair?.range) pair.range.value = String(this.positionOf(name, value));
+    if (pair?.number && !sliderOnly) pair.number.value = this.format(name, value);
+  }
+
+  /** Puts every control in line with the Model's values. */
+  syncWith(model) {
+    for (const name of this.byName.keys()) this.show(name, model.get_param(name));
+  }
+
+  /** Marks the number boxes of the names in `bad` invalid, the others valid. */
+  markInvalid(bad) {
+    for (const [name, pair] of this.byName) pair.number?.setAttribute("aria-invalid", String(bad.has(name)));
+  }
+
+  /** Gives each label the schema's one-line meaning as a tooltip. */
+  describe(schema) {
+    for (const spec of schema) {
+      const range = this.byName.get(spec.name)?.range;
+      const label = range ? range.ownerDocument.querySelector(`label[for="${range.id}"]`) : null;
+      if (label && !label.title) label.title = `${spec.symbol}: ${spec.meaning}`;
+    }
+  }
+
+  /**
+   * Calls `onValue(name, value)` when a slider moves or a number is typed,
+   * and `onNotANumber(name, text)` for a box that holds no number.
+   */
+  listen(onValue, onNotANumber) {
+    for (const [name, pair] of this.byName) {
+      pair.range?.addEventListener("input", () => {
+        const value = this.valueAt(name, Number(pair.range.value));
+        if (pair.number) pair.number.value = this.format(name, value);
+        onValue(name, value);
+      });
+      pair.number?.addEventListener("input", () => {
+        const text = pair.number.value.trim();
+        const value = Number(text);
+        if (text === "" || !Number.isFinite(value)) {
+          onNotANumber(name, pair.number.value);
+          return;
+        }
+        // The slider follows as far as it can; the Model decides what is allowed.
+        this.show(name, value, { sliderOnly: true });
+        onValue(name, value);
+      });
+    }
+  }
+}

@@ -1,0 +1,69 @@
+// The metrics strip: every `[data-metric]` cell, filled from a Run. Units
+// come from the core's tables (Run.metric_specs(), Model.schema()), not from
+// this file.
+
+function fmt(value, digits, unit) {
+  if (value === null || value === undefined || !Number.isFinite(value)) return "—";
+  const text = Math.abs(value) !== 0 && Math.abs(value) < 10 ** -digits
+    ? value.toExponential(1)
+    : value.toFixed(digits);
+  return unit ? `${text} ${unit}` : text;
+}
+
+/** Decimals shown per metric, and what a missing value means. */
+const DIGITS = {
+  contact_time: 3,
+  settling_time: 3,
+  peak_force: 4,
+  overshoot_pct: 2,
+  final_force_error: 5,
+  final_k_hat_error: 3,
+  iae: 4,
+  peak_abs_f_in: 3,
+  final_b_hat: 3,
+  baseline_final_force: 4,
+};
+const MISSING = {
+  contact_time: "never",
+  settling_time: "not within T",
+  final_k_hat_error: "none identifiable",
+  baseline_final_force: "off",
+};
+
+export class MetricsStrip {
+  /**
+   * `metricSpecs`: Run.metric_specs(); `schema`: Model.schema() (for the
+   * units of the two cells that are final values, b̂_e and the baseline F_e).
+   */
+  constructor(root, metricSpecs, schema) {
+    this.cells = [...root.querySelectorAll("[data-metric]")];
+    const unitOf = (name) => schema.find((spec) => spec.name === name)?.unit ?? "";
+    this.units = Object.fromEntries(metricSpecs.map((spec) => [spec.name, spec.unit]));
+    this.units.final_b_hat = unitOf("be");
+    this.units.baseline_final_force = unitOf("fd");
+    const meanings = Object.fromEntries(metricSpecs.map((spec) => [spec.name, spec.meaning]));
+    for (const cell of this.cells) {
+      const meaning = meanings[cell.dataset.metric];
+      if (meaning) cell.title = meaning;
+    }
+  }
+
+  /** The values the strip shows for `run` (and the baseline's F_e, or null). */
+  static values(run, baseline) {
+    return {
+      ...run.metrics(),
+      final_b_hat: run.finals().b_hat,
+      baseline_final_force: baseline ? baseline.final_force() ?? null : null,
+    };
+  }
+
+  show(values) {
+    for (const cell of this.cells) {
+      const key = cell.dataset.metric;
+      const value = values[key] ?? null;
+      cell.textContent = value === null && MISSING[key]
+        ? MISSING[key]
+        : fmt(value, DIGITS[key] ?? 4, this.units[key]);
+    }
+  }
+}
