@@ -61,12 +61,12 @@ try {
   }, INPUTS);
 
   const memory = await page.evaluate((count) => {
-    const { app, redrawNow, memoryBytes } = window.forcetrack;
+    const { model, redrawNow, memoryBytes } = window.forcetrack;
     redrawNow(); // warm: buffers at full size
     const before = memoryBytes();
     const start = performance.now();
     for (let i = 0; i < count; i += 1) {
-      app.set_param("ke", i % 2 === 0 ? 51 : 50);
+      model.set_param("ke", i % 2 === 0 ? 51 : 50);
       if (redrawNow() === null) throw new Error(`redraw ${i} failed`);
     }
     const elapsed = performance.now() - start;

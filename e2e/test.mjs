@@ -48,6 +48,26 @@ async function frames(page) {
   return page.evaluate(() => window.forcetrack.frames);
 }
 
+/** How many runs the page's Model has simulated. */
+async function simulations(page) {
+  return page.evaluate(() => window.forcetrack.model.simulations());
+}
+
+/** The banner over the plots names the inputs of the run they show. */
+async function staleMarkerSays(page, inputs) {
+  await page.waitForSelector("#stale:not([hidden])", { timeout: 5_000 });
+  const text = await page.textContent("#stale");
+  assert(text.includes(`last good run, made with ${inputs}`), `marker over the plots: ${text}`);
+  const marked = await page.evaluate(() => document.querySelector(".plots").classList.contains("stale"));
+  assert(marked, "plots not marked stale");
+}
+
+async function staleMarkerGone(page) {
+  await page.waitForSelector("#stale", { state: "hidden", timeout: 5_000 });
+  const marked = await page.evaluate(() => document.querySelector(".plots").classList.contains("stale"));
+  assert(!marked, "plots still marked stale");
+}
+
 /** Lets two animation frames pass (a queued redraw would have happened). */
 async function settle(page) {
   await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
@@ -109,6 +129,13 @@ try {
     assert(Number(stats) > 0, `frame-stats data-sim-ms = ${stats}`);
   });
 
+  await check("the metrics strip shows IAE and peak |F_in| with their units", async () => {
+    const iae = await page.textContent('[data-metric="iae"]');
+    assert(/^\d+\.\d+ N·s$/.test(iae), `IAE cell: ${iae}`);
+    const peak = await page.textContent('[data-metric="peak_abs_f_in"]');
+    assert(/^\d+\.\d+ N$/.test(peak) && Number.parseFloat(peak) > 0, `peak |F_in| cell: ${peak}`);
+  });
+
   await check("F_d slider: ArrowRight redraws the plots and changes the metrics", async () => {
     await nudgeSlider(page, "fd", 1.05);
   });
@@ -128,9 +155,11 @@ try {
     assert(hashesAfter.every((hash, i) => hash === hashesBefore[i]), "plots changed after a refused value");
     const invalid = await page.getAttribute('input[type=number][data-param="n"]', "aria-invalid");
     assert(invalid === "true", `aria-invalid = ${invalid}`);
-    // A good value clears the message.
+    await staleMarkerSays(page, "n = 1.8");
+    // A good value clears the message and the marker.
     await page.fill('input[type=number][data-param="n"]', "1.8");
     await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
+    await staleMarkerGone(page);
   });
 
   await check("a run that cannot be integrated (α = 1e-12) says why and keeps the last good plots", async () => {
@@ -143,10 +172,12 @@ try {
     assert(message.includes("last good") && message.includes("t ="), `error text: ${message}`);
     assert((await panelHashes(page)).every((hash, i) => hash === hashesBefore[i]), "plots changed after a failed run");
     assert((await metricsText(page)) === metricsBefore, "metrics changed after a failed run");
+    await staleMarkerSays(page, "α = 1e-7 s²·m²ⁿ");
     const framesBefore = await frames(page);
     await page.fill('input[type=number][data-param="alpha"]', "1e-7");
     await waitForFrameAfter(page, framesBefore);
     await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
+    await staleMarkerGone(page);
   });
 
   await check("K_t slider: the cancellation note appears and the plots do not change", async () => {
@@ -192,6 +223,59 @@ try {
     await settle(page);
     await page.screenshot({ path: join(artifacts, "page-1366x768.png"), fullPage: true });
     await page.screenshot({ path: join(artifacts, "viewport-1366x768.png") });
+  });
+
+  await check("a resize redraws the run on screen without re-simulating it", async () => {
+    await settle(page);
+    const simulationsBefore = await simulations(page);
+    const hashesBefore = await panelHashes(page);
+    const before = await frames(page);
+    await page.setViewportSize({ width: 1000, height: 768 }); // one column of plots
+    await waitForFrameAfter(page, before);
+    await settle(page);
+    assert((await simulations(page)) === simulationsBefore, "the resize re-simulated");
+    const sizes = await page.evaluate((ids) => ids.map((id) => {
+      const canvas = document.getElementById(id);
+      return [canvas.width, canvas.clientWidth];
+    }), PANELS);
+    assert(sizes.every(([width, css]) => width === css), `backing widths after the resize: ${JSON.stringify(sizes)}`);
+    assert((await panelHashes(page)).some((hash, i) => hash !== hashesBefore[i]), "no panel redrawn at its new size");
+    const restored = await frames(page);
+    await page.setViewportSize({ width: 1366, height: 768 });
+    await waitForFrameAfter(page, restored);
+    assert((await simulations(page)) === simulationsBefore, "the second resize re-simulated");
+  });
+
+  await check("a Model runs in a Web Worker: the page's glue simulates trial B there", async () => {
+    const answer = await page.evaluate(async () => {
+      const glue = new URL("pkg/forcetrack_web.js", document.baseURI).href;
+      const source = `
+        try {
+          const { default: init, Model } = await import(${JSON.stringify(glue)});
+          await init();
+          const model = new Model();
+          model.load_preset("trial-b");
+          const run = model.simulate();
+          postMessage({ f_e: run.final_force(), hasWindow: typeof window !== "undefined", hasDocument: typeof document !== "undefined" });
+        } catch (error) {
+          postMessage({ error: String(error?.message ?? error) });
+        }`;
+      const url = URL.createObjectURL(new Blob([source], { type: "text/javascript" }));
+      const worker = new Worker(url, { type: "module" });
+      try {
+        return await new Promise((resolve, reject) => {
+          worker.onmessage = (event) => resolve(event.data);
+          worker.onerror = (event) => reject(new Error(`worker error: ${event.message}`));
+          setTimeout(() => reject(new Error("no answer from the worker within 10 s")), 10_000);
+        });
+      } finally {
+        worker.terminate();
+        URL.revokeObjectURL(url);
+      }
+    });
+    assert(!answer.error, `the worker failed: ${answer.error}`);
+    assert(!answer.hasWindow && !answer.hasDocument, `not a worker scope: ${JSON.stringify(answer)}`);
+    assert(Math.abs(answer.f_e - 0.999908) < 1e-4, `F_e(5) in the worker = ${answer.f_e}`);
   });
 
   await check("phone width: one column, plots full width", async () => {
