@@ -398,8 +398,9 @@ fn attribute(element: &Element, name: &str) -> Option<f64> {
     element.get_attribute(name).and_then(|v| v.parse().ok())
 }
 
+/// Equal up to rounding (`log10(1e-9)` is not exactly −9), relatively.
 fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
 /// Every `input[data-param]` of `www/index.html` against the schema: the
@@ -429,7 +430,7 @@ fn the_pages_controls_agree_with_the_schema() {
         seen.push((name.clone(), kind.clone()));
         let differs = |what: &str, found: Option<f64>, wanted: f64| {
             (!found.is_some_and(|f| close(f, wanted)))
-                .then(|| format!("{name} {kind}: {what} is {found:?}, the schema says {wanted}"))
+                .then(|| format!("{name} {kind}: {what} is {found:?}, the schema says {wanted:?}"))
         };
         match kind.as_str() {
             "range" => {
