@@ -176,8 +176,9 @@ impl Model {
 
     /// Simulates the current inputs into a new [`Run`]. Throws an `Error`
     /// naming what went wrong (bad input, divergence with the time reached).
-    /// A page redrawing every frame should use [`Model::simulate_into`],
-    /// which reuses a Run's buffers.
+    /// Each call allocates a Run (~0.5 MB at 5,001 rows) that only
+    /// `run.free()` or the garbage collector releases; a page redrawing every
+    /// frame should use [`Model::simulate_into`], which reuses a Run's buffers.
     pub fn simulate(&mut self) -> Result<Run, JsError> {
         let mut run = Run::default();
         self.simulate_into(&mut run)?;
