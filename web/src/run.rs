@@ -209,11 +209,6 @@ impl Run {
         object
     }
 
-    /// Wall time of the simulation, ms.
-    pub fn sim_ms(&self) -> f64 {
-        self.sim_ms
-    }
-
     /// The value this run used for one parameter (schema name).
     pub fn param(&self, name: &str) -> Result<f64, JsError> {
         self.params
