@@ -256,7 +256,7 @@ try {
           const model = new Model();
           model.load_preset("trial-b");
           const run = model.simulate();
-          postMessage({ f_e: run.final_force(), hasWindow: typeof window !== "undefined", hasDocument: typeof document !== "undefined" });
+          postMessage({ f_e: run.finals().f_e, hasWindow: typeof window !== "undefined", hasDocument: typeof document !== "undefined" });
         } catch (error) {
           postMessage({ error: String(error?.message ?? error) });
         }`;

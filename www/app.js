@@ -71,7 +71,7 @@ async function start() {
     }
     [shown, next] = [next, shown];
     errors.delete("run");
-    baselineShown = baselineBox.checked && model.controller() === "adaptive";
+    baselineShown = baselineBox.checked && model.settings().controller === "adaptive";
     if (baselineShown) {
       try {
         model.simulate_baseline_into(baseline);

@@ -53,7 +53,7 @@ export class MetricsStrip {
     return {
       ...run.metrics(),
       final_b_hat: run.finals().b_hat,
-      baseline_final_force: baseline ? baseline.final_force() ?? null : null,
+      baseline_final_force: baseline ? baseline.finals().f_e : null,
     };
   }
 

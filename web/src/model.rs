@@ -134,11 +134,6 @@ impl Model {
         Ok(())
     }
 
-    /// The preset last loaded (`trial-b` at first).
-    pub fn preset(&self) -> String {
-        self.preset.name().to_owned()
-    }
-
     /// `accurate` (rtol 1e-9) or `ode45` (MATLAB's defaults, as in the paper).
     pub fn set_integrator(&mut self, name: &str) -> Result<(), JsError> {
         self.settings.tolerance = match name {
@@ -153,11 +148,6 @@ impl Model {
         Ok(())
     }
 
-    /// `accurate` or `ode45`.
-    pub fn integrator(&self) -> String {
-        integrator_name(self.settings.tolerance).to_owned()
-    }
-
     /// `adaptive` (the paper's controller) or `frozen` (estimates fixed at
     /// their initial guesses; `fixed` is accepted too).
     pub fn set_controller(&mut self, name: &str) -> Result<(), JsError> {
@@ -169,9 +159,11 @@ impl Model {
         Ok(())
     }
 
-    /// `adaptive` or `frozen`.
-    pub fn controller(&self) -> String {
-        controller_name(self.settings.controller).to_owned()
+    /// The settings as a plain object: `integrator` (`accurate`/`ode45`),
+    /// `controller` (`adaptive`/`frozen`) and `preset` (the one last loaded,
+    /// `trial-b` at first).
+    pub fn settings(&self) -> Object {
+        settings_object(&self.settings, self.preset)
     }
 
     /// Simulates the current inputs into a new [`Run`]. Throws an `Error`
@@ -244,6 +236,23 @@ impl Model {
             })
             .collect()
     }
+}
+
+/// `{integrator, controller, preset}` of a Model or a Run.
+pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
+    let object = Object::new();
+    put(
+        &object,
+        "integrator",
+        integrator_name(settings.tolerance).into(),
+    );
+    put(
+        &object,
+        "controller",
+        controller_name(settings.controller).into(),
+    );
+    put(&object, "preset", preset.name().into());
+    object
 }
 
 impl Model {

@@ -9,7 +9,7 @@ use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
 
 use crate::js::{js_error, optional, put};
-use crate::model::{controller_name, integrator_name, Model};
+use crate::model::{controller_name, integrator_name, settings_object, Model};
 
 /// A simulated run: its trace, counters and metrics, plus a copy of the
 /// parameters and settings that made it and the preset they started from.
@@ -182,16 +182,6 @@ impl Run {
         object
     }
 
-    /// `F_e` at the end of the run, N (`undefined` when empty).
-    pub fn final_force(&self) -> Option<f64> {
-        self.result
-            .trace
-            .f_e
-            .last()
-            .copied()
-            .filter(|_| self.filled)
-    }
-
     /// Counters as a plain object: `steps`, `rejected_steps`, `rhs_evals`,
     /// `rows`, and `sim_ms` (wall time of the simulation).
     pub fn stats(&self) -> Object {
@@ -232,19 +222,10 @@ impl Run {
         self.difference(&model.params, &model.settings)
     }
 
-    /// `accurate` or `ode45`.
-    pub fn integrator(&self) -> String {
-        integrator_name(self.config.tolerance).to_owned()
-    }
-
-    /// `adaptive` or `frozen`.
-    pub fn controller(&self) -> String {
-        controller_name(self.config.controller).to_owned()
-    }
-
-    /// The preset the run's parameters started from.
-    pub fn preset(&self) -> String {
-        self.preset.name().to_owned()
+    /// The settings the run was made with, as a plain object: `integrator`,
+    /// `controller` and `preset` (the one its parameters started from).
+    pub fn settings(&self) -> Object {
+        settings_object(&self.config, self.preset)
     }
 
     /// Name, unit and meaning of every metric, in the order of

@@ -135,8 +135,8 @@ fn a_run_of_trial_b_reports_its_metrics_finals_and_counters() {
     let mut model = Model::new();
     let run = simulate_model(&mut model);
     assert!(!run.is_empty());
-    assert!((run.final_force().unwrap_or(f64::NAN) - F_E_AT_5S).abs() < TOLERANCE);
     let finals: JsValue = run.finals().into();
+    assert!((number(&finals, "f_e") - F_E_AT_5S).abs() < TOLERANCE);
     assert!((number(&finals, "x") - X_AT_5S).abs() < TOLERANCE);
     assert_eq!(number(&finals, "t"), 5.0);
     let metrics: JsValue = run.metrics().into();
@@ -154,9 +154,10 @@ fn a_run_of_trial_b_reports_its_metrics_finals_and_counters() {
     let stats: JsValue = run.stats().into();
     assert_eq!(number(&stats, "rows"), 5001.0);
     assert!(number(&stats, "steps") > 100.0 && number(&stats, "sim_ms") >= 0.0);
-    assert_eq!(run.preset(), "trial-b");
-    assert_eq!(run.integrator(), "accurate");
-    assert_eq!(run.controller(), "adaptive");
+    let settings: JsValue = run.settings().into();
+    assert_eq!(text(&settings, "preset"), "trial-b");
+    assert_eq!(text(&settings, "integrator"), "accurate");
+    assert_eq!(text(&settings, "controller"), "adaptive");
     // What is shown is what is set.
     assert_eq!(run.describe_difference(&model), "");
     let specs = Run::metric_specs();
@@ -271,7 +272,7 @@ fn the_figure_paints_all_four_canvases_at_their_css_size_and_never_simulates() {
     model
         .simulate_baseline_into(&mut baseline)
         .unwrap_or_else(|e| panic!("{}", message(e)));
-    assert_eq!(baseline.controller(), "frozen");
+    assert_eq!(text(&baseline.settings().into(), "controller"), "frozen");
     let stats: JsValue = baseline.stats().into();
     assert_eq!(number(&stats, "rows"), 1001.0);
     let simulations = model.simulations();
@@ -315,7 +316,7 @@ fn presets_and_settings_change_the_run() {
         .unwrap_or_else(|e| panic!("{}", message(e)));
     assert_eq!(model.get_param("ke").ok(), Some(40.0));
     assert_eq!(model.get_param("fd").ok(), Some(0.25));
-    assert_eq!(model.preset(), "trial-a");
+    assert_eq!(text(&model.settings().into(), "preset"), "trial-a");
     // The horizon stays as chosen.
     assert_eq!(model.get_param("t_end").ok(), Some(4.0));
     model
@@ -324,11 +325,11 @@ fn presets_and_settings_change_the_run() {
     model
         .set_controller("frozen")
         .unwrap_or_else(|e| panic!("{}", message(e)));
-    assert_eq!(model.controller(), "frozen");
+    assert_eq!(text(&model.settings().into(), "controller"), "frozen");
     let run = simulate_model(&mut model);
     // MODEL.md: frozen estimates settle at 0.31975 N in trial A, +27.9 %.
-    assert!((run.final_force().unwrap_or(f64::NAN) - 0.31975).abs() < 1e-3);
-    assert_eq!(run.preset(), "trial-a");
+    assert!((number(&run.finals().into(), "f_e") - 0.31975).abs() < 1e-3);
+    assert_eq!(text(&run.settings().into(), "preset"), "trial-a");
     assert!(model.load_preset("trial-c").is_err());
 }
 

@@ -19,7 +19,11 @@ fn a_model_simulates_trial_b_in_a_worker() {
     let mut model = Model::new();
     let mut run = Run::new();
     assert!(model.simulate_into(&mut run).is_ok());
-    let f_e = run.final_force().unwrap_or(f64::NAN);
+    let finals: JsValue = run.finals().into();
+    let f_e = Reflect::get(&finals, &JsValue::from_str("f_e"))
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or(f64::NAN);
     assert!((f_e - 0.999908).abs() < 1e-4, "F_e(5) = {f_e}");
     let stats: JsValue = run.stats().into();
     let sim_ms = Reflect::get(&stats, &JsValue::from_str("sim_ms"))
