@@ -315,7 +315,7 @@ impl AdaptiveImpedance {
     ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`
     ///   as the paper does, so that its exact cancellation is visible here and
     ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
-    #[inline(always)]
+    #[inline]
     pub fn control_with(
         &self,
         measurement: &Measurement,

@@ -162,7 +162,7 @@ impl ClosedLoop {
     /// The state and its rate at time `t`: the controller computes `F_in`
     /// from the measurement, the tissue `F_e` from the true deformation, and
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
-    #[inline(always)]
+    #[inline]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
         let measurement = Measurement {
             t,
@@ -265,13 +265,13 @@ impl ClosedLoop {
 impl OdeSystem<4> for ClosedLoop {
     type Aux = Evaluation;
 
-    #[inline(always)]
+    #[inline]
     fn rhs_aux(&self, t: f64, y: &[f64; 4]) -> ([f64; 4], Evaluation) {
         let (rate, eval) = self.rates(t, &State::from_array(y));
         (rate.to_array(), eval)
     }
 
-    #[inline(always)]
+    #[inline]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
     }
