@@ -283,3 +283,44 @@ fn observers_do_not_change_the_solution() {
     let traced = simulate_ok(&params, &config);
     assert_eq!(bare, traced.stats);
 }
+
+/// The page's own K × B_t plane (a 10 × 10 grid over the schema's slider
+/// ranges, trial B otherwise) completes, at both of the page's tolerances:
+/// before the floor at a tenth of k̂_e(0), 14 % of it failed as k̂_e fell to 0.
+#[test]
+fn the_pages_gain_plane_completes() {
+    use forcetrack_core::schema;
+    use forcetrack_core::Tolerance;
+    let range = |name: &str| {
+        let slider = schema::spec(name).unwrap().slider.unwrap();
+        (slider.min, slider.max)
+    };
+    let ((k_lo, k_hi), (bt_lo, bt_hi)) = (range("k"), range("bt"));
+    for tolerance in [Tolerance::Accurate, Tolerance::Ode45] {
+        let config = SimConfig {
+            dt: 5.0,
+            tolerance,
+            ..SimConfig::default()
+        };
+        let mut failed = Vec::new();
+        for i in 0..10 {
+            for j in 0..10 {
+                let mut params = Params::preset(Preset::TrialB);
+                params
+                    .set("k", k_lo + (k_hi - k_lo) * f64::from(i) / 9.0)
+                    .unwrap();
+                params
+                    .set("bt", bt_lo + (bt_hi - bt_lo) * f64::from(j) / 9.0)
+                    .unwrap();
+                if let Err(error) = run_metrics(&params, &config) {
+                    failed.push(format!("K = {}, B_t = {}: {error}", params.k, params.b_t));
+                }
+            }
+        }
+        println!(
+            "{tolerance:?}: {} of 100 runs completed",
+            100 - failed.len()
+        );
+        assert!(failed.len() <= 2, "{tolerance:?}: {failed:#?}");
+    }
+}
