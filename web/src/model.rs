@@ -256,6 +256,63 @@ pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
 }
 
 impl Model {
+    /// Times the same solves as `forcetrack bench --dt T` natively, in this
+    /// wasm instance, for `cargo xtask bench-core`: with a two-row trace and
+    /// the metrics, metrics only, and the bare solve, interleaved, each timed
+    /// over batches of `batch` runs (the browser's clock is coarse, ~0.1 ms
+    /// without cross-origin isolation). Returns the medians over `batches`
+    /// batches in µs per run: `{per_run_us, metrics_us, solve_us, rhs_evals}`.
+    pub fn bench(&self, batches: u32, batch: u32) -> Result<Object, JsError> {
+        let batches = batches.clamp(1, 10_000);
+        let batch = batch.clamp(1, 10_000);
+        let config = SimConfig {
+            dt: self.params.t_end,
+            ..self.settings
+        };
+        let mut result = forcetrack_core::simulate(&self.params, &config).map_err(js_error)?;
+        let mut samples = [Vec::new(), Vec::new(), Vec::new()];
+        for _ in 0..batches {
+            for (kind, sample) in samples.iter_mut().enumerate() {
+                let started = now_ms();
+                for _ in 0..batch {
+                    match kind {
+                        0 => simulate_into(&self.params, &config, &mut result).map(drop),
+                        1 => forcetrack_core::run_metrics(&self.params, &config).map(drop),
+                        _ => forcetrack_core::run(&self.params, &config, &mut []).map(drop),
+                    }
+                    .map_err(js_error)?;
+                }
+                sample.push((now_ms() - started) * 1e3 / f64::from(batch));
+            }
+        }
+        let median = |values: &mut Vec<f64>| {
+            values.sort_by(f64::total_cmp);
+            values[values.len() / 2]
+        };
+        let object = Object::new();
+        put(
+            &object,
+            "per_run_us",
+            JsValue::from_f64(median(&mut samples[0])),
+        );
+        put(
+            &object,
+            "metrics_us",
+            JsValue::from_f64(median(&mut samples[1])),
+        );
+        put(
+            &object,
+            "solve_us",
+            JsValue::from_f64(median(&mut samples[2])),
+        );
+        put(
+            &object,
+            "rhs_evals",
+            JsValue::from_f64(result.stats.rhs_evals as f64),
+        );
+        Ok(object)
+    }
+
     fn fill(&mut self, run: &mut Run, config: SimConfig) -> Result<(), JsError> {
         self.simulations += 1;
         let started = now_ms();

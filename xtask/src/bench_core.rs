@@ -1,9 +1,10 @@
 //! `cargo xtask bench-core`: the core's speed measured so that a noisy
-//! machine cannot flatter it. scipy's `solve_ivp` (`bench/scipy_trial_b.py`)
-//! and `forcetrack bench` run interleaved, round after round (scipy,
-//! forcetrack, scipy, forcetrack, …); each side's figure is the minimum over
-//! rounds of its per-round median, and the spread over rounds is printed
-//! beside it. This machine's speed drifts by up to 1.7× from one minute to
+//! machine cannot flatter it. scipy's `solve_ivp` (`bench/scipy_trial_b.py`),
+//! `forcetrack bench` and the same solve in the page's wasm in headless
+//! Chromium (`e2e/bench-core.mjs`, through the page's `Model`) run
+//! interleaved, round after round (scipy, native, wasm, scipy, …); each
+//! side's figure is the minimum over rounds of its per-round median, and the
+//! spread over rounds is printed beside it. This machine's speed drifts by up to 1.7× from one minute to
 //! the next; a single pair of medians can read anything from 80× to 140×.
 //!
 //! numpy and scipy are installed (once) into a virtual environment in
@@ -14,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::tools::Tools;
-use crate::{cargo_cmd, repo_root, step, TaskResult};
+use crate::{build_web, cargo_cmd, repo_root, run_page_script, step, TaskResult};
 
 /// Rounds by default, and the least allowed.
 const DEFAULT_ROUNDS: usize = 5;
@@ -117,6 +118,8 @@ struct Rounds {
     metrics_us: Vec<f64>,
     rhs_ns: Vec<f64>,
     rhs_evals: f64,
+    wasm_per_run_us: Vec<f64>,
+    wasm_solve_us: Vec<f64>,
 }
 
 pub fn bench_core(rounds: usize) -> TaskResult {
@@ -131,6 +134,9 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     let forcetrack = tools.target_dir().join("release").join("forcetrack");
     let python = python_with_scipy(&tools)?;
     let script = repo_root().join("bench").join("scipy_trial_b.py");
+    build_web(&tools)?;
+    let browser = tools.browser()?;
+    tools.npm_packages()?;
 
     let mut seen = Rounds::default();
     for round in 1..=rounds {
@@ -164,6 +170,20 @@ pub fn bench_core(rounds: usize) -> TaskResult {
         seen.metrics_us.push(number(&keys, "metrics_us", what)?);
         seen.rhs_ns.push(number(&keys, "rhs_ns", what)?);
         seen.rhs_evals = number(&keys, "rhs_evals", what)?;
+        let wasm_output = run_page_script(&browser, "bench-core.mjs")?;
+        let wasm_line = wasm_output
+            .lines()
+            .find(|line| line.starts_with("wasm "))
+            .ok_or("e2e/bench-core.mjs printed no `wasm …` line")?;
+        let wasm = parse_keys(wasm_line);
+        seen.wasm_per_run_us
+            .push(number(&wasm, "per_run_us", "wasm bench")?);
+        seen.wasm_solve_us
+            .push(number(&wasm, "solve_us", "wasm bench")?);
+        println!(
+            "round {round}/{rounds}: wasm {} µs per run, {} µs solve",
+            wasm["per_run_us"], wasm["solve_us"]
+        );
         println!(
             "round {round}/{rounds}: scipy {:.0} µs (event) / {:.0} µs (none); forcetrack {} µs per run, {} µs solve, rhs {} ns",
             seen.scipy_event_us.last().copied().unwrap_or(f64::NAN),
@@ -186,6 +206,8 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     let (metrics, metrics_hi) = spread(&seen.metrics_us);
     let (rhs, rhs_hi) = spread(&seen.rhs_ns);
     let overhead = per_run * 1e3 / (seen.rhs_evals * rhs);
+    let (wasm_per_run, wasm_per_run_hi) = spread(&seen.wasm_per_run_us);
+    let (wasm_solve, wasm_solve_hi) = spread(&seen.wasm_solve_us);
     println!(
         "\nTrial B at ode45's tolerances, min over {rounds} interleaved rounds of each side's median (spread min–max):"
     );
@@ -197,11 +219,13 @@ pub fn bench_core(rounds: usize) -> TaskResult {
         "  one right-hand side: {rhs:.1} ns ({rhs:.1}–{rhs_hi:.1}); {} evaluations",
         seen.rhs_evals
     );
+    println!("  wasm in headless Chromium, per run: {wasm_per_run:.1} µs ({wasm_per_run:.1}–{wasm_per_run_hi:.1}); bare solve {wasm_solve:.1} µs ({wasm_solve:.1}–{wasm_solve_hi:.1})");
     println!(
-        "ratio_vs_scipy_no_event={:.0} ratio_vs_scipy_event={:.0} overhead={overhead:.2} metrics_overhead={:.3}",
+        "ratio_vs_scipy_no_event={:.0} ratio_vs_scipy_event={:.0} overhead={overhead:.2} metrics_overhead={:.3} wasm_vs_native={:.2}",
         scipy_plain / per_run,
         scipy_event / per_run,
-        metrics / solve
+        metrics / solve,
+        wasm_per_run / per_run
     );
     Ok(())
 }

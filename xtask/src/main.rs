@@ -7,9 +7,9 @@
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
 //!
-//! Two small dependencies (`tiny_http` for the static server, `serde_json` for
-//! `cargo metadata` and `e2e/package-lock.json`), so the task runner builds in
-//! seconds before anything else does. Every tool it needs and finds missing
+//! One small dependency (`serde_json`, for `cargo metadata` and
+//! `e2e/package-lock.json`; the static server is std only, `server.rs` says
+//! why), so the task runner builds in seconds before anything else does. Every tool it needs and finds missing
 //! (wasm target, wasm-bindgen-cli, Chromium, npm packages) it installs, and it
 //! skips what is already there. Build outputs are looked for in cargo's own
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
@@ -46,8 +46,9 @@ tasks:
   bench-page         build, serve on a free port and run the browser benchmark
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
   bench-core [--rounds N]
-                     scipy and forcetrack on trial B, interleaved N rounds (default 5):
-                     minima of medians, ratio, overhead
+                     scipy, native forcetrack and the page's wasm (headless Chromium)
+                     on trial B, interleaved N rounds (default 5): minima of medians,
+                     ratios, overhead
 ";
 
 fn main() -> ExitCode {
@@ -224,7 +225,7 @@ fn is_all_passed_line(line: &str) -> bool {
 
 /// Builds the release wasm and runs wasm-bindgen into `www/pkg`; returns the
 /// size in bytes of the wasm the page loads.
-fn build_web(tools: &Tools) -> TaskResult<u64> {
+pub(crate) fn build_web(tools: &Tools) -> TaskResult<u64> {
     tools.wasm_target()?;
     let wasm_bindgen = tools.wasm_bindgen_cli()?;
     step(
@@ -262,7 +263,7 @@ fn build_web(tools: &Tools) -> TaskResult<u64> {
 
 /// Serves `www/` on a free port in this process and runs `e2e/<script>` with
 /// node against it. Streams the script's output and returns it.
-fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String> {
+pub(crate) fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String> {
     let root = repo_root();
     let server = server::bind(0)?;
     let addr: SocketAddr = server::local_addr(&server)?;
@@ -300,7 +301,7 @@ fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String>
     Ok(output)
 }
 
-fn cargo_cmd(cargo: &Path, args: &[&str]) -> Command {
+pub(crate) fn cargo_cmd(cargo: &Path, args: &[&str]) -> Command {
     let mut command = Command::new(cargo);
     command.current_dir(repo_root()).args(args);
     command
