@@ -32,7 +32,7 @@
 //! Modules, each importing only those listed after it: `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
 //! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
-//! `schema`, `tissue`, `error`.
+//! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
 
 pub mod controller;
 pub mod driver;
@@ -43,6 +43,7 @@ pub mod metrics;
 pub mod observer;
 pub mod params;
 pub mod plant;
+pub mod power;
 pub mod schema;
 pub mod setpoint;
 pub mod tissue;

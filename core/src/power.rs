@@ -1,0 +1,651 @@
+//! `x^y` for a fixed exponent `y`: [`Power`], a replacement for `f64::powf`
+//! where the exponent is known before the bases are (the tissue's `δⁿ`, the
+//! controller's `(F_d/k̂_e)^(1/n)`), faster than `f64::powf` natively and in
+//! wasm32 and within about half an ulp of the exact value.
+//!
+//! ```
+//! use forcetrack_core::power::Power;
+//! let cube = Power::new(1.8);
+//! let y = cube.pow(0.003);
+//! assert!((y - 0.003_f64.powf(1.8)).abs() <= 1e-15 * y);
+//! assert_eq!(Power::new(0.7).pow(1.0), 1.0);
+//! ```
+//!
+//! # Algorithm
+//! Write `x = 2^k z` with `z` in `[0.7055, 1.411)` (the exponent/mantissa
+//! split of Arm's `pow`, normalising subnormals), pick the table point `c`
+//! of the 1/128-wide subinterval that holds `z`, and let `r = z/c − 1`,
+//! `|r| < 2^-7.58` (`z − c` is exact by Sterbenz's lemma). Then
+//!
+//! `x^y = 2^(y·(k + log₂ c)) · (1 + r)^y`.
+//!
+//! * `E = y·(k + log₂ c)` is formed in double-double: `y` is split once, at
+//!   [`Power::new`], into two 26-bit halves and the table holds `log₂ c` as a
+//!   26-bit head plus a tail, so `y_hi·k`, `y_hi·log₂c_hi`, `y_lo·k` and
+//!   `y_lo·log₂c_hi` are exact products and one fast two-sum keeps the
+//!   rounding error of the head. `E` is exact to about 2^-66 absolute, so the
+//!   amplification that makes `exp(y·ln x)` hard (an error in the exponent
+//!   becomes a relative error of the result, and `|y ln x|` reaches ~745)
+//!   costs less than 0.001 ulp.
+//! * `2^E` is Arm's `exp2` (128-entry table `2^(j/128)` as a double and a
+//!   tail, degree-5 polynomial on `|r'| ≤ 1/256`), taking the low part of `E`
+//!   into its reduced argument, and leaves its result as `scale·(1 + tmp)`.
+//! * `(1 + r)^y − 1 = q` is the binomial series `Σ_{j=1..6} C(y, j) rʲ`,
+//!   whose coefficients [`Power::new`] computes; the first neglected term is
+//!   below 2^-61 relative for exponents in `(0, 4]`.
+//! * The result is `scale + scale·(tmp + q + tmp·q)`: one final rounding.
+//!
+//! Against Arm's (and glibc's, which is the same code) `pow`, the logarithm
+//! and its degree-8 polynomial leave the critical path: the exponent's part
+//! needs only a table load and four dependent operations before `exp2`,
+//! while the series for `(1 + r)^y` runs beside it. There is no check of the
+//! exponent per call, no call through the PLT (it inlines), and no `fma`
+//! (`mul_add` is a library call on x86-64 without `-C target-cpu` and on
+//! wasm32), only IEEE add, multiply, square root and integer operations on
+//! the bits, so it gives the same bits on every target.
+//!
+//! Exponents 1, 2, ½ and 3/2 take a shortcut: `x`, `x·x`, `√x` (correctly
+//! rounded) and `x·√x` (within 1 ulp; bases above 2^600, where the product
+//! could overflow one ulp early, take the general path).
+//!
+//! # Accuracy
+//! Measured by `tests/power.rs` against a double-double reference (its
+//! `exp`/`ln` are good to about 2^-100 relative, far below what is needed
+//! to tell tenths of an ulp; the reference is checked against values
+//! computed with 300-bit `mpmath`): at most 0.52 ulp for
+//! exponents in `[0.5, 2]` and `[2^-10, 4]` over millions of log-uniform
+//! bases spanning all positive doubles (subnormal bases and results
+//! included). The bound the tests assert is 1 ulp; the issue's budget is 4.
+//!
+//! # Domain and special values
+//! The exponent is finite and in [`MIN_EXPONENT`]`..=`[`MAX_EXPONENT`]
+//! ([`Power::new`] panics otherwise, [`Power::try_new`] returns `None`).
+//! For such `y`, `pow` agrees with `f64::powf` on every special base: it
+//! returns `+0` at `+0`, `+∞` at `+∞`, NaN at NaN, overflows to `+∞` and
+//! underflows to (correctly rounded subnormals and) `+0` where the exact
+//! value does; for negative bases it gives NaN unless `y` is an integer
+//! (then `±|x|^y`, `-0` at `-0` for odd `y`). The simulation reaches only
+//! `x ≥ 0` finite. It does not raise floating-point exception flags
+//! (Rust has no way to observe them).
+//!
+//! # Why hand-written
+//! No crate does this faster than `f64::powf` at this accuracy: `libm` is
+//! the musl/FreeBSD port that wasm32's `f64::powf` already uses (the slow
+//! case this module replaces); `fast-math` and `micromath` trade accuracy
+//! for speed (errors of 10⁻³ relative and more, `micromath` for `f32`);
+//! CORE-MATH's correctly rounded `pow` (`core-math`) is C (it needs a C
+//! compiler for wasm32) and a general two-argument `pow`, not faster than
+//! glibc's. None precomputes for a fixed exponent.
+//!
+//! # Licence of the ported parts
+//! The exponent/mantissa split (`OFF`), the `exp2` table (`EXP2_TABLE`), its
+//! polynomial and the handling of results near overflow and in the
+//! subnormal range are ported from Arm's optimized-routines
+//! (`math/pow.c`, `math/exp2.c`, `math/exp.c`, `math/exp_data.c`),
+//! Copyright (c) 2018-2026, Arm Limited, SPDX-License-Identifier:
+//! `MIT OR Apache-2.0 WITH LLVM-exception` (compatible with this
+//! workspace's `MIT OR Apache-2.0`). The `log₂ c` table and the
+//! fixed-exponent series are this module's own.
+
+/// Smallest exponent [`Power::new`] accepts (2^-10).
+pub const MIN_EXPONENT: f64 = 1.0 / 1024.0;
+/// Largest exponent [`Power::new`] accepts.
+pub const MAX_EXPONENT: f64 = 4.0;
+
+/// `x ↦ x^y` for one exponent `y`, with what can be computed once (the
+/// split of `y`, the binomial coefficients of `(1 + r)^y`) done by
+/// [`Power::new`]. See the [module docs](self) for the method, its accuracy
+/// and its domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Power {
+    exponent: f64,
+    path: Path,
+    /// `exponent = y_hi + y_lo`, each with at most 26 significant bits.
+    y_hi: f64,
+    y_lo: f64,
+    /// `C(y, j)` for `j = 1..=6`.
+    binomial: [f64; 6],
+    /// `y` is an odd (even) integer: the sign of `pow(x < 0)`.
+    odd_integer: bool,
+    integer: bool,
+}
+
+/// Which computation `pow` runs for this exponent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Path {
+    General,
+    Identity,
+    Square,
+    Sqrt,
+    SqrtCube,
+}
+
+impl Power {
+    /// Precomputes `x ↦ x^exponent`.
+    ///
+    /// # Panics
+    /// If `exponent` is not in [`MIN_EXPONENT`]`..=`[`MAX_EXPONENT`] (NaN
+    /// included).
+    pub fn new(exponent: f64) -> Power {
+        match Power::try_new(exponent) {
+            Some(power) => power,
+            None => {
+                panic!("Power::new: exponent {exponent} outside [{MIN_EXPONENT}, {MAX_EXPONENT}]")
+            }
+        }
+    }
+
+    /// Precomputes `x ↦ x^exponent`, or `None` if `exponent` is not in
+    /// [`MIN_EXPONENT`]`..=`[`MAX_EXPONENT`].
+    pub fn try_new(exponent: f64) -> Option<Power> {
+        if !(MIN_EXPONENT..=MAX_EXPONENT).contains(&exponent) {
+            return None;
+        }
+        let y = exponent;
+        // Veltkamp's split: y_hi has 26 significant bits, y_lo the rest (26
+        // bits with its sign), so products with 26-bit numbers are exact.
+        let t = 134_217_729.0 * y; // 2^27 + 1
+        let y_hi = t - (t - y);
+        let y_lo = y - y_hi;
+        let mut binomial = [0.0; 6];
+        let mut c = 1.0;
+        for (j, b) in binomial.iter_mut().enumerate() {
+            c *= (y - j as f64) / (j + 1) as f64;
+            *b = c;
+        }
+        let path = if y == 1.0 {
+            Path::Identity
+        } else if y == 2.0 {
+            Path::Square
+        } else if y == 0.5 {
+            Path::Sqrt
+        } else if y == 1.5 {
+            Path::SqrtCube
+        } else {
+            Path::General
+        };
+        let integer = y == y.trunc();
+        Some(Power {
+            exponent,
+            path,
+            y_hi,
+            y_lo,
+            binomial,
+            odd_integer: integer && (y * 0.5) != (y * 0.5).trunc(),
+            integer,
+        })
+    }
+
+    /// The exponent `y`.
+    #[inline]
+    pub fn exponent(&self) -> f64 {
+        self.exponent
+    }
+
+    /// `x^y`, within about half an ulp of the exact value (see the module
+    /// docs for the domain and the special values).
+    #[inline]
+    pub fn pow(&self, x: f64) -> f64 {
+        match self.path {
+            Path::General => self.general(x),
+            Path::Identity => x,
+            Path::Square => x * x,
+            // `+ 0.0` turns -0 into +0, as pow(-0, 0.5) = +0.
+            Path::Sqrt if x != f64::NEG_INFINITY => (x + 0.0).sqrt(),
+            Path::Sqrt => f64::INFINITY,
+            // NaN and -∞ fail the comparison and take the general path.
+            Path::SqrtCube if x.abs() < TWO_POW_600 => x * x.sqrt(),
+            Path::SqrtCube => self.general(x),
+        }
+    }
+
+    /// The general path, for any exponent in the domain.
+    #[inline]
+    fn general(&self, x: f64) -> f64 {
+        let mut ix = x.to_bits();
+        // Not a positive normal number: zero, subnormal, ∞, NaN or negative.
+        if ix.wrapping_sub(0x0010_0000_0000_0000) >= 0x7fe0_0000_0000_0000 {
+            if ix.wrapping_sub(1) < 0x000f_ffff_ffff_ffff {
+                // Positive subnormal: normalise, letting the exponent go
+                // negative (it wraps into the sign bit, as in Arm's pow).
+                ix = (x * TWO_POW_52).to_bits().wrapping_sub(52 << 52);
+            } else {
+                return self.special_base(x);
+            }
+        }
+        self.positive(ix)
+    }
+
+    /// `x^y` for `x = from_bits(ix)` positive and finite, `ix` normalised
+    /// (see `general`).
+    #[inline(always)]
+    fn positive(&self, ix: u64) -> f64 {
+        // x = 2^k z, z in [OFF, 2 OFF), from the bits; i indexes the
+        // subinterval of z.
+        let tmp = ix.wrapping_sub(OFF);
+        let i = ((tmp >> (52 - LOG_TABLE_BITS)) % LOG_N) as usize;
+        let k = ((tmp as i64) >> 52) as f64;
+        let z = f64::from_bits(ix.wrapping_sub(tmp & (0xfff << 52)));
+        let entry = &LOG2_TABLE[i];
+
+        // (1 + r)^y − 1 with r = z/c − 1; z − c is exact.
+        let r = (z - entry.c) * entry.inv_c;
+        let b = &self.binomial;
+        let r2 = r * r;
+        let q = r * ((b[0] + r * b[1]) + r2 * ((b[2] + r * b[3]) + r2 * (b[4] + r * b[5])));
+
+        // E = y (k + log2 c) = s + lo in double-double. The four products
+        // of 26-bit halves (and of y_hi or y_lo with the 11-bit k) are
+        // exact; |y_hi k| ≥ |y_hi log2c_hi| when k ≠ 0, so the fast
+        // two-sum is exact.
+        let a = self.y_hi * k;
+        let bb = self.y_hi * entry.log2_c_hi;
+        let s = a + bb;
+        let s_err = bb - (s - a);
+        let lo = s_err
+            + (self.y_lo * k + (self.y_lo * entry.log2_c_hi + self.exponent * entry.log2_c_lo));
+
+        // 2^E = 2^(j/128) 2^K 2^r', |r'| ≤ 1/256 (+ |lo|): Arm's exp2.
+        let kd = s + EXP2_SHIFT;
+        let ki = kd.to_bits();
+        let kd = kd - EXP2_SHIFT;
+        let r = (s - kd) + lo; // s − kd is exact
+        let entry = &EXP2_TABLE[(ki % EXP_N) as usize];
+        let tail = f64::from_bits(entry[0]);
+        let sbits = entry[1].wrapping_add(ki << (52 - EXP_TABLE_BITS));
+        let r2 = r * r;
+        let tmp = tail
+            + r * EXP2_C[0]
+            + r2 * (EXP2_C[1] + r * EXP2_C[2])
+            + r2 * r2 * (EXP2_C[3] + r * EXP2_C[4]);
+        // (1 + tmp)(1 + q) − 1.
+        let t = (tmp + q) + tmp * q;
+        if s.abs() >= 512.0 {
+            return extreme(s, sbits, t);
+        }
+        let scale = f64::from_bits(sbits);
+        scale + scale * t
+    }
+
+    /// `pow` at zero, ∞, NaN and negative bases, as `f64::powf` does for an
+    /// exponent in the domain (`y > 0`).
+    #[cold]
+    #[inline(never)]
+    fn special_base(&self, x: f64) -> f64 {
+        if x.is_nan() {
+            return x + x;
+        }
+        if x == 0.0 {
+            // +0, or -0 at -0 for odd integer y.
+            return if self.odd_integer { x } else { 0.0 };
+        }
+        if x == f64::INFINITY {
+            return f64::INFINITY;
+        }
+        if x == f64::NEG_INFINITY {
+            return if self.odd_integer { x } else { f64::INFINITY };
+        }
+        // x < 0 finite.
+        if !self.integer {
+            return f64::NAN;
+        }
+        let magnitude = self.general(-x);
+        if self.odd_integer {
+            -magnitude
+        } else {
+            magnitude
+        }
+    }
+}
+
+/// `scale·(1 + t)` when `|E| ≥ 512` (`s` its head), where `scale`'s
+/// exponent field may have wrapped: overflow, the subnormal range, and the
+/// double rounding there avoided as in Arm's `exp`'s `specialcase`.
+#[cold]
+#[inline(never)]
+fn extreme(s: f64, sbits: u64, t: f64) -> f64 {
+    // |log2 (1 + t)| < 0.13 for y ≤ 4, so beyond these the result is surely
+    // ∞ or rounds to 0.
+    if s >= 1025.0 {
+        return f64::INFINITY;
+    }
+    if s <= -1077.0 {
+        return 0.0;
+    }
+    if s > 0.0 {
+        // The exponent of scale may have overflowed: take 2^1009 out.
+        let scale = f64::from_bits(sbits.wrapping_sub(1009 << 52));
+        return (scale + scale * t) * TWO_POW_1009;
+    }
+    let scale = f64::from_bits(sbits.wrapping_add(1022 << 52));
+    let mut y = scale + scale * t;
+    if y < 1.0 {
+        // Round y to the precision of the subnormal result before scaling
+        // (1 + y has the same ulp as the subnormal range has after the
+        // 2^-1022 scaling), so that there is a single rounding.
+        let lo = scale - y + scale * t;
+        let hi = 1.0 + y;
+        let lo = 1.0 - hi + y + lo;
+        y = (hi + lo) - 1.0;
+    }
+    y * TWO_POW_MINUS_1022
+}
+
+/// `z = x·2^-k` lies in `[OFF, 2·OFF)` (as bits: Arm's `pow.c`).
+const OFF: u64 = 0x3fe6_9555_0000_0000;
+const LOG_TABLE_BITS: u32 = 7;
+const LOG_N: u64 = 1 << LOG_TABLE_BITS;
+const EXP_TABLE_BITS: u32 = 7;
+const EXP_N: u64 = 1 << EXP_TABLE_BITS;
+/// Rounds to a multiple of 1/128 (`x + SHIFT − SHIFT`), the bits of
+/// `x + SHIFT` holding that multiple's numerator.
+const EXP2_SHIFT: f64 = 1.5 * pow2(45);
+
+const TWO_POW_52: f64 = pow2(52);
+const TWO_POW_600: f64 = pow2(600);
+const TWO_POW_1009: f64 = pow2(1009);
+const TWO_POW_MINUS_1022: f64 = pow2(-1022);
+
+/// `2^e` for a normal power of two.
+const fn pow2(e: i32) -> f64 {
+    f64::from_bits(((1023 + e) as u64) << 52)
+}
+
+/// `2^r − 1 ≈ C1 r + … + C5 r⁵` on `|r| ≤ 1/256` (Arm's `exp2`, N = 128,
+/// order 5: absolute error 1.2195·2^-65).
+const EXP2_C: [f64; 5] = [
+    std::f64::consts::LN_2,
+    0.24022650695909065,
+    0.0555041086686087,
+    0.009618131975721055,
+    0.0013332074570119598,
+];
+
+/// Arm's `__exp_data.tab` for N = 128: `2^(j/128) ≈ H_j (1 + T_j)` with
+/// `[bits(T_j), bits(H_j) − (j << 45)]`.
+#[rustfmt::skip]
+const EXP2_TABLE: [[u64; 2]; EXP_N as usize] = [
+    [0x0000000000000000, 0x3ff0000000000000],
+    [0x3c9b3b4f1a88bf6e, 0x3feff63da9fb3335],
+    [0xbc7160139cd8dc5d, 0x3fefec9a3e778061],
+    [0xbc905e7a108766d1, 0x3fefe315e86e7f85],
+    [0x3c8cd2523567f613, 0x3fefd9b0d3158574],
+    [0xbc8bce8023f98efa, 0x3fefd06b29ddf6de],
+    [0x3c60f74e61e6c861, 0x3fefc74518759bc8],
+    [0x3c90a3e45b33d399, 0x3fefbe3ecac6f383],
+    [0x3c979aa65d837b6d, 0x3fefb5586cf9890f],
+    [0x3c8eb51a92fdeffc, 0x3fefac922b7247f7],
+    [0x3c3ebe3d702f9cd1, 0x3fefa3ec32d3d1a2],
+    [0xbc6a033489906e0b, 0x3fef9b66affed31b],
+    [0xbc9556522a2fbd0e, 0x3fef9301d0125b51],
+    [0xbc5080ef8c4eea55, 0x3fef8abdc06c31cc],
+    [0xbc91c923b9d5f416, 0x3fef829aaea92de0],
+    [0x3c80d3e3e95c55af, 0x3fef7a98c8a58e51],
+    [0xbc801b15eaa59348, 0x3fef72b83c7d517b],
+    [0xbc8f1ff055de323d, 0x3fef6af9388c8dea],
+    [0x3c8b898c3f1353bf, 0x3fef635beb6fcb75],
+    [0xbc96d99c7611eb26, 0x3fef5be084045cd4],
+    [0x3c9aecf73e3a2f60, 0x3fef54873168b9aa],
+    [0xbc8fe782cb86389d, 0x3fef4d5022fcd91d],
+    [0x3c8a6f4144a6c38d, 0x3fef463b88628cd6],
+    [0x3c807a05b0e4047d, 0x3fef3f49917ddc96],
+    [0x3c968efde3a8a894, 0x3fef387a6e756238],
+    [0x3c875e18f274487d, 0x3fef31ce4fb2a63f],
+    [0x3c80472b981fe7f2, 0x3fef2b4565e27cdd],
+    [0xbc96b87b3f71085e, 0x3fef24dfe1f56381],
+    [0x3c82f7e16d09ab31, 0x3fef1e9df51fdee1],
+    [0xbc3d219b1a6fbffa, 0x3fef187fd0dad990],
+    [0x3c8b3782720c0ab4, 0x3fef1285a6e4030b],
+    [0x3c6e149289cecb8f, 0x3fef0cafa93e2f56],
+    [0x3c834d754db0abb6, 0x3fef06fe0a31b715],
+    [0x3c864201e2ac744c, 0x3fef0170fc4cd831],
+    [0x3c8fdd395dd3f84a, 0x3feefc08b26416ff],
+    [0xbc86a3803b8e5b04, 0x3feef6c55f929ff1],
+    [0xbc924aedcc4b5068, 0x3feef1a7373aa9cb],
+    [0xbc9907f81b512d8e, 0x3feeecae6d05d866],
+    [0xbc71d1e83e9436d2, 0x3feee7db34e59ff7],
+    [0xbc991919b3ce1b15, 0x3feee32dc313a8e5],
+    [0x3c859f48a72a4c6d, 0x3feedea64c123422],
+    [0xbc9312607a28698a, 0x3feeda4504ac801c],
+    [0xbc58a78f4817895b, 0x3feed60a21f72e2a],
+    [0xbc7c2c9b67499a1b, 0x3feed1f5d950a897],
+    [0x3c4363ed60c2ac11, 0x3feece086061892d],
+    [0x3c9666093b0664ef, 0x3feeca41ed1d0057],
+    [0x3c6ecce1daa10379, 0x3feec6a2b5c13cd0],
+    [0x3c93ff8e3f0f1230, 0x3feec32af0d7d3de],
+    [0x3c7690cebb7aafb0, 0x3feebfdad5362a27],
+    [0x3c931dbdeb54e077, 0x3feebcb299fddd0d],
+    [0xbc8f94340071a38e, 0x3feeb9b2769d2ca7],
+    [0xbc87deccdc93a349, 0x3feeb6daa2cf6642],
+    [0xbc78dec6bd0f385f, 0x3feeb42b569d4f82],
+    [0xbc861246ec7b5cf6, 0x3feeb1a4ca5d920f],
+    [0x3c93350518fdd78e, 0x3feeaf4736b527da],
+    [0x3c7b98b72f8a9b05, 0x3feead12d497c7fd],
+    [0x3c9063e1e21c5409, 0x3feeab07dd485429],
+    [0x3c34c7855019c6ea, 0x3feea9268a5946b7],
+    [0x3c9432e62b64c035, 0x3feea76f15ad2148],
+    [0xbc8ce44a6199769f, 0x3feea5e1b976dc09],
+    [0xbc8c33c53bef4da8, 0x3feea47eb03a5585],
+    [0xbc845378892be9ae, 0x3feea34634ccc320],
+    [0xbc93cedd78565858, 0x3feea23882552225],
+    [0x3c5710aa807e1964, 0x3feea155d44ca973],
+    [0xbc93b3efbf5e2228, 0x3feea09e667f3bcd],
+    [0xbc6a12ad8734b982, 0x3feea012750bdabf],
+    [0xbc6367efb86da9ee, 0x3fee9fb23c651a2f],
+    [0xbc80dc3d54e08851, 0x3fee9f7df9519484],
+    [0xbc781f647e5a3ecf, 0x3fee9f75e8ec5f74],
+    [0xbc86ee4ac08b7db0, 0x3fee9f9a48a58174],
+    [0xbc8619321e55e68a, 0x3fee9feb564267c9],
+    [0x3c909ccb5e09d4d3, 0x3feea0694fde5d3f],
+    [0xbc7b32dcb94da51d, 0x3feea11473eb0187],
+    [0x3c94ecfd5467c06b, 0x3feea1ed0130c132],
+    [0x3c65ebe1abd66c55, 0x3feea2f336cf4e62],
+    [0xbc88a1c52fb3cf42, 0x3feea427543e1a12],
+    [0xbc9369b6f13b3734, 0x3feea589994cce13],
+    [0xbc805e843a19ff1e, 0x3feea71a4623c7ad],
+    [0xbc94d450d872576e, 0x3feea8d99b4492ed],
+    [0x3c90ad675b0e8a00, 0x3feeaac7d98a6699],
+    [0x3c8db72fc1f0eab4, 0x3feeace5422aa0db],
+    [0xbc65b6609cc5e7ff, 0x3feeaf3216b5448c],
+    [0x3c7bf68359f35f44, 0x3feeb1ae99157736],
+    [0xbc93091fa71e3d83, 0x3feeb45b0b91ffc6],
+    [0xbc5da9b88b6c1e29, 0x3feeb737b0cdc5e5],
+    [0xbc6c23f97c90b959, 0x3feeba44cbc8520f],
+    [0xbc92434322f4f9aa, 0x3feebd829fde4e50],
+    [0xbc85ca6cd7668e4b, 0x3feec0f170ca07ba],
+    [0x3c71affc2b91ce27, 0x3feec49182a3f090],
+    [0x3c6dd235e10a73bb, 0x3feec86319e32323],
+    [0xbc87c50422622263, 0x3feecc667b5de565],
+    [0x3c8b1c86e3e231d5, 0x3feed09bec4a2d33],
+    [0xbc91bbd1d3bcbb15, 0x3feed503b23e255d],
+    [0x3c90cc319cee31d2, 0x3feed99e1330b358],
+    [0x3c8469846e735ab3, 0x3feede6b5579fdbf],
+    [0xbc82dfcd978e9db4, 0x3feee36bbfd3f37a],
+    [0x3c8c1a7792cb3387, 0x3feee89f995ad3ad],
+    [0xbc907b8f4ad1d9fa, 0x3feeee07298db666],
+    [0xbc55c3d956dcaeba, 0x3feef3a2b84f15fb],
+    [0xbc90a40e3da6f640, 0x3feef9728de5593a],
+    [0xbc68d6f438ad9334, 0x3feeff76f2fb5e47],
+    [0xbc91eee26b588a35, 0x3fef05b030a1064a],
+    [0x3c74ffd70a5fddcd, 0x3fef0c1e904bc1d2],
+    [0xbc91bdfbfa9298ac, 0x3fef12c25bd71e09],
+    [0x3c736eae30af0cb3, 0x3fef199bdd85529c],
+    [0x3c8ee3325c9ffd94, 0x3fef20ab5fffd07a],
+    [0x3c84e08fd10959ac, 0x3fef27f12e57d14b],
+    [0x3c63cdaf384e1a67, 0x3fef2f6d9406e7b5],
+    [0x3c676b2c6c921968, 0x3fef3720dcef9069],
+    [0xbc808a1883ccb5d2, 0x3fef3f0b555dc3fa],
+    [0xbc8fad5d3ffffa6f, 0x3fef472d4a07897c],
+    [0xbc900dae3875a949, 0x3fef4f87080d89f2],
+    [0x3c74a385a63d07a7, 0x3fef5818dcfba487],
+    [0xbc82919e2040220f, 0x3fef60e316c98398],
+    [0x3c8e5a50d5c192ac, 0x3fef69e603db3285],
+    [0x3c843a59ac016b4b, 0x3fef7321f301b460],
+    [0xbc82d52107b43e1f, 0x3fef7c97337b9b5f],
+    [0xbc892ab93b470dc9, 0x3fef864614f5a129],
+    [0x3c74b604603a88d3, 0x3fef902ee78b3ff6],
+    [0x3c83c5ec519d7271, 0x3fef9a51fbc74c83],
+    [0xbc8ff7128fd391f0, 0x3fefa4afa2a490da],
+    [0xbc8dae98e223747d, 0x3fefaf482d8e67f1],
+    [0x3c8ec3bc41aa2008, 0x3fefba1bee615a27],
+    [0x3c842b94c3a9eb32, 0x3fefc52b376bba97],
+    [0x3c8a64a931d185ee, 0x3fefd0765b6e4540],
+    [0xbc8e37bae43be3ed, 0x3fefdbfdad9cbe14],
+    [0x3c77893b4d91cd9d, 0x3fefe7c1819e90d8],
+    [0x3c5305c14160cc89, 0x3feff3c22b8f71f1],
+];
+
+/// One subinterval of `z`: its point `c`, `1/c` rounded, and
+/// `log₂ c = log2_c_hi + log2_c_lo` with `log2_c_hi` rounded to 26
+/// significant bits.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    c: f64,
+    inv_c: f64,
+    log2_c_hi: f64,
+    log2_c_lo: f64,
+}
+
+/// For subinterval `i` (bits `OFF + i·2^45 ..= OFF + (i + 1)·2^45 − 1`), `c`
+/// is its midpoint rounded to a double, except `c = 1` for the one holding
+/// 1 (so `pow(1) = 1` exactly); `|z/c − 1| < 2^-7.58` throughout. Made with
+/// 256-bit `mpmath`:
+///
+/// ```text
+/// lo, hi = (from_bits(OFF + (i << 45)), from_bits(OFF + ((i + 1) << 45)))
+/// c = 1.0 if lo <= 1 < hi else float((mpf(lo) + mpf(hi)) / 2)
+/// inv_c = float(1 / mpf(c)); l = log(mpf(c), 2)
+/// log2_c_hi = l rounded to 26 bits; log2_c_lo = float(l - log2_c_hi)
+/// ```
+#[rustfmt::skip]
+#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+const LOG2_TABLE: [Entry; LOG_N as usize] = [
+    Entry { c: 0.7076821327209473, inv_c: 1.4130637948355824, log2_c_hi: -0.49882660061120987, log2_c_lo: 8.874562139019651e-10 },
+    Entry { c: 0.7115883827209473, inv_c: 1.4053068097826924, log2_c_hi: -0.4908851385116577, log2_c_lo: 1.211254936076952e-09 },
+    Entry { c: 0.7154946327209473, inv_c: 1.397634523402517, log2_c_hi: -0.4829871505498886, log2_c_lo: 2.861454453582975e-10 },
+    Entry { c: 0.7194008827209473, inv_c: 1.390045555987865, log2_c_hi: -0.47513216733932495, log2_c_lo: 2.1453718471987745e-09 },
+    Entry { c: 0.7233071327209473, inv_c: 1.3825385576362084, log2_c_hi: -0.46731971949338913, log2_c_lo: 3.1311650252605525e-09 },
+    Entry { c: 0.7272133827209473, inv_c: 1.3751122074491977, log2_c_hi: -0.45954934507608414, log2_c_lo: -4.889796222507903e-10 },
+    Entry { c: 0.7311196327209473, inv_c: 1.3677652127578397, log2_c_hi: -0.45182060450315475, log2_c_lo: 2.540117768911919e-09 },
+    Entry { c: 0.7350258827209473, inv_c: 1.3604963083723818, log2_c_hi: -0.44413304328918457, log2_c_lo: 1.3653808248098849e-09 },
+    Entry { c: 0.7389321327209473, inv_c: 1.3533042558559885, log2_c_hi: -0.43648622930049896, log2_c_lo: 4.3118236046121215e-10 },
+    Entry { c: 0.7428383827209473, inv_c: 1.3461878428213334, log2_c_hi: -0.4288797304034233, log2_c_lo: -2.723623209909982e-09 },
+    Entry { c: 0.7467446327209473, inv_c: 1.33914588224927, log2_c_hi: -0.4213131293654442, log2_c_lo: -2.4196659545700973e-09 },
+    Entry { c: 0.7506508827209473, inv_c: 1.3321772118287747, log2_c_hi: -0.41378600895404816, log2_c_lo: 4.028717649430908e-10 },
+    Entry { c: 0.7545571327209473, inv_c: 1.3252806933173915, log2_c_hi: -0.4062979519367218, log2_c_lo: -1.6783129668453223e-09 },
+    Entry { c: 0.7584633827209473, inv_c: 1.3184552119214417, log2_c_hi: -0.3988485634326935, log2_c_lo: -8.20182895277988e-11 },
+    Entry { c: 0.7623696327209473, inv_c: 1.311699675695285, log2_c_hi: -0.39143744111061096, log2_c_lo: 1.0458474832269827e-10 },
+    Entry { c: 0.7662758827209473, inv_c: 1.3050130149589576, log2_c_hi: -0.3840641975402832, log2_c_lo: 2.6048052980274923e-09 },
+    Entry { c: 0.7701821327209473, inv_c: 1.298394181733531, log2_c_hi: -0.37672843784093857, log2_c_lo: -2.2754294485330507e-09 },
+    Entry { c: 0.7740883827209473, inv_c: 1.2918421491935659, log2_c_hi: -0.3694297969341278, log2_c_lo: -2.739252329815863e-10 },
+    Entry { c: 0.7779946327209473, inv_c: 1.285355911136063, log2_c_hi: -0.3621678948402405, log2_c_lo: 2.2420027792820112e-09 },
+    Entry { c: 0.7819008827209473, inv_c: 1.2789344814653318, log2_c_hi: -0.35494235903024673, log2_c_lo: 7.420312531489027e-10 },
+    Entry { c: 0.7858071327209473, inv_c: 1.2725768936932214, log2_c_hi: -0.3477528318762779, log2_c_lo: 9.53092524196777e-11 },
+    Entry { c: 0.7897133827209473, inv_c: 1.2662822004541863, log2_c_hi: -0.3405989557504654, log2_c_lo: -2.2157739691174594e-10 },
+    Entry { c: 0.7936196327209473, inv_c: 1.2600494730346725, log2_c_hi: -0.3334803804755211, log2_c_lo: 1.4324077713081589e-09 },
+    Entry { c: 0.7975258827209473, inv_c: 1.2538778009163347, log2_c_hi: -0.32639675587415695, log2_c_lo: 1.5159915867592812e-09 },
+    Entry { c: 0.8014321327209473, inv_c: 1.2477662913326095, log2_c_hi: -0.3193477392196655, log2_c_lo: -1.1425441983363725e-09 },
+    Entry { c: 0.8053383827209473, inv_c: 1.2417140688381962, log2_c_hi: -0.31233300268650055, log2_c_lo: 2.2040392868951293e-09 },
+    Entry { c: 0.8092446327209473, inv_c: 1.2357202748910059, log2_c_hi: -0.30535220354795456, log2_c_lo: 5.16046369524611e-10 },
+    Entry { c: 0.8131508827209473, inv_c: 1.2297840674461575, log2_c_hi: -0.2984050214290619, log2_c_lo: 3.1385874791515646e-10 },
+    Entry { c: 0.8170571327209473, inv_c: 1.2239046205616246, log2_c_hi: -0.2914911359548569, log2_c_lo: 3.4180475984551578e-09 },
+    Entry { c: 0.8209633827209473, inv_c: 1.2180811240151364, log2_c_hi: -0.28461021929979324, log2_c_lo: -4.115436240061849e-10 },
+    Entry { c: 0.8248696327209473, inv_c: 1.2123127829319658, log2_c_hi: -0.27776196599006653, log2_c_lo: -3.5859415127430695e-09 },
+    Entry { c: 0.8287758827209473, inv_c: 1.2065988174232438, log2_c_hi: -0.27094607055187225, log2_c_lo: -2.9533170006101497e-09 },
+    Entry { c: 0.8326821327209473, inv_c: 1.200938462234454, log2_c_hi: -0.26416222751140594, log2_c_lo: 2.844726924417146e-10 },
+    Entry { c: 0.8365883827209473, inv_c: 1.1953309664037737, log2_c_hi: -0.25741013139486313, log2_c_lo: 6.533890932856922e-10 },
+    Entry { c: 0.8404946327209473, inv_c: 1.1897755929299434, log2_c_hi: -0.2506894916296005, log2_c_lo: 3.387980273009465e-09 },
+    Entry { c: 0.8444008827209473, inv_c: 1.1842716184493547, log2_c_hi: -0.24400000646710396, log2_c_lo: -1.5678902527881623e-09 },
+    Entry { c: 0.8483071327209473, inv_c: 1.1788183329220603, log2_c_hi: -0.23734140396118164, log2_c_lo: 1.493116244565768e-09 },
+    Entry { c: 0.8522133827209473, inv_c: 1.173415039326418, log2_c_hi: -0.2307133860886097, log2_c_lo: -1.7633193223943358e-09 },
+    Entry { c: 0.8561196327209473, inv_c: 1.1680610533620954, log2_c_hi: -0.22411568462848663, log2_c_lo: 2.3870491234120125e-10 },
+    Entry { c: 0.8600258827209473, inv_c: 1.1627557031611688, log2_c_hi: -0.21754801645874977, log2_c_lo: 3.5270168122843623e-10 },
+    Entry { c: 0.8639321327209473, inv_c: 1.1574983290070577, log2_c_hi: -0.21101010963320732, log2_c_lo: -1.143905744949407e-09 },
+    Entry { c: 0.8678383827209473, inv_c: 1.1522882830610515, log2_c_hi: -0.2045016996562481, log2_c_lo: -2.0736871594088346e-10 },
+    Entry { c: 0.8717446327209473, inv_c: 1.1471249290961891, log2_c_hi: -0.1980225183069706, log2_c_lo: -1.372992985849957e-10 },
+    Entry { c: 0.8756508827209473, inv_c: 1.14200764223826, log2_c_hi: -0.19157230481505394, log2_c_lo: -3.360941387805114e-10 },
+    Entry { c: 0.8795571327209473, inv_c: 1.1369358087137076, log2_c_hi: -0.18515080213546753, log2_c_lo: 2.9040440354798944e-11 },
+    Entry { c: 0.8834633827209473, inv_c: 1.1319088256042211, log2_c_hi: -0.17875775322318077, log2_c_lo: -1.6373384138817783e-09 },
+    Entry { c: 0.8873696327209473, inv_c: 1.1269261006078082, log2_c_hi: -0.17239291220903397, log2_c_lo: -1.2254039081084256e-10 },
+    Entry { c: 0.8912758827209473, inv_c: 1.1219870518061505, log2_c_hi: -0.16605602577328682, log2_c_lo: -9.730233948146507e-10 },
+    Entry { c: 0.8951821327209473, inv_c: 1.1170911074380518, log2_c_hi: -0.15974685177206993, log2_c_lo: -1.8100657590558115e-09 },
+    Entry { c: 0.8990883827209473, inv_c: 1.1122377056787898, log2_c_hi: -0.1534651517868042, log2_c_lo: 2.7626943287133557e-10 },
+    Entry { c: 0.9029946327209473, inv_c: 1.1074262944251967, log2_c_hi: -0.14721068367362022, log2_c_lo: 1.3319427820127968e-09 },
+    Entry { c: 0.9069008827209473, inv_c: 1.1026563310862927, log2_c_hi: -0.1409832127392292, log2_c_lo: 1.7690030432335966e-09 },
+    Entry { c: 0.9108071327209473, inv_c: 1.0979272823793087, log2_c_hi: -0.13478250429034233, log2_c_lo: -1.031964527339111e-09 },
+    Entry { c: 0.9147133827209473, inv_c: 1.093238624130933, log2_c_hi: -0.1286083348095417, log2_c_lo: -1.4940730567679257e-09 },
+    Entry { c: 0.9186196327209473, inv_c: 1.0885898410836317, log2_c_hi: -0.12246047705411911, log2_c_lo: -6.945067400439115e-10 },
+    Entry { c: 0.9225258827209473, inv_c: 1.0839804267068869, log2_c_hi: -0.1163387056440115, log2_c_lo: -7.268744429744856e-10 },
+    Entry { c: 0.9264321327209473, inv_c: 1.079409883013214, log2_c_hi: -0.11024280078709126, log2_c_lo: -9.272586952844195e-10 },
+    Entry { c: 0.9303383827209473, inv_c: 1.0748777203788094, log2_c_hi: -0.10417254641652107, log2_c_lo: 3.1077614168759166e-10 },
+    Entry { c: 0.9342446327209473, inv_c: 1.0703834573687012, log2_c_hi: -0.09812772460281849, log2_c_lo: -5.112581649745304e-12 },
+    Entry { c: 0.9381508827209473, inv_c: 1.0659266205662674, log2_c_hi: -0.09210812486708164, log2_c_lo: -1.0715407168767761e-10 },
+    Entry { c: 0.9420571327209473, inv_c: 1.0615067444069939, log2_c_hi: -0.08611353673040867, log2_c_lo: -8.73327450986965e-10 },
+    Entry { c: 0.9459633827209473, inv_c: 1.0571233710163528, log2_c_hi: -0.08014375530183315, log2_c_lo: -1.9563426541572366e-10 },
+    Entry { c: 0.9498696327209473, inv_c: 1.0527760500516812, log2_c_hi: -0.07419857382774353, log2_c_lo: -3.877893524197696e-10 },
+    Entry { c: 0.9537758827209473, inv_c: 1.0484643385479446, log2_c_hi: -0.06827779114246368, log2_c_lo: -6.926306132722266e-10 },
+    Entry { c: 0.9576821327209473, inv_c: 1.0441878007672756, log2_c_hi: -0.06238120887428522, log2_c_lo: -3.4935620923292857e-11 },
+    Entry { c: 0.9615883827209473, inv_c: 1.039946008052179, log2_c_hi: -0.05650862865149975, log2_c_lo: 2.2492422532650172e-10 },
+    Entry { c: 0.9654946327209473, inv_c: 1.0357385386823021, log2_c_hi: -0.05065985582768917, log2_c_lo: 5.5770393599565594e-11 },
+    Entry { c: 0.9694008827209473, inv_c: 1.0315649777346665, log2_c_hi: -0.04483469855040312, log2_c_lo: -1.370063365866924e-10 },
+    Entry { c: 0.9733071327209473, inv_c: 1.0274249169472651, log2_c_hi: -0.03903296682983637, log2_c_lo: -4.048475672318853e-10 },
+    Entry { c: 0.9772133827209473, inv_c: 1.0233179545859328, log2_c_hi: -0.033254473470151424, log2_c_lo: -2.8754326201876455e-10 },
+    Entry { c: 0.9811196327209473, inv_c: 1.0192436953143946, log2_c_hi: -0.02749903267249465, log2_c_lo: -1.737954213283459e-10 },
+    Entry { c: 0.9850258827209473, inv_c: 1.0152017500674089, log2_c_hi: -0.021766461431980133, log2_c_lo: 1.3146238083224098e-10 },
+    Entry { c: 0.9889321327209473, inv_c: 1.011191735926914, log2_c_hi: -0.016056578140705824, log2_c_lo: 4.5071333233261326e-11 },
+    Entry { c: 0.9928383827209473, inv_c: 1.0072132760011008, log2_c_hi: -0.010369204450398684, log2_c_lo: 1.025930409219731e-10 },
+    Entry { c: 0.9967446327209473, inv_c: 1.003265999306328, log2_c_hi: -0.004704163293354213, log2_c_lo: 1.2876113862239141e-11 },
+    Entry { c: 1.0, inv_c: 1.0, log2_c_hi: 0.0, log2_c_lo: 0.0 },
+    Entry { c: 1.0091142654418945, inv_c: 0.9909680541104001, log2_c_hi: 0.01308954507112503, log2_c_lo: -1.0877736589965775e-10 },
+    Entry { c: 1.0169267654418945, inv_c: 0.9833549808923171, log2_c_hi: 0.0242157862521708, log2_c_lo: 1.8206588286610237e-10 },
+    Entry { c: 1.0247392654418945, inv_c: 0.9758579901481317, log2_c_hi: 0.03525687754154205, log2_c_lo: -3.0352645612644785e-10 },
+    Entry { c: 1.0325517654418945, inv_c: 0.9684744469658976, log2_c_hi: 0.046214111149311066, log2_c_lo: -3.2856092379929304e-10 },
+    Entry { c: 1.0403642654418945, inv_c: 0.9612017955799839, log2_c_hi: 0.05708875134587288, log2_c_lo: 3.426088779482971e-11 },
+    Entry { c: 1.0481767654418945, inv_c: 0.9540375564215221, log2_c_hi: 0.06788203492760658, log2_c_lo: -1.878050238230878e-10 },
+    Entry { c: 1.0559892654418945, inv_c: 0.9469793232997828, log2_c_hi: 0.07859516888856888, log2_c_lo: 3.035750905258177e-10 },
+    Entry { c: 1.0638017654418945, inv_c: 0.940024760707751, log2_c_hi: 0.08922933600842953, log2_c_lo: 3.016282094825539e-10 },
+    Entry { c: 1.0716142654418945, inv_c: 0.9331716012455625, log2_c_hi: 0.09978569112718105, log2_c_lo: 6.018167417091954e-10 },
+    Entry { c: 1.0794267654418945, inv_c: 0.9264176431558292, log2_c_hi: 0.11026536673307419, log2_c_lo: -8.324496135584174e-10 },
+    Entry { c: 1.0872392654418945, inv_c: 0.9197607479652262, log2_c_hi: 0.12066946551203728, log2_c_lo: -6.92761471787377e-10 },
+    Entry { c: 1.0950517654418945, inv_c: 0.9131988382270334, log2_c_hi: 0.13099906966090202, log2_c_lo: 1.061528258439353e-09 },
+    Entry { c: 1.1028642654418945, inv_c: 0.9067298953596261, log2_c_hi: 0.1412552446126938, log2_c_lo: -1.846420804356309e-09 },
+    Entry { c: 1.1106767654418945, inv_c: 0.9003519575761895, log2_c_hi: 0.15143901854753494, log2_c_lo: -8.701188407412323e-10 },
+    Entry { c: 1.1184892654418945, inv_c: 0.8940631179011972, log2_c_hi: 0.16155141219496727, log2_c_lo: -1.8131884538873034e-09 },
+    Entry { c: 1.1263017654418945, inv_c: 0.8878615222694416, log2_c_hi: 0.17159341275691986, log2_c_lo: 1.8546598712346667e-09 },
+    Entry { c: 1.1341142654418945, inv_c: 0.881745367703634, log2_c_hi: 0.1815660037100315, log2_c_lo: -2.1868168605008472e-10 },
+    Entry { c: 1.1419267654418945, inv_c: 0.8757129005668128, log2_c_hi: 0.19147013127803802, log2_c_lo: -1.1742080105556477e-09 },
+    Entry { c: 1.1497392654418945, inv_c: 0.8697624148860018, log2_c_hi: 0.20130672678351402, log2_c_lo: 1.2530623186472336e-09 },
+    Entry { c: 1.1575517654418945, inv_c: 0.8638922507437503, log2_c_hi: 0.21107671037316322, log2_c_lo: 1.5368933781433849e-09 },
+    Entry { c: 1.1653642654418945, inv_c: 0.858100792734373, log2_c_hi: 0.22078097611665726, log2_c_lo: 1.7713282307606289e-09 },
+    Entry { c: 1.1731767654418945, inv_c: 0.8523864684818703, log2_c_hi: 0.23042040318250656, log2_c_lo: 9.88103717191238e-10 },
+    Entry { c: 1.1809892654418945, inv_c: 0.846747747216675, log2_c_hi: 0.23999585211277008, log2_c_lo: -6.411440298955669e-10 },
+    Entry { c: 1.1888017654418945, inv_c: 0.8411831384085182, log2_c_hi: 0.24950816482305527, log2_c_lo: -1.3436872015854954e-09 },
+    Entry { c: 1.1966142654418945, inv_c: 0.8356911904528505, log2_c_hi: 0.2589581683278084, log2_c_lo: -1.0249091144813787e-09 },
+    Entry { c: 1.2044267654418945, inv_c: 0.8302704894083851, log2_c_hi: 0.2683466747403145, log2_c_lo: -8.367318078630537e-10 },
+    Entry { c: 1.2122392654418945, inv_c: 0.8249196577834595, log2_c_hi: 0.27767448127269745, log2_c_lo: -2.759995635016126e-09 },
+    Entry { c: 1.2200517654418945, inv_c: 0.8196373533690242, log2_c_hi: 0.28694236278533936, log2_c_lo: -1.7496724742338661e-09 },
+    Entry { c: 1.2278642654418945, inv_c: 0.814422268116184, log2_c_hi: 0.2961510866880417, log2_c_lo: -2.447211986491791e-10 },
+    Entry { c: 1.2356767654418945, inv_c: 0.8092731270563194, log2_c_hi: 0.30530140548944473, log2_c_lo: -3.386108845786391e-10 },
+    Entry { c: 1.2434892654418945, inv_c: 0.804188687261915, log2_c_hi: 0.3143940567970276, log2_c_lo: -3.4123648669546452e-09 },
+    Entry { c: 1.2513017654418945, inv_c: 0.7991677368463171, log2_c_hi: 0.32342975586652756, log2_c_lo: -2.3285157432578146e-09 },
+    Entry { c: 1.2591142654418945, inv_c: 0.7942090940007286, log2_c_hi: 0.33240921795368195, log2_c_lo: -3.4384451557263654e-09 },
+    Entry { c: 1.2669267654418945, inv_c: 0.7893116060668334, log2_c_hi: 0.34133312851190567, log2_c_lo: 3.5536887867105212e-09 },
+    Entry { c: 1.2747392654418945, inv_c: 0.7844741486435229, log2_c_hi: 0.35020218789577484, log2_c_lo: 1.210959202927534e-09 },
+    Entry { c: 1.2825517654418945, inv_c: 0.7796956247262712, log2_c_hi: 0.3590170592069626, log2_c_lo: -3.16865692124203e-09 },
+    Entry { c: 1.2903642654418945, inv_c: 0.774974963877772, log2_c_hi: 0.36777839064598083, log2_c_lo: 4.0006523212486817e-10 },
+    Entry { c: 1.2981767654418945, inv_c: 0.7703111214285242, log2_c_hi: 0.3764868378639221, log2_c_lo: 2.5327644676306033e-09 },
+    Entry { c: 1.3059892654418945, inv_c: 0.7657030777061097, log2_c_hi: 0.3851430416107178, log2_c_lo: -2.8867040895252486e-09 },
+    Entry { c: 1.3138017654418945, inv_c: 0.7611498372919693, log2_c_hi: 0.39374761283397675, log2_c_lo: -3.527578045160677e-09 },
+    Entry { c: 1.3216142654418945, inv_c: 0.7566504283045403, log2_c_hi: 0.402301162481308, log2_c_lo: 1.854792315320075e-09 },
+    Entry { c: 1.3294267654418945, inv_c: 0.7522039017076696, log2_c_hi: 0.41080430150032043, log2_c_lo: 3.6803101030356884e-09 },
+    Entry { c: 1.3372392654418945, inv_c: 0.747809330643269, log2_c_hi: 0.41925762593746185, log2_c_lo: -3.3009982489153503e-09 },
+    Entry { c: 1.3450517654418945, inv_c: 0.7434658097872289, log2_c_hi: 0.427661694586277, log2_c_lo: 2.589077833223898e-09 },
+    Entry { c: 1.3528642654418945, inv_c: 0.7391724547276468, log2_c_hi: 0.43601709604263306, log2_c_lo: 3.140893806004503e-09 },
+    Entry { c: 1.3606767654418945, inv_c: 0.7349284013644778, log2_c_hi: 0.44432438910007477, log2_c_lo: 9.38944246939297e-11 },
+    Entry { c: 1.3684892654418945, inv_c: 0.7307328053297467, log2_c_hi: 0.4525841176509857, log2_c_lo: 4.6110227896377525e-10 },
+    Entry { c: 1.3763017654418945, inv_c: 0.7265848414275092, log2_c_hi: 0.4607968255877495, log2_c_lo: 1.8471835536874944e-09 },
+    Entry { c: 1.3841142654418945, inv_c: 0.7224837030927779, log2_c_hi: 0.46896304935216904, log2_c_lo: 1.120509417950826e-10 },
+    Entry { c: 1.3919267654418945, inv_c: 0.7184286018686696, log2_c_hi: 0.47708331048488617, log2_c_lo: -2.971528540081897e-09 },
+    Entry { c: 1.3997392654418945, inv_c: 0.7144187669010644, log2_c_hi: 0.48515811562538147, log2_c_lo: 4.832999015808005e-10 },
+    Entry { c: 1.4075517654418945, inv_c: 0.7104534444500906, log2_c_hi: 0.4931879788637161, log2_c_lo: 2.3213702215107924e-09 },
+];
