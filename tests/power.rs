@@ -537,6 +537,37 @@ fn every_table_subinterval_and_binade_edge() {
 }
 
 #[test]
+fn results_near_overflow_underflow_and_the_switch_at_2_pow_1000() {
+    // Bases whose power is near 2^1024, 2^-1022, 2^-1074, 2^-1075 and
+    // 2^±1000 (where the general path hands over to its careful end).
+    let mut rng = Rng(9);
+    let mut stats = Stats::default();
+    for _ in 0..400 {
+        let y = rng.log_uniform(0.25, MAX_EXPONENT);
+        let power = Power::new(y);
+        for target in [1024.0, 1000.0, -1000.0, -1022.0, -1074.0, -1075.0, -1060.0] {
+            let e = target / y;
+            if !(-1074.0..1024.0).contains(&e) {
+                continue;
+            }
+            for _ in 0..8 {
+                let x = 2f64.powf(e + rng.uniform(-1e-3, 1e-3));
+                let x = if x > 0.0 && x.is_finite() {
+                    x
+                } else {
+                    continue;
+                };
+                let error = power_error(&power, x);
+                stats.add(error, x, y);
+                assert!(error <= GENERAL_BOUND_ULP, "{x:e}^{y}: {error} ulp");
+            }
+        }
+    }
+    stats.report("Power::pow near overflow, underflow and 2^±1000");
+    assert!(stats.count > 10_000);
+}
+
+#[test]
 fn agrees_with_powf_to_one_ulp_on_millions() {
     // f64::powf (glibc's pow here, < 0.52 ulp) as a fast second opinion:
     // both within about half an ulp of the exact value, so their bits

@@ -5,8 +5,8 @@
 //!
 //! ```
 //! use forcetrack_core::power::Power;
-//! let cube = Power::new(1.8);
-//! let y = cube.pow(0.003);
+//! let depth_pow = Power::new(1.8);
+//! let y = depth_pow.pow(0.003);
 //! assert!((y - 0.003_f64.powf(1.8)).abs() <= 1e-15 * y);
 //! assert_eq!(Power::new(0.7).pow(1.0), 1.0);
 //! ```
@@ -14,48 +14,63 @@
 //! # Algorithm
 //! Write `x = 2^k z` with `z` in `[0.7055, 1.411)` (the exponent/mantissa
 //! split of Arm's `pow`, normalising subnormals), pick the table point `c`
-//! of the 1/128-wide subinterval that holds `z`, and let `r = z/c − 1`,
+//! of the subinterval (one of 128) that holds `z`, and let `r = z/c − 1`,
 //! `|r| < 2^-7.58` (`z − c` is exact by Sterbenz's lemma). Then
 //!
 //! `x^y = 2^(y·(k + log₂ c)) · (1 + r)^y`.
 //!
-//! * `E = y·(k + log₂ c)` is formed in double-double: `y` is split once, at
-//!   [`Power::new`], into two 26-bit halves and the table holds `log₂ c` as a
-//!   26-bit head plus a tail, so `y_hi·k`, `y_hi·log₂c_hi`, `y_lo·k` and
-//!   `y_lo·log₂c_hi` are exact products and one fast two-sum keeps the
-//!   rounding error of the head. `E` is exact to about 2^-66 absolute, so the
-//!   amplification that makes `exp(y·ln x)` hard (an error in the exponent
-//!   becomes a relative error of the result, and `|y ln x|` reaches ~745)
-//!   costs less than 0.001 ulp.
-//! * `2^E` is Arm's `exp2` (128-entry table `2^(j/128)` as a double and a
-//!   tail, degree-5 polynomial on `|r'| ≤ 1/256`), taking the low part of `E`
-//!   into its reduced argument, and leaves its result as `scale·(1 + tmp)`.
+//! * `E = y·(k + log₂ c)` is formed in double-double: the table holds
+//!   `log₂ c` as a multiple of 2^-16 plus a tail below 2^-17, so
+//!   `k + log₂c_hi` is exact (27 bits); `y` is split once, at
+//!   [`Power::new`], into a 26-bit head and a tail, so `y_hi·(k + log₂c_hi)`
+//!   is an exact product, and the rest (`y_lo·(k + log₂c_hi) + y·log₂c_lo`,
+//!   below 2^-13) is rounded at about 2^-66. So the amplification that makes
+//!   `exp(y·ln x)` hard (an error in the exponent becomes a relative error
+//!   of the result, and `|y ln x|` reaches ~3,000) costs under 0.001 ulp.
+//! * `2^E` is Arm's `exp2` (a 128-entry table of `2^(j/128)` as a double and
+//!   a tail, a degree-5 polynomial on the reduced argument, here
+//!   `|r'| ≤ 1/256 + 2^-13`, into which the low part of `E` goes), leaving
+//!   `2^E ≈ scale·(1 + tmp)`.
 //! * `(1 + r)^y − 1 = q` is the binomial series `Σ_{j=1..6} C(y, j) rʲ`,
 //!   whose coefficients [`Power::new`] computes; the first neglected term is
 //!   below 2^-61 relative for exponents in `(0, 4]`.
-//! * The result is `scale + scale·(tmp + q + tmp·q)`: one final rounding.
+//! * The result is `scale·(1 + q)·(1 + tmp)`, with `scale·(1 + q)` kept as a
+//!   double-double (formed while the `exp2` polynomial is evaluated), so
+//!   that the only error of size is the final rounding.
 //!
 //! Against Arm's (and glibc's, which is the same code) `pow`, the logarithm
 //! and its degree-8 polynomial leave the critical path: the exponent's part
-//! needs only a table load and four dependent operations before `exp2`,
-//! while the series for `(1 + r)^y` runs beside it. There is no check of the
-//! exponent per call, no call through the PLT (it inlines), and no `fma`
-//! (`mul_add` is a library call on x86-64 without `-C target-cpu` and on
-//! wasm32), only IEEE add, multiply, square root and integer operations on
-//! the bits, so it gives the same bits on every target.
+//! needs only a table load, an add and a multiply before `exp2`, while the
+//! series for `(1 + r)^y` runs beside it. There is no check of the exponent
+//! per call, no call through the PLT (it inlines), and no `fma` (`mul_add`
+//! is a library call on x86-64 without `-C target-cpu` and on wasm32): only
+//! IEEE add, multiply, square root and integer operations on the bits, so
+//! it gives the same bits on every target.
 //!
-//! Exponents 1, 2, ½ and 3/2 take a shortcut: `x`, `x·x`, `√x` (correctly
-//! rounded) and `x·√x` (within 1 ulp; bases above 2^600, where the product
-//! could overflow one ulp early, take the general path).
+//! Exponents 1, 2 and ½ take a correctly rounded shortcut (`x`, `x·x`,
+//! `√x`), and 3/2 (Hertz's) takes `x·√x`: two roundings, within 1.5 ulp
+//! (1.29 measured), four to six times faster than the general path (bases
+//! above 2^600, where the product could overflow early, take the general
+//! path).
 //!
 //! # Accuracy
-//! Measured by `tests/power.rs` against a double-double reference (its
-//! `exp`/`ln` are good to about 2^-100 relative, far below what is needed
-//! to tell tenths of an ulp; the reference is checked against values
-//! computed with 300-bit `mpmath`): at most 0.52 ulp for
-//! exponents in `[0.5, 2]` and `[2^-10, 4]` over millions of log-uniform
-//! bases spanning all positive doubles (subnormal bases and results
-//! included). The bound the tests assert is 1 ulp; the issue's budget is 4.
+//! Measured by `tests/power.rs` against a double-double reference (relative
+//! error about 2^-96, i.e. below 2^-43 ulp; itself checked against 300-bit
+//! `mpmath` values): at most 0.52 ulp, mean 0.20 ulp, over 4 million pairs
+//! with `y` uniform in `[0.5, 2]` and bases log-uniform over all positive
+//! doubles (subnormal bases and results, `x` near 1, exact powers of two
+//! included), and the same for `y` log-uniform in `[2^-10, 4]`
+//! (`cargo test --release -p forcetrack-tests --test power -- --ignored
+//! --nocapture`; glibc's `pow` measures 0.51 ulp there). The bound the tests
+//! assert is 1 ulp (1.5 for `y = 3/2`); the issue's budget was 4.
+//!
+//! # Speed
+//! `cargo run --release -p forcetrack-core --example power_bench` (x86-64,
+//! glibc): a dependent chain 21 ns a call against `f64::powf`'s 31 (1.5×),
+//! independent calls 8.1 ns against 12.5 (1.5×); `y = 3/2` 7.7 and 2.0 ns.
+//! In wasm32 (the same loops in a cdylib, V8 in node 20), where `f64::powf`
+//! is the `libm` crate's port of FreeBSD's `pow`: 21 ns against 97 (4.6×)
+//! and 9 ns against 56 (6×).
 //!
 //! # Domain and special values
 //! The exponent is finite and in [`MIN_EXPONENT`]`..=`[`MAX_EXPONENT`]
@@ -69,13 +84,14 @@
 //! (Rust has no way to observe them).
 //!
 //! # Why hand-written
-//! No crate does this faster than `f64::powf` at this accuracy: `libm` is
-//! the musl/FreeBSD port that wasm32's `f64::powf` already uses (the slow
-//! case this module replaces); `fast-math` and `micromath` trade accuracy
-//! for speed (errors of 10⁻³ relative and more, `micromath` for `f32`);
-//! CORE-MATH's correctly rounded `pow` (`core-math`) is C (it needs a C
-//! compiler for wasm32) and a general two-argument `pow`, not faster than
-//! glibc's. None precomputes for a fixed exponent.
+//! No crate found does this faster than `f64::powf` at this accuracy:
+//! `libm` (FreeBSD's `e_pow.c` ported) is what wasm32's `f64::powf` already
+//! runs, the slow case measured above; `fast-math` (`log2`/`exp2`
+//! approximations, its own example accepting an error of 0.01) and
+//! `micromath` (`f32`, its tests accepting 0.002) trade accuracy for speed;
+//! CORE-MATH (`core-math`, correctly rounded) is C, which needs a C compiler
+//! for wasm32 that the workspace does not have, and a general two-argument
+//! `pow`. None precomputes for a fixed exponent.
 //!
 //! # Licence of the ported parts
 //! The exponent/mantissa split (`OFF`), the `exp2` table (`EXP2_TABLE`), its
@@ -218,7 +234,7 @@ impl Power {
 
     /// `x^y` for `x = from_bits(ix)` positive and finite, `ix` normalised
     /// (see `general`).
-    #[inline(always)]
+    #[inline]
     fn positive(&self, ix: u64) -> f64 {
         // x = 2^k z, z in [OFF, 2 OFF), from the bits; i indexes the
         // subinterval of z.
@@ -234,18 +250,14 @@ impl Power {
         let r2 = r * r;
         let q = r * ((b[0] + r * b[1]) + r2 * ((b[2] + r * b[3]) + r2 * (b[4] + r * b[5])));
 
-        // E = y (k + log2 c) = s + lo in double-double. The four products
-        // of 26-bit halves (and of y_hi or y_lo with the 11-bit k) are
-        // exact; |y_hi k| ≥ |y_hi log2c_hi| when k ≠ 0, so the fast
-        // two-sum is exact.
-        let a = self.y_hi * k;
-        let bb = self.y_hi * entry.log2_c_hi;
-        let s = a + bb;
-        let s_err = bb - (s - a);
-        let lo = s_err
-            + (self.y_lo * k + (self.y_lo * entry.log2_c_hi + self.exponent * entry.log2_c_lo));
+        // E = y (k + log2 c) = s + lo in double-double. k + log2c_hi is
+        // exact (log2c_hi is a multiple of 2^-16 and |k| ≤ 1075: 27 bits), so
+        // is its product with the 26-bit y_hi; the rest is below 2^-13.
+        let k_log2c = k + entry.log2_c_hi;
+        let s = self.y_hi * k_log2c;
+        let lo = self.y_lo * k_log2c + self.exponent * entry.log2_c_lo;
 
-        // 2^E = 2^(j/128) 2^K 2^r', |r'| ≤ 1/256 (+ |lo|): Arm's exp2.
+        // 2^E = 2^(j/128) 2^K 2^r', |r'| ≤ 1/256 + 2^-13: Arm's exp2.
         let kd = s + EXP2_SHIFT;
         let ki = kd.to_bits();
         let kd = kd - EXP2_SHIFT;
@@ -254,17 +266,24 @@ impl Power {
         let tail = f64::from_bits(entry[0]);
         let sbits = entry[1].wrapping_add(ki << (52 - EXP_TABLE_BITS));
         let r2 = r * r;
+        // 2^r' (1 + tail) − 1.
         let tmp = tail
             + r * EXP2_C[0]
             + r2 * (EXP2_C[1] + r * EXP2_C[2])
             + r2 * r2 * (EXP2_C[3] + r * EXP2_C[4]);
-        // (1 + tmp)(1 + q) − 1.
-        let t = (tmp + q) + tmp * q;
-        if s.abs() >= 512.0 {
-            return extreme(s, sbits, t);
+        // Beyond ±1000, scale's exponent may have wrapped, and near ±1024
+        // the result overflows or is subnormal.
+        if s.abs() >= 1000.0 {
+            return extreme(s, sbits, (tmp + q) + tmp * q);
         }
+        // scale (1 + q) (1 + tmp), with scale (1 + q) = sq + sq_lo formed
+        // while the exp2 polynomial is evaluated (its error would be half
+        // an ulp), so that only a multiply and two adds follow tmp.
         let scale = f64::from_bits(sbits);
-        scale + scale * t
+        let scale_q = scale * q;
+        let sq = scale + scale_q;
+        let sq_lo = scale_q - (sq - scale);
+        sq + (sq * tmp + sq_lo)
     }
 
     /// `pow` at zero, ∞, NaN and negative bases, as `f64::powf` does for an
@@ -298,7 +317,7 @@ impl Power {
     }
 }
 
-/// `scale·(1 + t)` when `|E| ≥ 512` (`s` its head), where `scale`'s
+/// `scale·(1 + t)` when `|E| ≥ 1000` (`s` its head), where `scale`'s
 /// exponent field may have wrapped: overflow, the subnormal range, and the
 /// double rounding there avoided as in Arm's `exp`'s `specialcase`.
 #[cold]
@@ -496,8 +515,8 @@ const EXP2_TABLE: [[u64; 2]; EXP_N as usize] = [
 ];
 
 /// One subinterval of `z`: its point `c`, `1/c` rounded, and
-/// `log₂ c = log2_c_hi + log2_c_lo` with `log2_c_hi` rounded to 26
-/// significant bits.
+/// `log₂ c = log2_c_hi + log2_c_lo` with `log2_c_hi` rounded to a multiple
+/// of 2^-16 (`|log2_c_lo| < 2^-17`).
 #[derive(Debug, Clone, Copy)]
 struct Entry {
     c: f64,
@@ -515,137 +534,137 @@ struct Entry {
 /// lo, hi = (from_bits(OFF + (i << 45)), from_bits(OFF + ((i + 1) << 45)))
 /// c = 1.0 if lo <= 1 < hi else float((mpf(lo) + mpf(hi)) / 2)
 /// inv_c = float(1 / mpf(c)); l = log(mpf(c), 2)
-/// log2_c_hi = l rounded to 26 bits; log2_c_lo = float(l - log2_c_hi)
+/// log2_c_hi = float(nint(l * 2**16) / 2**16); log2_c_lo = float(l - log2_c_hi)
 /// ```
 #[rustfmt::skip]
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 const LOG2_TABLE: [Entry; LOG_N as usize] = [
-    Entry { c: 0.7076821327209473, inv_c: 1.4130637948355824, log2_c_hi: -0.49882660061120987, log2_c_lo: 8.874562139019651e-10 },
-    Entry { c: 0.7115883827209473, inv_c: 1.4053068097826924, log2_c_hi: -0.4908851385116577, log2_c_lo: 1.211254936076952e-09 },
-    Entry { c: 0.7154946327209473, inv_c: 1.397634523402517, log2_c_hi: -0.4829871505498886, log2_c_lo: 2.861454453582975e-10 },
-    Entry { c: 0.7194008827209473, inv_c: 1.390045555987865, log2_c_hi: -0.47513216733932495, log2_c_lo: 2.1453718471987745e-09 },
-    Entry { c: 0.7233071327209473, inv_c: 1.3825385576362084, log2_c_hi: -0.46731971949338913, log2_c_lo: 3.1311650252605525e-09 },
-    Entry { c: 0.7272133827209473, inv_c: 1.3751122074491977, log2_c_hi: -0.45954934507608414, log2_c_lo: -4.889796222507903e-10 },
-    Entry { c: 0.7311196327209473, inv_c: 1.3677652127578397, log2_c_hi: -0.45182060450315475, log2_c_lo: 2.540117768911919e-09 },
-    Entry { c: 0.7350258827209473, inv_c: 1.3604963083723818, log2_c_hi: -0.44413304328918457, log2_c_lo: 1.3653808248098849e-09 },
-    Entry { c: 0.7389321327209473, inv_c: 1.3533042558559885, log2_c_hi: -0.43648622930049896, log2_c_lo: 4.3118236046121215e-10 },
-    Entry { c: 0.7428383827209473, inv_c: 1.3461878428213334, log2_c_hi: -0.4288797304034233, log2_c_lo: -2.723623209909982e-09 },
-    Entry { c: 0.7467446327209473, inv_c: 1.33914588224927, log2_c_hi: -0.4213131293654442, log2_c_lo: -2.4196659545700973e-09 },
-    Entry { c: 0.7506508827209473, inv_c: 1.3321772118287747, log2_c_hi: -0.41378600895404816, log2_c_lo: 4.028717649430908e-10 },
-    Entry { c: 0.7545571327209473, inv_c: 1.3252806933173915, log2_c_hi: -0.4062979519367218, log2_c_lo: -1.6783129668453223e-09 },
-    Entry { c: 0.7584633827209473, inv_c: 1.3184552119214417, log2_c_hi: -0.3988485634326935, log2_c_lo: -8.20182895277988e-11 },
-    Entry { c: 0.7623696327209473, inv_c: 1.311699675695285, log2_c_hi: -0.39143744111061096, log2_c_lo: 1.0458474832269827e-10 },
-    Entry { c: 0.7662758827209473, inv_c: 1.3050130149589576, log2_c_hi: -0.3840641975402832, log2_c_lo: 2.6048052980274923e-09 },
-    Entry { c: 0.7701821327209473, inv_c: 1.298394181733531, log2_c_hi: -0.37672843784093857, log2_c_lo: -2.2754294485330507e-09 },
-    Entry { c: 0.7740883827209473, inv_c: 1.2918421491935659, log2_c_hi: -0.3694297969341278, log2_c_lo: -2.739252329815863e-10 },
-    Entry { c: 0.7779946327209473, inv_c: 1.285355911136063, log2_c_hi: -0.3621678948402405, log2_c_lo: 2.2420027792820112e-09 },
-    Entry { c: 0.7819008827209473, inv_c: 1.2789344814653318, log2_c_hi: -0.35494235903024673, log2_c_lo: 7.420312531489027e-10 },
-    Entry { c: 0.7858071327209473, inv_c: 1.2725768936932214, log2_c_hi: -0.3477528318762779, log2_c_lo: 9.53092524196777e-11 },
-    Entry { c: 0.7897133827209473, inv_c: 1.2662822004541863, log2_c_hi: -0.3405989557504654, log2_c_lo: -2.2157739691174594e-10 },
-    Entry { c: 0.7936196327209473, inv_c: 1.2600494730346725, log2_c_hi: -0.3334803804755211, log2_c_lo: 1.4324077713081589e-09 },
-    Entry { c: 0.7975258827209473, inv_c: 1.2538778009163347, log2_c_hi: -0.32639675587415695, log2_c_lo: 1.5159915867592812e-09 },
-    Entry { c: 0.8014321327209473, inv_c: 1.2477662913326095, log2_c_hi: -0.3193477392196655, log2_c_lo: -1.1425441983363725e-09 },
-    Entry { c: 0.8053383827209473, inv_c: 1.2417140688381962, log2_c_hi: -0.31233300268650055, log2_c_lo: 2.2040392868951293e-09 },
-    Entry { c: 0.8092446327209473, inv_c: 1.2357202748910059, log2_c_hi: -0.30535220354795456, log2_c_lo: 5.16046369524611e-10 },
-    Entry { c: 0.8131508827209473, inv_c: 1.2297840674461575, log2_c_hi: -0.2984050214290619, log2_c_lo: 3.1385874791515646e-10 },
-    Entry { c: 0.8170571327209473, inv_c: 1.2239046205616246, log2_c_hi: -0.2914911359548569, log2_c_lo: 3.4180475984551578e-09 },
-    Entry { c: 0.8209633827209473, inv_c: 1.2180811240151364, log2_c_hi: -0.28461021929979324, log2_c_lo: -4.115436240061849e-10 },
-    Entry { c: 0.8248696327209473, inv_c: 1.2123127829319658, log2_c_hi: -0.27776196599006653, log2_c_lo: -3.5859415127430695e-09 },
-    Entry { c: 0.8287758827209473, inv_c: 1.2065988174232438, log2_c_hi: -0.27094607055187225, log2_c_lo: -2.9533170006101497e-09 },
-    Entry { c: 0.8326821327209473, inv_c: 1.200938462234454, log2_c_hi: -0.26416222751140594, log2_c_lo: 2.844726924417146e-10 },
-    Entry { c: 0.8365883827209473, inv_c: 1.1953309664037737, log2_c_hi: -0.25741013139486313, log2_c_lo: 6.533890932856922e-10 },
-    Entry { c: 0.8404946327209473, inv_c: 1.1897755929299434, log2_c_hi: -0.2506894916296005, log2_c_lo: 3.387980273009465e-09 },
-    Entry { c: 0.8444008827209473, inv_c: 1.1842716184493547, log2_c_hi: -0.24400000646710396, log2_c_lo: -1.5678902527881623e-09 },
-    Entry { c: 0.8483071327209473, inv_c: 1.1788183329220603, log2_c_hi: -0.23734140396118164, log2_c_lo: 1.493116244565768e-09 },
-    Entry { c: 0.8522133827209473, inv_c: 1.173415039326418, log2_c_hi: -0.2307133860886097, log2_c_lo: -1.7633193223943358e-09 },
-    Entry { c: 0.8561196327209473, inv_c: 1.1680610533620954, log2_c_hi: -0.22411568462848663, log2_c_lo: 2.3870491234120125e-10 },
-    Entry { c: 0.8600258827209473, inv_c: 1.1627557031611688, log2_c_hi: -0.21754801645874977, log2_c_lo: 3.5270168122843623e-10 },
-    Entry { c: 0.8639321327209473, inv_c: 1.1574983290070577, log2_c_hi: -0.21101010963320732, log2_c_lo: -1.143905744949407e-09 },
-    Entry { c: 0.8678383827209473, inv_c: 1.1522882830610515, log2_c_hi: -0.2045016996562481, log2_c_lo: -2.0736871594088346e-10 },
-    Entry { c: 0.8717446327209473, inv_c: 1.1471249290961891, log2_c_hi: -0.1980225183069706, log2_c_lo: -1.372992985849957e-10 },
-    Entry { c: 0.8756508827209473, inv_c: 1.14200764223826, log2_c_hi: -0.19157230481505394, log2_c_lo: -3.360941387805114e-10 },
-    Entry { c: 0.8795571327209473, inv_c: 1.1369358087137076, log2_c_hi: -0.18515080213546753, log2_c_lo: 2.9040440354798944e-11 },
-    Entry { c: 0.8834633827209473, inv_c: 1.1319088256042211, log2_c_hi: -0.17875775322318077, log2_c_lo: -1.6373384138817783e-09 },
-    Entry { c: 0.8873696327209473, inv_c: 1.1269261006078082, log2_c_hi: -0.17239291220903397, log2_c_lo: -1.2254039081084256e-10 },
-    Entry { c: 0.8912758827209473, inv_c: 1.1219870518061505, log2_c_hi: -0.16605602577328682, log2_c_lo: -9.730233948146507e-10 },
-    Entry { c: 0.8951821327209473, inv_c: 1.1170911074380518, log2_c_hi: -0.15974685177206993, log2_c_lo: -1.8100657590558115e-09 },
-    Entry { c: 0.8990883827209473, inv_c: 1.1122377056787898, log2_c_hi: -0.1534651517868042, log2_c_lo: 2.7626943287133557e-10 },
-    Entry { c: 0.9029946327209473, inv_c: 1.1074262944251967, log2_c_hi: -0.14721068367362022, log2_c_lo: 1.3319427820127968e-09 },
-    Entry { c: 0.9069008827209473, inv_c: 1.1026563310862927, log2_c_hi: -0.1409832127392292, log2_c_lo: 1.7690030432335966e-09 },
-    Entry { c: 0.9108071327209473, inv_c: 1.0979272823793087, log2_c_hi: -0.13478250429034233, log2_c_lo: -1.031964527339111e-09 },
-    Entry { c: 0.9147133827209473, inv_c: 1.093238624130933, log2_c_hi: -0.1286083348095417, log2_c_lo: -1.4940730567679257e-09 },
-    Entry { c: 0.9186196327209473, inv_c: 1.0885898410836317, log2_c_hi: -0.12246047705411911, log2_c_lo: -6.945067400439115e-10 },
-    Entry { c: 0.9225258827209473, inv_c: 1.0839804267068869, log2_c_hi: -0.1163387056440115, log2_c_lo: -7.268744429744856e-10 },
-    Entry { c: 0.9264321327209473, inv_c: 1.079409883013214, log2_c_hi: -0.11024280078709126, log2_c_lo: -9.272586952844195e-10 },
-    Entry { c: 0.9303383827209473, inv_c: 1.0748777203788094, log2_c_hi: -0.10417254641652107, log2_c_lo: 3.1077614168759166e-10 },
-    Entry { c: 0.9342446327209473, inv_c: 1.0703834573687012, log2_c_hi: -0.09812772460281849, log2_c_lo: -5.112581649745304e-12 },
-    Entry { c: 0.9381508827209473, inv_c: 1.0659266205662674, log2_c_hi: -0.09210812486708164, log2_c_lo: -1.0715407168767761e-10 },
-    Entry { c: 0.9420571327209473, inv_c: 1.0615067444069939, log2_c_hi: -0.08611353673040867, log2_c_lo: -8.73327450986965e-10 },
-    Entry { c: 0.9459633827209473, inv_c: 1.0571233710163528, log2_c_hi: -0.08014375530183315, log2_c_lo: -1.9563426541572366e-10 },
-    Entry { c: 0.9498696327209473, inv_c: 1.0527760500516812, log2_c_hi: -0.07419857382774353, log2_c_lo: -3.877893524197696e-10 },
-    Entry { c: 0.9537758827209473, inv_c: 1.0484643385479446, log2_c_hi: -0.06827779114246368, log2_c_lo: -6.926306132722266e-10 },
-    Entry { c: 0.9576821327209473, inv_c: 1.0441878007672756, log2_c_hi: -0.06238120887428522, log2_c_lo: -3.4935620923292857e-11 },
-    Entry { c: 0.9615883827209473, inv_c: 1.039946008052179, log2_c_hi: -0.05650862865149975, log2_c_lo: 2.2492422532650172e-10 },
-    Entry { c: 0.9654946327209473, inv_c: 1.0357385386823021, log2_c_hi: -0.05065985582768917, log2_c_lo: 5.5770393599565594e-11 },
-    Entry { c: 0.9694008827209473, inv_c: 1.0315649777346665, log2_c_hi: -0.04483469855040312, log2_c_lo: -1.370063365866924e-10 },
-    Entry { c: 0.9733071327209473, inv_c: 1.0274249169472651, log2_c_hi: -0.03903296682983637, log2_c_lo: -4.048475672318853e-10 },
-    Entry { c: 0.9772133827209473, inv_c: 1.0233179545859328, log2_c_hi: -0.033254473470151424, log2_c_lo: -2.8754326201876455e-10 },
-    Entry { c: 0.9811196327209473, inv_c: 1.0192436953143946, log2_c_hi: -0.02749903267249465, log2_c_lo: -1.737954213283459e-10 },
-    Entry { c: 0.9850258827209473, inv_c: 1.0152017500674089, log2_c_hi: -0.021766461431980133, log2_c_lo: 1.3146238083224098e-10 },
-    Entry { c: 0.9889321327209473, inv_c: 1.011191735926914, log2_c_hi: -0.016056578140705824, log2_c_lo: 4.5071333233261326e-11 },
-    Entry { c: 0.9928383827209473, inv_c: 1.0072132760011008, log2_c_hi: -0.010369204450398684, log2_c_lo: 1.025930409219731e-10 },
-    Entry { c: 0.9967446327209473, inv_c: 1.003265999306328, log2_c_hi: -0.004704163293354213, log2_c_lo: 1.2876113862239141e-11 },
+    Entry { c: 0.7076821327209473, inv_c: 1.4130637948355824, log2_c_hi: -0.4988250732421875, log2_c_lo: -1.5264815661554828e-06 },
+    Entry { c: 0.7115883827209473, inv_c: 1.4053068097826924, log2_c_hi: -0.4908905029296875, log2_c_lo: 5.365629284721233e-06 },
+    Entry { c: 0.7154946327209473, inv_c: 1.397634523402517, log2_c_hi: -0.4829864501953125, log2_c_lo: -7.000684306654815e-07 },
+    Entry { c: 0.7194008827209473, inv_c: 1.390045555987865, log2_c_hi: -0.475128173828125, log2_c_lo: -3.991365828103973e-06 },
+    Entry { c: 0.7233071327209473, inv_c: 1.3825385576362084, log2_c_hi: -0.467315673828125, log2_c_lo: -4.042534099104378e-06 },
+    Entry { c: 0.7272133827209473, inv_c: 1.3751122074491977, log2_c_hi: -0.4595489501953125, log2_c_lo: -3.953697512592137e-07 },
+    Entry { c: 0.7311196327209473, inv_c: 1.3677652127578397, log2_c_hi: -0.4518280029296875, log2_c_lo: 7.400966650514273e-06 },
+    Entry { c: 0.7350258827209473, inv_c: 1.3604963083723818, log2_c_hi: -0.4441375732421875, log2_c_lo: 4.5313183837544976e-06 },
+    Entry { c: 0.7389321327209473, inv_c: 1.3533042558559885, log2_c_hi: -0.436492919921875, log2_c_lo: 6.691052558398059e-06 },
+    Entry { c: 0.7428383827209473, inv_c: 1.3461878428213334, log2_c_hi: -0.4288787841796875, log2_c_lo: -9.489473590192361e-07 },
+    Entry { c: 0.7467446327209473, inv_c: 1.33914588224927, log2_c_hi: -0.4213104248046875, log2_c_lo: -2.7069804226379196e-06 },
+    Entry { c: 0.7506508827209473, inv_c: 1.3321772118287747, log2_c_hi: -0.413787841796875, log2_c_lo: 1.8332456986082049e-06 },
+    Entry { c: 0.7545571327209473, inv_c: 1.3252806933173915, log2_c_hi: -0.4062957763671875, log2_c_lo: -2.177247847268603e-06 },
+    Entry { c: 0.7584633827209473, inv_c: 1.3184552119214417, log2_c_hi: -0.3988494873046875, log2_c_lo: 9.237899757290269e-07 },
+    Entry { c: 0.7623696327209473, inv_c: 1.311699675695285, log2_c_hi: -0.3914337158203125, log2_c_lo: -3.7251857137135915e-06 },
+    Entry { c: 0.7662758827209473, inv_c: 1.3050130149589576, log2_c_hi: -0.384063720703125, log2_c_lo: -4.742323529050975e-07 },
+    Entry { c: 0.7701821327209473, inv_c: 1.298394181733531, log2_c_hi: -0.3767242431640625, log2_c_lo: -4.1969523055166485e-06 },
+    Entry { c: 0.7740883827209473, inv_c: 1.2918421491935659, log2_c_hi: -0.3694305419921875, log2_c_lo: 7.447841344594012e-07 },
+    Entry { c: 0.7779946327209473, inv_c: 1.285355911136063, log2_c_hi: -0.3621673583984375, log2_c_lo: -5.341998001992336e-07 },
+    Entry { c: 0.7819008827209473, inv_c: 1.2789344814653318, log2_c_hi: -0.354949951171875, log2_c_lo: 7.59288365951853e-06 },
+    Entry { c: 0.7858071327209473, inv_c: 1.2725768936932214, log2_c_hi: -0.347747802734375, log2_c_lo: -5.029046593671164e-06 },
+    Entry { c: 0.7897133827209473, inv_c: 1.2662822004541863, log2_c_hi: -0.3405914306640625, log2_c_lo: -7.525307980289978e-06 },
+    Entry { c: 0.7936196327209473, inv_c: 1.2600494730346725, log2_c_hi: -0.3334808349609375, log2_c_lo: 4.559178241836617e-07 },
+    Entry { c: 0.7975258827209473, inv_c: 1.2538778009163347, log2_c_hi: -0.3264007568359375, log2_c_lo: 4.002477772134855e-06 },
+    Entry { c: 0.8014321327209473, inv_c: 1.2477662913326095, log2_c_hi: -0.3193511962890625, log2_c_lo: 3.45592685277432e-06 },
+    Entry { c: 0.8053383827209473, inv_c: 1.2417140688381962, log2_c_hi: -0.3123321533203125, log2_c_lo: -8.471621487624213e-07 },
+    Entry { c: 0.8092446327209473, inv_c: 1.2357202748910059, log2_c_hi: -0.30535888671875, log2_c_lo: 6.683686841810198e-06 },
+    Entry { c: 0.8131508827209473, inv_c: 1.2297840674461575, log2_c_hi: -0.29840087890625, log2_c_lo: -4.142208953141734e-06 },
+    Entry { c: 0.8170571327209473, inv_c: 1.2239046205616246, log2_c_hi: -0.2914886474609375, log2_c_lo: -2.4850758717741034e-06 },
+    Entry { c: 0.8209633827209473, inv_c: 1.2180811240151364, log2_c_hi: -0.28460693359375, log2_c_lo: -3.2861175868674145e-06 },
+    Entry { c: 0.8248696327209473, inv_c: 1.2123127829319658, log2_c_hi: -0.2777557373046875, log2_c_lo: -6.232271320541063e-06 },
+    Entry { c: 0.8287758827209473, inv_c: 1.2065988174232438, log2_c_hi: -0.2709503173828125, log2_c_lo: 4.2438776232459716e-06 },
+    Entry { c: 0.8326821327209473, inv_c: 1.200938462234454, log2_c_hi: -0.26416015625, log2_c_lo: -2.0709769332523826e-06 },
+    Entry { c: 0.8365883827209473, inv_c: 1.1953309664037737, log2_c_hi: -0.257415771484375, log2_c_lo: 5.640742900964623e-06 },
+    Entry { c: 0.8404946327209473, inv_c: 1.1897755929299434, log2_c_hi: -0.2506866455078125, log2_c_lo: -2.8427338077518928e-06 },
+    Entry { c: 0.8444008827209473, inv_c: 1.1842716184493547, log2_c_hi: -0.2440032958984375, log2_c_lo: 3.287863443289082e-06 },
+    Entry { c: 0.8483071327209473, inv_c: 1.1788183329220603, log2_c_hi: -0.237335205078125, log2_c_lo: -6.1973899403960596e-06 },
+    Entry { c: 0.8522133827209473, inv_c: 1.173415039326418, log2_c_hi: -0.230712890625, log2_c_lo: -4.972269290178289e-07 },
+    Entry { c: 0.8561196327209473, inv_c: 1.1680610533620954, log2_c_hi: -0.22412109375, log2_c_lo: 5.40936021827904e-06 },
+    Entry { c: 0.8600258827209473, inv_c: 1.1627557031611688, log2_c_hi: -0.2175445556640625, log2_c_lo: -3.46044198558989e-06 },
+    Entry { c: 0.8639321327209473, inv_c: 1.1574983290070577, log2_c_hi: -0.2110137939453125, log2_c_lo: 3.6831681994338834e-06 },
+    Entry { c: 0.8678383827209473, inv_c: 1.1522882830610515, log2_c_hi: -0.204498291015625, log2_c_lo: -3.408847991808592e-06 },
+    Entry { c: 0.8717446327209473, inv_c: 1.1471249290961891, log2_c_hi: -0.198028564453125, log2_c_lo: 6.046008855105101e-06 },
+    Entry { c: 0.8756508827209473, inv_c: 1.14200764223826, log2_c_hi: -0.1915740966796875, log2_c_lo: 1.7915285394214002e-06 },
+    Entry { c: 0.8795571327209473, inv_c: 1.1369358087137076, log2_c_hi: -0.185150146484375, log2_c_lo: -6.55622052088942e-07 },
+    Entry { c: 0.8834633827209473, inv_c: 1.1319088256042211, log2_c_hi: -0.1787567138671875, log2_c_lo: -1.0409933316847557e-06 },
+    Entry { c: 0.8873696327209473, inv_c: 1.1269261006078082, log2_c_hi: -0.172393798828125, log2_c_lo: 8.864965506431247e-07 },
+    Entry { c: 0.8912758827209473, inv_c: 1.1219870518061505, log2_c_hi: -0.1660614013671875, log2_c_lo: 5.3746208772857275e-06 },
+    Entry { c: 0.8951821327209473, inv_c: 1.1170911074380518, log2_c_hi: -0.1597442626953125, log2_c_lo: -2.5908868231900863e-06 },
+    Entry { c: 0.8990883827209473, inv_c: 1.1122377056787898, log2_c_hi: -0.1534576416015625, log2_c_lo: -7.509908972266348e-06 },
+    Entry { c: 0.9029946327209473, inv_c: 1.1074262944251967, log2_c_hi: -0.147216796875, log2_c_lo: 6.1145333225580135e-06 },
+    Entry { c: 0.9069008827209473, inv_c: 1.1026563310862927, log2_c_hi: -0.1409759521484375, log2_c_lo: -7.258821788659037e-06 },
+    Entry { c: 0.9108071327209473, inv_c: 1.0979272823793087, log2_c_hi: -0.1347808837890625, log2_c_lo: -1.6215332443582718e-06 },
+    Entry { c: 0.9147133827209473, inv_c: 1.093238624130933, log2_c_hi: -0.12860107421875, log2_c_lo: -7.2620848647590386e-06 },
+    Entry { c: 0.9186196327209473, inv_c: 1.0885898410836317, log2_c_hi: -0.122467041015625, log2_c_lo: 6.563266999149848e-06 },
+    Entry { c: 0.9225258827209473, inv_c: 1.0839804267068869, log2_c_hi: -0.1163330078125, log2_c_lo: -5.698558385940472e-06 },
+    Entry { c: 0.9264321327209473, inv_c: 1.079409883013214, log2_c_hi: -0.1102447509765625, log2_c_lo: 1.9492622125495277e-06 },
+    Entry { c: 0.9303383827209473, inv_c: 1.0748777203788094, log2_c_hi: -0.1041717529296875, log2_c_lo: -7.931760574307001e-07 },
+    Entry { c: 0.9342446327209473, inv_c: 1.0703834573687012, log2_c_hi: -0.0981292724609375, log2_c_lo: 1.5478530064292755e-06 },
+    Entry { c: 0.9381508827209473, inv_c: 1.0659266205662674, log2_c_hi: -0.09210205078125, log2_c_lo: -6.074192985713838e-06 },
+    Entry { c: 0.9420571327209473, inv_c: 1.0615067444069939, log2_c_hi: -0.08612060546875, log2_c_lo: 7.067865013880495e-06 },
+    Entry { c: 0.9459633827209473, inv_c: 1.0571233710163528, log2_c_hi: -0.08013916015625, log2_c_lo: -4.595341217418187e-06 },
+    Entry { c: 0.9498696327209473, inv_c: 1.0527760500516812, log2_c_hi: -0.0742034912109375, log2_c_lo: 4.916995404617307e-06 },
+    Entry { c: 0.9537758827209473, inv_c: 1.0484643385479446, log2_c_hi: -0.0682830810546875, log2_c_lo: 5.289219593202645e-06 },
+    Entry { c: 0.9576821327209473, inv_c: 1.0441878007672756, log2_c_hi: -0.0623779296875, log2_c_lo: -3.279221720842023e-06 },
+    Entry { c: 0.9615883827209473, inv_c: 1.039946008052179, log2_c_hi: -0.0565032958984375, log2_c_lo: -5.332528138022903e-06 },
+    Entry { c: 0.9654946327209473, inv_c: 1.0357385386823021, log2_c_hi: -0.0506591796875, log2_c_lo: -6.760844187772378e-07 },
+    Entry { c: 0.9694008827209473, inv_c: 1.0315649777346665, log2_c_hi: -0.044830322265625, log2_c_lo: -4.37642178445472e-06 },
+    Entry { c: 0.9733071327209473, inv_c: 1.0274249169472651, log2_c_hi: -0.039031982421875, log2_c_lo: -9.848128089357926e-07 },
+    Entry { c: 0.9772133827209473, inv_c: 1.0233179545859328, log2_c_hi: -0.0332489013671875, log2_c_lo: -5.572390507186427e-06 },
+    Entry { c: 0.9811196327209473, inv_c: 1.0192436953143946, log2_c_hi: -0.027496337890625, log2_c_lo: -2.6949556650712156e-06 },
+    Entry { c: 0.9850258827209473, inv_c: 1.0152017500674089, log2_c_hi: -0.021759033203125, log2_c_lo: -7.4280973927522245e-06 },
+    Entry { c: 0.9889321327209473, inv_c: 1.011191735926914, log2_c_hi: -0.01605224609375, log2_c_lo: -4.332001884490665e-06 },
+    Entry { c: 0.9928383827209473, inv_c: 1.0072132760011008, log2_c_hi: -0.0103759765625, log2_c_lo: 6.772214694357374e-06 },
+    Entry { c: 0.9967446327209473, inv_c: 1.003265999306328, log2_c_hi: -0.00469970703125, log2_c_lo: -4.456249228099376e-06 },
     Entry { c: 1.0, inv_c: 1.0, log2_c_hi: 0.0, log2_c_lo: 0.0 },
-    Entry { c: 1.0091142654418945, inv_c: 0.9909680541104001, log2_c_hi: 0.01308954507112503, log2_c_lo: -1.0877736589965775e-10 },
-    Entry { c: 1.0169267654418945, inv_c: 0.9833549808923171, log2_c_hi: 0.0242157862521708, log2_c_lo: 1.8206588286610237e-10 },
-    Entry { c: 1.0247392654418945, inv_c: 0.9758579901481317, log2_c_hi: 0.03525687754154205, log2_c_lo: -3.0352645612644785e-10 },
-    Entry { c: 1.0325517654418945, inv_c: 0.9684744469658976, log2_c_hi: 0.046214111149311066, log2_c_lo: -3.2856092379929304e-10 },
-    Entry { c: 1.0403642654418945, inv_c: 0.9612017955799839, log2_c_hi: 0.05708875134587288, log2_c_lo: 3.426088779482971e-11 },
-    Entry { c: 1.0481767654418945, inv_c: 0.9540375564215221, log2_c_hi: 0.06788203492760658, log2_c_lo: -1.878050238230878e-10 },
-    Entry { c: 1.0559892654418945, inv_c: 0.9469793232997828, log2_c_hi: 0.07859516888856888, log2_c_lo: 3.035750905258177e-10 },
-    Entry { c: 1.0638017654418945, inv_c: 0.940024760707751, log2_c_hi: 0.08922933600842953, log2_c_lo: 3.016282094825539e-10 },
-    Entry { c: 1.0716142654418945, inv_c: 0.9331716012455625, log2_c_hi: 0.09978569112718105, log2_c_lo: 6.018167417091954e-10 },
-    Entry { c: 1.0794267654418945, inv_c: 0.9264176431558292, log2_c_hi: 0.11026536673307419, log2_c_lo: -8.324496135584174e-10 },
-    Entry { c: 1.0872392654418945, inv_c: 0.9197607479652262, log2_c_hi: 0.12066946551203728, log2_c_lo: -6.92761471787377e-10 },
-    Entry { c: 1.0950517654418945, inv_c: 0.9131988382270334, log2_c_hi: 0.13099906966090202, log2_c_lo: 1.061528258439353e-09 },
-    Entry { c: 1.1028642654418945, inv_c: 0.9067298953596261, log2_c_hi: 0.1412552446126938, log2_c_lo: -1.846420804356309e-09 },
-    Entry { c: 1.1106767654418945, inv_c: 0.9003519575761895, log2_c_hi: 0.15143901854753494, log2_c_lo: -8.701188407412323e-10 },
-    Entry { c: 1.1184892654418945, inv_c: 0.8940631179011972, log2_c_hi: 0.16155141219496727, log2_c_lo: -1.8131884538873034e-09 },
-    Entry { c: 1.1263017654418945, inv_c: 0.8878615222694416, log2_c_hi: 0.17159341275691986, log2_c_lo: 1.8546598712346667e-09 },
-    Entry { c: 1.1341142654418945, inv_c: 0.881745367703634, log2_c_hi: 0.1815660037100315, log2_c_lo: -2.1868168605008472e-10 },
-    Entry { c: 1.1419267654418945, inv_c: 0.8757129005668128, log2_c_hi: 0.19147013127803802, log2_c_lo: -1.1742080105556477e-09 },
-    Entry { c: 1.1497392654418945, inv_c: 0.8697624148860018, log2_c_hi: 0.20130672678351402, log2_c_lo: 1.2530623186472336e-09 },
-    Entry { c: 1.1575517654418945, inv_c: 0.8638922507437503, log2_c_hi: 0.21107671037316322, log2_c_lo: 1.5368933781433849e-09 },
-    Entry { c: 1.1653642654418945, inv_c: 0.858100792734373, log2_c_hi: 0.22078097611665726, log2_c_lo: 1.7713282307606289e-09 },
-    Entry { c: 1.1731767654418945, inv_c: 0.8523864684818703, log2_c_hi: 0.23042040318250656, log2_c_lo: 9.88103717191238e-10 },
-    Entry { c: 1.1809892654418945, inv_c: 0.846747747216675, log2_c_hi: 0.23999585211277008, log2_c_lo: -6.411440298955669e-10 },
-    Entry { c: 1.1888017654418945, inv_c: 0.8411831384085182, log2_c_hi: 0.24950816482305527, log2_c_lo: -1.3436872015854954e-09 },
-    Entry { c: 1.1966142654418945, inv_c: 0.8356911904528505, log2_c_hi: 0.2589581683278084, log2_c_lo: -1.0249091144813787e-09 },
-    Entry { c: 1.2044267654418945, inv_c: 0.8302704894083851, log2_c_hi: 0.2683466747403145, log2_c_lo: -8.367318078630537e-10 },
-    Entry { c: 1.2122392654418945, inv_c: 0.8249196577834595, log2_c_hi: 0.27767448127269745, log2_c_lo: -2.759995635016126e-09 },
-    Entry { c: 1.2200517654418945, inv_c: 0.8196373533690242, log2_c_hi: 0.28694236278533936, log2_c_lo: -1.7496724742338661e-09 },
-    Entry { c: 1.2278642654418945, inv_c: 0.814422268116184, log2_c_hi: 0.2961510866880417, log2_c_lo: -2.447211986491791e-10 },
-    Entry { c: 1.2356767654418945, inv_c: 0.8092731270563194, log2_c_hi: 0.30530140548944473, log2_c_lo: -3.386108845786391e-10 },
-    Entry { c: 1.2434892654418945, inv_c: 0.804188687261915, log2_c_hi: 0.3143940567970276, log2_c_lo: -3.4123648669546452e-09 },
-    Entry { c: 1.2513017654418945, inv_c: 0.7991677368463171, log2_c_hi: 0.32342975586652756, log2_c_lo: -2.3285157432578146e-09 },
-    Entry { c: 1.2591142654418945, inv_c: 0.7942090940007286, log2_c_hi: 0.33240921795368195, log2_c_lo: -3.4384451557263654e-09 },
-    Entry { c: 1.2669267654418945, inv_c: 0.7893116060668334, log2_c_hi: 0.34133312851190567, log2_c_lo: 3.5536887867105212e-09 },
-    Entry { c: 1.2747392654418945, inv_c: 0.7844741486435229, log2_c_hi: 0.35020218789577484, log2_c_lo: 1.210959202927534e-09 },
-    Entry { c: 1.2825517654418945, inv_c: 0.7796956247262712, log2_c_hi: 0.3590170592069626, log2_c_lo: -3.16865692124203e-09 },
-    Entry { c: 1.2903642654418945, inv_c: 0.774974963877772, log2_c_hi: 0.36777839064598083, log2_c_lo: 4.0006523212486817e-10 },
-    Entry { c: 1.2981767654418945, inv_c: 0.7703111214285242, log2_c_hi: 0.3764868378639221, log2_c_lo: 2.5327644676306033e-09 },
-    Entry { c: 1.3059892654418945, inv_c: 0.7657030777061097, log2_c_hi: 0.3851430416107178, log2_c_lo: -2.8867040895252486e-09 },
-    Entry { c: 1.3138017654418945, inv_c: 0.7611498372919693, log2_c_hi: 0.39374761283397675, log2_c_lo: -3.527578045160677e-09 },
-    Entry { c: 1.3216142654418945, inv_c: 0.7566504283045403, log2_c_hi: 0.402301162481308, log2_c_lo: 1.854792315320075e-09 },
-    Entry { c: 1.3294267654418945, inv_c: 0.7522039017076696, log2_c_hi: 0.41080430150032043, log2_c_lo: 3.6803101030356884e-09 },
-    Entry { c: 1.3372392654418945, inv_c: 0.747809330643269, log2_c_hi: 0.41925762593746185, log2_c_lo: -3.3009982489153503e-09 },
-    Entry { c: 1.3450517654418945, inv_c: 0.7434658097872289, log2_c_hi: 0.427661694586277, log2_c_lo: 2.589077833223898e-09 },
-    Entry { c: 1.3528642654418945, inv_c: 0.7391724547276468, log2_c_hi: 0.43601709604263306, log2_c_lo: 3.140893806004503e-09 },
-    Entry { c: 1.3606767654418945, inv_c: 0.7349284013644778, log2_c_hi: 0.44432438910007477, log2_c_lo: 9.38944246939297e-11 },
-    Entry { c: 1.3684892654418945, inv_c: 0.7307328053297467, log2_c_hi: 0.4525841176509857, log2_c_lo: 4.6110227896377525e-10 },
-    Entry { c: 1.3763017654418945, inv_c: 0.7265848414275092, log2_c_hi: 0.4607968255877495, log2_c_lo: 1.8471835536874944e-09 },
-    Entry { c: 1.3841142654418945, inv_c: 0.7224837030927779, log2_c_hi: 0.46896304935216904, log2_c_lo: 1.120509417950826e-10 },
-    Entry { c: 1.3919267654418945, inv_c: 0.7184286018686696, log2_c_hi: 0.47708331048488617, log2_c_lo: -2.971528540081897e-09 },
-    Entry { c: 1.3997392654418945, inv_c: 0.7144187669010644, log2_c_hi: 0.48515811562538147, log2_c_lo: 4.832999015808005e-10 },
-    Entry { c: 1.4075517654418945, inv_c: 0.7104534444500906, log2_c_hi: 0.4931879788637161, log2_c_lo: 2.3213702215107924e-09 },
+    Entry { c: 1.0091142654418945, inv_c: 0.9909680541104001, log2_c_hi: 0.013092041015625, log2_c_lo: -2.496053277335382e-06 },
+    Entry { c: 1.0169267654418945, inv_c: 0.9833549808923171, log2_c_hi: 0.0242156982421875, log2_c_lo: 8.819204918402882e-08 },
+    Entry { c: 1.0247392654418945, inv_c: 0.9758579901481317, log2_c_hi: 0.0352630615234375, log2_c_lo: -6.184285421902904e-06 },
+    Entry { c: 1.0325517654418945, inv_c: 0.9684744469658976, log2_c_hi: 0.0462188720703125, log2_c_lo: -4.761249562358126e-06 },
+    Entry { c: 1.0403642654418945, inv_c: 0.9612017955799839, log2_c_hi: 0.0570831298828125, log2_c_lo: 5.621497321266823e-06 },
+    Entry { c: 1.0481767654418945, inv_c: 0.9540375564215221, log2_c_hi: 0.0678863525390625, log2_c_lo: -4.317799260941181e-06 },
+    Entry { c: 1.0559892654418945, inv_c: 0.9469793232997828, log2_c_hi: 0.0785980224609375, log2_c_lo: -2.8532687935313e-06 },
+    Entry { c: 1.0638017654418945, inv_c: 0.940024760707751, log2_c_hi: 0.0892333984375, log2_c_lo: -4.062127442263235e-06 },
+    Entry { c: 1.0716142654418945, inv_c: 0.9331716012455625, log2_c_hi: 0.09979248046875, log2_c_lo: -6.7887397522051295e-06 },
+    Entry { c: 1.0794267654418945, inv_c: 0.9264176431558292, log2_c_hi: 0.110260009765625, log2_c_lo: 5.356134999574674e-06 },
+    Entry { c: 1.0872392654418945, inv_c: 0.9197607479652262, log2_c_hi: 0.12066650390625, log2_c_lo: 2.9609130258054343e-06 },
+    Entry { c: 1.0950517654418945, inv_c: 0.9131988382270334, log2_c_hi: 0.1309967041015625, log2_c_lo: 2.3666208677817546e-06 },
+    Entry { c: 1.1028642654418945, inv_c: 0.9067298953596261, log2_c_hi: 0.1412506103515625, log2_c_lo: 4.632414710482265e-06 },
+    Entry { c: 1.1106767654418945, inv_c: 0.9003519575761895, log2_c_hi: 0.1514434814453125, log2_c_lo: -4.463767896398114e-06 },
+    Entry { c: 1.1184892654418945, inv_c: 0.8940631179011972, log2_c_hi: 0.1615447998046875, log2_c_lo: 6.61057709131601e-06 },
+    Entry { c: 1.1263017654418945, inv_c: 0.8878615222694416, log2_c_hi: 0.171600341796875, log2_c_lo: -6.927185295267926e-06 },
+    Entry { c: 1.1341142654418945, inv_c: 0.881745367703634, log2_c_hi: 0.1815643310546875, log2_c_lo: 1.6724366623233494e-06 },
+    Entry { c: 1.1419267654418945, inv_c: 0.8757129005668128, log2_c_hi: 0.19146728515625, log2_c_lo: 2.8449475800143465e-06 },
+    Entry { c: 1.1497392654418945, inv_c: 0.8697624148860018, log2_c_hi: 0.2013092041015625, log2_c_lo: -2.4760649861585257e-06 },
+    Entry { c: 1.1575517654418945, inv_c: 0.8638922507437503, log2_c_hi: 0.2110748291015625, log2_c_lo: 1.88280849410141e-06 },
+    Entry { c: 1.1653642654418945, inv_c: 0.858100792734373, log2_c_hi: 0.2207794189453125, log2_c_lo: 1.5589426729878408e-06 },
+    Entry { c: 1.1731767654418945, inv_c: 0.8523864684818703, log2_c_hi: 0.2304229736328125, log2_c_lo: -2.5694622022215296e-06 },
+    Entry { c: 1.1809892654418945, inv_c: 0.846747747216675, log2_c_hi: 0.239990234375, log2_c_lo: 5.617096626050671e-06 },
+    Entry { c: 1.1888017654418945, inv_c: 0.8411831384085182, log2_c_hi: 0.24951171875, log2_c_lo: -3.5552706319342515e-06 },
+    Entry { c: 1.1966142654418945, inv_c: 0.8356911904528505, log2_c_hi: 0.2589569091796875, log2_c_lo: 1.2581232117656457e-06 },
+    Entry { c: 1.2044267654418945, inv_c: 0.8302704894083851, log2_c_hi: 0.268341064453125, log2_c_lo: 5.609450457675779e-06 },
+    Entry { c: 1.2122392654418945, inv_c: 0.8249196577834595, log2_c_hi: 0.277679443359375, log2_c_lo: -4.964846673186286e-06 },
+    Entry { c: 1.2200517654418945, inv_c: 0.8196373533690242, log2_c_hi: 0.2869415283203125, log2_c_lo: 8.327153543812349e-07 },
+    Entry { c: 1.2278642654418945, inv_c: 0.814422268116184, log2_c_hi: 0.2961578369140625, log2_c_lo: -6.750470742011637e-06 },
+    Entry { c: 1.2356767654418945, inv_c: 0.8092731270563194, log2_c_hi: 0.3052978515625, log2_c_lo: 3.553588333848087e-06 },
+    Entry { c: 1.2434892654418945, inv_c: 0.804188687261915, log2_c_hi: 0.31439208984375, log2_c_lo: 1.963540912720936e-06 },
+    Entry { c: 1.2513017654418945, inv_c: 0.7991677368463171, log2_c_hi: 0.32342529296875, log2_c_lo: 4.460569261814115e-06 },
+    Entry { c: 1.2591142654418945, inv_c: 0.7942090940007286, log2_c_hi: 0.3324127197265625, log2_c_lo: -3.5052113257099257e-06 },
+    Entry { c: 1.2669267654418945, inv_c: 0.7893116060668334, log2_c_hi: 0.341339111328125, log2_c_lo: -5.979262530543123e-06 },
+    Entry { c: 1.2747392654418945, inv_c: 0.7844741486435229, log2_c_hi: 0.3502044677734375, log2_c_lo: -2.2786667034557638e-06 },
+    Entry { c: 1.2825517654418945, inv_c: 0.7796956247262712, log2_c_hi: 0.3590240478515625, log2_c_lo: -6.991813256835793e-06 },
+    Entry { c: 1.2903642654418945, inv_c: 0.774974963877772, log2_c_hi: 0.3677825927734375, log2_c_lo: -4.201727391432914e-06 },
+    Entry { c: 1.2981767654418945, inv_c: 0.7703111214285242, log2_c_hi: 0.3764801025390625, log2_c_lo: 6.737857624086771e-06 },
+    Entry { c: 1.3059892654418945, inv_c: 0.7657030777061097, log2_c_hi: 0.3851470947265625, log2_c_lo: -4.056002548816088e-06 },
+    Entry { c: 1.3138017654418945, inv_c: 0.7611498372919693, log2_c_hi: 0.3937530517578125, log2_c_lo: -5.442451413799555e-06 },
+    Entry { c: 1.3216142654418945, inv_c: 0.7566504283045403, log2_c_hi: 0.4022979736328125, log2_c_lo: 3.1907032877987186e-06 },
+    Entry { c: 1.3294267654418945, inv_c: 0.7522039017076696, log2_c_hi: 0.410797119140625, log2_c_lo: 7.186040005537606e-06 },
+    Entry { c: 1.3372392654418945, inv_c: 0.747809330643269, log2_c_hi: 0.41925048828125, log2_c_lo: 7.134355213604112e-06 },
+    Entry { c: 1.3450517654418945, inv_c: 0.7434658097872289, log2_c_hi: 0.4276580810546875, log2_c_lo: 3.6161206673412807e-06 },
+    Entry { c: 1.3528642654418945, inv_c: 0.7391724547276468, log2_c_hi: 0.4360198974609375, log2_c_lo: -2.798277410637355e-06 },
+    Entry { c: 1.3606767654418945, inv_c: 0.7349284013644778, log2_c_hi: 0.4443206787109375, log2_c_lo: 3.71048303169276e-06 },
+    Entry { c: 1.3684892654418945, inv_c: 0.7307328053297467, log2_c_hi: 0.4525909423828125, log2_c_lo: -6.824270724503263e-06 },
+    Entry { c: 1.3763017654418945, inv_c: 0.7265848414275092, log2_c_hi: 0.4608001708984375, log2_c_lo: -3.3434635044651113e-06 },
+    Entry { c: 1.3841142654418945, inv_c: 0.7224837030927779, log2_c_hi: 0.468963623046875, log2_c_lo: -5.735826550213397e-07 },
+    Entry { c: 1.3919267654418945, inv_c: 0.7184286018686696, log2_c_hi: 0.477081298828125, log2_c_lo: 2.0086852326293516e-06 },
+    Entry { c: 1.3997392654418945, inv_c: 0.7144187669010644, log2_c_hi: 0.4851531982421875, log2_c_lo: 4.9178664938713075e-06 },
+    Entry { c: 1.4075517654418945, inv_c: 0.7104534444500906, log2_c_hi: 0.493194580078125, log2_c_lo: -6.5988930386530006e-06 },
 ];
