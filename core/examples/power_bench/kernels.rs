@@ -1,6 +1,14 @@
 //! The timed loops of `power_bench`, without timing or I/O, so that the same
-//! code can be compiled for wasm32 by a scratch crate that includes this file
-//! (`#[path = ".../kernels.rs"] mod kernels;`) and timed from JavaScript.
+//! code can be compiled for wasm32 and timed from JavaScript. The workspace
+//! forbids `unsafe` (and so `#[no_mangle]`), hence a scratch crate outside
+//! it: a `cdylib` with a path dependency on `core`, this file as a module
+//! (`#[path = ".../kernels.rs"] mod kernels;`), the same release profile
+//! (opt-level 3, fat LTO, one codegen unit) and exported
+//! `extern "C" fn bench(case: u32, which: u32, reps: u32) -> f64` calling
+//! one of the five loops on `inputs(...)` of `CASES[case]`; built with
+//! `cargo build --release --target wasm32-unknown-unknown` and timed in
+//! node by `performance.now()` around `bench` (after a warm-up call, min and
+//! median over interleaved rounds, as `main.rs` does).
 
 use forcetrack_core::power::Power;
 use std::hint::black_box;

@@ -9,8 +9,8 @@
 //! Each figure is the minimum over ROUNDS (default 9) interleaved rounds
 //! (the median in brackets) of ns per call; the chains have the cost of the
 //! loop and the nudge (`chain_none`) subtracted. For wasm32 the same loops
-//! (`kernels.rs`) are built by a scratch cdylib and timed under node (see
-//! the module `power`'s commit message for the figures).
+//! are built for `wasm32-unknown-unknown` and timed under node (see
+//! `kernels.rs` for how; the figures are in the docs of `power`).
 
 mod kernels;
 
