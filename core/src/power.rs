@@ -137,7 +137,8 @@ enum Path {
 }
 
 impl Power {
-    /// Precomputes `x ↦ x^exponent`.
+    /// Precomputes `x ↦ x^exponent` (six divisions: make it once per run,
+    /// not per call).
     ///
     /// # Panics
     /// If `exponent` is not in [`MIN_EXPONENT`]`..=`[`MAX_EXPONENT`] (NaN
@@ -198,8 +199,9 @@ impl Power {
         self.exponent
     }
 
-    /// `x^y`, within about half an ulp of the exact value (see the module
-    /// docs for the domain and the special values).
+    /// `x^y`: within 0.52 ulp of the exact value as measured (1.29 for
+    /// `y = 3/2`, whose shortcut has two roundings); see the module docs for
+    /// the domain and the special values.
     #[inline]
     pub fn pow(&self, x: f64) -> f64 {
         match self.path {
