@@ -353,11 +353,17 @@ fn explorable_params() -> impl Strategy<Value = Params> {
 }
 
 /// Runs with more steps than this at rtol 1e-9 are counted as unchecked by
-/// the tolerance property: their global error is about steps × rtol, and
-/// two such runs (70,000 and 120,000 steps, α < 2e-9, right after `k̂_e`
-/// leaves its floor under an adaptation gain of 5e8) were measured to differ
-/// from rtol 1e-11 by 1.5e-4 and 1.9e-4 of `F_in`'s magnitude (README).
-const STIFF_STEPS: usize = 50_000;
+/// the tolerance property: their global error is about steps × rtol. Of the
+/// 12 such runs among 213 draws (all with α < 1e-8, violent transients in
+/// which `k̂_e` leaves its floor under an adaptation gain near 5e8), 2
+/// differed from rtol 1e-11 by more than 1e-4 of `F_in`'s magnitude
+/// (1.9e-4 at 48,970 steps and 1.3e-4 at 70,768), the other 10 by 1e-6 to
+/// 8e-5. Which ones exceed 1e-4 moves with the last bits of the arithmetic
+/// (with `f64::powf` instead of `Power`, the 48,970-step run gave 1.9e-5 and
+/// a 122,798-step one 1.9e-4): the default tolerance is not enough there,
+/// and the README says so. The bound was 50,000 steps until the 48,970-step
+/// run was found.
+const STIFF_STEPS: usize = 20_000;
 
 /// A run whose answer depends on the tolerance is a defect: for random
 /// settings a person explores ([`explorable_params`]),

@@ -9,6 +9,7 @@
 //! contact force. It computes the deformation from its measurement.
 
 use crate::params::Params;
+use crate::power::Power;
 use crate::setpoint::Setpoint;
 use crate::tissue::Deformation;
 
@@ -185,6 +186,10 @@ pub struct AdaptiveImpedance {
     n: f64,
     /// `1/n`.
     inv_n: f64,
+    /// `δ ↦ δⁿ` (eqs. 22, 23 and `F̂_e`).
+    power_n: Power,
+    /// `r ↦ r^(1/n)` (eq. 28).
+    power_inv_n: Power,
     /// Impedance gains.
     gains: ImpedanceGains,
     /// `None`: estimates frozen ([`ControllerKind::Fixed`]).
@@ -218,6 +223,8 @@ impl AdaptiveImpedance {
             x_e,
             n,
             inv_n: 1.0 / n,
+            power_n: Power::new(n),
+            power_inv_n: Power::new(1.0 / n),
             gains: config.gains,
             adaptation,
             adaptation_rates,
@@ -276,14 +283,14 @@ impl AdaptiveImpedance {
     /// stiffness estimate projected onto `[k_min, k_max]`.
     #[inline]
     pub fn reference(&self, f_d: f64, k_hat: f64) -> f64 {
-        self.x_e + (f_d / self.project(k_hat)).powf(self.inv_n)
+        self.x_e + self.power_inv_n.pow(f_d / self.project(k_hat))
     }
 
     /// The deformation (5) as the controller computes it from its
     /// measurement and its model's `x_e`, `n`.
     #[inline]
     pub fn deformation(&self, measurement: &Measurement) -> Deformation {
-        Deformation::new(measurement.x, measurement.v, self.x_e, self.n)
+        Deformation::with_power(measurement.x, measurement.v, self.x_e, &self.power_n)
     }
 
     /// One evaluation of the control law from the measurement alone; see
@@ -330,7 +337,7 @@ impl AdaptiveImpedance {
         let f_d = self.setpoint.value(measurement.t);
         let f_d_rate = self.setpoint.rate(measurement.t);
         let force_ratio = f_d / k_hat;
-        let penetration_ref = force_ratio.powf(self.inv_n);
+        let penetration_ref = self.power_inv_n.pow(force_ratio);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
         let sigma = m_t * measurement.v + b_t * error;

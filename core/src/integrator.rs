@@ -37,6 +37,7 @@
 //! of the next step (FSAL).
 
 use crate::error::SimError;
+use crate::power::Power;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -190,6 +191,8 @@ pub struct Dopri5<const N: usize, A> {
     previous_error_pow: f64,
     /// The last attempt was rejected: do not grow the next step.
     just_rejected: bool,
+    /// `err ↦ err^0.17` and `err ↦ err^0.04` of the PI controller.
+    pi_powers: (Power, Power),
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
 }
@@ -227,6 +230,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             h: 0.0,
             previous_error_pow: 1e-4_f64.powf(PI_BETA),
             just_rejected: false,
+            pi_powers: (Power::new(PI_EXPONENT), Power::new(PI_BETA)),
             dense: None,
             stats: SolverStats {
                 rhs_evals: 1,
@@ -381,7 +385,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             }
             // Hairer's dopri5.f: fac11 = err^0.17, PI-corrected by the
             // previous accepted error^0.04.
-            let err_pow = err.powf(PI_EXPONENT);
+            let err_pow = self.pi_powers.0.pow(err);
             if err > 1.0 {
                 self.stats.rejected_steps += 1;
                 self.just_rejected = true;
@@ -394,7 +398,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             if self.just_rejected {
                 h_next = h_next.min(h);
             }
-            self.previous_error_pow = err.max(1e-4).powf(PI_BETA);
+            self.previous_error_pow = self.pi_powers.1.pow(err.max(1e-4));
             self.just_rejected = false;
 
             let mut dense = DenseStep {

@@ -59,13 +59,7 @@ impl Plant {
         Plant {
             m: params.m,
             b: params.b,
-            tissue: Tissue {
-                kind,
-                k_e: params.k_e,
-                b_e: params.b_e,
-                n: params.n,
-                x_e: params.x_e,
-            },
+            tissue: Tissue::new(kind, params.k_e, params.b_e, params.n, params.x_e),
         }
     }
 }

@@ -1,5 +1,7 @@
 //! Tissue contact models: Hunt–Crossley (eqs. 2/4) and Kelvin–Voigt (eq. 1).
 
+use crate::power::Power;
+
 /// Which contact law the simulated tissue follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TissueKind {
@@ -49,15 +51,23 @@ pub struct Deformation {
 
 impl Deformation {
     /// Eq. (5) from position `x` (m), velocity `v` (m/s), boundary `x_e` (m)
-    /// and exponent `n`.
+    /// and exponent `n` (1 ≤ n ≤ 2).
     #[inline]
     pub fn new(x: f64, v: f64, x_e: f64, n: f64) -> Self {
+        Deformation::with_power(x, v, x_e, &Power::new(n))
+    }
+
+    /// Eq. (5) with `δⁿ` from a precomputed [`Power`] (what the closed loop
+    /// uses: made once per run, ~1.5× faster than `powf` natively and ~5×
+    /// in wasm, within 0.52 ulp).
+    #[inline]
+    pub fn with_power(x: f64, v: f64, x_e: f64, n: &Power) -> Self {
         if x > x_e {
             let depth = x - x_e;
             Deformation {
                 depth,
                 rate: v,
-                depth_pow_n: depth.powf(n),
+                depth_pow_n: n.pow(depth),
             }
         } else {
             Deformation {
@@ -90,13 +100,28 @@ pub struct Tissue {
     pub n: f64,
     /// Boundary `x_e`, m, eq. (5).
     pub x_e: f64,
+    /// `δ ↦ δⁿ`, precomputed for `n` ([`Tissue::new`]).
+    power_n: Power,
 }
 
 impl Tissue {
+    /// The tissue of a law and its parameters: stiffness `k_e` (N/mⁿ),
+    /// damping `b_e` (N·s/mⁿ⁺¹), exponent `n` (1 ≤ n ≤ 2), boundary `x_e` (m).
+    pub fn new(kind: TissueKind, k_e: f64, b_e: f64, n: f64, x_e: f64) -> Self {
+        Tissue {
+            kind,
+            k_e,
+            b_e,
+            n,
+            x_e,
+            power_n: Power::new(n),
+        }
+    }
+
     /// The tissue's deformation (5) at position `x` (m) and velocity `v` (m/s).
     #[inline]
     pub fn deform(&self, x: f64, v: f64) -> Deformation {
-        Deformation::new(x, v, self.x_e, self.n)
+        Deformation::with_power(x, v, self.x_e, &self.power_n)
     }
 
     /// Contact force `F_e`, N, eq. (2)/(4) or eq. (1), for a deformation of
