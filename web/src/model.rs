@@ -255,6 +255,7 @@ pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
     object
 }
 
+#[wasm_bindgen]
 impl Model {
     /// Times the same solves as `forcetrack bench --dt T` natively, in this
     /// wasm instance, for `cargo xtask bench-core`: with a two-row trace and
@@ -312,7 +313,9 @@ impl Model {
         );
         Ok(object)
     }
+}
 
+impl Model {
     fn fill(&mut self, run: &mut Run, config: SimConfig) -> Result<(), JsError> {
         self.simulations += 1;
         let started = now_ms();
