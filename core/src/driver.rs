@@ -176,11 +176,12 @@ pub fn simulate_into(
     result: &mut SimResult,
 ) -> Result<(), Error> {
     params.validate()?;
+    config.validate()?;
     let grid = config.grid(params.t_end, MAX_ROWS)?;
     result.trace.clear_and_reserve(grid.rows as usize);
     let mut rows = GridSampler::new(grid, &mut result.trace);
     let mut metrics = MetricsRecorder::new();
-    result.stats = run(params, config, &mut [&mut rows, &mut metrics])?;
+    result.stats = run_validated(params, config, &mut [&mut rows, &mut metrics])?;
     result.metrics = metrics.metrics();
     Ok(())
 }
@@ -206,6 +207,15 @@ pub fn run(
 ) -> Result<SolverStats, Error> {
     params.validate()?;
     config.validate()?;
+    run_validated(params, config, observers)
+}
+
+/// [`run`] for inputs already validated (each validation walks the schema).
+fn run_validated(
+    params: &Params,
+    config: &SimConfig,
+    observers: &mut [&mut dyn Observer],
+) -> Result<SolverStats, Error> {
     let t_end = params.t_end;
     let system = ClosedLoop::new(params, config.controller, config.tissue);
     let (rtol, atol) = config.tolerance.rtol_atol();

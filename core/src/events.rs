@@ -203,16 +203,25 @@ impl StateEvents {
     ) -> Option<Event> {
         let mut t_prev = t0;
         for quarter in 1..=4 {
-            let (t, y) = if quarter == 4 {
-                (t1, *end)
+            let t = if quarter == 4 {
+                t1
             } else {
-                let t = t0 + (t1 - t0) * quarter as f64 / 4.0;
-                (t, dense.at(t))
+                t0 + (t1 - t0) * quarter as f64 / 4.0
+            };
+            // Only x and k̂_e are looked at while nothing is held: interpolate
+            // those two, the whole state only when a held bound needs the law.
+            let y = if quarter == 4 {
+                *end
+            } else if self.projection == Projection::Free {
+                [dense.component(t, 0), 0.0, dense.component(t, 2), 0.0]
+            } else {
+                dense.at(t)
             };
             if self.flipped(t, &y, &law).is_none() {
                 t_prev = t;
                 continue;
             }
+            let y = if quarter == 4 { y } else { dense.at(t) };
             // Locate every function that flipped in [t_prev, t]; the earliest wins.
             let mut first: Option<(usize, f64)> = None;
             for i in 0..3 {

@@ -158,6 +158,17 @@ pub struct DenseStep<const N: usize> {
 }
 
 impl<const N: usize> DenseStep<N> {
+    /// One component `i` of the interpolated state at `t` (what an event
+    /// function on that component needs; the same arithmetic as [`Self::at`]).
+    #[inline]
+    pub fn component(&self, t: f64, i: usize) -> f64 {
+        let theta = (t - self.t_start) / self.h;
+        let theta1 = 1.0 - theta;
+        self.r1[i]
+            + theta
+                * (self.r2[i] + theta1 * (self.r3[i] + theta * (self.r4[i] + theta1 * self.r5[i])))
+    }
+
     /// The interpolated state at `t` (4th order; exact at both ends).
     #[inline]
     pub fn at(&self, t: f64) -> [f64; N] {
