@@ -233,24 +233,24 @@ impl Observer for MetricsRecorder {
                 }
             }
         };
-        // A coarse look (the midpoint and quarters) decides whether the step
-        // needs the fine one: a sign change of F_e − F_d, a band crossing, an
-        // interior peak of F_e.
+        // A bound decides whether the step needs the fine look: the cubic
+        // stays within D = h/4 · max|slope − chord slope| of its chord, so
+        // ends farther than D from zero (on one side), from the band (on one
+        // side) and a monotone rise (Fritsch–Carlson: end slopes between 0
+        // and 3× the chord's) or a peak bound below the peak so far leave no
+        // sign change, band crossing or new peak inside.
         let (e0, e1) = (a.f_e - a.f_d, b.f_e - b.f_d);
         let excess_end = band_excess(e1, b.f_d);
-        let mut smooth = (e0 > 0.0) == (e1 > 0.0)
-            && (band_excess(e0, a.f_d) > 0.0) == (excess_end > 0.0)
-            && !(a.f_e_rate > 0.0 && b.f_e_rate < 0.0);
-        if smooth {
-            for k in [SUBSTEPS / 4, SUBSTEPS / 2, 3 * SUBSTEPS / 4] {
-                let (_, f_e, f_d) = sample(k);
-                let e = f_e - f_d;
-                if (e > 0.0) != (e1 > 0.0) || (band_excess(e, f_d) > 0.0) != (excess_end > 0.0) {
-                    smooth = false;
-                    break;
-                }
-            }
-        }
+        let chord = (b.f_e - a.f_e) / h;
+        let deviation = 0.25 * h * (a.f_e_rate - chord).abs().max((b.f_e_rate - chord).abs());
+        let clear_of =
+            |g0: f64, g1: f64| (g0 > 0.0) == (g1 > 0.0) && g0.abs().min(g1.abs()) > deviation;
+        let monotone_rise = chord > 0.0
+            && (0.0..=3.0 * chord).contains(&a.f_e_rate)
+            && (0.0..=3.0 * chord).contains(&b.f_e_rate);
+        let smooth = clear_of(e0, e1)
+            && clear_of(band_excess(e0, a.f_d), excess_end)
+            && (monotone_rise || a.f_e.max(b.f_e) + deviation <= self.metrics.peak_force);
         if smooth && constant_target {
             // No sign change and no band crossing: the integral of |e| is the
             // Hermite cubic's, in closed form.
