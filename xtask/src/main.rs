@@ -153,7 +153,22 @@ fn test_all() -> TaskResult {
             ],
         ),
     )?;
-    step("native tests", cargo_cmd(&cargo, &["test", "--workspace"]))?;
+    step(
+        "native tests",
+        cargo_cmd(
+            &cargo,
+            &["test", "--workspace", "--exclude", "forcetrack-tests"],
+        ),
+    )?;
+    // Uncaptured: the reference test prints each column's worst deviation
+    // and every property how many cases it really checked.
+    step(
+        "tests of the core (printing what they checked)",
+        cargo_cmd(
+            &cargo,
+            &["test", "-p", "forcetrack-tests", "--", "--nocapture"],
+        ),
+    )?;
     let mut doc = cargo_cmd(
         &cargo,
         &[
