@@ -4,7 +4,7 @@
 //! the paper's two trials.
 
 use crate::error::ParamError;
-use crate::schema::{self, check, check_range, ParamSpec, K_HAT_LIMIT};
+use crate::schema::{self, check, check_range, K_HAT_LIMIT};
 use crate::setpoint::Setpoint;
 
 /// Default floor of the `k̂_e` projection, as a fraction of `k̂_e(0)`: a
@@ -397,12 +397,6 @@ fn with_reason(error: ParamError, reason: &str) -> ParamError {
 /// and not the other is a programming error caught by the unit test below.
 fn unreachable_name(name: &str) -> ! {
     unreachable!("parameter '{name}' is in the schema but not in Params")
-}
-
-/// The specs of every parameter, in the schema's order (for callers that
-/// only need the table).
-pub fn specs() -> &'static [ParamSpec] {
-    schema::PARAMS
 }
 
 #[cfg(test)]
