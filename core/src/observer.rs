@@ -55,13 +55,20 @@ impl StepView<'_> {
     /// projected ends can dip outside the interval).
     #[inline]
     pub fn state_at(&self, t: f64) -> State {
-        let mut y = if t == self.end.t {
+        let mut y = self.interpolated(t);
+        y[2] = self.system.controller.project(y[2]);
+        State::from_array(&y)
+    }
+
+    /// The raw state at `t` in the step: the end point itself at its time
+    /// (exact), else the interpolant.
+    #[inline]
+    fn interpolated(&self, t: f64) -> [f64; 4] {
+        if t == self.end.t {
             self.end.y
         } else {
             self.dense.at(t)
-        };
-        y[2] = self.system.controller.project(y[2]);
-        State::from_array(&y)
+        }
     }
 
     /// Everything at `t` in the step (one evaluation of the closed loop).
@@ -73,11 +80,7 @@ impl StepView<'_> {
     /// the interpolated state, not a whole evaluation), N.
     #[inline]
     pub fn force_at(&self, t: f64) -> f64 {
-        let y = if t == self.end.t {
-            self.end.y
-        } else {
-            self.dense.at(t)
-        };
+        let y = self.interpolated(t);
         let tissue = &self.system.plant.tissue;
         tissue.force(&tissue.deform(y[0], y[1]))
     }

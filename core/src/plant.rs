@@ -139,13 +139,19 @@ impl ClosedLoop {
             constant_targets: None,
         };
         if let Setpoint::Constant { f_d } = config.setpoint {
-            system.constant_targets = Some(system.targets(f_d));
+            system.constant_targets = Some(system.compute_targets(f_d));
         }
         system
     }
 
-    /// `x*_r` and the identifiable `(k, b)` for the set-point value `f_d`.
+    /// `x*_r` and the identifiable `(k, b)` for the set-point value `f_d`
+    /// (computed once when `F_d` is constant).
     fn targets(&self, f_d: f64) -> (f64, Option<(f64, f64)>) {
+        self.constant_targets
+            .unwrap_or_else(|| self.compute_targets(f_d))
+    }
+
+    fn compute_targets(&self, f_d: f64) -> (f64, Option<(f64, f64)>) {
         let tissue = &self.plant.tissue;
         (
             self.ideal_reference(f_d),
@@ -205,9 +211,7 @@ impl ClosedLoop {
     /// ([`Tissue::identifiable`]), or the true ones where none exist.
     pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
         let control = eval.control;
-        let (x_r_star, identifiable) = self
-            .constant_targets
-            .unwrap_or_else(|| self.targets(control.f_d));
+        let (x_r_star, identifiable) = self.targets(control.f_d);
         let tissue = &self.plant.tissue;
         let (k_e, b_e) = identifiable.unwrap_or((tissue.k_e, tissue.b_e));
         let k_error = k_e - state.k_hat;
@@ -234,7 +238,7 @@ impl ClosedLoop {
     /// The stiffness `k̂_e` can converge to at set-point `f_d`, N/mⁿ: `k_e`
     /// for the paper's exactly modelled tissue, else the identifiable value.
     pub fn identifiable_stiffness(&self, f_d: f64) -> Option<f64> {
-        let (_, identifiable) = self.constant_targets.unwrap_or_else(|| self.targets(f_d));
+        let (_, identifiable) = self.targets(f_d);
         identifiable.map(|(k, _)| k)
     }
 

@@ -212,7 +212,8 @@ impl Trace {
         out
     }
 
-    fn columns_mut(&mut self) -> [&mut Vec<f64>; 13] {
+    /// The twelve CSV columns, mutable, in the order of [`CSV_COLUMNS`].
+    fn csv_columns_mut(&mut self) -> [&mut Vec<f64>; 12] {
         [
             &mut self.t,
             &mut self.x,
@@ -223,7 +224,6 @@ impl Trace {
             &mut self.b_hat,
             &mut self.f_e,
             &mut self.f_e_hat,
-            &mut self.f_d,
             &mut self.f_in,
             &mut self.sigma,
             &mut self.lyapunov,
@@ -232,31 +232,19 @@ impl Trace {
 
     /// Empties every column, keeping the allocations for the next run.
     pub fn clear_and_reserve(&mut self, rows: usize) {
-        for column in self.columns_mut() {
+        for column in self.csv_columns_mut() {
             column.clear();
             column.reserve(rows);
         }
+        self.f_d.clear();
+        self.f_d.reserve(rows);
     }
 
     /// Appends one row.
     pub fn push(&mut self, sample: &Sample) {
-        let values = [
-            sample.t,
-            sample.state.x,
-            sample.state.v,
-            sample.control.x_r,
-            sample.x_r_star,
-            sample.state.k_hat,
-            sample.state.b_hat,
-            sample.f_e,
-            sample.control.f_e_hat,
-            sample.control.f_d,
-            sample.control.f_in,
-            sample.control.sigma,
-            sample.lyapunov,
-        ];
-        for (column, value) in self.columns_mut().into_iter().zip(values) {
+        for (column, value) in self.csv_columns_mut().into_iter().zip(sample.csv_values()) {
             column.push(value);
         }
+        self.f_d.push(sample.control.f_d);
     }
 }
