@@ -69,6 +69,12 @@ pub const BUDGET_STEPS_PER_SECOND: f64 = 100.0;
 /// enough that a hopeless input fails within a fraction of a second.
 pub const BUDGET_MIN_STEPS: usize = 200_000;
 
+/// A step budget of [`BUDGET_STEPS_PER_SECOND`] per simulated second of a
+/// horizon `t_end` (s), and at least `floor` steps.
+pub fn proportional_budget(t_end: f64, floor: usize) -> usize {
+    floor.max((BUDGET_STEPS_PER_SECOND * t_end).ceil() as usize)
+}
+
 /// Largest step budget that may be asked for.
 pub const BUDGET_MAX_STEPS: usize = 100_000_000;
 
@@ -106,9 +112,8 @@ impl Default for SimConfig {
 impl SimConfig {
     /// The step budget for a horizon `t_end` (s).
     pub fn step_budget(&self, t_end: f64) -> usize {
-        self.max_steps.unwrap_or_else(|| {
-            BUDGET_MIN_STEPS.max((BUDGET_STEPS_PER_SECOND * t_end).ceil() as usize)
-        })
+        self.max_steps
+            .unwrap_or_else(|| proportional_budget(t_end, BUDGET_MIN_STEPS))
     }
 
     /// Checks the tolerance and the budget (the output grid is checked by

@@ -1,7 +1,7 @@
 //! [`Model`]: the inputs of the next run (parameters and settings) and the
 //! entry points that simulate them. No DOM here, so a Web Worker can own one.
 
-use forcetrack_core::driver::BUDGET_STEPS_PER_SECOND;
+use forcetrack_core::driver::proportional_budget;
 use forcetrack_core::schema::{Default as SchemaDefault, PARAMS};
 use forcetrack_core::{simulate_into, ControllerKind, Params, Preset, SimConfig, Tolerance};
 use js_sys::{Array, Object};
@@ -50,7 +50,7 @@ pub(crate) fn controller_name(kind: ControllerKind) -> &'static str {
 pub(crate) fn page_config(settings: SimConfig, t_end: f64) -> SimConfig {
     SimConfig {
         dt: DT_FINEST.max(t_end / MAX_INTERVALS),
-        max_steps: Some(MIN_STEPS.max((BUDGET_STEPS_PER_SECOND * t_end).ceil() as usize)),
+        max_steps: Some(proportional_budget(t_end, MIN_STEPS)),
         ..settings
     }
 }
