@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::tools::Tools;
-use crate::{build_web, cargo_cmd, repo_root, run_page_script, step, TaskResult};
+use crate::{build_web, cargo_cmd, option_value, repo_root, run_page_script, step, TaskResult};
 
 /// Rounds by default, and the least allowed.
 const DEFAULT_ROUNDS: usize = 5;
@@ -89,23 +89,14 @@ fn capture(mut command: Command, what: &str) -> TaskResult<String> {
 
 /// Parses `--rounds N`.
 pub fn parse_rounds(args: &[String]) -> TaskResult<usize> {
-    let mut rounds = DEFAULT_ROUNDS;
-    let mut rest = args.iter();
-    while let Some(arg) = rest.next() {
-        let value = match arg.strip_prefix("--rounds=") {
-            Some(value) => value,
-            None if arg == "--rounds" => rest.next().ok_or("`--rounds` needs a number")?,
-            None => return Err(format!("unknown argument `{arg}` for `bench-core`")),
-        };
-        rounds = value
-            .parse()
-            .ok()
-            .filter(|n| (MIN_ROUNDS..=100).contains(n))
-            .ok_or_else(|| {
-                format!("`--rounds {value}` is out of range: allowed {MIN_ROUNDS} to 100")
-            })?;
-    }
-    Ok(rounds)
+    let Some(value) = option_value(args, "--rounds", "bench-core")? else {
+        return Ok(DEFAULT_ROUNDS);
+    };
+    value
+        .parse()
+        .ok()
+        .filter(|n| (MIN_ROUNDS..=100).contains(n))
+        .ok_or_else(|| format!("`--rounds {value}` is out of range: allowed {MIN_ROUNDS} to 100"))
 }
 
 /// Per-round figures of each side.

@@ -81,20 +81,36 @@ pub fn repo_root() -> PathBuf {
     manifest_dir.parent().unwrap_or(manifest_dir).to_path_buf()
 }
 
-fn parse_port(args: &[String]) -> TaskResult<u16> {
-    let mut port = 8000;
+/// The value of the one option `flag` a task takes (`--flag N` or
+/// `--flag=N`; the last one wins), or `None`; any other argument is refused.
+pub(crate) fn option_value<'a>(
+    args: &'a [String],
+    flag: &str,
+    task: &str,
+) -> TaskResult<Option<&'a str>> {
+    let mut found = None;
     let mut rest = args.iter();
     while let Some(arg) = rest.next() {
-        let value = match arg.strip_prefix("--port=") {
-            Some(value) => value,
-            None if arg == "--port" => rest.next().ok_or("`--port` needs a number")?,
-            None => return Err(format!("unknown argument `{arg}` for `serve`")),
-        };
-        port = value
-            .parse()
-            .map_err(|_| format!("`--port {value}`: not a port number (0-65535)"))?;
+        found = Some(
+            match arg.strip_prefix(flag).and_then(|v| v.strip_prefix('=')) {
+                Some(value) => value,
+                None if arg == flag => rest
+                    .next()
+                    .ok_or_else(|| format!("`{flag}` needs a number"))?,
+                None => return Err(format!("unknown argument `{arg}` for `{task}`")),
+            },
+        );
     }
-    Ok(port)
+    Ok(found)
+}
+
+fn parse_port(args: &[String]) -> TaskResult<u16> {
+    match option_value(args, "--port", "serve")? {
+        None => Ok(8000),
+        Some(value) => value
+            .parse()
+            .map_err(|_| format!("`--port {value}`: not a port number (0-65535)")),
+    }
 }
 
 fn serve(port: u16) -> TaskResult {
