@@ -59,6 +59,21 @@ impl Table {
     }
 }
 
+/// Largest rise of a column (V) from one output time to the next; −∞ for
+/// fewer than two rows, NaN if any value is NaN (so `rise <= bound` fails).
+pub fn largest_rise(column: &[f64]) -> f64 {
+    column
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, |worst, rise| {
+            if rise.is_nan() || rise > worst {
+                rise
+            } else {
+                worst
+            }
+        })
+}
+
 /// Largest magnitude in a column.
 pub fn max_abs(column: &[f64]) -> f64 {
     column.iter().fold(0.0, |m, v| m.max(v.abs()))

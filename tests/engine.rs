@@ -9,7 +9,7 @@ use forcetrack_core::{
     run, run_metrics, ClosedLoop, ControllerKind, Event, EventKind, Observer, Params, Point,
     Preset, SimConfig, StepView, TissueKind,
 };
-use forcetrack_tests::{max_abs, run as simulate_ok};
+use forcetrack_tests::{largest_rise, max_abs, run as simulate_ok};
 
 /// Collects the events of a run.
 #[derive(Default)]
@@ -164,15 +164,8 @@ fn the_floor_holds_k_hat_and_v_keeps_falling() {
     let held_rows = trace.k_hat.iter().filter(|&&k| k == k_min).count();
     assert!(held_rows > 10, "held for {held_rows} rows");
     assert!(trace.k_hat.iter().all(|&k| k >= k_min));
-    let v0 = trace.lyapunov[0];
-    for pair in trace.lyapunov.windows(2) {
-        assert!(
-            pair[1] <= pair[0] + 1e-9 * v0,
-            "V rose {} → {}",
-            pair[0],
-            pair[1]
-        );
-    }
+    let rise = largest_rise(&trace.lyapunov);
+    assert!(rise <= 1e-9 * trace.lyapunov[0], "V rose by {rise:e}");
     let last = trace.len() - 1;
     assert!((trace.f_e[last] - 1.0).abs() < 0.01);
     assert!((trace.k_hat[last] - params.k_e).abs() < 0.01 * params.k_e);

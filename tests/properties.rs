@@ -282,16 +282,9 @@ fn lyapunov_function_never_increases_for_other_gains() {
         }
         let (k_min, _) = params.k_hat_bounds();
         prop_assert!(k_min <= params.k_e);
-        let v0 = trace.lyapunov[0];
-        for pair in trace.lyapunov.windows(2) {
-            // At rtol 1e-9 a rise can only be integration error.
-            prop_assert!(
-                pair[1] <= pair[0] + 1e-8 * v0,
-                "V rose from {:e} to {:e}",
-                pair[0],
-                pair[1]
-            );
-        }
+        // At rtol 1e-9 a rise can only be integration error.
+        let rise = forcetrack_tests::largest_rise(&trace.lyapunov);
+        prop_assert!(rise <= 1e-8 * trace.lyapunov[0], "V rose by {:e}", rise);
         Ok(true)
     });
 }

@@ -4,21 +4,13 @@ use forcetrack_core::{
     ClosedLoop, ControllerConfig, ControllerKind, Params, Preset, Setpoint, SimConfig, TissueKind,
     Tolerance,
 };
-use forcetrack_tests::{max_abs, run, simpson, Table};
+use forcetrack_tests::{largest_rise, max_abs, run, simpson, Table};
 
 fn accurate(dt: f64) -> SimConfig {
     SimConfig {
         dt,
         ..SimConfig::default()
     }
-}
-
-/// Largest rise of V from one output time to the next.
-fn largest_rise(lyapunov: &[f64]) -> f64 {
-    lyapunov
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[test]
