@@ -196,7 +196,8 @@ impl RunArgs {
             },
             max_steps: None,
         };
-        // The run validates both; its parameter errors become exit code 2.
+        // Checked here, before any output is opened or header written (the
+        // run checks again, once per command: negligible).
         params
             .validate()
             .map_err(|e| Failure::Input(e.to_string()))?;
