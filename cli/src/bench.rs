@@ -6,8 +6,8 @@ use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
-use forcetrack_core::metrics::MetricsRecorder;
-use forcetrack_core::{run, simulate, simulate_into, ClosedLoop, Params, SimConfig, State};
+use forcetrack_core::timing::{median, time_solves};
+use forcetrack_core::{ClosedLoop, Params, SimConfig, State};
 
 use crate::output::{Output, OutputError};
 use crate::Failure;
@@ -15,12 +15,6 @@ use crate::Failure;
 /// Most timed runs of each kind: a million trial-B solves take about a
 /// minute and a half at ode45's tolerances.
 pub const MAX_RUNS: u64 = 1_000_000;
-
-/// Median of samples (sorted in place).
-fn median(samples: &mut [f64]) -> f64 {
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
-}
 
 /// Times `runs` simulations of each kind (with the output-grid trace and
 /// metrics, as `simulate`; metrics only, as `metrics`; no observer at all,
@@ -32,32 +26,16 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
             "--runs {runs} is out of range: allowed 1 to {MAX_RUNS}"
         )));
     }
-    // Warm-up, and sizes the buffers; also refuses a grid too large to hold.
-    let mut result = simulate(params, config)?;
-    let capacity = runs as usize;
-    let (mut traced, mut metrics_only, mut bare) = (
-        Vec::with_capacity(capacity),
-        Vec::with_capacity(capacity),
-        Vec::with_capacity(capacity),
+    let started = Instant::now();
+    let times = time_solves(params, config, runs as usize, 1, || {
+        started.elapsed().as_secs_f64() * 1e6
+    })?;
+    let (per_run_us, metrics_us, solve_us, result) = (
+        times.per_run_us,
+        times.metrics_us,
+        times.solve_us,
+        times.result,
     );
-    for _ in 0..runs {
-        let start = Instant::now();
-        simulate_into(black_box(params), black_box(config), &mut result)?;
-        traced.push(start.elapsed().as_secs_f64() * 1e6);
-
-        let start = Instant::now();
-        let mut recorder = MetricsRecorder::new();
-        run(black_box(params), black_box(config), &mut [&mut recorder])?;
-        black_box(recorder.metrics());
-        metrics_only.push(start.elapsed().as_secs_f64() * 1e6);
-
-        let start = Instant::now();
-        black_box(run(black_box(params), black_box(config), &mut [])?);
-        bare.push(start.elapsed().as_secs_f64() * 1e6);
-    }
-    let per_run_us = median(&mut traced);
-    let metrics_us = median(&mut metrics_only);
-    let solve_us = median(&mut bare);
 
     // One right-hand-side evaluation alone, in contact (the expensive branch),
     // at the state the trial reaches at a fifth of its horizon.

@@ -270,46 +270,22 @@ impl Model {
             dt: self.params.t_end,
             ..self.settings
         };
-        let mut result = forcetrack_core::simulate(&self.params, &config).map_err(js_error)?;
-        let mut samples = [Vec::new(), Vec::new(), Vec::new()];
-        for _ in 0..batches {
-            for (kind, sample) in samples.iter_mut().enumerate() {
-                let started = now_ms();
-                for _ in 0..batch {
-                    match kind {
-                        0 => simulate_into(&self.params, &config, &mut result).map(drop),
-                        1 => forcetrack_core::run_metrics(&self.params, &config).map(drop),
-                        _ => forcetrack_core::run(&self.params, &config, &mut []).map(drop),
-                    }
-                    .map_err(js_error)?;
-                }
-                sample.push((now_ms() - started) * 1e3 / f64::from(batch));
-            }
-        }
-        let median = |values: &mut Vec<f64>| {
-            values.sort_by(f64::total_cmp);
-            values[values.len() / 2]
-        };
+        let times = forcetrack_core::timing::time_solves(
+            &self.params,
+            &config,
+            batches as usize,
+            batch as usize,
+            || now_ms() * 1e3,
+        )
+        .map_err(js_error)?;
         let object = Object::new();
-        put(
-            &object,
-            "per_run_us",
-            JsValue::from_f64(median(&mut samples[0])),
-        );
-        put(
-            &object,
-            "metrics_us",
-            JsValue::from_f64(median(&mut samples[1])),
-        );
-        put(
-            &object,
-            "solve_us",
-            JsValue::from_f64(median(&mut samples[2])),
-        );
+        put(&object, "per_run_us", JsValue::from_f64(times.per_run_us));
+        put(&object, "metrics_us", JsValue::from_f64(times.metrics_us));
+        put(&object, "solve_us", JsValue::from_f64(times.solve_us));
         put(
             &object,
             "rhs_evals",
-            JsValue::from_f64(result.stats.rhs_evals as f64),
+            JsValue::from_f64(times.result.stats.rhs_evals as f64),
         );
         Ok(object)
     }
