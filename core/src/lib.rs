@@ -29,8 +29,8 @@
 //! | (28) | online reference `x_r` | [`controller::AdaptiveImpedance::reference`] |
 //! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
 //!
-//! Modules, each importing only those listed after it: `timing` (the
-//! benchmarks' loop), `driver` (the
+//! Modules, each importing only those listed after it: `sweep` (a grid of
+//! runs over two parameters), `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
 //! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
 //! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
@@ -47,6 +47,7 @@ pub mod plant;
 pub mod power;
 pub mod schema;
 pub mod setpoint;
+pub mod sweep;
 pub mod timing;
 pub mod tissue;
 pub mod trace;
