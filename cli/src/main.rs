@@ -8,6 +8,7 @@
 
 mod bench;
 mod output;
+mod sweep;
 
 use std::io::{self, Write};
 use std::ops::ControlFlow;
@@ -50,6 +51,30 @@ enum Command {
     /// Print the metrics, one `name=value` a line (computed at the
     /// integrator's resolution: --dt does not change them).
     Metrics(RunArgs),
+    /// Print the metrics of every cell of a grid over two parameters as CSV
+    /// (`x,y,status,` then the metric names; rows y outer, x inner), the
+    /// cells computed in parallel; the output is the same for any --threads.
+    Sweep {
+        #[command(flatten)]
+        run: RunArgs,
+        /// Horizontal axis: NAME=LO:HI:N or NAME=LO:HI:N:log (N from 2 to 1024).
+        #[arg(long, value_name = "NAME=LO:HI:N[:log]", allow_hyphen_values = true)]
+        x: String,
+        /// Vertical axis (the outer loop of the rows), as --x.
+        #[arg(long, value_name = "NAME=LO:HI:N[:log]", allow_hyphen_values = true)]
+        y: String,
+        /// Worker threads, 1 to 1024 (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Compute only the I-th of N contiguous blocks of rows (1-based; the
+        /// header is in shard 1, so the shards concatenated are the whole).
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Write to FILE instead of stdout: nothing is left there unless the
+        /// whole sweep was written.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
     /// Print the parameter table: name, unit, allowed min and max, default, meaning.
     Params,
     /// Time whole simulations (with trace, metrics only, bare solve) and one
@@ -317,6 +342,24 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Simulate { run, output } => simulate(&run, output),
         Command::Metrics(args) => metrics(&args),
+        Command::Sweep {
+            run,
+            x,
+            y,
+            threads,
+            shard,
+            output,
+        } => {
+            let (params, config) = run.build()?;
+            let args = sweep::SweepArgs {
+                x,
+                y,
+                threads,
+                shard,
+                output,
+            };
+            sweep::sweep(&args, params, config)
+        }
         Command::Params => params_table(),
         Command::Bench { run, runs } => {
             let (params, config) = run.build()?;

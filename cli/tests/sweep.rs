@@ -1,0 +1,205 @@
+//! `forcetrack sweep` as a user meets it: a cell is the single run, threads
+//! and shards change no byte, bad axes are one line and exit 2, closed and
+//! full outputs are handled.
+
+use std::process::{Command, Output, Stdio};
+
+fn forcetrack(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .expect("run forcetrack")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8(output.stdout.clone()).expect("utf-8")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8(output.stderr.clone()).expect("utf-8")
+}
+
+/// A small grid with a failed row: with α = 1e-12 (a very fast stiffness
+/// adaptation) no K finishes 2 s within the step budget.
+const GRID: [&str; 8] = [
+    "sweep",
+    "--x",
+    "k=25:10000:3:log",
+    "--y",
+    "alpha=1e-12:1e-7:2:log",
+    "--ode45",
+    "--t-end",
+    "2",
+];
+
+#[test]
+fn every_cell_equals_forcetrack_metrics_for_its_two_values() {
+    let output = forcetrack(&GRID);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&header[..3], ["k", "alpha", "status"]);
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 6);
+    let (mut ok, mut checked) = (0, 0);
+    let mut previous_y = None;
+    for (i, line) in rows.iter().enumerate() {
+        let fields: Vec<&str> = line.splitn(3, ',').collect();
+        let (x, y) = (fields[0], fields[1]);
+        // Row-major, y outer: y changes every 3 rows.
+        if i % 3 == 0 {
+            assert_ne!(Some(y), previous_y);
+            previous_y = Some(y);
+        } else {
+            assert_eq!(Some(y), previous_y);
+        }
+        let single = forcetrack(&[
+            "metrics",
+            "--ode45",
+            "--t-end",
+            "2",
+            "--set",
+            &format!("k={x}"),
+            "--set",
+            &format!("alpha={y}"),
+        ]);
+        let rest = fields[2];
+        if let Some(values) = rest.strip_prefix("ok,") {
+            ok += 1;
+            assert!(single.status.success(), "{x},{y}: {}", stderr(&single));
+            let printed: Vec<String> = stdout(&single)
+                .lines()
+                .take(header.len() - 3)
+                .map(|line| line.split_once('=').unwrap().1.to_string())
+                .collect();
+            assert_eq!(values.split(',').collect::<Vec<_>>(), printed, "{x},{y}");
+        } else {
+            // A failed cell: quoted reason = the single run's message, empty metrics.
+            assert!(rest.starts_with('"'), "{rest}");
+            assert!(!single.status.success());
+            let reason = stderr(&single);
+            let reason = reason.trim().strip_prefix("error: ").unwrap();
+            assert!(rest.contains(reason), "{rest} vs {reason}");
+            assert!(rest.ends_with(&",".repeat(header.len() - 3)));
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 6);
+    assert_eq!(ok, 3, "the grid has one failed row and one that runs");
+}
+
+#[test]
+fn threads_and_shards_change_no_byte() {
+    let whole = forcetrack(&[&GRID[..], &["--threads", "1"]].concat());
+    assert!(whole.status.success(), "{}", stderr(&whole));
+    for threads in ["2", "3", "7"] {
+        let other = forcetrack(&[&GRID[..], &["--threads", threads]].concat());
+        assert_eq!(stdout(&other), stdout(&whole), "--threads {threads}");
+    }
+    // 2 rows in 2, 3 and 5 shards (some of them empty).
+    for shards in [2, 3, 5] {
+        let mut joined = String::new();
+        for shard in 1..=shards {
+            let part =
+                forcetrack(&[&GRID[..], &["--shard", &format!("{shard}/{shards}")]].concat());
+            assert!(part.status.success(), "{}", stderr(&part));
+            joined.push_str(&stdout(&part));
+        }
+        assert_eq!(joined, stdout(&whole), "{shards} shards");
+    }
+}
+
+#[test]
+fn bad_axes_threads_and_shards_exit_2_with_one_line() {
+    for (args, needle) in [
+        (
+            &["--x", "q=1:2:3", "--y", "bt=1:2:3"][..],
+            "unknown parameter 'q'",
+        ),
+        (
+            &["--x", "k=5:5:3", "--y", "bt=1:2:3"],
+            "LO = 5 must be below HI = 5",
+        ),
+        (
+            &["--x", "k=5:10:1", "--y", "bt=1:2:3"],
+            "N = 1 is out of range",
+        ),
+        (
+            &["--x", "k=5:10:1025", "--y", "bt=1:2:3"],
+            "allowed 2 to 1024",
+        ),
+        (
+            &["--x", "k=5:10:3", "--y", "v0=-1:2:3:log"],
+            "log axis needs LO > 0",
+        ),
+        (&["--x", "k=5:10:3", "--y", "k=1:2:3"], "both axes are k"),
+        (
+            &["--x", "k=5:10:3", "--y", "bt=1:2:3", "--shard", "0/2"],
+            "I = 0",
+        ),
+        (
+            &["--x", "k=5:10:3", "--y", "bt=1:2:3", "--shard", "3/2"],
+            "I = 3",
+        ),
+        (
+            &["--x", "k=5:10:3", "--y", "bt=1:2:3", "--threads", "0"],
+            "--threads 0",
+        ),
+        (&["--x", "k=5:1e9:3", "--y", "bt=1:2:3"], "k = 1e9"),
+        (&["--x", "k=5:10:3"], "--y"),
+    ] {
+        let output = forcetrack(&[&["sweep"][..], args].concat());
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        assert!(message.contains(needle), "{args:?}: {message}");
+        assert!(stdout(&output).is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn a_closed_or_full_stdout_is_handled() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+        .args([
+            "sweep",
+            "--x",
+            "k=5:100:64",
+            "--y",
+            "bt=0.5:10:64",
+            "--ode45",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+        .args(&GRID)
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(stderr(&output).lines().count(), 1, "{}", stderr(&output));
+}
+
+#[test]
+fn output_is_written_atomically() {
+    let dir = std::env::temp_dir().join(format!("forcetrack-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("map.csv");
+    let output = forcetrack(&[&GRID[..], &["--output", path.to_str().unwrap()]].concat());
+    assert!(output.status.success(), "{}", stderr(&output));
+    let written = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(written, stdout(&forcetrack(&GRID)));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
