@@ -184,7 +184,7 @@ fn a_closed_or_full_stdout_is_handled() {
         .open("/dev/full")
         .unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-        .args(&GRID)
+        .args(GRID)
         .stdout(full)
         .output()
         .unwrap();
