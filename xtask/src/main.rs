@@ -6,6 +6,8 @@
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
+//! - `bench-sweep [--rounds N]`: `forcetrack sweep` on 1 and 2 threads beside
+//!   one run (`bench_sweep.rs`).
 //!
 //! One small dependency (`serde_json`, for `cargo metadata` and
 //! `e2e/package-lock.json`; the static server is std only, `server.rs` says
@@ -15,6 +17,7 @@
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
 mod bench_core;
+mod bench_sweep;
 mod server;
 mod tools;
 
@@ -49,6 +52,9 @@ tasks:
                      scipy, native forcetrack and the page's wasm (headless Chromium)
                      on trial B, interleaved N rounds (default 5): minima of medians,
                      ratios, overhead
+  bench-sweep [--rounds N]
+                     forcetrack sweep of K × B_t (64 × 64) on 1 and 2 threads and
+                     4,096 cells at trial B beside one run, interleaved N rounds
 ";
 
 fn main() -> ExitCode {
@@ -59,6 +65,9 @@ fn main() -> ExitCode {
         Some("test") => test_all(),
         Some("bench-page") => bench_page(),
         Some("bench-core") => bench_core::parse_rounds(&args[1..]).and_then(bench_core::bench_core),
+        Some("bench-sweep") => {
+            bench_sweep::parse_rounds(&args[1..]).and_then(bench_sweep::bench_sweep)
+        }
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
         Some("help" | "--help" | "-h") | None => {
             print!("{USAGE}");
