@@ -3,37 +3,50 @@
 
 use forcetrack_core::{simulate, Params, Preset, SimConfig, SimResult, Trace};
 
-/// Column names of the reference CSVs and of `forcetrack simulate`.
-pub const COLUMNS: [&str; 12] = [
+/// Column names of `forcetrack simulate`'s CSV, written out here so that a
+/// change of the core's list is seen by a test.
+pub const COLUMNS: [&str; 13] = [
+    "t", "x", "v", "x_r", "x_r_star", "k_hat", "b_hat", "f_e", "f_e_hat", "f_in", "sigma",
+    "lyapunov", "f_d",
+];
+
+/// Column names of the reference CSVs: the CLI's first twelve.
+pub const REFERENCE_COLUMNS: [&str; 12] = [
     "t", "x", "v", "x_r", "x_r_star", "k_hat", "b_hat", "f_e", "f_e_hat", "f_in", "sigma",
     "lyapunov",
 ];
 
-/// A CSV of the 12 columns above, parsed into columns.
+/// A CSV of named columns (the CLI's or the reference's), parsed into columns.
 #[derive(Debug, Clone)]
 pub struct Table {
-    /// `columns[j][i]`: column `j` of [`COLUMNS`], row `i`.
+    /// The header's names, in order.
+    pub names: Vec<String>,
+    /// `columns[j][i]`: column `j` of `names`, row `i`.
     pub columns: Vec<Vec<f64>>,
 }
 
 impl Table {
-    /// Parses CSV text whose header is exactly [`COLUMNS`].
+    /// Parses CSV text whose header is [`COLUMNS`] or [`REFERENCE_COLUMNS`].
     pub fn parse(text: &str) -> Table {
         let mut lines = text.lines();
         let header = lines.next().expect("a header line");
-        assert_eq!(header, COLUMNS.join(","), "CSV header");
-        let mut columns = vec![Vec::new(); COLUMNS.len()];
+        assert!(
+            header == COLUMNS.join(",") || header == REFERENCE_COLUMNS.join(","),
+            "CSV header {header}"
+        );
+        let names: Vec<String> = header.split(',').map(str::to_string).collect();
+        let mut columns = vec![Vec::new(); names.len()];
         for line in lines.filter(|l| !l.is_empty()) {
             let fields: Vec<f64> = line
                 .split(',')
                 .map(|f| f.parse().unwrap_or_else(|_| panic!("bad number {f:?}")))
                 .collect();
-            assert_eq!(fields.len(), COLUMNS.len(), "row {line}");
+            assert_eq!(fields.len(), names.len(), "row {line}");
             for (column, value) in columns.iter_mut().zip(fields) {
                 column.push(value);
             }
         }
-        Table { columns }
+        Table { names, columns }
     }
 
     /// The reference trajectory of a trial, `tests/data/trial-{a,b}.csv`.
@@ -44,7 +57,11 @@ impl Table {
 
     /// A column by name.
     pub fn column(&self, name: &str) -> &[f64] {
-        let j = COLUMNS.iter().position(|c| *c == name).expect("a column");
+        let j = self
+            .names
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name}"));
         &self.columns[j]
     }
 
@@ -54,6 +71,7 @@ impl Table {
         let names: Vec<&str> = named.iter().map(|(name, _)| *name).collect();
         assert_eq!(names, COLUMNS, "the trace's CSV columns");
         Table {
+            names: COLUMNS.iter().map(|name| name.to_string()).collect(),
             columns: named.iter().map(|(_, values)| values.to_vec()).collect(),
         }
     }

@@ -3,7 +3,7 @@
 //! column within 1e-5 of that column's largest magnitude.
 
 use forcetrack_core::{Params, Preset, SimConfig, Tolerance};
-use forcetrack_tests::{max_abs, run, Table, COLUMNS};
+use forcetrack_tests::{max_abs, run, Table, REFERENCE_COLUMNS};
 
 fn check_against_reference(preset: Preset) {
     let reference = Table::reference(preset);
@@ -17,11 +17,12 @@ fn check_against_reference(preset: Preset) {
     };
     let ours = Table::from_trace(&run(&Params::preset(preset), &config).trace);
     assert_eq!(ours.column("t").len(), reference.column("t").len(), "rows");
-    for (j, name) in COLUMNS.iter().enumerate() {
-        let scale = max_abs(&reference.columns[j]);
-        let worst = ours.columns[j]
+    for name in REFERENCE_COLUMNS {
+        let scale = max_abs(reference.column(name));
+        let worst = ours
+            .column(name)
             .iter()
-            .zip(&reference.columns[j])
+            .zip(reference.column(name))
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         // Printed for the README's table (`-- --nocapture`).

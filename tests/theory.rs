@@ -1,8 +1,8 @@
 //! What the theory promises (MODEL.md), checked on simulations.
 
 use forcetrack_core::{
-    ClosedLoop, ControllerConfig, ControllerKind, Params, Preset, Setpoint, SimConfig, TissueKind,
-    Tolerance,
+    ClosedLoop, ControllerConfig, ControllerKind, Params, Preset, Setpoint, Shape, SimConfig,
+    TissueKind, Tolerance,
 };
 use forcetrack_tests::{largest_rise, max_abs, run, simpson, Table};
 
@@ -230,10 +230,11 @@ fn frozen_estimates_settle_where_the_algebra_says() {
 fn time_varying_setpoint_keeps_lyapunov_decreasing() {
     // MODEL.md's check: F_d = 1 + 0.3 sin(πt) on trial B.
     let mut params = Params::preset(Preset::TrialB);
-    params.setpoint = Setpoint::Sine {
-        f_d: 1.0,
-        amplitude: 0.3,
+    params.setpoint = Setpoint {
+        shape: Shape::Sine,
+        amplitude: Some(0.3),
         frequency: 0.5,
+        ..Setpoint::constant(1.0)
     };
     let trace = run(&params, &accurate(0.001)).trace;
     let rise = largest_rise(&trace.lyapunov);
@@ -250,6 +251,84 @@ fn time_varying_setpoint_keeps_lyapunov_decreasing() {
         .map(|i| (trace.f_e[i] - trace.f_d[i]).abs())
         .fold(0.0, f64::max);
     assert!(worst > 0.01 && worst < 0.3, "lag error {worst}");
+}
+
+/// A step (C¹) and a ramp from 1 N to 2 N over [2, 2.5] s on trial B, 8 s.
+fn shaped_setpoint(shape: Shape) -> Params {
+    let mut params = Params::preset(Preset::TrialB);
+    params.setpoint.shape = shape;
+    params.set("fd2", 2.0).unwrap();
+    params.set("t_end", 8.0).unwrap();
+    params
+}
+
+#[test]
+fn step_and_ramp_setpoints_are_tracked_with_v_non_increasing() {
+    for shape in [Shape::Step, Shape::Ramp] {
+        let params = shaped_setpoint(shape);
+        let trace = run(&params, &accurate(0.001)).trace;
+        // The f_d column is the shape: 1 N before t1, 2 N after the rise.
+        assert_eq!(trace.f_d[1999], 1.0, "{shape:?}");
+        assert_eq!(trace.f_d[2500], 2.0, "{shape:?}");
+        assert!((trace.f_d[2250] - 1.5).abs() < 1e-12, "{shape:?} halfway");
+        let rise = largest_rise(&trace.lyapunov);
+        assert!(
+            rise <= 1e-9 * trace.lyapunov[0],
+            "{shape:?}: V rose by {rise:e}"
+        );
+        // F_e reaches the new level and k̂_e the tissue's k_e.
+        let last = trace.len() - 1;
+        assert!(
+            (trace.f_e[last] - 2.0).abs() < 2e-3,
+            "{shape:?}: F_e = {}",
+            trace.f_e[last]
+        );
+        assert!(
+            (trace.k_hat[last] - 50.0).abs() < 0.5,
+            "{shape:?}: k̂_e = {}",
+            trace.k_hat[last]
+        );
+        // A faster set-point shows a force lag while it moves.
+        assert!(
+            trace.f_e[2400] < trace.f_d[2400],
+            "{shape:?}: no lag at 2.4 s"
+        );
+    }
+}
+
+#[test]
+fn ramp_breakpoints_are_time_events_so_the_tolerance_does_not_matter_there() {
+    // The ramp's Ḟ_d jumps at 2 s and 2.5 s: a step straddling a jump would
+    // lose the integrator's order there and the runs at two tolerances would
+    // disagree far more than their own errors.
+    let params = shaped_setpoint(Shape::Ramp);
+    let loose = run(&params, &accurate(0.01)).trace;
+    let tight = run(
+        &params,
+        &SimConfig {
+            dt: 0.01,
+            tolerance: Tolerance::Custom {
+                rtol: 1e-12,
+                atol: 1e-15,
+            },
+            ..SimConfig::default()
+        },
+    )
+    .trace;
+    for (name, a, b) in [
+        ("x", &loose.x, &tight.x),
+        ("f_e", &loose.f_e, &tight.f_e),
+        ("k_hat", &loose.k_hat, &tight.k_hat),
+        ("f_in", &loose.f_in, &tight.f_in),
+    ] {
+        let scale = max_abs(b);
+        let worst = a
+            .iter()
+            .zip(b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-7 * scale, "{name}: {worst:e} of {scale:e}");
+    }
 }
 
 #[test]

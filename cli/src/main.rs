@@ -19,7 +19,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample,
+    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample, Shape,
     SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
@@ -101,6 +101,14 @@ enum ControllerArg {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
+enum SetpointArg {
+    Constant,
+    Step,
+    Ramp,
+    Sine,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
 enum TissueArg {
     HuntCrossley,
     KelvinVoigt,
@@ -142,6 +150,11 @@ struct RunArgs {
     /// Tissue contact law of the plant (the controller always assumes Hunt–Crossley).
     #[arg(long, value_enum, default_value = "hunt-crossley")]
     tissue: TissueArg,
+    /// Shape of the set-point F_d(t): constant fd; a smooth (C¹) step or a
+    /// ramp from fd to fd2 between fd_t1 and fd_t1 + fd_rise; fd plus a sine
+    /// of fd_amplitude at fd_frequency (set those with --set).
+    #[arg(long, value_enum, default_value = "constant")]
+    setpoint: SetpointArg,
 }
 
 /// Why a command did not succeed.
@@ -197,6 +210,12 @@ impl RunArgs {
                 .set(name, value)
                 .map_err(|e| Failure::Input(e.to_string()))?;
         }
+        params.setpoint.shape = match self.setpoint {
+            SetpointArg::Constant => Shape::Constant,
+            SetpointArg::Step => Shape::Step,
+            SetpointArg::Ramp => Shape::Ramp,
+            SetpointArg::Sine => Shape::Sine,
+        };
         let (accurate_rtol, accurate_atol) = Tolerance::Accurate.rtol_atol();
         let tolerance = if self.ode45 {
             Tolerance::Ode45

@@ -265,6 +265,13 @@ impl AdaptiveImpedance {
         &self.setpoint
     }
 
+    /// Locks the piece of the set-point for a step starting at `t`, s
+    /// ([`Setpoint::lock`]).
+    #[inline]
+    pub fn lock_setpoint(&mut self, t: f64) {
+        self.setpoint.lock(t);
+    }
+
     /// Projection interval `[k_min, k_max]` of `k̂_e`, N/mⁿ.
     pub fn k_hat_bounds(&self) -> (f64, f64) {
         (self.k_min, self.k_max)

@@ -222,7 +222,8 @@ fn run_validated(
     observers: &mut [&mut dyn Observer],
 ) -> Result<SolverStats, Error> {
     let t_end = params.t_end;
-    let system = ClosedLoop::new(params, config.controller, config.tissue);
+    let mut system = ClosedLoop::new(params, config.controller, config.tissue);
+    system.controller.lock_setpoint(0.0);
     let (rtol, atol) = config.tolerance.rtol_atol();
     let options = SolverOptions {
         rtol,
@@ -240,7 +241,7 @@ fn run_validated(
 
     let mut solver = Dopri5::new(&system, 0.0, y0, t_end, options);
     // The law's k̂̇_e before projection, for the release from a bound.
-    let law = |t: f64, y: &[f64; 4]| {
+    let law = |system: &ClosedLoop, t: f64, y: &[f64; 4]| {
         system
             .controller
             .control(
@@ -264,7 +265,7 @@ fn run_validated(
         system.controller.k_hat_bounds(),
         solver.aux().control.k_hat_law,
     );
-    let mut time_events = TimeEvents::new(params.setpoint.breakpoints(), t_end);
+    let mut time_events = TimeEvents::new(&params.setpoint.breakpoints(), t_end);
 
     // The step's start and end points live in two slots that swap roles,
     // so a step copies its end point once, not three times.
@@ -272,6 +273,9 @@ fn run_validated(
     let mut start_slot = 0;
     notify(observers, 0.0, |o| o.start(&system, &points[0]))?;
     while solver.t() < t_end {
+        // A step never straddles a set-point breakpoint (time events), so
+        // the piece it starts on is its piece up to its last stage.
+        system.controller.lock_setpoint(solver.t());
         let t_stop = time_events.peek().unwrap_or(t_end);
         let outcome = solver
             .step(&system, t_stop)
@@ -282,6 +286,7 @@ fn run_validated(
         };
         let t0 = points[start_slot].t;
         // Where to restart the integrator, if anywhere, and why.
+        let law = |t: f64, y: &[f64; 4]| law(&system, t, y);
         let (restart, event) =
             match state_events.first_crossing(dense, t0, solver.t(), solver.y(), law) {
                 Some(event) => {
@@ -313,7 +318,11 @@ fn run_validated(
         let kept_dense = match restart {
             Some((t, y)) => {
                 let kept = *dense;
+                // The restart evaluates the piece that starts at t; the
+                // observers then sample the step just taken, on its own.
+                system.controller.lock_setpoint(t);
                 solver.restart(&system, t, y);
+                system.controller.lock_setpoint(t0);
                 Some(kept)
             }
             None => None,

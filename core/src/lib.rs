@@ -65,6 +65,6 @@ pub use observer::{Observer, Point, StepView};
 pub use params::{ParamValue, Params, Preset};
 pub use plant::{ClosedLoop, Plant, Sample, State};
 pub use schema::{ParamSpec, PARAMS};
-pub use setpoint::Setpoint;
+pub use setpoint::{Setpoint, Shape};
 pub use tissue::TissueKind;
 pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS};

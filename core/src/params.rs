@@ -180,7 +180,7 @@ impl Params {
             k: 25.0,
             alpha: 1e-7,
             beta: 1e-5,
-            setpoint: Setpoint::Constant { f_d: 1.0 },
+            setpoint: Setpoint::constant(1.0),
             k_hat_min: None,
             k_hat_max: None,
             x0: 0.09,
@@ -194,7 +194,7 @@ impl Params {
             Preset::TrialB => trial_b,
             Preset::TrialA => Params {
                 k_e: 40.0,
-                setpoint: Setpoint::Constant { f_d: 0.25 },
+                setpoint: Setpoint::constant(0.25),
                 ..trial_b
             },
         }
@@ -260,6 +260,8 @@ impl Params {
             "k_hat_max" => &mut self.k_hat_max,
             "k_hat0" => &mut self.k_hat0,
             "b_hat0" => &mut self.b_hat0,
+            "fd2" => &mut self.setpoint.f_d2,
+            "fd_amplitude" => &mut self.setpoint.amplitude,
             _ => return None,
         })
     }
@@ -292,6 +294,9 @@ impl Params {
             "beta" => self.beta = value,
             "k" => self.k = value,
             "fd" => self.setpoint.set_level(value),
+            "fd_t1" => self.setpoint.t1 = value,
+            "fd_rise" => self.setpoint.rise = value,
+            "fd_frequency" => self.setpoint.frequency = value,
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
             "k_hat0_pct" => {
@@ -344,6 +349,11 @@ impl Params {
             "alpha" => Explicit(self.alpha),
             "beta" => Explicit(self.beta),
             "fd" => Explicit(self.setpoint.level()),
+            "fd2" => explicit_or(self.setpoint.f_d2, self.setpoint.final_level()),
+            "fd_t1" => Explicit(self.setpoint.t1),
+            "fd_rise" => Explicit(self.setpoint.rise),
+            "fd_amplitude" => explicit_or(self.setpoint.amplitude, self.setpoint.sine_amplitude()),
+            "fd_frequency" => Explicit(self.setpoint.frequency),
             "k_hat_min" => explicit_or(self.k_hat_min, self.k_hat_bounds().0),
             "k_hat_max" => explicit_or(self.k_hat_max, f64::INFINITY),
             "x0" => Explicit(self.x0),
@@ -361,9 +371,6 @@ impl Params {
     /// holds the initial estimate: `k_hat_min ≤ k̂_e(0) ≤ k_hat_max`.
     pub fn validate(&self) -> Result<(), ParamError> {
         for spec in schema::PARAMS {
-            if spec.name == "fd" {
-                continue; // checked by the set-point itself
-            }
             if let ParamValue::Explicit(value) = self.get(spec.name)? {
                 check(spec, value)?;
             }

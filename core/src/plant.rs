@@ -8,7 +8,6 @@ use crate::controller::{
 use crate::error::SimError;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
-use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
 /// The simulated state: robot position and velocity, controller estimates.
@@ -138,7 +137,7 @@ impl ClosedLoop {
             shares_deformation,
             constant_targets: None,
         };
-        if let Setpoint::Constant { f_d } = config.setpoint {
+        if let Some(f_d) = config.setpoint.constant_value() {
             system.constant_targets = Some(system.compute_targets(f_d));
         }
         system

@@ -43,16 +43,16 @@ impl OutputGrid {
     }
 }
 
-/// The twelve columns of `forcetrack simulate`'s CSV and of the reference
-/// trajectories, in that order.
-pub const CSV_COLUMNS: [&str; 12] = [
+/// The columns of `forcetrack simulate`'s CSV, in that order: the twelve of
+/// the reference trajectories, then the set-point `f_d`.
+pub const CSV_COLUMNS: [&str; 13] = [
     "t", "x", "v", "x_r", "x_r_star", "k_hat", "b_hat", "f_e", "f_e_hat", "f_in", "sigma",
-    "lyapunov",
+    "lyapunov", "f_d",
 ];
 
 impl Sample {
     /// This instant's values in the order of [`CSV_COLUMNS`].
-    pub fn csv_values(&self) -> [f64; 12] {
+    pub fn csv_values(&self) -> [f64; 13] {
         [
             self.t,
             self.state.x,
@@ -66,6 +66,7 @@ impl Sample {
             self.control.f_in,
             self.control.sigma,
             self.lyapunov,
+            self.control.f_d,
         ]
     }
 }
@@ -188,10 +189,9 @@ impl Trace {
         self.t.is_empty()
     }
 
-    /// The twelve columns of `forcetrack simulate`'s CSV and of the reference
-    /// trajectories, by name, in that order (every column but `f_d`).
-    pub fn csv_columns(&self) -> [(&'static str, &[f64]); 12] {
-        let columns: [&[f64]; 12] = [
+    /// The columns of `forcetrack simulate`'s CSV, by name, in that order.
+    pub fn csv_columns(&self) -> [(&'static str, &[f64]); 13] {
+        let columns: [&[f64]; 13] = [
             &self.t,
             &self.x,
             &self.v,
@@ -204,16 +204,17 @@ impl Trace {
             &self.f_in,
             &self.sigma,
             &self.lyapunov,
+            &self.f_d,
         ];
-        let mut out: [(&'static str, &[f64]); 12] = [("", &[]); 12];
+        let mut out: [(&'static str, &[f64]); 13] = [("", &[]); 13];
         for (slot, (name, column)) in out.iter_mut().zip(CSV_COLUMNS.iter().zip(columns)) {
             *slot = (name, column);
         }
         out
     }
 
-    /// The twelve CSV columns, mutable, in the order of [`CSV_COLUMNS`].
-    fn csv_columns_mut(&mut self) -> [&mut Vec<f64>; 12] {
+    /// The CSV columns, mutable, in the order of [`CSV_COLUMNS`].
+    fn csv_columns_mut(&mut self) -> [&mut Vec<f64>; 13] {
         [
             &mut self.t,
             &mut self.x,
@@ -227,6 +228,7 @@ impl Trace {
             &mut self.f_in,
             &mut self.sigma,
             &mut self.lyapunov,
+            &mut self.f_d,
         ]
     }
 
@@ -236,8 +238,6 @@ impl Trace {
             column.clear();
             column.reserve(rows);
         }
-        self.f_d.clear();
-        self.f_d.reserve(rows);
     }
 
     /// Appends one row.
@@ -245,6 +245,5 @@ impl Trace {
         for (column, value) in self.csv_columns_mut().into_iter().zip(sample.csv_values()) {
             column.push(value);
         }
-        self.f_d.push(sample.control.f_d);
     }
 }
