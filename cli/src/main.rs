@@ -17,6 +17,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
+use forcetrack_core::linear::linearise;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
     run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample, Shape,
@@ -75,6 +76,10 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         output: Option<PathBuf>,
     },
+    /// Linearise the closed loop at the equilibrium the run approaches:
+    /// `name=value` lines (the equilibrium, the predicted and measured
+    /// settling times), then one eigenvalue a line as `re,im` (1/s).
+    Poles(RunArgs),
     /// Print the parameter table: name, unit, allowed min and max, default, meaning.
     Params,
     /// Time whole simulations (with trace, metrics only, bare solve) and one
@@ -335,6 +340,33 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     Ok(out.commit()?)
 }
 
+fn poles(args: &RunArgs) -> Result<(), Failure> {
+    let (params, config) = args.build()?;
+    let found = linearise(&params, &config)?;
+    // `{:?}` of an f64: the shortest text that reads back, with an exponent
+    // for tiny values (the zero pole is ~1e-35).
+    let optional = |value: Option<f64>| value.map_or("none".to_string(), |v| format!("{v:?}"));
+    let state = found.equilibrium;
+    let mut text = format!(
+        "f_d={:?}\nx={:?}\nv={:?}\nk_hat={:?}\nb_hat={:?}\nnewton_iterations={}\npredicted_settling_time={}\nmeasured_settling_time={}\n",
+        found.f_d,
+        state.x,
+        state.v,
+        state.k_hat,
+        state.b_hat,
+        found.newton_iterations,
+        optional(found.predicted_settling_time()),
+        optional(found.metrics.settling_time),
+    );
+    for pole in &found.poles {
+        text.push_str(&format!("{:?},{:?}\n", pole.re, pole.im));
+    }
+    let mut out = Output::open(None).map_err(Failure::Input)?;
+    out.write_all(text.as_bytes())
+        .map_err(|e| OutputError::from_io(&e, "stdout"))?;
+    Ok(out.commit()?)
+}
+
 fn params_table() -> Result<(), Failure> {
     let mut out = Output::open(None).map_err(Failure::Input)?;
     let mut text = String::from("name unit min max default meaning\n");
@@ -379,6 +411,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             };
             sweep::sweep(&args, params, config)
         }
+        Command::Poles(args) => poles(&args),
         Command::Params => params_table(),
         Command::Bench { run, runs } => {
             let (params, config) = run.build()?;

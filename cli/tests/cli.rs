@@ -335,6 +335,8 @@ fn a_closed_stdout_ends_quietly_for_every_command() {
         &["metrics"],
         &["params"],
         &["bench", "--runs", "2", "--dt", "5"],
+        &["poles"],
+        &["sweep", "--x", "k=5:100:3", "--y", "bt=1:2:2"],
         &["--help"],
     ] {
         let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
@@ -361,6 +363,8 @@ fn a_full_stdout_is_an_error_of_one_line() {
         &["metrics"],
         &["params"],
         &["bench", "--runs", "2", "--dt", "5"],
+        &["poles"],
+        &["sweep", "--x", "k=5:100:3", "--y", "bt=1:2:2"],
     ] {
         let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
             .args(args)
@@ -372,4 +376,45 @@ fn a_full_stdout_is_an_error_of_one_line() {
         assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
         assert!(message.contains("No space left"), "{args:?}: {message}");
     }
+}
+
+#[test]
+fn poles_prints_the_equilibrium_then_one_eigenvalue_a_line() {
+    let output = forcetrack(&["poles"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let (named, poles): (Vec<&str>, Vec<&str>) = text.lines().partition(|l| l.contains('='));
+    let value = |name: &str| -> f64 {
+        let line = named
+            .iter()
+            .find(|l| l.starts_with(&format!("{name}=")))
+            .unwrap();
+        line.split_once('=').unwrap().1.parse().unwrap()
+    };
+    assert_eq!(value("f_d"), 1.0);
+    assert!((value("k_hat") - 50.0).abs() < 1e-9);
+    assert!((value("predicted_settling_time") - 2.0126).abs() < 1e-3);
+    assert!(value("measured_settling_time") > 2.0);
+    // Four eigenvalues, `re,im`, and no other line with a comma.
+    assert_eq!(poles.len(), 4, "{text}");
+    let parsed: Vec<(f64, f64)> = poles
+        .iter()
+        .map(|l| {
+            let (re, im) = l.split_once(',').unwrap();
+            (re.parse().unwrap(), im.parse().unwrap())
+        })
+        .collect();
+    assert!(parsed[0].0.abs() < 1e-9 && parsed[0].1 == 0.0);
+    assert!((parsed[1].0 + 1.9874).abs() < 5e-5);
+    assert!((parsed[2].0 + 12.531).abs() < 5e-4 && (parsed[2].1 - 62.195).abs() < 5e-4);
+    assert!(named.iter().all(|l| !l.contains(',')));
+    // A run that never reaches the tissue has no equilibrium to linearise: exit 2, one line.
+    let output = forcetrack(&["poles", "--t-end", "0.01"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert_eq!(stderr(&output).lines().count(), 1);
+    assert!(
+        stderr(&output).contains("out of contact"),
+        "{}",
+        stderr(&output)
+    );
 }

@@ -30,7 +30,8 @@
 //! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
 //!
 //! Modules, each importing only those listed after it: `sweep` (a grid of
-//! runs over two parameters), `timing` (the benchmarks' loop), `driver` (the
+//! runs over two parameters), `linear` (equilibrium, Jacobian, poles),
+//! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
 //! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
 //! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
@@ -40,6 +41,7 @@ pub mod driver;
 pub mod error;
 pub mod events;
 pub mod integrator;
+pub mod linear;
 pub mod metrics;
 pub mod observer;
 pub mod params;

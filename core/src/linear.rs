@@ -1,0 +1,284 @@
+//! The closed loop linearised at the equilibrium a run approaches: the
+//! equilibrium (Newton from the run's final state), the Jacobian there
+//! (analytic: the chain rule through eqs. 3, 5, 6, 9, 12, 22, 23, 28, 29,
+//! checked against central differences of [`ClosedLoop::rates`] by the
+//! tests) and its eigenvalues (nalgebra's real Schur decomposition).
+//!
+//! The equilibrium is not a point but a line: at rest `δ̇ = 0`, so the law
+//! (23) of `b̂_e` is not excited and any `b̂_e` rests. `b̂_e` is held at its
+//! final value, and the Jacobian has the eigenvalue 0 that belongs to it
+//! (MODEL.md, "Linearised at the equilibrium").
+
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+use crate::driver::{run, SimConfig};
+use crate::error::{rounded, Error, ParamError};
+use crate::metrics::{Metrics, MetricsRecorder};
+use crate::observer::{Observer, Point, StepView};
+use crate::params::Params;
+use crate::plant::{ClosedLoop, State};
+use crate::setpoint::{Setpoint, Shape};
+use crate::tissue::TissueKind;
+
+/// One eigenvalue `re + i·im`, 1/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pole {
+    /// Real part, 1/s (negative: decays).
+    pub re: f64,
+    /// Imaginary part, rad/s.
+    pub im: f64,
+}
+
+/// What [`linearise`] finds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearisation {
+    /// Set-point the equilibrium is for (`F_d` at the end of the run), N.
+    pub f_d: f64,
+    /// The run's final state, where Newton started.
+    pub final_state: State,
+    /// The run's metrics (its measured settling time beside the predicted one).
+    pub metrics: Metrics,
+    /// The equilibrium (`ẋ = 0`, `x = x_r`, `F_e = F_d`; `b̂_e` the final one).
+    pub equilibrium: State,
+    /// Newton iterations taken.
+    pub newton_iterations: usize,
+    /// `∂f/∂y` at the equilibrium, rows and columns `[x, ẋ, k̂_e, b̂_e]`.
+    pub jacobian: [[f64; 4]; 4],
+    /// The eigenvalues, sorted by real part (slowest first), conjugates
+    /// with the positive imaginary part first.
+    pub poles: Vec<Pole>,
+}
+
+impl Linearisation {
+    /// `4/|Re λ|` of the slowest pole whose real part is not zero (to
+    /// `1e-9` of the largest pole's magnitude), s: the local 2 % settling
+    /// time a linear system would have. `None` if no pole decays.
+    pub fn predicted_settling_time(&self) -> Option<f64> {
+        let scale = self
+            .poles
+            .iter()
+            .map(|p| p.re.hypot(p.im))
+            .fold(0.0, f64::max);
+        self.poles
+            .iter()
+            .filter(|p| p.re < -1e-9 * scale)
+            .map(|p| -p.re)
+            .fold(None, |slowest: Option<f64>, rate| {
+                Some(slowest.map_or(rate, |s| s.min(rate)))
+            })
+            .map(|rate| 4.0 / rate)
+    }
+}
+
+/// The analytic Jacobian `∂f/∂y` of the closed loop's right-hand side at
+/// `state`, rows and columns `[x, ẋ, k̂_e, b̂_e]`, for a system with a
+/// constant set-point and a state in contact with both the tissue and the
+/// controller's model of it, `k̂_e` inside its projection interval and
+/// `F_e > 0` (where the right-hand side is smooth).
+pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Error> {
+    let controller = &system.controller;
+    let tissue = &system.plant.tissue;
+    let State { x, v, k_hat, b_hat } = *state;
+    let outside = |what: String| Err(Error::from(ParamError::Inconsistent { what }));
+    let Some(f_d) = controller.setpoint().constant_value() else {
+        return outside(
+            "no linearisation with a time-varying set-point: it has no equilibrium".into(),
+        );
+    };
+    let (k_min, k_max) = controller.k_hat_bounds();
+    if x <= tissue.x_e || x <= controller.x_e() {
+        return outside(format!(
+            "no linearisation at x = {} m: out of contact (x_e = {} m), where the right-hand side has a kink",
+            rounded(x),
+            rounded(tissue.x_e)
+        ));
+    }
+    if k_hat <= k_min || k_hat >= k_max {
+        return outside(format!(
+            "no linearisation at k̂_e = {} N/mⁿ: on a bound of its projection [{}, {}]",
+            rounded(k_hat),
+            rounded(k_min),
+            rounded(k_max)
+        ));
+    }
+    // Plant, eqs. (2)/(4) or (1): F_e and its partials in x and ẋ.
+    let depth = x - tissue.x_e;
+    let (f_e, f_e_x, f_e_v) = match tissue.kind {
+        TissueKind::HuntCrossley => {
+            let p = depth.powf(tissue.n);
+            let p_x = tissue.n * depth.powf(tissue.n - 1.0);
+            (
+                p * (tissue.k_e + tissue.b_e * v),
+                p_x * (tissue.k_e + tissue.b_e * v),
+                tissue.b_e * p,
+            )
+        }
+        TissueKind::KelvinVoigt => (tissue.k_e * depth + tissue.b_e * v, tissue.k_e, tissue.b_e),
+    };
+    if f_e <= 0.0 {
+        return outside(format!(
+            "no linearisation where F_e = {} N: the contact force is clamped at 0 there",
+            rounded(f_e)
+        ));
+    }
+    // Controller's model: δ_c = x − x_ec, p = δ_cⁿ (eq. 5), F̂_e = p(k̂ + b̂ẋ).
+    let n = controller.n();
+    let depth_c = x - controller.x_e();
+    let p = depth_c.powf(n);
+    let p_x = n * depth_c.powf(n - 1.0);
+    let gains = controller.gains();
+    let (m_c, b_c) = controller.robot();
+    // x_r = x_ec + r, r = (F_d/k̂)^(1/n) (eq. 28); ∂r/∂k̂ = −r/(n k̂).
+    let r = (f_d / k_hat).powf(1.0 / n);
+    let r_k = -r / (n * k_hat);
+    let error = depth_c - r;
+    // σ = M_t ẋ + B_t e (eq. 9); gradient over [x, ẋ, k̂, b̂].
+    let sigma = gains.m_t * v + gains.b_t * error;
+    let sigma_d = [gains.b_t, gains.m_t, -gains.b_t * r_k, 0.0];
+    // Laws (22), (23): k̂̇ = −c_k σ p, b̂̇ = −c_b σ p ẋ.
+    let (c_k, c_b) = controller.adaptation().map_or((0.0, 0.0), |a| {
+        (gains.m_t / (m_c * a.alpha), gains.m_t / (m_c * a.beta))
+    });
+    let p_d = [p_x, 0.0, 0.0, 0.0];
+    let v_d = [0.0, 1.0, 0.0, 0.0];
+    let mut k_rate_d = [0.0; 4];
+    let mut b_rate_d = [0.0; 4];
+    for j in 0..4 {
+        let sigma_p_d = sigma_d[j] * p + sigma * p_d[j];
+        k_rate_d[j] = -c_k * sigma_p_d;
+        b_rate_d[j] = -c_b * (sigma_p_d * v + sigma * p * v_d[j]);
+    }
+    let k_rate = -c_k * sigma * p;
+    // Eq. (29) with Ḟ_d = 0: ẋ_r = g(k̂) k̂̇, g = −r/(n k̂),
+    // g' = r (n + 1)/(n² k̂²).
+    let g = -r / (n * k_hat);
+    let g_k = r * (n + 1.0) / (n * n * k_hat * k_hat);
+    // F_in = (m_c/M_t)(−B_t ė − K_t e + γ) + F̂_e + b_c ẋ with γ = −Kσ + K_t e
+    // (eqs. 6, 12): K_t cancels; ė = ẋ − ẋ_r.
+    let mass_ratio = m_c / gains.m_t;
+    let f_e_hat_d = [p_x * (k_hat + b_hat * v), p * b_hat, p, p * v];
+    let mut rows = [[0.0; 4]; 4];
+    rows[0] = v_d;
+    for j in 0..4 {
+        let k_hat_d = if j == 2 { 1.0 } else { 0.0 };
+        let x_r_rate_d = g_k * k_hat_d * k_rate + g * k_rate_d[j];
+        let error_rate_d = v_d[j] - x_r_rate_d;
+        let f_in_d = mass_ratio * (-gains.b_t * error_rate_d - gains.k * sigma_d[j])
+            + f_e_hat_d[j]
+            + b_c * v_d[j];
+        let f_e_d = [f_e_x, f_e_v, 0.0, 0.0][j];
+        // Robot, eq. (3): ẍ = (F_in − F_e − b ẋ)/m.
+        rows[1][j] = (f_in_d - f_e_d - system.plant.b * v_d[j]) / system.plant.m;
+        rows[2][j] = k_rate_d[j];
+        rows[3][j] = b_rate_d[j];
+    }
+    Ok(rows)
+}
+
+/// Most Newton iterations before [`equilibrium`] gives up.
+const NEWTON_ITERATIONS: usize = 50;
+
+/// The equilibrium near `from` of `system`, whose set-point must be
+/// constant: Newton on `(ẋ, ẍ, k̂̇_e) = 0` in `(x, ẋ, k̂_e)` with
+/// `b̂_e` held (the rest line), using the analytic Jacobian. Returns it and
+/// the iterations taken.
+pub fn equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
+    let mut state = *from;
+    let scale = [from.x.abs().max(1e-3), 1e-3, from.k_hat.abs().max(1e-6)];
+    for iteration in 1..=NEWTON_ITERATIONS {
+        let (rate, _) = system.rates(0.0, &state);
+        let residual = Vector3::new(rate.x, rate.v, rate.k_hat);
+        let full = jacobian(system, &state)?;
+        let block = Matrix3::from_fn(|i, j| full[i][j]);
+        let step = block.lu().solve(&residual).ok_or_else(|| {
+            Error::from(ParamError::Inconsistent {
+                what: format!(
+                    "no equilibrium found near the final state: the Jacobian is singular at x = {} m",
+                    rounded(state.x)
+                ),
+            })
+        })?;
+        state.x -= step[0];
+        state.v -= step[1];
+        state.k_hat -= step[2];
+        let converged = (step[0] / scale[0]).abs() < 1e-13
+            && (step[1] / scale[1]).abs() < 1e-13
+            && (step[2] / scale[2]).abs() < 1e-13;
+        if converged {
+            return Ok((state, iteration));
+        }
+        if !(state.x.is_finite() && state.v.is_finite() && state.k_hat.is_finite()) {
+            break;
+        }
+    }
+    Err(ParamError::Inconsistent {
+        what: format!(
+            "no equilibrium found near the final state (x = {} m, k̂_e = {} N/mⁿ) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
+            rounded(from.x),
+            rounded(from.k_hat)
+        ),
+    }
+    .into())
+}
+
+/// Eigenvalues of a 4 × 4 Jacobian, sorted slowest (largest real part)
+/// first, conjugate pairs positive imaginary part first.
+pub fn poles(jacobian: &[[f64; 4]; 4]) -> Vec<Pole> {
+    let matrix = Matrix4::from_fn(|i, j| jacobian[i][j]);
+    let mut poles: Vec<Pole> = matrix
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| Pole { re: z.re, im: z.im })
+        .collect();
+    poles.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    poles
+}
+
+/// Keeps the final point of a run.
+#[derive(Debug, Default)]
+struct FinalState(Option<State>);
+
+impl Observer for FinalState {
+    fn start(&mut self, _system: &ClosedLoop, _first: &Point) -> std::ops::ControlFlow<()> {
+        std::ops::ControlFlow::Continue(())
+    }
+    fn step(&mut self, _step: &StepView) -> std::ops::ControlFlow<()> {
+        std::ops::ControlFlow::Continue(())
+    }
+    fn finish(&mut self, _system: &ClosedLoop, last: &Point) -> std::ops::ControlFlow<()> {
+        self.0 = Some(State::from_array(&last.y));
+        std::ops::ControlFlow::Continue(())
+    }
+}
+
+/// Runs `params` to `t_end`, finds the equilibrium near its final state
+/// for the final `F_d` (held constant), and linearises there.
+pub fn linearise(params: &Params, config: &SimConfig) -> Result<Linearisation, Error> {
+    let mut last = FinalState::default();
+    let mut metrics = MetricsRecorder::new();
+    run(params, config, &mut [&mut last, &mut metrics])?;
+    let Some(final_state) = last.0 else {
+        unreachable!("a run that succeeded reports its final point")
+    };
+    // The set-point at the end, held constant (a sine has no equilibrium:
+    // this is the loop frozen at its last instant).
+    let f_d = params.setpoint.value(params.t_end);
+    let mut frozen = params.clone();
+    frozen.setpoint = Setpoint {
+        shape: Shape::Constant,
+        f_d,
+        ..params.setpoint
+    };
+    let system = ClosedLoop::new(&frozen, config.controller, config.tissue);
+    let (equilibrium, newton_iterations) = equilibrium(&system, &final_state)?;
+    let jacobian = jacobian(&system, &equilibrium)?;
+    Ok(Linearisation {
+        f_d,
+        final_state,
+        metrics: metrics.metrics(),
+        equilibrium,
+        newton_iterations,
+        poles: poles(&jacobian),
+        jacobian,
+    })
+}
