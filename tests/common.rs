@@ -116,3 +116,18 @@ pub fn simpson(values: &[f64], dt: f64) -> f64 {
     }
     sum * dt / 3.0
 }
+
+/// A trace as exact text, one row a line: `t`, then the bits of `x` and
+/// `f_in` in hex (for a record that native and wasm runs must both match).
+pub fn golden_lines(trace: &Trace) -> Vec<String> {
+    (0..trace.len())
+        .map(|i| {
+            format!(
+                "{} {:016x} {:016x}",
+                trace.t[i],
+                trace.x[i].to_bits(),
+                trace.f_in[i].to_bits()
+            )
+        })
+        .collect()
+}

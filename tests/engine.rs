@@ -258,7 +258,7 @@ fn kelvin_voigt_columns_mean_what_they_say() {
 /// Time events are consumed in order, and only those inside the run.
 #[test]
 fn time_events_are_sorted_and_bounded() {
-    let mut events = TimeEvents::new(&[3.0, -1.0, 1.0, 5.0, 1.0, 0.0, 2.5], 5.0);
+    let mut events = TimeEvents::new(&[3.0, -1.0, 1.0, 5.0, 1.0, 0.0, 2.5], 5.0, None);
     let mut seen = Vec::new();
     while let Some(t) = events.peek() {
         seen.push(t);

@@ -29,7 +29,9 @@ fn in_range(min: f64, max: f64) -> BoxedStrategy<f64> {
 /// A value for one schema parameter, or `None` to leave a derived one
 /// following (half the time).
 fn any_value(spec: &'static ParamSpec) -> BoxedStrategy<Option<f64>> {
-    let value = in_range(spec.min, spec.max).prop_map(Some);
+    let whole = spec.whole;
+    let value =
+        in_range(spec.min, spec.max).prop_map(move |v| Some(if whole { v.round() } else { v }));
     if spec.is_derived() {
         prop_oneof![Just(None), value].boxed()
     } else {
@@ -313,7 +315,12 @@ fn worst_relative_difference(a: &SimResult, b: &SimResult) -> (f64, &'static str
 /// it (log-uniform on log sliders), the rest as trial B (the controller's
 /// model is the plant's, the paper's assumption); horizon as the slider.
 ///
-/// Left out, and why: with a mismatched model (m_model, n_model, xe_model
+/// Left out, and why: the controller on a real computer (the schema's
+/// "implementation" group stays the ideal continuous controller): sampled
+/// at a few ms with a delay and noise the loop can be unstable, and an
+/// unstable loop amplifies any difference, 1e-16 or 1e-9 (tests/sampled.rs
+/// checks the tolerance independence of a stable sampled run instead). With
+/// a mismatched model (m_model, n_model, xe_model
 /// 20 % off) `k̂_e` can enter a limit cycle that bounces off its floor ~80
 /// times a second; such runs are integrated to tolerance between events but
 /// differ by up to 1e-3 of a column between rtol 1e-9 and 1e-11 (README,
@@ -326,6 +333,7 @@ fn explorable_params() -> impl Strategy<Value = Params> {
                 ..=slider.max.ln())
                 .prop_map(f64::exp)
                 .boxed(),
+            Some(slider) if spec.whole => (slider.min..=slider.max).prop_map(f64::round).boxed(),
             Some(slider) => (slider.min..=slider.max).boxed(),
             None => Just(f64::NAN).boxed(),
         })
@@ -335,7 +343,7 @@ fn explorable_params() -> impl Strategy<Value = Params> {
         let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
         assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
         for (spec, value) in assignments {
-            if spec.slider.is_some() {
+            if spec.slider.is_some() && spec.group != schema::Group::Implementation {
                 params
                     .set(spec.name, value)
                     .expect("slider inside the allowed range");

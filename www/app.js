@@ -16,6 +16,8 @@ const presetNote = document.getElementById("preset-note");
 const integrator = document.getElementById("integrator");
 const controller = document.getElementById("controller");
 const baselineBox = document.getElementById("baseline");
+const setpointShape = document.getElementById("setpoint");
+const velocitySource = document.getElementById("velocity");
 
 const controls = new Controls(document);
 
@@ -228,6 +230,9 @@ async function start() {
   for (const button of document.querySelectorAll("button[data-preset]")) {
     button.addEventListener("click", () => {
       model.load_preset(button.dataset.preset);
+      // A preset sets the paper's parameters; the chosen shapes stay.
+      model.set_setpoint(setpointShape.value);
+      model.set_velocity(velocitySource.value);
       presetNote.hidden = button.dataset.preset !== "trial-a";
       syncControls();
       settingsChanged = true;
@@ -238,11 +243,15 @@ async function start() {
   const applySettings = () => {
     model.set_integrator(integrator.value);
     model.set_controller(controller.value);
+    model.set_setpoint(setpointShape.value);
+    model.set_velocity(velocitySource.value);
     settingsChanged = true;
     schedule();
   };
   integrator.addEventListener("change", applySettings);
   controller.addEventListener("change", applySettings);
+  setpointShape.addEventListener("change", applySettings);
+  velocitySource.addEventListener("change", applySettings);
   baselineBox.addEventListener("change", applySettings);
 
   document.getElementById("reset").addEventListener("click", () => {
@@ -250,6 +259,8 @@ async function start() {
     model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
     integrator.value = "accurate";
     controller.value = "adaptive";
+    setpointShape.value = "constant";
+    velocitySource.value = "measured";
     baselineBox.checked = true;
     presetNote.hidden = true;
     syncControls();
@@ -285,6 +296,8 @@ async function start() {
 
   model.set_integrator(integrator.value);
   model.set_controller(controller.value);
+  model.set_setpoint(setpointShape.value);
+  model.set_velocity(velocitySource.value);
   controls.syncWith(model);
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;

@@ -17,6 +17,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
+use forcetrack_core::implementation::Velocity;
 use forcetrack_core::linear::linearise;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
@@ -160,6 +161,19 @@ struct RunArgs {
     /// of fd_amplitude at fd_frequency (set those with --set).
     #[arg(long, value_enum, default_value = "constant")]
     setpoint: SetpointArg,
+    /// The sampled controller's velocity: its sensor (with noise_v), or the
+    /// backward difference of measured positions (set ts with --set).
+    #[arg(long, value_enum, default_value = "measured")]
+    velocity: VelocityArg,
+    /// Seed of the measurement noise (the same as --set seed=N).
+    #[arg(long)]
+    seed: Option<u32>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum VelocityArg {
+    Measured,
+    Difference,
 }
 
 /// Why a command did not succeed.
@@ -215,6 +229,15 @@ impl RunArgs {
                 .set(name, value)
                 .map_err(|e| Failure::Input(e.to_string()))?;
         }
+        if let Some(seed) = self.seed {
+            params
+                .set("seed", f64::from(seed))
+                .map_err(|e| Failure::Input(e.to_string()))?;
+        }
+        params.implementation.velocity = match self.velocity {
+            VelocityArg::Measured => Velocity::Measured,
+            VelocityArg::Difference => Velocity::Difference,
+        };
         params.setpoint.shape = match self.setpoint {
             SetpointArg::Constant => Shape::Constant,
             SetpointArg::Step => Shape::Step,

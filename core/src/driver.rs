@@ -20,6 +20,7 @@ use crate::metrics::{Metrics, MetricsRecorder};
 use crate::observer::{Observer, Point, StepView};
 use crate::params::Params;
 use crate::plant::{check_state, ClosedLoop, Evaluation, State};
+use crate::sampling::Sampler;
 use crate::schema::{self, check_range};
 use crate::tissue::TissueKind;
 use crate::trace::{GridSampler, OutputGrid, Trace};
@@ -225,19 +226,27 @@ fn run_validated(
     let mut system = ClosedLoop::new(params, config.controller, config.tissue);
     system.controller.lock_setpoint(0.0);
     let (rtol, atol) = config.tolerance.rtol_atol();
+    let mut sampler = Sampler::new(&params.implementation);
+    // A sampled controller adds a step per period (each instant ends one).
+    let sample_steps = sampler.as_ref().map_or(0, |sampler| {
+        (2.0 * t_end / sampler.period()).ceil() as usize
+    });
     let options = SolverOptions {
         rtol,
         atol,
-        max_steps: config.step_budget(t_end),
+        max_steps: config.step_budget(t_end).saturating_add(sample_steps),
         h_max: t_end,
     };
-    let y0 = State {
+    let mut y0 = State {
         x: params.x0,
         v: params.v0,
         k_hat: params.k_hat_initial(),
         b_hat: params.b_hat_initial(),
     }
     .to_array();
+    if let Some(sampler) = sampler.as_mut() {
+        system.actuator.held = Some(sampler.sample(&system.controller, 0.0, &mut y0));
+    }
 
     let mut solver = Dopri5::new(&system, 0.0, y0, t_end, options);
     // The law's k̂̇_e before projection, for the release from a bound.
@@ -258,14 +267,24 @@ fn run_validated(
             .k_hat_law
     };
     let (tissue_boundary, model_boundary) = system.boundaries();
+    // A sampled controller projects k̂_e in its own update: between
+    // instants the estimates do not move, so no bound can be crossed.
+    let k_bounds = match sampler {
+        Some(_) => (f64::NEG_INFINITY, f64::INFINITY),
+        None => system.controller.k_hat_bounds(),
+    };
     let mut state_events = StateEvents::new(
         &y0,
         tissue_boundary,
         model_boundary,
-        system.controller.k_hat_bounds(),
+        k_bounds,
         solver.aux().control.k_hat_law,
     );
-    let mut time_events = TimeEvents::new(&params.setpoint.breakpoints(), t_end);
+    let mut time_events = TimeEvents::new(
+        &params.setpoint.breakpoints(),
+        t_end,
+        sampler.as_ref().map(Sampler::period),
+    );
 
     // The step's start and end points live in two slots that swap roles,
     // so a step copies its end point once, not three times.
@@ -285,6 +304,9 @@ fn run_validated(
             unreachable!("an accepted step always leaves its dense output")
         };
         let t0 = points[start_slot].t;
+        // The force held during this step, and the one held from its end on.
+        let step_held = system.actuator.held;
+        let mut next_held = step_held;
         // Where to restart the integrator, if anywhere, and why.
         let law = |t: f64, y: &[f64; 4]| law(&system, t, y);
         let (restart, event) =
@@ -300,12 +322,18 @@ fn run_validated(
                     let projected = system.controller.project(y[2]);
                     // Projection of k̂_e (MODEL.md): an accepted step may overshoot
                     // the bound by its local error; put it back.
-                    let restart = (at_time_event || projected != y[2]).then(|| {
+                    let mut restart = (at_time_event || projected != y[2]).then(|| {
                         y[2] = projected;
                         (solver.t(), y)
                     });
                     let event = at_time_event.then(|| {
-                        time_events.pop();
+                        let what = time_events.pop();
+                        if let (true, Some(sampler)) = (what.sample, sampler.as_mut()) {
+                            let (t, y) = restart.as_mut().unwrap_or_else(|| {
+                                unreachable!("every time event restarts the integrator")
+                            });
+                            next_held = Some(sampler.sample(&system.controller, *t, y));
+                        }
                         Event {
                             t: solver.t(),
                             kind: EventKind::Time,
@@ -321,8 +349,10 @@ fn run_validated(
                 // The restart evaluates the piece that starts at t; the
                 // observers then sample the step just taken, on its own.
                 system.controller.lock_setpoint(t);
+                system.actuator.held = next_held;
                 solver.restart(&system, t, y);
                 system.controller.lock_setpoint(t0);
+                system.actuator.held = step_held;
                 Some(kept)
             }
             None => None,
@@ -346,6 +376,7 @@ fn run_validated(
         if let Some(event) = event {
             notify(observers, end.t, |o| o.event(&event))?;
         }
+        system.actuator.held = next_held;
         start_slot = end_slot;
     }
     let last = &points[start_slot];

@@ -287,16 +287,32 @@ pub fn locate_root(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     b
 }
 
-/// Times given in advance, in increasing order, consumed as the run passes them.
+/// Times given in advance, in increasing order, consumed as the run passes
+/// them: set-point breakpoints, and the instants `k·T_s` of a sampled
+/// controller (generated as the run goes, not stored: 10⁴ s at 10 µs would
+/// be 10⁹ of them).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TimeEvents {
     times: Vec<f64>,
     next: usize,
+    /// Sample period, s, and the index `k` of the next instant `k·T_s`.
+    period: Option<(f64, u64)>,
+    t_end: f64,
+}
+
+/// What a time event is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TimeEvent {
+    /// A set-point breakpoint.
+    pub breakpoint: bool,
+    /// An instant of the sampled controller.
+    pub sample: bool,
 }
 
 impl TimeEvents {
-    /// The times strictly inside `(0, t_end)`, sorted, duplicates removed.
-    pub fn new(times: &[f64], t_end: f64) -> Self {
+    /// The times strictly inside `(0, t_end)`, sorted, duplicates removed,
+    /// and, with `period = Some(T_s)`, every `k·T_s` (k ≥ 1) inside it.
+    pub fn new(times: &[f64], t_end: f64, period: Option<f64>) -> Self {
         let mut times: Vec<f64> = times
             .iter()
             .copied()
@@ -304,16 +320,68 @@ impl TimeEvents {
             .collect();
         times.sort_by(f64::total_cmp);
         times.dedup();
-        TimeEvents { times, next: 0 }
+        TimeEvents {
+            times,
+            next: 0,
+            period: period.filter(|&ts| ts > 0.0).map(|ts| (ts, 1)),
+            t_end,
+        }
+    }
+
+    fn next_sample(&self) -> Option<f64> {
+        self.period
+            .map(|(ts, k)| k as f64 * ts)
+            .filter(|&t| t < self.t_end)
     }
 
     /// The next time event, if any is left.
     pub fn peek(&self) -> Option<f64> {
-        self.times.get(self.next).copied()
+        match (self.times.get(self.next).copied(), self.next_sample()) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     }
 
-    /// Marks the next time event as passed.
-    pub fn pop(&mut self) {
-        self.next += 1;
+    /// Marks the next time event as passed and says what it was (both
+    /// kinds when a breakpoint falls on a sample instant).
+    pub fn pop(&mut self) -> TimeEvent {
+        let Some(t) = self.peek() else {
+            return TimeEvent {
+                breakpoint: false,
+                sample: false,
+            };
+        };
+        let breakpoint = self.times.get(self.next) == Some(&t);
+        if breakpoint {
+            self.next += 1;
+        }
+        let sample = self.next_sample() == Some(t);
+        if let (true, Some((_, k))) = (sample, self.period.as_mut()) {
+            *k += 1;
+        }
+        TimeEvent { breakpoint, sample }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn breakpoints_and_sample_instants_merge_in_order() {
+        let mut events = TimeEvents::new(&[0.25, 0.1, 0.25, 2.0], 0.45, Some(0.1));
+        let mut seen = Vec::new();
+        while let Some(t) = events.peek() {
+            let kind = events.pop();
+            seen.push((t, kind.breakpoint, kind.sample));
+        }
+        let expected = [
+            (0.1, true, true),
+            (0.2, false, true),
+            (0.25, true, false),
+            (0.30000000000000004, false, true),
+            (0.4, false, true),
+        ];
+        assert_eq!(seen, expected);
     }
 }

@@ -33,13 +33,15 @@
 //! runs over two parameters), `linear` (equilibrium, Jacobian, poles),
 //! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
-//! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
+//! `plant`, `sampling` (the sampled controller), `controller`, `params`,
+//! `implementation`, `setpoint`, `events`, `integrator`,
 //! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
 
 pub mod controller;
 pub mod driver;
 pub mod error;
 pub mod events;
+pub mod implementation;
 pub mod integrator;
 pub mod linear;
 pub mod metrics;
@@ -47,6 +49,7 @@ pub mod observer;
 pub mod params;
 pub mod plant;
 pub mod power;
+pub mod sampling;
 pub mod schema;
 pub mod setpoint;
 pub mod sweep;

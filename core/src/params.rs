@@ -3,7 +3,8 @@
 //! written by the names of the one table in [`crate::schema`]; presets for
 //! the paper's two trials.
 
-use crate::error::ParamError;
+use crate::error::{number, ParamError};
+use crate::implementation::Implementation;
 use crate::schema::{self, check, check_range, K_HAT_LIMIT};
 use crate::setpoint::Setpoint;
 
@@ -77,6 +78,9 @@ pub struct Params {
     /// Fraction of the truth used for estimates not given explicitly,
     /// dimensionless (0.75 in the paper's Table II); set as `k_hat0_pct`.
     pub initial_estimate_fraction: f64,
+    /// How the controller is implemented: sampling, noise, saturation
+    /// (the default is the paper's ideal continuous controller).
+    pub implementation: Implementation,
     /// Horizon `T`, s (5 s in the paper).
     pub t_end: f64,
 }
@@ -188,6 +192,7 @@ impl Params {
             k_hat0: None,
             b_hat0: None,
             initial_estimate_fraction: 0.75,
+            implementation: Implementation::default(),
             t_end: 5.0,
         };
         match preset {
@@ -261,6 +266,7 @@ impl Params {
             "k_hat0" => &mut self.k_hat0,
             "b_hat0" => &mut self.b_hat0,
             "fd2" => &mut self.setpoint.f_d2,
+            "f_max" => &mut self.implementation.f_max,
             "fd_amplitude" => &mut self.setpoint.amplitude,
             _ => return None,
         })
@@ -297,6 +303,11 @@ impl Params {
             "fd_t1" => self.setpoint.t1 = value,
             "fd_rise" => self.setpoint.rise = value,
             "fd_frequency" => self.setpoint.frequency = value,
+            "ts" => self.implementation.ts = value,
+            "delay_samples" => self.implementation.delay_samples = value,
+            "noise_x" => self.implementation.noise_x = value,
+            "noise_v" => self.implementation.noise_v = value,
+            "seed" => self.implementation.seed = value,
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
             "k_hat0_pct" => {
@@ -354,6 +365,12 @@ impl Params {
             "fd_rise" => Explicit(self.setpoint.rise),
             "fd_amplitude" => explicit_or(self.setpoint.amplitude, self.setpoint.sine_amplitude()),
             "fd_frequency" => Explicit(self.setpoint.frequency),
+            "ts" => Explicit(self.implementation.ts),
+            "delay_samples" => Explicit(self.implementation.delay_samples),
+            "noise_x" => Explicit(self.implementation.noise_x),
+            "noise_v" => Explicit(self.implementation.noise_v),
+            "seed" => Explicit(self.implementation.seed),
+            "f_max" => explicit_or(self.implementation.f_max, f64::INFINITY),
             "k_hat_min" => explicit_or(self.k_hat_min, self.k_hat_bounds().0),
             "k_hat_max" => explicit_or(self.k_hat_max, f64::INFINITY),
             "x0" => Explicit(self.x0),
@@ -376,6 +393,32 @@ impl Params {
             }
         }
         self.setpoint.validate()?;
+        let implementation = &self.implementation;
+        let inconsistent = |what: String| Err(ParamError::Inconsistent { what });
+        if implementation.ts > 0.0 && implementation.ts < Implementation::MIN_TS {
+            return inconsistent(format!(
+                "ts = {} s is out of range: allowed 0 (continuous) or {} to 1 s",
+                number(implementation.ts),
+                number(Implementation::MIN_TS)
+            ));
+        }
+        let instants = self.t_end / implementation.ts;
+        if implementation.ts > 0.0 && instants > Implementation::MAX_INSTANTS {
+            return inconsistent(format!(
+                "ts = {} s with t_end = {} s gives {} sample instants: allowed at most {} (raise ts)",
+                number(implementation.ts),
+                number(self.t_end),
+                number(instants.ceil()),
+                number(Implementation::MAX_INSTANTS)
+            ));
+        }
+        if implementation.ts > self.t_end {
+            return inconsistent(format!(
+                "ts = {} s is longer than t_end = {} s: allowed 0 to t_end",
+                number(implementation.ts),
+                number(self.t_end)
+            ));
+        }
         // Derived estimates cannot leave their ranges: 1 % of the smallest k_e
         // is 1e-4 ≥ 1e-6 and 500 % of the largest b_e is inside ±1e5.
         let k_hat0 = self.k_hat_initial();

@@ -114,6 +114,19 @@ pub struct ClosedLoop {
     /// `(x*_r, k, b)` when `F_d` is constant: the ideal reference and the
     /// identifiable stiffness and damping V measures against, computed once.
     constant_targets: Option<(f64, Option<(f64, f64)>)>,
+    /// The actuator between the control law and the robot.
+    pub actuator: Actuator,
+}
+
+/// The actuator: saturation, and the force a sampled controller holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Actuator {
+    /// `|F_in| ≤ f_max`, N (∞: an ideal actuator).
+    pub f_max: f64,
+    /// `Some(F_in)` (N) while a sampled controller holds it (zero-order
+    /// hold; the estimates then do not move between samples); `None`: the
+    /// continuous controller acts at every instant.
+    pub held: Option<f64>,
 }
 
 impl ClosedLoop {
@@ -121,7 +134,9 @@ impl ClosedLoop {
     pub fn new(params: &Params, controller: ControllerKind, tissue: TissueKind) -> Self {
         let config = ControllerConfig::from_params(params, controller);
         let plant = Plant::from_params(params, tissue);
-        ClosedLoop::from_parts(&config, plant)
+        let mut system = ClosedLoop::from_parts(&config, plant);
+        system.actuator.f_max = params.implementation.saturation();
+        system
     }
 
     /// The closed loop of a controller configuration and a plant.
@@ -136,6 +151,10 @@ impl ClosedLoop {
             beta: config.adaptation.beta,
             shares_deformation,
             constant_targets: None,
+            actuator: Actuator {
+                f_max: f64::INFINITY,
+                held: None,
+            },
         };
         if let Some(f_d) = config.setpoint.constant_value() {
             system.constant_targets = Some(system.compute_targets(f_d));
@@ -185,11 +204,27 @@ impl ClosedLoop {
                 b_hat: state.b_hat,
             },
         );
+        let mut control = control;
+        let (k_hat_rate, b_hat_rate) = match self.actuator.held {
+            // Sampled: the law's outputs above are what it would compute
+            // from the true state now (σ, x_r, F̂_e for the traces and V);
+            // the robot gets the held force and the estimates stay.
+            Some(held) => {
+                control.f_in = held;
+                (0.0, 0.0)
+            }
+            None => {
+                control.f_in = control
+                    .f_in
+                    .clamp(-self.actuator.f_max, self.actuator.f_max);
+                (control.k_hat_rate, control.b_hat_rate)
+            }
+        };
         let rate = State {
             x: state.v,
             v: (control.f_in - f_e - self.plant.b * state.v) / self.plant.m,
-            k_hat: control.k_hat_rate,
-            b_hat: control.b_hat_rate,
+            k_hat: k_hat_rate,
+            b_hat: b_hat_rate,
         };
         (
             rate,

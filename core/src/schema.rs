@@ -6,7 +6,7 @@
 //! ([`check`]), [`crate::Params::set`]/[`crate::Params::get`], the CLI and the
 //! page read this table, and a test checks the page's controls against it.
 
-use crate::error::ParamError;
+use crate::error::{number, ParamError};
 
 /// How a slider maps its position to the value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,6 +60,8 @@ pub enum Group {
     Controller,
     /// The shape of a time-varying set-point `F_d(t)`.
     Setpoint,
+    /// The controller on a real computer: sampling, noise, saturation.
+    Implementation,
     /// Initial state and initial estimates.
     Initial,
     /// The run itself (horizon).
@@ -74,6 +76,7 @@ impl Group {
             Group::Model => "model",
             Group::Controller => "controller",
             Group::Setpoint => "set-point",
+            Group::Implementation => "implementation",
             Group::Initial => "initial",
             Group::Run => "run",
         }
@@ -101,6 +104,8 @@ pub struct ParamSpec {
     pub default: Default,
     /// Part of the experiment.
     pub group: Group,
+    /// Only whole numbers are allowed (a count, a seed).
+    pub whole: bool,
 }
 
 impl ParamSpec {
@@ -143,6 +148,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.1, 5.0, 0.1),
         default: Default::Value(1.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "b",
@@ -154,6 +160,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 2.0, 0.05),
         default: Default::Value(0.05),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "ke",
@@ -165,6 +172,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(5.0, 200.0, 1.0),
         default: Default::Value(50.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "be",
@@ -176,6 +184,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 50.0, 0.5),
         default: Default::Value(10.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "n",
@@ -187,6 +196,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 2.0, 0.05),
         default: Default::Value(1.8),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "xe",
@@ -198,6 +208,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.1),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "m_model",
@@ -209,6 +220,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's m"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "b_model",
@@ -220,6 +232,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's b"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "n_model",
@@ -231,6 +244,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's n"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "xe_model",
@@ -242,6 +256,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's xe"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "mt",
@@ -253,6 +268,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.1, 5.0, 0.1),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "bt",
@@ -264,6 +280,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.2, 10.0, 0.1),
         default: Default::Value(2.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "kt",
@@ -275,6 +292,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 10.0, 0.5),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "k",
@@ -286,6 +304,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 100.0, 1.0),
         default: Default::Value(25.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "alpha",
@@ -297,6 +316,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: log_slider(1e-9, 1e-5, 0.05),
         default: Default::Value(1e-7),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "beta",
@@ -308,6 +328,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: log_slider(1e-7, 1e-3, 0.05),
         default: Default::Value(1e-5),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "fd",
@@ -319,6 +340,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.05, 5.0, 0.05),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "fd2",
@@ -330,6 +352,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.05, 5.0, 0.05),
         default: Default::Derived("twice fd"),
         group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "fd_t1",
@@ -341,6 +364,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 10.0, 0.1),
         default: Default::Value(2.0),
         group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "fd_rise",
@@ -352,6 +376,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: log_slider(0.01, 10.0, 0.05),
         default: Default::Value(0.5),
         group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "fd_amplitude",
@@ -363,6 +388,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 2.5, 0.01),
         default: Default::Derived("half of fd"),
         group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "fd_frequency",
@@ -374,6 +400,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 5.0, 0.05),
         default: Default::Value(0.5),
         group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat_min",
@@ -385,6 +412,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("a tenth of k̂_e(0)"),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat_max",
@@ -396,6 +424,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("unbounded"),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "x0",
@@ -407,6 +436,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.09),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "v0",
@@ -418,6 +448,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.0),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat0",
@@ -429,6 +460,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("k_hat0_pct of ke"),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "b_hat0",
@@ -440,6 +472,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("k_hat0_pct of be"),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat0_pct",
@@ -452,6 +485,80 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(10.0, 200.0, 5.0),
         default: Default::Value(75.0),
         group: Group::Initial,
+        whole: false,
+    },
+    ParamSpec {
+        name: "ts",
+        symbol: "T_s",
+        unit: "s",
+        meaning: "sample period of a digital controller (0: the paper's continuous controller); at least 1e-5 s when set",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 0.05, 0.0005),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "delay_samples",
+        symbol: "d",
+        unit: "",
+        meaning: "computation delay of the sampled controller: 0 or 1 sample",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 1.0, 1.0),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: true,
+    },
+    ParamSpec {
+        name: "noise_x",
+        symbol: "σ_x",
+        unit: "m",
+        meaning: "standard deviation of the Gaussian noise on the measured x, per sample",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 0.001, 0.00001),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "noise_v",
+        symbol: "σ_v",
+        unit: "m/s",
+        meaning: "standard deviation of the Gaussian noise on the measured ẋ, per sample",
+        min: 0.0,
+        max: 10.0,
+        slider: slider(0.0, 0.05, 0.0005),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "seed",
+        symbol: "seed",
+        unit: "",
+        meaning: "seed of the measurement noise (a whole number): one seed, one run",
+        min: 0.0,
+        max: 4294967295.0,
+        slider: None,
+        default: Default::Value(1.0),
+        group: Group::Implementation,
+        whole: true,
+    },
+    ParamSpec {
+        name: "f_max",
+        symbol: "F_max",
+        unit: "N",
+        meaning: "actuator saturation: |F_in| is clipped to it",
+        min: 1e-3,
+        max: 1e6,
+        // No slider yet: the page needs an "unbounded" position first.
+        slider: None,
+        default: Default::Derived("unbounded"),
+        group: Group::Implementation,
+        whole: false,
     },
     ParamSpec {
         name: "t_end",
@@ -463,6 +570,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 20.0, 0.5),
         default: Default::Value(5.0),
         group: Group::Run,
+        whole: false,
     },
 ];
 
@@ -515,9 +623,22 @@ pub fn check_range(
     Ok(value)
 }
 
-/// Checks a value against its parameter's allowed range.
+/// Checks a value against its parameter's allowed range (and that it is
+/// whole, for a count or a seed).
 pub fn check(spec: &ParamSpec, value: f64) -> Result<f64, ParamError> {
-    check_range(spec.name, value, spec.min, spec.max, spec.unit)
+    let value = check_range(spec.name, value, spec.min, spec.max, spec.unit)?;
+    if spec.whole && value.fract() != 0.0 {
+        return Err(ParamError::Inconsistent {
+            what: format!(
+                "{} = {} is not a whole number: allowed whole numbers from {} to {}",
+                spec.name,
+                number(value),
+                number(spec.min),
+                number(spec.max)
+            ),
+        });
+    }
+    Ok(value)
 }
 
 #[cfg(test)]

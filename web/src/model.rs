@@ -2,8 +2,9 @@
 //! entry points that simulate them. No DOM here, so a Web Worker can own one.
 
 use forcetrack_core::driver::proportional_budget;
+use forcetrack_core::implementation::Velocity;
 use forcetrack_core::schema::{Default as SchemaDefault, PARAMS};
-use forcetrack_core::{simulate_into, ControllerKind, Params, Preset, SimConfig, Tolerance};
+use forcetrack_core::{simulate_into, ControllerKind, Params, Preset, Shape, SimConfig, Tolerance};
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
 
@@ -154,6 +155,25 @@ impl Model {
         self.settings.controller = ControllerKind::from_name(name).ok_or_else(|| {
             JsError::new(&format!(
                 "unknown controller '{name}': known names are adaptive frozen"
+            ))
+        })?;
+        Ok(())
+    }
+
+    /// The set-point shape: `constant`, `step`, `ramp` or `sine` (their
+    /// parameters `fd2 fd_t1 fd_rise fd_amplitude fd_frequency` are set
+    /// with [`Model::set_param`] and kept while another shape is shown).
+    pub fn set_setpoint(&mut self, name: &str) -> Result<(), JsError> {
+        self.params.setpoint.shape = Shape::from_name(name).map_err(js_error)?;
+        Ok(())
+    }
+
+    /// The sampled controller's velocity: `measured` (its sensor, with
+    /// `noise_v`) or `difference` (backward difference of measured positions).
+    pub fn set_velocity(&mut self, name: &str) -> Result<(), JsError> {
+        self.params.implementation.velocity = Velocity::from_name(name).ok_or_else(|| {
+            JsError::new(&format!(
+                "unknown velocity source '{name}': known names are measured difference"
             ))
         })?;
         Ok(())

@@ -81,6 +81,15 @@ impl Run {
                 integrator_name(self.config.tolerance)
             ));
         }
+        if self.params.setpoint.shape != params.setpoint.shape {
+            parts.push(format!("{} set-point", self.params.setpoint.shape.name()));
+        }
+        if self.params.implementation.velocity != params.implementation.velocity {
+            parts.push(format!(
+                "velocity by {}",
+                self.params.implementation.velocity.name()
+            ));
+        }
         if self.config.controller != settings.controller {
             parts.push(format!(
                 "{} controller",

@@ -517,3 +517,51 @@ fn unit_problem(
     };
     (!ok).then(|| format!("{name}: label shows unit \"{shown}\", the schema \"{unit}\""))
 }
+
+/// The native record of a noisy sampled run (`tests/data/noisy-run.txt`,
+/// checked natively by tests/sampled.rs): trial B sampled at 1 ms, noise
+/// 1e-4 m and 1e-3 m/s, seed 42, 1 s, a row every 0.1 s; `t`, then the bits
+/// of `x` and `F_in`. One seed must give one run in wasm too.
+const NOISY_RUN: &str = include_str!("../../tests/data/noisy-run.txt");
+
+#[wasm_bindgen_test]
+fn a_seed_gives_the_same_noisy_run_as_natively() {
+    let mut params = Params::preset(Preset::TrialB);
+    for (name, value) in [
+        ("ts", 0.001),
+        ("seed", 42.0),
+        ("noise_x", 1e-4),
+        ("noise_v", 1e-3),
+        ("t_end", 1.0),
+    ] {
+        params.set(name, value).unwrap();
+    }
+    let trace = simulate(
+        &params,
+        &SimConfig {
+            dt: 0.1,
+            ..SimConfig::default()
+        },
+    )
+    .unwrap()
+    .trace;
+    let record: Vec<&str> = NOISY_RUN.lines().collect();
+    assert_eq!(record.len(), trace.len());
+    for (i, line) in record.iter().enumerate() {
+        let fields: Vec<&str> = line.split(' ').collect();
+        let bits = |j: usize| f64::from_bits(u64::from_str_radix(fields[j], 16).unwrap());
+        let (x, f_in) = (bits(1), bits(2));
+        // Within a few ulps of x and of F_in's scale (7 N): the noise stream
+        // is the same; the arithmetic may differ in the last bit.
+        assert!(
+            (trace.x[i] - x).abs() <= 1e-14 * x.abs(),
+            "row {i}: x {} vs {x}",
+            trace.x[i]
+        );
+        assert!(
+            (trace.f_in[i] - f_in).abs() <= 1e-12 * 7.0,
+            "row {i}: F_in {} vs {f_in}",
+            trace.f_in[i]
+        );
+    }
+}

@@ -1,0 +1,168 @@
+//! The controller on a real computer: sampling converges to the continuous
+//! controller as `T_s → 0`, zero noise is the noiseless run bit for bit, a
+//! seed is one run (here and in wasm: `tests/data/noisy-run.txt`, which
+//! web/tests/browser.rs checks too), saturation is never exceeded.
+
+use forcetrack_core::{Params, Preset, SimConfig, Trace};
+use forcetrack_tests::{max_abs, run};
+
+fn sampled(ts: f64) -> Params {
+    let mut params = Params::preset(Preset::TrialB);
+    params.set("ts", ts).unwrap();
+    params
+}
+
+/// Largest |a − b| over the run, relative to b's largest magnitude.
+fn relative_gap(a: &[f64], b: &[f64]) -> f64 {
+    let gap = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    gap / max_abs(b)
+}
+
+#[test]
+fn sampling_converges_to_the_continuous_controller_in_proportion_to_ts() {
+    let config = SimConfig::default();
+    let continuous = run(&Params::preset(Preset::TrialB), &config).trace;
+    let gaps: Vec<f64> = [0.004, 0.002, 0.001, 0.0005]
+        .iter()
+        .map(|&ts| relative_gap(&run(&sampled(ts), &config).trace.f_e, &continuous.f_e))
+        .collect();
+    println!("F_e gap to the continuous run at ts = 4, 2, 1, 0.5 ms: {gaps:?}");
+    // Halving ts from 2 ms halves the error (first order, as forward Euler
+    // and the zero-order hold are). From 4 ms it shrinks faster: 4 ms is
+    // near the sampled loop's stability limit for trial B (K = 25 and the
+    // 62 rad/s adaptation ringing).
+    assert!(gaps[0] > 2.0 * gaps[1], "{gaps:?}");
+    for pair in gaps[1..].windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((1.7..=2.3).contains(&ratio), "{gaps:?}: ratio {ratio}");
+    }
+    assert!(gaps[3] < 5e-3, "{gaps:?}");
+}
+
+fn noisy(seed: f64, noise_x: f64, noise_v: f64) -> Params {
+    let mut params = sampled(0.001);
+    params.set("seed", seed).unwrap();
+    params.set("noise_x", noise_x).unwrap();
+    params.set("noise_v", noise_v).unwrap();
+    params
+}
+
+fn columns(trace: &Trace) -> Vec<Vec<f64>> {
+    trace
+        .csv_columns()
+        .iter()
+        .map(|(_, c)| c.to_vec())
+        .collect()
+}
+
+#[test]
+fn zero_noise_is_the_noiseless_run_bit_for_bit_and_a_seed_is_one_run() {
+    let config = SimConfig::default();
+    let noiseless = columns(&run(&sampled(0.001), &config).trace);
+    // The draws are made whatever the deviations: with both at zero no seed shows.
+    for seed in [1.0, 7.0, 4294967295.0] {
+        assert_eq!(
+            columns(&run(&noisy(seed, 0.0, 0.0), &config).trace),
+            noiseless
+        );
+    }
+    let first = columns(&run(&noisy(42.0, 1e-4, 1e-3), &config).trace);
+    let again = columns(&run(&noisy(42.0, 1e-4, 1e-3), &config).trace);
+    let other = columns(&run(&noisy(43.0, 1e-4, 1e-3), &config).trace);
+    assert_eq!(first, again);
+    assert_ne!(first, other);
+    assert_ne!(first, noiseless);
+}
+
+/// The noisy run whose values `tests/data/noisy-run.txt` holds (the wasm
+/// test runs the same): trial B sampled at 1 ms, noise 1e-4 m and 1e-3 m/s,
+/// seed 42, 1 s, a row every 0.1 s.
+pub fn golden_run() -> Trace {
+    let mut params = noisy(42.0, 1e-4, 1e-3);
+    params.set("t_end", 1.0).unwrap();
+    run(
+        &params,
+        &SimConfig {
+            dt: 0.1,
+            ..SimConfig::default()
+        },
+    )
+    .trace
+}
+
+#[test]
+fn the_noisy_run_is_the_one_on_record() {
+    let trace = golden_run();
+    let text = forcetrack_tests::golden_lines(&trace).join("\n") + "\n";
+    let path = format!("{}/data/noisy-run.txt", env!("CARGO_MANIFEST_DIR"));
+    if std::env::var_os("FORCETRACK_WRITE_GOLDEN").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let on_record = std::fs::read_to_string(&path).unwrap_or_else(|_| {
+        panic!("{path} is missing: FORCETRACK_WRITE_GOLDEN=1 cargo test writes it")
+    });
+    assert_eq!(
+        text, on_record,
+        "the noisy run changed (bits of x and f_in per row)"
+    );
+}
+
+#[test]
+fn saturation_is_never_exceeded() {
+    let config = SimConfig {
+        dt: 1e-4,
+        ..SimConfig::default()
+    };
+    let mut checked = 0;
+    for ts in [0.0, 0.001] {
+        for f_max in [2.0, 5.0] {
+            let mut params = sampled(ts);
+            params.set("f_max", f_max).unwrap();
+            let trace = run(&params, &config).trace;
+            let peak = max_abs(&trace.f_in);
+            assert!(
+                peak <= f_max,
+                "ts {ts}, f_max {f_max}: |F_in| reached {peak}"
+            );
+            // It binds: the unsaturated run needs 7.2 N.
+            assert_eq!(peak, f_max, "ts {ts}: the bound was never reached");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 4);
+}
+
+#[test]
+fn a_stable_sampled_run_does_not_depend_on_the_tolerance() {
+    // Between instants the plant is smooth and each instant is a time
+    // event, so the integrator's tolerance shows only in its own error.
+    let params = noisy(42.0, 1e-4, 1e-3);
+    let default = run(
+        &params,
+        &SimConfig {
+            dt: 0.01,
+            ..SimConfig::default()
+        },
+    )
+    .trace;
+    let tight = run(
+        &params,
+        &SimConfig {
+            dt: 0.01,
+            tolerance: forcetrack_core::Tolerance::Custom {
+                rtol: 1e-12,
+                atol: 1e-15,
+            },
+            ..SimConfig::default()
+        },
+    )
+    .trace;
+    for ((name, a), (_, b)) in default.csv_columns().iter().zip(tight.csv_columns()) {
+        let gap = relative_gap(a, b);
+        assert!(gap <= 1e-7, "{name}: {gap:e}");
+    }
+}
