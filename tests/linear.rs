@@ -117,7 +117,7 @@ fn close(pole: &Pole, re: f64, im: f64, tolerance: f64) -> bool {
 
 #[test]
 fn trial_b_poles_are_those_model_md_lists() {
-    let found = linearise(&Params::preset(Preset::TrialB), &SimConfig::default()).unwrap();
+    let (found, _) = linearise(&Params::preset(Preset::TrialB), &SimConfig::default()).unwrap();
     let state = found.equilibrium;
     // At rest: ẋ = 0, k̂_e = k_e, F_e = F_d at x = x*_r = x_e + (F_d/k_e)^(1/n).
     assert!(state.v.abs() < 1e-12);
@@ -154,7 +154,7 @@ fn trial_b_poles_are_those_model_md_lists() {
 
 #[test]
 fn trial_a_poles_are_those_model_md_lists() {
-    let found = linearise(&Params::preset(Preset::TrialA), &SimConfig::default()).unwrap();
+    let (found, _) = linearise(&Params::preset(Preset::TrialA), &SimConfig::default()).unwrap();
     let p = &found.poles;
     assert!(close(&p[1], -1.9909, 0.0, 5e-5), "{p:?}");
     assert!(close(&p[2], -12.512, 15.358, 5e-4), "{p:?}");
@@ -167,7 +167,7 @@ fn the_poles_move_with_k() {
     for k in [10.0, 25.0, 60.0] {
         let mut params = Params::preset(Preset::TrialB);
         params.set("k", k).unwrap();
-        let found = linearise(&params, &SimConfig::default()).unwrap();
+        let (found, _) = linearise(&params, &SimConfig::default()).unwrap();
         let ringing = found.poles.iter().find(|p| p.im > 0.0).copied();
         damped.push(ringing.map_or(f64::NEG_INFINITY, |p| p.re));
     }

@@ -365,7 +365,7 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
 
 fn poles(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
-    let found = linearise(&params, &config)?;
+    let (found, metrics) = linearise(&params, &config)?;
     // `{:?}` of an f64: the shortest text that reads back, with an exponent
     // for tiny values (the zero pole is ~1e-35).
     let optional = |value: Option<f64>| value.map_or("none".to_string(), |v| format!("{v:?}"));
@@ -379,7 +379,7 @@ fn poles(args: &RunArgs) -> Result<(), Failure> {
         state.b_hat,
         found.newton_iterations,
         optional(found.predicted_settling_time()),
-        optional(found.metrics.settling_time),
+        optional(metrics.settling_time),
     );
     for pole in &found.poles {
         text.push_str(&format!("{:?},{:?}\n", pole.re, pole.im));

@@ -72,4 +72,4 @@ pub use plant::{ClosedLoop, Plant, Sample, State};
 pub use schema::{ParamSpec, PARAMS};
 pub use setpoint::{Setpoint, Shape};
 pub use tissue::TissueKind;
-pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS};
+pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS, CSV_COLUMN_UNITS};

@@ -36,8 +36,6 @@ pub struct Linearisation {
     pub f_d: f64,
     /// The run's final state, where Newton started.
     pub final_state: State,
-    /// The run's metrics (its measured settling time beside the predicted one).
-    pub metrics: Metrics,
     /// The equilibrium (`ẋ = 0`, `x = x_r`, `F_e = F_d`; `b̂_e` the final one).
     pub equilibrium: State,
     /// Newton iterations taken.
@@ -50,24 +48,25 @@ pub struct Linearisation {
 }
 
 impl Linearisation {
-    /// `4/|Re λ|` of the slowest pole whose real part is not zero (to
-    /// `1e-9` of the largest pole's magnitude), s: the local 2 % settling
-    /// time a linear system would have. `None` if no pole decays.
+    /// See [`predicted_settling_time`].
     pub fn predicted_settling_time(&self) -> Option<f64> {
-        let scale = self
-            .poles
-            .iter()
-            .map(|p| p.re.hypot(p.im))
-            .fold(0.0, f64::max);
-        self.poles
-            .iter()
-            .filter(|p| p.re < -1e-9 * scale)
-            .map(|p| -p.re)
-            .fold(None, |slowest: Option<f64>, rate| {
-                Some(slowest.map_or(rate, |s| s.min(rate)))
-            })
-            .map(|rate| 4.0 / rate)
+        predicted_settling_time(&self.poles)
     }
+}
+
+/// `4/|Re λ|` of the slowest pole whose real part is not zero (to `1e-9`
+/// of the largest pole's magnitude), s: the local 2 % settling time a
+/// linear system would have. `None` if no pole decays.
+pub fn predicted_settling_time(poles: &[Pole]) -> Option<f64> {
+    let scale = poles.iter().map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
+    poles
+        .iter()
+        .filter(|p| p.re < -1e-9 * scale)
+        .map(|p| -p.re)
+        .fold(None, |slowest: Option<f64>, rate| {
+            Some(slowest.map_or(rate, |s| s.min(rate)))
+        })
+        .map(|rate| 4.0 / rate)
 }
 
 /// The analytic Jacobian `∂f/∂y` of the closed loop's right-hand side at
@@ -251,18 +250,38 @@ impl Observer for FinalState {
     }
 }
 
-/// Runs `params` to `t_end`, finds the equilibrium near its final state
-/// for the final `F_d` (held constant), and linearises there.
-pub fn linearise(params: &Params, config: &SimConfig) -> Result<Linearisation, Error> {
+/// Runs `params` to `t_end` and linearises near its final state
+/// ([`linearise_at`]); also returns the run's metrics (its measured
+/// settling time, beside the predicted one).
+pub fn linearise(params: &Params, config: &SimConfig) -> Result<(Linearisation, Metrics), Error> {
     let mut last = FinalState::default();
     let mut metrics = MetricsRecorder::new();
     run(params, config, &mut [&mut last, &mut metrics])?;
     let Some(final_state) = last.0 else {
         unreachable!("a run that succeeded reports its final point")
     };
-    // The set-point at the end, held constant (a sine has no equilibrium:
-    // this is the loop frozen at its last instant).
     let f_d = params.setpoint.value(params.t_end);
+    Ok((
+        linearise_at(params, config, final_state, f_d)?,
+        metrics.metrics(),
+    ))
+}
+
+/// Finds the equilibrium of `params` near `final_state` for the set-point
+/// `f_d` (N) held constant (a moving set-point has no equilibrium: this is
+/// the loop frozen at that instant), and linearises there.
+pub fn linearise_at(
+    params: &Params,
+    config: &SimConfig,
+    final_state: State,
+    f_d: f64,
+) -> Result<Linearisation, Error> {
+    if params.implementation.is_sampled() {
+        return Err(ParamError::Inconsistent {
+            what: "no linearisation of a sampled controller here: these are the continuous controller's poles (set ts = 0)".into(),
+        }
+        .into());
+    }
     let mut frozen = params.clone();
     frozen.setpoint = Setpoint {
         shape: Shape::Constant,
@@ -275,7 +294,6 @@ pub fn linearise(params: &Params, config: &SimConfig) -> Result<Linearisation, E
     Ok(Linearisation {
         f_d,
         final_state,
-        metrics: metrics.metrics(),
         equilibrium,
         newton_iterations,
         poles: poles(&jacobian),

@@ -50,6 +50,24 @@ pub const CSV_COLUMNS: [&str; 13] = [
     "lyapunov", "f_d",
 ];
 
+/// Symbol and unit of each of [`CSV_COLUMNS`], in that order (for a
+/// readout or a legend: `("F_e", "N")`).
+pub const CSV_COLUMN_UNITS: [(&str, &str); 13] = [
+    ("t", "s"),
+    ("x", "m"),
+    ("ẋ", "m/s"),
+    ("x_r", "m"),
+    ("x*_r", "m"),
+    ("k̂_e", "N/mⁿ"),
+    ("b̂_e", "N·s/mⁿ⁺¹"),
+    ("F_e", "N"),
+    ("F̂_e", "N"),
+    ("F_in", "N"),
+    ("σ", "N·s"),
+    ("V", "N²·s²"),
+    ("F_d", "N"),
+];
+
 impl Sample {
     /// This instant's values in the order of [`CSV_COLUMNS`].
     pub fn csv_values(&self) -> [f64; 13] {

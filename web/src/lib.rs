@@ -41,6 +41,7 @@
 
 mod canvas;
 mod figure;
+mod inspect;
 mod js;
 mod model;
 mod plot;

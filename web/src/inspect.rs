@@ -1,0 +1,132 @@
+//! Reading a [`Run`] at one instant and around its end, for the page's time
+//! cursor, schematic, readout and pole plot: small arrays and objects only.
+
+use forcetrack_core::linear::linearise_at;
+use forcetrack_core::setpoint::Shape;
+use forcetrack_core::{State, CSV_COLUMNS, CSV_COLUMN_UNITS};
+use js_sys::{Array, Float64Array, Object};
+use wasm_bindgen::prelude::*;
+
+use crate::js::{js_error, optional, put};
+use crate::run::Run;
+
+#[wasm_bindgen]
+impl Run {
+    /// Number of output rows (0 for an empty Run).
+    pub fn rows(&self) -> usize {
+        if self.is_filled() {
+            self.result.trace.len()
+        } else {
+            0
+        }
+    }
+
+    /// The row nearest to time `t` (s), clamped to the run.
+    pub fn row_at(&self, t: f64) -> usize {
+        let times = &self.result.trace.t;
+        if times.is_empty() || !t.is_finite() {
+            return 0;
+        }
+        let after = times.partition_point(|&row_t| row_t < t);
+        if after == 0 {
+            return 0;
+        }
+        if after >= times.len() {
+            return times.len() - 1;
+        }
+        if t - times[after - 1] <= times[after] - t {
+            after - 1
+        } else {
+            after
+        }
+    }
+
+    /// Every CSV column at row `i` (clamped), in the order of
+    /// [`Run::columns`]: 13 numbers, as `forcetrack simulate` prints them.
+    pub fn row(&self, i: usize) -> Float64Array {
+        let columns = self.result.trace.csv_columns();
+        let out = Float64Array::new_with_length(columns.len() as u32);
+        let rows = self.rows();
+        if rows == 0 {
+            return out;
+        }
+        let i = i.min(rows - 1);
+        for (j, (_, column)) in columns.iter().enumerate() {
+            out.set_index(j as u32, column[i]);
+        }
+        out
+    }
+
+    /// The columns of [`Run::row`]: an array of `{name, symbol, unit}`.
+    pub fn columns() -> Array {
+        CSV_COLUMNS
+            .iter()
+            .zip(CSV_COLUMN_UNITS)
+            .map(|(name, (symbol, unit))| {
+                let object = Object::new();
+                put(&object, "name", (*name).into());
+                put(&object, "symbol", symbol.into());
+                put(&object, "unit", unit.into());
+                JsValue::from(object)
+            })
+            .collect()
+    }
+
+    /// What the schematic needs besides a row: `x_e` (the tissue's boundary,
+    /// m), `x_e_model` (the controller's, m), `f_max` (N, `null` when
+    /// unbounded), `t_end` (s) and `sampled` (the controller's period, s, 0
+    /// for continuous).
+    pub fn geometry(&self) -> Object {
+        let object = Object::new();
+        let params = &self.params;
+        put(&object, "x_e", params.x_e.into());
+        put(&object, "x_e_model", params.model_x_e().into());
+        put(&object, "f_max", optional(params.implementation.f_max));
+        put(&object, "t_end", params.t_end.into());
+        put(&object, "sampled", params.implementation.ts.into());
+        object
+    }
+
+    /// The closed loop linearised at the equilibrium this run approaches
+    /// (Newton from its final state, `b̂_e` held; `forcetrack poles` for
+    /// the same inputs): `{poles: [[re, im], …] (1/s), x, k_hat, b_hat,
+    /// predicted_settling_time (s, null if nothing decays)}`. Throws why
+    /// there is none (no contact, a time-varying set-point, a sampled
+    /// controller).
+    pub fn poles(&self) -> Result<Object, JsError> {
+        if !self.is_filled() {
+            return Err(JsError::new("no poles: the run holds no result"));
+        }
+        if self.params.setpoint.shape == Shape::Sine {
+            return Err(JsError::new(
+                "no poles: a sine set-point never comes to rest (choose a constant, step or ramp)",
+            ));
+        }
+        let trace = &self.result.trace;
+        let last = trace.len() - 1;
+        let final_state = State {
+            x: trace.x[last],
+            v: trace.v[last],
+            k_hat: trace.k_hat[last],
+            b_hat: trace.b_hat[last],
+        };
+        let found = linearise_at(&self.params, &self.config, final_state, trace.f_d[last])
+            .map_err(js_error)?;
+        let object = Object::new();
+        let list: Array = found
+            .poles
+            .iter()
+            .map(|pole| JsValue::from(Array::of2(&pole.re.into(), &pole.im.into())))
+            .collect();
+        put(&object, "poles", list.into());
+        put(&object, "x", found.equilibrium.x.into());
+        put(&object, "k_hat", found.equilibrium.k_hat.into());
+        put(&object, "b_hat", found.equilibrium.b_hat.into());
+        put(
+            &object,
+            "predicted_settling_time",
+            optional(found.predicted_settling_time()),
+        );
+        Ok(object)
+    }
+}
