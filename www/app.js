@@ -5,6 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
+import { Teach } from "./teach.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -51,6 +52,7 @@ async function start() {
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
+  const teach = new Teach(Run.columns());
 
   // Two Runs for the adaptive result, swapped when a run succeeds (a failed
   // run leaves `shown` as it was), and one for the frozen-estimate overlay,
@@ -93,6 +95,7 @@ async function start() {
     const drawMs = baselineShown ? figure.draw_with_baseline(shown, baseline) : figure.draw(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
+    if (simulated) teach.setRun(shown);
     const stats = shown.stats();
     const simMs = simulated ? lastSimMs : 0;
     frameStats.dataset.simMs = lastSimMs.toFixed(3);

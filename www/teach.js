@@ -1,0 +1,334 @@
+// The teaching layer: the paper's fig. 1 drawn from the run on screen (robot,
+// tissue, references, forces), a time cursor that plays or scrubs through the
+// run with a readout of every column, and the poles of the linearised closed
+// loop. It reads the shown Run through small calls (`row`, `geometry`,
+// `poles`) and never simulates or redraws the traces. No wasm import: the
+// caller hands in the column list.
+
+const SPEEDS = [0.1, 0.25, 1];
+
+/** Four significant digits, an exponent for the very small and large. */
+function short(value) {
+  if (!Number.isFinite(value)) return "—";
+  if (value === 0) return "0";
+  const magnitude = Math.abs(value);
+  if (magnitude < 1e-3 || magnitude >= 1e5) return value.toExponential(3);
+  return String(Number(value.toPrecision(4)));
+}
+
+/** A canvas's 2D context sized to its CSS box × devicePixelRatio. */
+function fitted(canvas) {
+  const ratio = window.devicePixelRatio || 1;
+  const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
+  const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
+  if (canvas.width !== width || canvas.height !== height) {
+    canvas.width = width;
+    canvas.height = height;
+  }
+  const context = canvas.getContext("2d");
+  context.setTransform(ratio, 0, 0, ratio, 0, 0);
+  return { context, width: width / ratio, height: height / ratio };
+}
+
+function arrow(context, x0, y, x1, colour, label) {
+  const head = Math.sign(x1 - x0) * Math.min(8, Math.abs(x1 - x0));
+  context.strokeStyle = context.fillStyle = colour;
+  context.lineWidth = 2.5;
+  context.beginPath();
+  context.moveTo(x0, y);
+  context.lineTo(x1, y);
+  context.stroke();
+  context.beginPath();
+  context.moveTo(x1, y);
+  context.lineTo(x1 - head, y - 5);
+  context.lineTo(x1 - head, y + 5);
+  context.closePath();
+  context.fill();
+  context.fillText(label, Math.max(x0, x1) + 6, y + 4);
+}
+
+export class Teach {
+  /** `columns`: `Run.columns()`, the names, symbols and units of a row. */
+  constructor(columns) {
+    this.columns = columns;
+    this.index = Object.fromEntries(columns.map((column, i) => [column.name, i]));
+    this.schematic = document.getElementById("schematic");
+    this.cursor = document.getElementById("cursor-time");
+    this.readout = document.getElementById("cursor-readout");
+    this.playButton = document.getElementById("play");
+    this.speed = document.getElementById("play-speed");
+    this.cursorLabel = document.getElementById("cursor-t");
+    this.polePlot = document.getElementById("pole-plot");
+    this.poleNote = document.getElementById("pole-note");
+    this.run = null;
+    this.extent = null;
+    this.poles = null;
+    this.playing = false;
+    this.lastFrame = 0;
+    this.readoutCells = columns.map((column) => {
+      const row = document.createElement("div");
+      const term = document.createElement("dt");
+      const value = document.createElement("dd");
+      term.textContent = column.symbol;
+      row.append(term, value);
+      this.readout.append(row);
+      return value;
+    });
+
+    this.cursor.addEventListener("input", () => this.show());
+    this.cursor.addEventListener("keydown", (event) => this.key(event));
+    this.playButton.addEventListener("click", () => this.toggle());
+    this.playButton.addEventListener("keydown", (event) => this.key(event));
+    new ResizeObserver(() => this.redraw()).observe(this.schematic);
+    new ResizeObserver(() => this.drawPoles()).observe(this.polePlot);
+  }
+
+  /** The run on screen changed: re-read its extent and poles, keep the cursor's time. */
+  setRun(run) {
+    this.run = run;
+    const rows = run.rows();
+    if (rows === 0) return;
+    const geometry = run.geometry();
+    let low = Math.min(geometry.x_e, geometry.x_e_model);
+    let high = low;
+    let force = 1e-9;
+    for (let i = 0; i < rows; i += Math.max(1, Math.floor(rows / 500))) {
+      const row = run.row(i);
+      for (const name of ["x", "x_r", "x_r_star"]) {
+        low = Math.min(low, row[this.index[name]]);
+        high = Math.max(high, row[this.index[name]]);
+      }
+      force = Math.max(force, Math.abs(row[this.index.f_in]), Math.abs(row[this.index.f_e]));
+    }
+    this.extent = { low, high, force, geometry };
+    this.cursor.max = String(geometry.t_end);
+    this.cursor.step = "any";
+    if (Number(this.cursor.value) > geometry.t_end) this.cursor.value = String(geometry.t_end);
+    const measured = run.metrics().settling_time;
+    try {
+      this.poles = { ...run.poles(), error: null, measured };
+    } catch (error) {
+      this.poles = { poles: [], error: error instanceof Error ? error.message : String(error), measured };
+    }
+    this.show();
+    this.drawPoles();
+  }
+
+  toggle() {
+    this.playing = !this.playing;
+    this.playButton.textContent = this.playing ? "Pause" : "Play";
+    this.playButton.setAttribute("aria-pressed", String(this.playing));
+    if (!this.playing) return;
+    if (Number(this.cursor.value) >= Number(this.cursor.max)) this.cursor.value = "0";
+    this.lastFrame = performance.now();
+    const step = (now) => {
+      if (!this.playing) return;
+      const speed = SPEEDS.includes(Number(this.speed.value)) ? Number(this.speed.value) : 1;
+      const t = Number(this.cursor.value) + ((now - this.lastFrame) / 1000) * speed;
+      this.lastFrame = now;
+      const end = Number(this.cursor.max);
+      this.cursor.value = String(Math.min(t, end));
+      this.show();
+      if (t >= end) this.toggle();
+      else requestAnimationFrame(step);
+    };
+    requestAnimationFrame(step);
+  }
+
+  /** Space plays or pauses; arrows step 1 % of the run (10 % with Shift). */
+  key(event) {
+    if (event.key === " ") {
+      event.preventDefault();
+      this.toggle();
+      return;
+    }
+    const direction = { ArrowRight: 1, ArrowUp: 1, ArrowLeft: -1, ArrowDown: -1 }[event.key];
+    if (!direction) return;
+    event.preventDefault();
+    const end = Number(this.cursor.max);
+    const stride = end * (event.shiftKey ? 0.1 : 0.01);
+    this.cursor.value = String(Math.min(end, Math.max(0, Number(this.cursor.value) + direction * stride)));
+    this.show();
+  }
+
+  /** The row at the cursor's time, or null. */
+  currentRow() {
+    if (!this.run || this.run.rows() === 0) return null;
+    return this.run.row(this.run.row_at(Number(this.cursor.value)));
+  }
+
+  show() {
+    const row = this.currentRow();
+    if (!row) return;
+    const t = row[this.index.t];
+    this.cursorLabel.textContent = `t = ${short(t)} s`;
+    this.cursor.setAttribute("aria-valuetext", `t = ${short(t)} s`);
+    this.readout.dataset.t = String(t);
+    this.columns.forEach((column, i) => {
+      this.readoutCells[i].textContent = `${short(row[i])} ${column.unit}`;
+      this.readoutCells[i].dataset.value = String(row[i]);
+    });
+    this.drawSchematic(row);
+  }
+
+  redraw() {
+    const row = this.currentRow();
+    if (row) this.drawSchematic(row);
+  }
+
+  /** Fig. 1 of the paper at one row: mass, tissue spring–damper, x_e, x_r, x*_r, F_in, F_e. */
+  drawSchematic(row) {
+    if (!this.extent) return;
+    const { context, width, height } = fitted(this.schematic);
+    const style = getComputedStyle(this.schematic);
+    const ink = style.color || "#222";
+    context.clearRect(0, 0, width, height);
+    context.font = "13px system-ui, sans-serif";
+    const { low, high, force, geometry } = this.extent;
+    const span = Math.max(high - low, 1e-6);
+    const left = 90;
+    const right = width - 110;
+    const toX = (x) => left + ((x - (low - 0.1 * span)) / (1.3 * span)) * (right - left);
+    const ground = height * 0.62;
+    const x = row[this.index.x];
+    const surface = Math.max(x, geometry.x_e);
+    const wall = width - 20;
+
+    // Tissue: a spring and a damper from its surface to a fixed wall.
+    context.fillStyle = "rgba(214, 96, 77, 0.15)";
+    context.fillRect(toX(surface), ground - 70, wall - toX(surface), 70);
+    context.strokeStyle = ink;
+    context.lineWidth = 1.5;
+    context.beginPath();
+    const springY = ground - 48;
+    const x0 = toX(surface);
+    const coils = 8;
+    context.moveTo(x0, springY);
+    for (let i = 1; i <= coils * 2; i += 1) {
+      const along = x0 + ((wall - x0) * i) / (coils * 2 + 1);
+      context.lineTo(along, springY + (i % 2 ? -9 : 9));
+    }
+    context.lineTo(wall, springY);
+    const damperY = ground - 20;
+    const middle = (x0 + wall) / 2;
+    context.moveTo(x0, damperY);
+    context.lineTo(middle, damperY);
+    context.moveTo(middle - 12, damperY - 8);
+    context.lineTo(middle + 12, damperY - 8);
+    context.moveTo(middle - 12, damperY + 8);
+    context.lineTo(middle + 12, damperY + 8);
+    context.moveTo(middle + 12, damperY - 8);
+    context.lineTo(middle + 12, damperY + 8);
+    context.moveTo(middle + 4, damperY);
+    context.lineTo(wall, damperY);
+    context.moveTo(wall, ground - 75);
+    context.lineTo(wall, ground);
+    context.stroke();
+    context.fillStyle = ink;
+    context.fillText("tissue: k_e δⁿ + b_e δⁿ δ̇", wall - 175, ground + 16);
+
+    // Ground and the robot, a mass whose right face is at x.
+    context.beginPath();
+    context.moveTo(10, ground);
+    context.lineTo(wall, ground);
+    context.stroke();
+    const face = toX(x);
+    context.fillStyle = "rgba(33, 102, 172, 0.85)";
+    context.fillRect(face - 60, ground - 60, 60, 60);
+    context.fillStyle = "#fff";
+    context.fillText("m", face - 36, ground - 26);
+
+    // Positions: x_e, x_r, x*_r.
+    const marker = (at, label, dash, level) => {
+      context.strokeStyle = ink;
+      context.setLineDash(dash);
+      context.beginPath();
+      context.moveTo(toX(at), ground + 4);
+      context.lineTo(toX(at), ground + 18 + level * 14);
+      context.stroke();
+      context.setLineDash([]);
+      context.fillStyle = ink;
+      context.fillText(label, toX(at) + 3, ground + 16 + level * 14);
+    };
+    marker(geometry.x_e, "x_e", [], 0);
+    marker(row[this.index.x_r], "x_r", [5, 3], 1);
+    marker(row[this.index.x_r_star], "x*_r", [2, 3], 2);
+
+    // Forces, length ∝ force, with the scale shown.
+    const pixelsPerNewton = (0.3 * width) / force;
+    const f_in = row[this.index.f_in];
+    const f_e = row[this.index.f_e];
+    // F_in pushes the mass (drawn from its back face), F_e pushes back (from its front face).
+    arrow(context, face - 60, ground - 100, face - 60 + f_in * pixelsPerNewton, "rgb(33, 102, 172)", `F_in = ${short(f_in)} N`);
+    if (f_e > 0) arrow(context, face, ground - 82, face - f_e * pixelsPerNewton, "rgb(178, 24, 43)", `F_e = ${short(f_e)} N`);
+    const bar = Math.min(120, pixelsPerNewton * 10 ** Math.floor(Math.log10(120 / pixelsPerNewton)));
+    const barNewtons = bar / pixelsPerNewton;
+    context.strokeStyle = context.fillStyle = ink;
+    context.beginPath();
+    context.moveTo(12, 20);
+    context.lineTo(12 + bar, 20);
+    context.stroke();
+    context.fillText(`${short(barNewtons)} N`, 14 + bar, 24);
+    context.fillText(`t = ${short(row[this.index.t])} s`, 12, 42);
+  }
+
+  /** The poles in the complex plane, with the predicted and measured settling times. */
+  drawPoles() {
+    if (!this.poles) return;
+    const measured = this.poles.measured;
+    const { context, width, height } = fitted(this.polePlot);
+    const style = getComputedStyle(this.polePlot);
+    const ink = style.color || "#222";
+    context.clearRect(0, 0, width, height);
+    context.font = "12px system-ui, sans-serif";
+    const poles = this.poles.poles;
+    if (this.poles.error) {
+      this.poleNote.textContent = this.poles.error;
+      this.polePlot.dataset.poles = "0";
+      return;
+    }
+    // Each axis to its own extent (the ringing's imaginary part is 5× its
+    // real part): both labelled at their ends.
+    const reachRe = Math.max(1, ...poles.map(([re]) => Math.abs(re)));
+    const reachIm = Math.max(1, ...poles.map(([, im]) => Math.abs(im)));
+    const margin = 30;
+    const originX = width - margin;
+    const originY = height / 2;
+    const scaleRe = (originX - margin) / (1.1 * reachRe);
+    const scaleIm = (height / 2 - 16) / (1.1 * reachIm);
+    context.strokeStyle = ink;
+    context.lineWidth = 1;
+    context.beginPath();
+    context.moveTo(margin, originY);
+    context.lineTo(width - 6, originY);
+    context.moveTo(originX, 6);
+    context.lineTo(originX, height - 6);
+    context.stroke();
+    context.fillStyle = ink;
+    context.fillText("Re λ (1/s)", margin, originY - 6);
+    context.fillText("Im λ (rad/s)", originX - 78, 14);
+    context.fillText(short(-reachRe), originX - reachRe * scaleRe - 12, originY + 14);
+    context.fillText(short(reachIm), originX + 4, originY - reachIm * scaleIm + 4);
+    const scale = { re: scaleRe, im: scaleIm };
+    context.strokeStyle = "rgb(178, 24, 43)";
+    context.lineWidth = 2;
+    for (const [re, im] of poles) {
+      const px = originX + re * scale.re;
+      const py = originY - im * scale.im;
+      context.beginPath();
+      context.moveTo(px - 5, py - 5);
+      context.lineTo(px + 5, py + 5);
+      context.moveTo(px - 5, py + 5);
+      context.lineTo(px + 5, py - 5);
+      context.stroke();
+    }
+    this.polePlot.dataset.poles = String(poles.length);
+    this.polePlot.dataset.values = JSON.stringify(poles);
+    const predicted = this.poles.predicted_settling_time;
+    const list = poles.map(([re, im]) => (im === 0 ? short(re) : `${short(re)} ${im > 0 ? "+" : "−"} ${short(Math.abs(im))}i`));
+    this.poleNote.textContent =
+      `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
+      `${predicted == null ? "—" : `${short(predicted)} s`}; measured: ${measured == null ? "not settled" : `${short(measured)} s`}. ` +
+      "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped.";
+  }
+}
