@@ -278,6 +278,73 @@ try {
     assert(Math.abs(answer.f_e - 0.999908) < 1e-4, `F_e(5) in the worker = ${answer.f_e}`);
   });
 
+  await check("the time cursor reads out the trace at t (trial B at 1 s as MODEL.md) and the keyboard steps it", async () => {
+    await page.click("#reset");
+    await page.locator("#cursor-time").evaluate((el) => { el.value = "1"; el.dispatchEvent(new Event("input")); });
+    const read = () => page.evaluate(() => Object.fromEntries(
+      [...document.querySelectorAll("#cursor-readout dd")].map((dd, i) => [window.forcetrack.columns[i].name, Number(dd.dataset.value)])));
+    const at1 = await read();
+    assert(Math.abs(at1.t - 1) < 1e-9, `t = ${at1.t}`);
+    assert(Math.abs(at1.x - 0.196896) < 1e-5, `x(1) = ${at1.x}`);
+    assert(Math.abs(at1.f_e - 0.753757) < 1e-5, `F_e(1) = ${at1.f_e}`);
+    assert(Math.abs(at1.k_hat - 50.0849) < 1e-3, `k̂_e(1) = ${at1.k_hat}`);
+    await page.focus("#cursor-time");
+    await page.keyboard.press("ArrowRight");
+    const stepped = await read();
+    assert(Math.abs(stepped.t - 1.05) < 1e-9, `ArrowRight moved the cursor to ${stepped.t}, not 1.05`);
+  });
+
+  await check("Play animates the schematic (two frames differ) without re-simulating", async () => {
+    const before = await simulations(page);
+    const schematic = () => page.evaluate(() => document.getElementById("schematic").toDataURL());
+    const first = await schematic();
+    await page.focus("#cursor-time");
+    await page.keyboard.press(" ");
+    await page.waitForTimeout(400);
+    const second = await schematic();
+    await page.keyboard.press(" ");
+    assert(first !== second, "the schematic did not change while playing");
+    assert(await page.getAttribute("#play", "aria-pressed") === "false", "Space did not pause");
+    assert(await simulations(page) === before, "playing re-simulated");
+  });
+
+  await check("the poles of trial B are MODEL.md's and move with K", async () => {
+    const poles = () => page.evaluate(() => JSON.parse(document.getElementById("pole-plot").dataset.values ?? "[]"));
+    const trialB = await poles();
+    const ringing = trialB.find(([, im]) => im > 0);
+    assert(ringing && Math.abs(ringing[0] + 12.531) < 1e-3 && Math.abs(ringing[1] - 62.195) < 1e-3, `poles ${JSON.stringify(trialB)}`);
+    assert(trialB.some(([re, im]) => im === 0 && Math.abs(re + 1.9874) < 1e-4), `no −1.9874 in ${JSON.stringify(trialB)}`);
+    const before = await frames(page);
+    await page.fill('input[type="number"][data-param="k"]', "60");
+    await waitForFrameAfter(page, before);
+    const moved = (await poles()).find(([, im]) => im > 0);
+    assert(moved && moved[0] < ringing[0] - 1, `K = 60 left the ringing pole at ${JSON.stringify(moved)}`);
+    await page.click("#reset");
+  });
+
+  await check("set-point shapes and the sampled controller change the plots", async () => {
+    let before = await frames(page);
+    const plain = await panelHashes(page);
+    await page.selectOption("#setpoint", "step");
+    await waitForFrameAfter(page, before);
+    const stepped = await panelHashes(page);
+    assert(stepped[2] !== plain[2], "the force panel did not change with a step set-point");
+    const f_d = await page.evaluate(() => {
+      const run = window.forcetrack.shown();
+      return run.row(run.row_at(3))[12];
+    });
+    assert(f_d === 2, `F_d(3 s) = ${f_d} with a step to the default F_d2 = 2 F_d`);
+    before = await frames(page);
+    await page.fill('input[type="number"][data-param="ts"]', "0.002");
+    await waitForFrameAfter(page, before);
+    const sampled = await panelHashes(page);
+    assert(sampled[2] !== stepped[2], "the force panel did not change with ts = 2 ms");
+    const geometry = await page.evaluate(() => window.forcetrack.shown().geometry());
+    assert(geometry.sampled === 0.002, `the shown run was made with ts = ${geometry.sampled}`);
+    await page.click("#reset");
+    await page.selectOption("#setpoint", "constant");
+  });
+
   await check("phone width: one column, plots full width", async () => {
     const before = await frames(page);
     await page.setViewportSize({ width: 390, height: 844 });

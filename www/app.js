@@ -293,7 +293,7 @@ async function start() {
 
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
-    model, figure, schema, redrawNow, memoryBytes: memory_bytes,
+    model, figure, schema, redrawNow, memoryBytes: memory_bytes, columns: Run.columns(),
     shown: () => shown, firstPlotMs: null, frames: 0,
   };
 
