@@ -117,7 +117,7 @@ fn bad_input_exits_2_with_one_line_naming_it() {
         ),
         (
             &["simulate", "--set", "ke=inf"],
-            "ke = inf is not a finite number",
+            "ke = ∞ is not a finite number",
         ),
         (
             &["simulate", "--set", "n=3"],

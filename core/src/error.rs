@@ -22,7 +22,7 @@ pub enum ParamError {
         unit: &'static str,
     },
     /// NaN or ±∞.
-    #[error("{name} = {value} is not a finite number: allowed {} to {}", number(*min), quantity(*max, unit))]
+    #[error("{name} = {} is not a finite number: allowed {} to {}", infinite(*value), number(*min), quantity(*max, unit))]
     NotFinite {
         /// The parameter's name.
         name: &'static str,
@@ -59,7 +59,7 @@ pub enum ParamError {
 #[non_exhaustive]
 pub enum SimError {
     /// The integrator used its whole step budget before `t_end`.
-    #[error("step budget of {max_steps} steps exhausted at t = {} s{cause}", number(*time))]
+    #[error("step budget of {max_steps} steps exhausted at t = {} s{cause}", rounded(*time))]
     StepBudget {
         /// Time reached, s.
         time: f64,
@@ -69,7 +69,7 @@ pub enum SimError {
         cause: String,
     },
     /// The step size fell below what floating point can resolve.
-    #[error("step size {} s too small at t = {} s{cause}", number(*step), number(*time))]
+    #[error("step size {} s too small at t = {} s{cause}", rounded(*step), rounded(*time))]
     StepSizeTooSmall {
         /// Time reached, s.
         time: f64,
@@ -79,7 +79,7 @@ pub enum SimError {
         cause: String,
     },
     /// The state left every physically meaningful bound or became non-finite.
-    #[error("simulation diverged at t = {} s: {reason}", number(*time))]
+    #[error("simulation diverged at t = {} s: {reason}", rounded(*time))]
     Diverged {
         /// Time reached, s.
         time: f64,
@@ -129,7 +129,7 @@ pub enum Error {
     #[error(transparent)]
     Sim(#[from] SimError),
     /// An observer stopped the run (its output failed; it knows why).
-    #[error("stopped at t = {} s: the output failed", number(*time))]
+    #[error("stopped at t = {} s: the output failed", rounded(*time))]
     Stopped {
         /// Time reached, s.
         time: f64,
@@ -173,6 +173,17 @@ pub fn rounded(value: f64) -> String {
             ),
             _ => text,
         }
+    }
+}
+
+/// NaN or ±∞ as a person writes them.
+fn infinite(value: f64) -> &'static str {
+    if value.is_nan() {
+        "NaN"
+    } else if value > 0.0 {
+        "∞"
+    } else {
+        "−∞"
     }
 }
 
