@@ -17,6 +17,11 @@
 //!   (`plot.rs`, `series.rs`, `canvas.rs`). Drawing never simulates: a resize
 //!   redraws the Run already on screen.
 //!
+//! - [`GainMap`] (`map.rs`): the cells of the gain map over two sliders'
+//!   ranges from a Model's setting, run one by one in the page's Web Workers
+//!   (`www/map-worker.js`); a Model's whole state crosses to a worker as
+//!   [`Model::state_query`] (`state.rs`).
+//!
 //! No physics lives here: every number plotted comes from
 //! [`forcetrack_core::simulate_into`].
 //!
@@ -42,12 +47,15 @@
 mod canvas;
 mod figure;
 mod js;
+mod map;
 mod model;
 mod plot;
 mod run;
 mod series;
+mod state;
 
 pub use figure::Figure;
+pub use map::GainMap;
 pub use model::Model;
 pub use run::Run;
 

@@ -1,0 +1,242 @@
+//! A Model's whole state as a short query string, and back: what the gain
+//! map's workers start from (and, next, the page's URL).
+//!
+//! `preset=trial-b&k=40&bt=3&integrator=ode45`: the preset the parameters
+//! started from, then every parameter whose value differs from that preset's
+//! (a derived parameter only when set explicitly: `k_hat0=30` pins it, its
+//! absence lets it follow), by schema name, in schema order, each number
+//! printed in the shortest form that parses back to the same `f64`; then the
+//! integrator and the controller when they are not the default (`accurate`,
+//! `adaptive`). [`parse`] of [`query`] gives back the same state, bit for bit.
+
+use forcetrack_core::schema::PARAMS;
+use forcetrack_core::{
+    ControllerKind, ParamError, ParamValue, Params, Preset, SimConfig, Tolerance,
+};
+use wasm_bindgen::prelude::*;
+
+use crate::js::js_error;
+use crate::model::{controller_name, integrator_name, Model};
+
+/// The query of a state (see the module docs).
+pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> String {
+    let start = Params::preset(preset);
+    let mut parts = vec![format!("preset={}", preset.name())];
+    for spec in PARAMS {
+        let (Ok(ours), Ok(theirs)) = (params.get(spec.name), start.get(spec.name)) else {
+            continue;
+        };
+        let same = match (ours, theirs) {
+            (ParamValue::Explicit(a), ParamValue::Explicit(b)) => a.to_bits() == b.to_bits(),
+            (ParamValue::Derived(_), ParamValue::Derived(_)) => true,
+            _ => false,
+        };
+        if !same {
+            parts.push(format!("{}={}", spec.name, shortest(ours.value())));
+        }
+    }
+    if settings.tolerance != Tolerance::Accurate {
+        parts.push(format!(
+            "integrator={}",
+            integrator_name(settings.tolerance)
+        ));
+    }
+    if settings.controller != ControllerKind::Adaptive {
+        parts.push(format!(
+            "controller={}",
+            controller_name(settings.controller)
+        ));
+    }
+    parts.join("&")
+}
+
+/// The state a query describes: parameters, the integrator and controller
+/// (over `settings`, whose other fields are kept), the preset. Checked whole:
+/// an unknown key, a repeated key, a value that is not a number or out of
+/// range is an error naming it.
+pub(crate) fn parse(
+    text: &str,
+    settings: SimConfig,
+) -> Result<(Params, SimConfig, Preset), ParamError> {
+    let bad = |what: String| ParamError::Inconsistent { what };
+    let mut pairs: Vec<(&str, &str)> = Vec::new();
+    for part in text
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+    {
+        let (key, value) = part
+            .split_once('=')
+            .ok_or_else(|| bad(format!("state '{part}': expected NAME=VALUE")))?;
+        if pairs.iter().any(|(seen, _)| *seen == key) {
+            return Err(bad(format!("state: '{key}' is given twice")));
+        }
+        pairs.push((key, value));
+    }
+    let preset = match pairs.iter().find(|(key, _)| *key == "preset") {
+        Some((_, name)) => Preset::from_name(name)?,
+        None => Preset::TrialB,
+    };
+    let mut params = Params::preset(preset);
+    let mut settings = SimConfig {
+        tolerance: Tolerance::Accurate,
+        controller: ControllerKind::Adaptive,
+        ..settings
+    };
+    // `k_hat0_pct` makes `k_hat0`/`b_hat0` follow again: set it first, so an
+    // explicit `k_hat0` in the same query stays.
+    let pct_first = pairs
+        .iter()
+        .filter(|(key, _)| *key == "k_hat0_pct")
+        .chain(pairs.iter().filter(|(key, _)| *key != "k_hat0_pct"));
+    for &(key, value) in pct_first {
+        match key {
+            "preset" => {}
+            "integrator" => {
+                settings.tolerance = match value {
+                    "accurate" => Tolerance::Accurate,
+                    "ode45" => Tolerance::Ode45,
+                    other => {
+                        return Err(bad(format!(
+                            "unknown integrator '{other}': known names are accurate ode45"
+                        )))
+                    }
+                }
+            }
+            "controller" => {
+                settings.controller = ControllerKind::from_name(value).ok_or_else(|| {
+                    bad(format!(
+                        "unknown controller '{value}': known names are adaptive frozen"
+                    ))
+                })?
+            }
+            name => {
+                let number: f64 = value
+                    .parse()
+                    .map_err(|_| bad(format!("state: {name} = '{value}' is not a number")))?;
+                params.set(name, number)?;
+            }
+        }
+    }
+    params.validate()?;
+    Ok((params, settings, preset))
+}
+
+/// The shorter of Rust's two shortest-round-trip spellings of `value`
+/// (`25`, `1e-7`, `0.05`, `1e9`).
+pub(crate) fn shortest(value: f64) -> String {
+    let plain = format!("{value}");
+    let exponent = format!("{value:e}");
+    if exponent.len() < plain.len() {
+        exponent
+    } else {
+        plain
+    }
+}
+
+#[wasm_bindgen]
+impl Model {
+    /// The whole state as a query string, explicit values only:
+    /// `preset=trial-b&k=40&integrator=ode45` (the preset, the parameters
+    /// that differ from it by schema name in shortest round-trip form, the
+    /// integrator and controller when not `accurate`/`adaptive`).
+    /// [`Model::apply_state_query`] of it gives back this state exactly.
+    pub fn state_query(&self) -> String {
+        query(&self.params, &self.settings, self.preset)
+    }
+
+    /// Replaces the whole state by the one a [`Model::state_query`] string
+    /// describes (missing keys take the preset's values, `trial-b` without a
+    /// preset). On error nothing changes and the message names the key.
+    pub fn apply_state_query(&mut self, query: &str) -> Result<(), JsError> {
+        let (params, settings, preset) = parse(query, self.settings).map_err(js_error)?;
+        self.params = params;
+        self.settings = settings;
+        self.preset = preset;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn round_trip(params: &Params, settings: SimConfig, preset: Preset) -> String {
+        let text = query(params, &settings, preset);
+        let (back, back_settings, back_preset) = parse(&text, SimConfig::default()).unwrap();
+        assert_eq!(&back, params, "{text}");
+        assert_eq!(back_settings.tolerance, settings.tolerance, "{text}");
+        assert_eq!(back_settings.controller, settings.controller, "{text}");
+        assert_eq!(back_preset, preset, "{text}");
+        text
+    }
+
+    #[test]
+    fn a_preset_alone_is_one_key() {
+        let text = round_trip(
+            &Params::preset(Preset::TrialB),
+            SimConfig::default(),
+            Preset::TrialB,
+        );
+        assert_eq!(text, "preset=trial-b");
+    }
+
+    #[test]
+    fn only_what_differs_is_written_in_shortest_form() {
+        let mut params = Params::preset(Preset::TrialA);
+        params.set("k", 40.0).unwrap();
+        params.set("alpha", 1.122_018_454_301_963_3e-7).unwrap();
+        params.set("t_end", 12.5).unwrap();
+        let settings = SimConfig {
+            tolerance: Tolerance::Ode45,
+            controller: ControllerKind::Fixed,
+            ..SimConfig::default()
+        };
+        let text = round_trip(&params, settings, Preset::TrialA);
+        assert_eq!(
+            text,
+            "preset=trial-a&k=40&alpha=1.1220184543019633e-7&t_end=12.5&integrator=ode45&controller=frozen"
+        );
+    }
+
+    #[test]
+    fn derived_values_are_written_only_when_pinned_and_survive_k_hat0_pct() {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("k_hat0_pct", 80.0).unwrap();
+        params.set("k_hat0", 37.5).unwrap(); // equal to the derived value, but pinned
+        params.set("k_hat_min", 2.0).unwrap();
+        let text = round_trip(&params, SimConfig::default(), Preset::TrialB);
+        assert_eq!(text, "preset=trial-b&k_hat_min=2&k_hat0=37.5&k_hat0_pct=80");
+        // A value that does not fit in few digits still round-trips.
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("bt", 0.1 + 0.2).unwrap();
+        params.set("ke", 5.0 + 95.0 * (17.0 / 63.0)).unwrap();
+        round_trip(&params, SimConfig::default(), Preset::TrialB);
+    }
+
+    #[test]
+    fn bad_queries_name_what_is_wrong() {
+        for (text, needle) in [
+            ("preset=trial-c", "trial-c"),
+            ("k=abc", "k = 'abc' is not a number"),
+            ("k=1e9", "out of range"),
+            ("q=1", "unknown parameter 'q'"),
+            ("k=1&k=2", "'k' is given twice"),
+            ("integrator=rk4", "unknown integrator 'rk4'"),
+            ("controller=pid", "unknown controller 'pid'"),
+            ("k", "expected NAME=VALUE"),
+        ] {
+            let error = parse(text, SimConfig::default()).unwrap_err().to_string();
+            assert!(error.contains(needle), "{text}: {error}");
+        }
+    }
+
+    #[test]
+    fn shortest_spellings() {
+        assert_eq!(shortest(25.0), "25");
+        assert_eq!(shortest(1e-7), "1e-7");
+        assert_eq!(shortest(0.05), "0.05");
+        assert_eq!(shortest(1e9), "1e9");
+        assert_eq!(shortest(1.5e-3), "0.0015");
+    }
+}
