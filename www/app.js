@@ -5,6 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
+import { GainMapPanel } from "./map.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -42,13 +43,24 @@ async function start() {
     statusBox.classList.add("failed");
     return;
   }
-  const { Model, Run, Figure, init_panic_reporting, memory_bytes } = wasm;
+  const { Model, Run, Figure, GainMap, init_panic_reporting, memory_bytes } = wasm;
   init_panic_reporting("crash");
   const schema = Model.schema();
   const model = new Model();
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
+  // The gain map: a click loads a cell through the controls, as a slider does.
+  const map = new GainMapPanel(document, {
+    GainMap, model, schema, metricSpecs: Run.metric_specs(),
+    onLoad: (pairs) => {
+      for (const [name, value] of pairs) {
+        controls.show(name, value);
+        onParamInput(name, value);
+      }
+    },
+  });
+
 
   // Two Runs for the adaptive result, swapped when a run succeeds (a failed
   // run leaves `shown` as it was), and one for the frozen-estimate overlay,
@@ -168,6 +180,7 @@ async function start() {
       }
     }
     showErrors();
+    map.update();
     return simulated;
   }
 
@@ -205,12 +218,15 @@ async function start() {
     requestFrame();
   }
 
+  /** A new value from a slider or number box (or a map cell loaded into them). */
+  function onParamInput(name, value) {
+    pendingParams.set(name, value);
+    if (name === "kt") ktMoved.hidden = false;
+    schedule();
+  }
+
   controls.listen(
-    (name, value) => {
-      pendingParams.set(name, value);
-      if (name === "kt") ktMoved.hidden = false;
-      schedule();
-    },
+    onParamInput,
     (name, text) => {
       errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
       showErrors();
@@ -279,7 +295,7 @@ async function start() {
 
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
-    model, figure, schema, redrawNow, memoryBytes: memory_bytes,
+    model, figure, schema, redrawNow, memoryBytes: memory_bytes, map,
     shown: () => shown, firstPlotMs: null, frames: 0,
   };
 
@@ -290,6 +306,7 @@ async function start() {
   settingsChanged = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
+  map.update();
   statusBox.hidden = true;
 }
 

@@ -51,9 +51,11 @@ pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> St
 }
 
 /// The state a query describes: parameters, the integrator and controller
-/// (over `settings`, whose other fields are kept), the preset. Checked whole:
-/// an unknown key, a repeated key, a value that is not a number or out of
-/// range is an error naming it.
+/// (over `settings`, whose other fields are kept), the preset. Each key is
+/// checked as [`Params::set`] checks it (an unknown key, a repeated key, a
+/// value that is not a number or out of its range is an error naming it);
+/// like `set`, it does not check combinations (`k_hat_min` above `k̂_e(0)`):
+/// a run does, so a map over such a base fails only its bad cells.
 pub(crate) fn parse(
     text: &str,
     settings: SimConfig,
@@ -118,7 +120,6 @@ pub(crate) fn parse(
             }
         }
     }
-    params.validate()?;
     Ok((params, settings, preset))
 }
 

@@ -1,0 +1,377 @@
+// Drawing of the gain map on its canvas: the cells as one image (built by
+// the caller as a points × points RGBA array, put once per refinement on a
+// small canvas and scaled up with smoothing off), patterns over the cells
+// without a colour (failed, no value), axes with ticks, symbols and units, a
+// colour bar, the marker of the current setting and the cell cursor. No wasm.
+
+/** Viridis (matplotlib), 9 samples from 0 to 1, interpolated linearly. */
+const VIRIDIS = [
+  [68, 1, 84], [71, 44, 122], [59, 81, 139], [44, 113, 142], [33, 144, 141],
+  [39, 173, 129], [92, 200, 99], [170, 220, 50], [253, 231, 37],
+];
+
+/** 256 entries of [r, g, b]. */
+export const COLOURMAP = Array.from({ length: 256 }, (_, i) => {
+  const t = (i / 255) * (VIRIDIS.length - 1);
+  const k = Math.min(Math.floor(t), VIRIDIS.length - 2);
+  const f = t - k;
+  return VIRIDIS[k].map((c, j) => Math.round(c + (VIRIDIS[k + 1][j] - c) * f));
+});
+
+/** Colours of the cells without a value on the scale (no hue of viridis). */
+export const FAILED_RGB = [255, 255, 255];
+export const NO_VALUE_RGB = [190, 190, 190];
+export const PENDING_RGB = [240, 240, 240];
+
+const INK = "#222";
+const MUTED = "#5a5a5a";
+
+/** A number for a tick or a readout: up to 4 significant digits, no exponent between 1e-3 and 1e5. */
+export function formatNumber(value, digits = 4) {
+  if (!Number.isFinite(value)) return "—";
+  if (value === 0) return "0";
+  const magnitude = Math.abs(value);
+  if (magnitude < 1e-3 || magnitude >= 1e5) {
+    const [mantissa, exponent] = value.toExponential(digits - 1).split("e");
+    return `${Number(mantissa)}e${Number(exponent)}`;
+  }
+  return String(Number(value.toPrecision(digits)));
+}
+
+/** About `count` round ticks in [lo, hi] (linear). */
+function linearTicks(lo, hi, count) {
+  const raw = (hi - lo) / count;
+  const magnitude = 10 ** Math.floor(Math.log10(raw));
+  const norm = raw / magnitude;
+  const step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * magnitude;
+  const ticks = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) {
+    ticks.push(Number(v.toPrecision(12)));
+  }
+  return ticks;
+}
+
+/** Decades in [lo, hi] (lo > 0), with 2 and 5 between them when there are few. */
+function logTicks(lo, hi) {
+  const ticks = [];
+  const few = Math.log10(hi / lo) < 2.5;
+  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e += 1) {
+    for (const m of few ? [1, 2, 5] : [1]) {
+      const v = Number((m * 10 ** e).toPrecision(12));
+      if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push(v);
+    }
+  }
+  return ticks.length >= 2 ? ticks : [lo, hi];
+}
+
+/** An axis: `values` (the cells' values, ascending), log or linear, a label. */
+export class MapAxis {
+  constructor(values, log, label) {
+    this.values = values;
+    this.log = log;
+    this.label = label;
+    this.points = values.length;
+    this.p0 = this.position(values[0]);
+    this.p1 = this.position(values[values.length - 1]);
+  }
+
+  position(value) {
+    return this.log ? Math.log10(value) : value;
+  }
+
+  /** Where `value` lies, 0 to 1 across the cells (cell centres at (i + ½)/points). */
+  fraction(value) {
+    const t = (this.position(value) - this.p0) / (this.p1 - this.p0);
+    return (t * (this.points - 1) + 0.5) / this.points;
+  }
+
+  ticks() {
+    const lo = this.values[0];
+    const hi = this.values[this.points - 1];
+    return this.log ? logTicks(lo, hi) : linearTicks(lo, hi, 5);
+  }
+}
+
+/** A colour scale over [lo, hi], log when asked and possible (lo > 0). */
+export class ColourScale {
+  constructor(lo, hi, wantLog, label) {
+    this.lo = lo;
+    this.hi = hi;
+    this.log = wantLog && lo > 0;
+    this.refusedLog = wantLog && !this.log;
+    this.label = label;
+  }
+
+  /** 0 to 1 for a value (½ when every value is the same). */
+  fraction(value) {
+    if (!(this.hi > this.lo)) return 0.5;
+    const t = this.log
+      ? Math.log(value / this.lo) / Math.log(this.hi / this.lo)
+      : (value - this.lo) / (this.hi - this.lo);
+    return Math.min(1, Math.max(0, t));
+  }
+
+  rgb(value) {
+    return COLOURMAP[Math.round(this.fraction(value) * 255)];
+  }
+
+  ticks() {
+    if (!(this.hi > this.lo)) return [this.lo];
+    return this.log ? logTicks(this.lo, this.hi) : linearTicks(this.lo, this.hi, 4);
+  }
+}
+
+/** A small tile of a pattern, for `createPattern`. */
+function tile(size, paint) {
+  const canvas = document.createElement("canvas");
+  canvas.width = size;
+  canvas.height = size;
+  paint(canvas.getContext("2d"), size);
+  return canvas;
+}
+
+export class MapPainter {
+  constructor(canvas, points) {
+    this.canvas = canvas;
+    this.context = canvas.getContext("2d");
+    this.points = points;
+    this.cells = document.createElement("canvas");
+    this.cells.width = points;
+    this.cells.height = points;
+    this.cellsContext = this.cells.getContext("2d");
+    this.image = this.cellsContext.createImageData(points, points);
+    this.ratio = 1;
+    this.width = 0;
+    this.height = 0;
+    this.makePatterns();
+  }
+
+  makePatterns() {
+    const r = this.ratio;
+    const hatch = tile(Math.round(6 * r), (c, s) => {
+      c.fillStyle = `rgb(${FAILED_RGB})`;
+      c.fillRect(0, 0, s, s);
+      c.strokeStyle = "#333";
+      c.lineWidth = Math.max(1, 1.2 * r);
+      c.beginPath();
+      c.moveTo(0, s);
+      c.lineTo(s, 0);
+      c.moveTo(-s / 2, s / 2);
+      c.lineTo(s / 2, -s / 2);
+      c.moveTo(s / 2, s * 1.5);
+      c.lineTo(s * 1.5, s / 2);
+      c.stroke();
+    });
+    const dots = tile(Math.round(4 * r), (c, s) => {
+      c.fillStyle = `rgb(${NO_VALUE_RGB})`;
+      c.fillRect(0, 0, s, s);
+      c.fillStyle = "#fff";
+      c.fillRect(0, 0, Math.max(1, r), Math.max(1, r));
+    });
+    this.failedPattern = this.context.createPattern(hatch, "repeat");
+    this.noValuePattern = this.context.createPattern(dots, "repeat");
+  }
+
+  /** Reads the canvas's CSS size (after a resize only: it forces a layout). */
+  resize() {
+    const ratio = window.devicePixelRatio || 1;
+    const width = this.canvas.clientWidth;
+    const height = this.canvas.clientHeight;
+    if (width === this.width && height === this.height && ratio === this.ratio) return;
+    this.width = width;
+    this.height = height;
+    this.canvas.width = Math.round(width * ratio);
+    this.canvas.height = Math.round(height * ratio);
+    if (ratio !== this.ratio) {
+      this.ratio = ratio;
+      this.makePatterns();
+    }
+  }
+
+  /** The plot's rectangle in CSS px (cells, without axes and colour bar). */
+  plot() {
+    const left = 62;
+    const right = 96;
+    const top = 10;
+    const bottom = 42;
+    return { left, top, width: Math.max(10, this.width - left - right), height: Math.max(10, this.height - top - bottom) };
+  }
+
+  /** The cell under a point in CSS px of the canvas, or null. */
+  cellAt(x, y) {
+    const p = this.plot();
+    const ix = Math.floor(((x - p.left) / p.width) * this.points);
+    const row = Math.floor(((y - p.top) / p.height) * this.points);
+    if (ix < 0 || ix >= this.points || row < 0 || row >= this.points) return null;
+    return { ix, iy: this.points - 1 - row };
+  }
+
+  /** The centre of a cell in CSS px of the canvas. */
+  centreOf(ix, iy) {
+    const p = this.plot();
+    return {
+      x: p.left + ((ix + 0.5) / this.points) * p.width,
+      y: p.top + ((this.points - 1 - iy + 0.5) / this.points) * p.height,
+    };
+  }
+
+  /** Puts new cell colours (RGBA, row 0 = the highest y) on the small canvas: once per refinement. */
+  setCells(rgba) {
+    this.image.data.set(rgba);
+    this.cellsContext.putImageData(this.image, 0, 0);
+  }
+
+  /**
+   * Draws everything. `view`: {x: MapAxis, y: MapAxis, colour: ColourScale
+   * or null, failed: [[ix, iy, size]], noValue: [[ix, iy, size]], marker:
+   * {x, y} values or null, cursor: {ix, iy, size} or null, message}.
+   */
+  draw(view) {
+    const c = this.context;
+    const r = this.ratio;
+    c.setTransform(r, 0, 0, r, 0, 0);
+    c.clearRect(0, 0, this.width, this.height);
+    const p = this.plot();
+    c.imageSmoothingEnabled = false;
+    c.drawImage(this.cells, p.left, p.top, p.width, p.height);
+    this.fillBlocks(view.failed, this.failedPattern);
+    this.fillBlocks(view.noValue, this.noValuePattern);
+    c.strokeStyle = MUTED;
+    c.lineWidth = 1;
+    c.strokeRect(p.left - 0.5, p.top - 0.5, p.width + 1, p.height + 1);
+    this.drawAxes(view.x, view.y, p);
+    if (view.colour) this.drawColourBar(view.colour, p);
+    if (view.cursor) this.drawCursor(view.cursor);
+    if (view.marker) this.drawMarker(view.x, view.y, view.marker, p);
+    if (view.message) {
+      c.fillStyle = MUTED;
+      c.font = "13px system-ui, sans-serif";
+      c.textAlign = "center";
+      c.textBaseline = "middle";
+      c.fillText(view.message, p.left + p.width / 2, p.top + p.height / 2);
+    }
+  }
+
+  /** One fill of a pattern over blocks [ix, iy, size] of cells. */
+  fillBlocks(blocks, pattern) {
+    if (blocks.length === 0) return;
+    const p = this.plot();
+    const cw = p.width / this.points;
+    const ch = p.height / this.points;
+    const path = new Path2D();
+    for (const [ix, iy, size] of blocks) {
+      const row = this.points - iy - size;
+      path.rect(p.left + ix * cw, p.top + row * ch, size * cw, size * ch);
+    }
+    // Pattern tiles are in backing pixels: draw them untransformed.
+    const c = this.context;
+    c.save();
+    c.fillStyle = pattern;
+    c.setTransform(1, 0, 0, 1, 0, 0);
+    const scaled = new Path2D();
+    scaled.addPath(path, new DOMMatrix([this.ratio, 0, 0, this.ratio, 0, 0]));
+    c.fill(scaled);
+    c.restore();
+  }
+
+  drawAxes(x, y, p) {
+    const c = this.context;
+    c.fillStyle = INK;
+    c.strokeStyle = MUTED;
+    c.font = "11px system-ui, sans-serif";
+    c.textAlign = "center";
+    c.textBaseline = "top";
+    c.beginPath();
+    for (const v of x.ticks()) {
+      const px = p.left + x.fraction(v) * p.width;
+      c.moveTo(px, p.top + p.height);
+      c.lineTo(px, p.top + p.height + 4);
+      c.fillText(formatNumber(v, 3), px, p.top + p.height + 6);
+    }
+    c.textAlign = "right";
+    c.textBaseline = "middle";
+    for (const v of y.ticks()) {
+      const py = p.top + (1 - y.fraction(v)) * p.height;
+      c.moveTo(p.left - 4, py);
+      c.lineTo(p.left, py);
+      c.fillText(formatNumber(v, 3), p.left - 6, py);
+    }
+    c.stroke();
+    c.font = "12px system-ui, sans-serif";
+    c.textAlign = "center";
+    c.textBaseline = "bottom";
+    c.fillText(x.label, p.left + p.width / 2, this.height - 2);
+    c.save();
+    c.translate(12, p.top + p.height / 2);
+    c.rotate(-Math.PI / 2);
+    c.textBaseline = "middle";
+    c.fillText(y.label, 0, 0);
+    c.restore();
+  }
+
+  drawColourBar(colour, p) {
+    const c = this.context;
+    const left = p.left + p.width + 12;
+    const width = 12;
+    const gradient = c.createLinearGradient(0, p.top + p.height, 0, p.top);
+    for (let i = 0; i < VIRIDIS.length; i += 1) {
+      gradient.addColorStop(i / (VIRIDIS.length - 1), `rgb(${VIRIDIS[i]})`);
+    }
+    c.fillStyle = gradient;
+    c.fillRect(left, p.top, width, p.height);
+    c.strokeStyle = MUTED;
+    c.strokeRect(left - 0.5, p.top - 0.5, width + 1, p.height + 1);
+    c.fillStyle = INK;
+    c.font = "11px system-ui, sans-serif";
+    c.textAlign = "left";
+    c.textBaseline = "middle";
+    c.beginPath();
+    for (const v of colour.ticks()) {
+      const py = p.top + (1 - colour.fraction(v)) * p.height;
+      c.moveTo(left + width, py);
+      c.lineTo(left + width + 4, py);
+      c.fillText(formatNumber(v, 3), left + width + 6, py);
+    }
+    c.stroke();
+    c.save();
+    c.translate(this.width - 8, p.top + p.height / 2);
+    c.rotate(-Math.PI / 2);
+    c.font = "12px system-ui, sans-serif";
+    c.textAlign = "center";
+    c.fillText(colour.label, 0, 0);
+    c.restore();
+  }
+
+  drawCursor({ ix, iy, size }) {
+    const p = this.plot();
+    const cw = p.width / this.points;
+    const ch = p.height / this.points;
+    const row = this.points - iy - size;
+    const c = this.context;
+    const x = p.left + ix * cw;
+    const y = p.top + row * ch;
+    c.lineWidth = 2;
+    c.strokeStyle = "#fff";
+    c.strokeRect(x - 1, y - 1, size * cw + 2, size * ch + 2);
+    c.lineWidth = 1;
+    c.strokeStyle = "#000";
+    c.strokeRect(x - 2.5, y - 2.5, size * cw + 5, size * ch + 5);
+  }
+
+  /** A ring at the current setting (clamped to the plot when outside the sliders' ranges). */
+  drawMarker(x, y, marker, p) {
+    const fx = Math.min(1, Math.max(0, x.fraction(marker.x)));
+    const fy = Math.min(1, Math.max(0, y.fraction(marker.y)));
+    const px = p.left + fx * p.width;
+    const py = p.top + (1 - fy) * p.height;
+    const c = this.context;
+    c.beginPath();
+    c.arc(px, py, 5.5, 0, 2 * Math.PI);
+    c.lineWidth = 3;
+    c.strokeStyle = "#fff";
+    c.stroke();
+    c.lineWidth = 1.5;
+    c.strokeStyle = "#d00000";
+    c.stroke();
+  }
+}

@@ -1,0 +1,486 @@
+// The gain map panel: a 64 × 64 map of the plane of two slider parameters
+// (#map-x, #map-y) coloured by a metric (#map-metric), computed by Web
+// Workers (map-worker.js, one wasm instance each, started once) from the
+// page's current setting, coarse to fine (8 × 8, 16 × 16, 32 × 32, 64 × 64:
+// a coarse cell is the fine cell at its block's lower-left corner, painted
+// over its block, and each level computes only the cells not known yet).
+//
+// Every request has a generation number; workers drop a job as soon as a
+// newer one arrives and this panel drops every result of another
+// generation, so two maps never race and a stale cell is never painted.
+// A metric or colour-scale change only repaints. Hover or the arrow keys
+// read a cell out; a click or Enter loads it into the sliders (`onLoad`).
+import { ColourScale, FAILED_RGB, MapAxis, MapPainter, NO_VALUE_RGB, PENDING_RGB, formatNumber } from "./map-draw.js";
+
+const POINTS = 64;
+const LEVELS = [8, 16, 32, 64];
+const METRICS_PER_CELL = 8;
+
+/** Cell states. */
+const PENDING = 0;
+const DONE = 1;
+const FAILED = 2;
+
+/** Names people read for the core's metric names (units come from Run.metric_specs()). */
+const METRIC_LABELS = {
+  contact_time: "contact time",
+  settling_time: "settling time (±2 %)",
+  peak_force: "peak force F_e",
+  overshoot_pct: "overshoot",
+  final_force_error: "final F_e − F_d",
+  final_k_hat_error: "final k̂_e − k_e",
+  iae: "IAE ∫|F_e − F_d| dt",
+  peak_abs_f_in: "peak |F_in|",
+};
+
+/** What a missing value means, per metric. */
+const NO_VALUE = {
+  contact_time: "no contact",
+  settling_time: "not settled within T",
+  final_k_hat_error: "no identifiable stiffness",
+};
+
+/** The cell indices of each level, coarse first, each cell once. */
+function levelOrder() {
+  const levelOf = new Int8Array(POINTS * POINTS).fill(-1);
+  const cellsOf = LEVELS.map((size, level) => {
+    const step = POINTS / size;
+    const cells = [];
+    for (let iy = 0; iy < POINTS; iy += step) {
+      for (let ix = 0; ix < POINTS; ix += step) {
+        const cell = iy * POINTS + ix;
+        if (levelOf[cell] < 0) {
+          levelOf[cell] = level;
+          cells.push(cell);
+        }
+      }
+    }
+    return cells;
+  });
+  return { levelOf, cellsOf };
+}
+
+export class GainMapPanel {
+  /**
+   * `GainMap`: the wasm class (for its axes); `model`: the page's Model;
+   * `schema`: Model.schema(); `metricSpecs`: Run.metric_specs();
+   * `onLoad(pairs)`: sets `[[name, value], …]` as a slider would.
+   */
+  constructor(root, { GainMap, model, schema, metricSpecs, onLoad }) {
+    this.GainMap = GainMap;
+    this.model = model;
+    this.onLoad = onLoad;
+    this.specs = new Map(schema.map((spec) => [spec.name, spec]));
+    this.metricSpecs = metricSpecs;
+    this.canvas = root.getElementById("gain-map");
+    this.xSelect = root.getElementById("map-x");
+    this.ySelect = root.getElementById("map-y");
+    this.metricSelect = root.getElementById("map-metric");
+    this.scaleSelect = root.getElementById("map-scale");
+    this.stats = root.getElementById("map-stats");
+    this.progress = root.getElementById("map-progress");
+    this.readout = root.getElementById("map-readout");
+    this.painter = new MapPainter(this.canvas, POINTS);
+    this.order = levelOrder();
+
+    this.fillSelects(schema);
+    this.generation = 0;
+    this.key = null;
+    this.metrics = new Float64Array(POINTS * POINTS * METRICS_PER_CELL);
+    this.state = new Uint8Array(POINTS * POINTS);
+    this.reported = new Float64Array(POINTS * POINTS * 2); // the workers' x, y of each cell
+    this.failures = new Map();
+    this.cursor = null; // {ix, iy}: hovered or moved to by the keys
+    this.paintedLevel = -1;
+    this.dropped = 0; // results of stale generations, dropped
+
+    const count = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+    this.workers = Array.from({ length: count }, () => {
+      const worker = new Worker(new URL("./map-worker.js", import.meta.url), { type: "module" });
+      worker.onmessage = (event) => this.receive(event.data);
+      worker.onerror = (event) => this.showProblem(`The map's worker failed: ${event.message}`);
+      return worker;
+    });
+
+    this.listen();
+    new ResizeObserver(() => {
+      this.painter.resize();
+      this.redraw();
+    }).observe(this.canvas);
+  }
+
+  fillSelects(schema) {
+    for (const spec of schema.filter((s) => s.slider)) {
+      const text = spec.unit ? `${spec.symbol} (${spec.unit})` : spec.symbol;
+      for (const select of [this.xSelect, this.ySelect]) {
+        const option = new Option(text, spec.name);
+        option.title = spec.meaning;
+        select.add(option);
+      }
+    }
+    this.xSelect.value = "k";
+    this.ySelect.value = "bt";
+    for (const spec of this.metricSpecs) {
+      const option = new Option(`${METRIC_LABELS[spec.name] ?? spec.name} (${spec.unit})`, spec.name);
+      option.title = spec.meaning;
+      this.metricSelect.add(option);
+    }
+    this.metricSelect.value = "settling_time";
+  }
+
+  listen() {
+    const axisChanged = (changed, other, previous) => {
+      // The same parameter on both axes: swap them.
+      if (changed.value === other.value) other.value = previous;
+      this.update();
+    };
+    let previousX = this.xSelect.value;
+    let previousY = this.ySelect.value;
+    this.xSelect.addEventListener("change", () => {
+      axisChanged(this.xSelect, this.ySelect, previousX);
+      [previousX, previousY] = [this.xSelect.value, this.ySelect.value];
+    });
+    this.ySelect.addEventListener("change", () => {
+      axisChanged(this.ySelect, this.xSelect, previousY);
+      [previousX, previousY] = [this.xSelect.value, this.ySelect.value];
+    });
+    this.metricSelect.addEventListener("change", () => this.paint());
+    this.scaleSelect.addEventListener("change", () => this.paint());
+
+    const cellOfEvent = (event) => {
+      const box = this.canvas.getBoundingClientRect();
+      return this.painter.cellAt(event.clientX - box.left, event.clientY - box.top);
+    };
+    this.canvas.addEventListener("mousemove", (event) => this.moveCursor(cellOfEvent(event)));
+    this.canvas.addEventListener("mouseleave", () => this.moveCursor(null));
+    this.canvas.addEventListener("click", (event) => {
+      const cell = cellOfEvent(event);
+      if (cell) this.load(cell);
+    });
+    this.canvas.addEventListener("keydown", (event) => {
+      const moves = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] };
+      if (moves[event.key]) {
+        event.preventDefault();
+        const [dx, dy] = moves[event.key];
+        const step = event.shiftKey ? 8 : 1;
+        const from = this.cursor ?? this.markerCell();
+        const clamp = (i) => Math.min(POINTS - 1, Math.max(0, i));
+        this.moveCursor({ ix: clamp(from.ix + dx * step), iy: clamp(from.iy + dy * step) });
+      } else if ((event.key === "Enter" || event.key === " ") && this.cursor) {
+        event.preventDefault();
+        this.load(this.cursor);
+      }
+    });
+    this.canvas.addEventListener("focus", () => {
+      if (!this.cursor) this.moveCursor(this.markerCell());
+    });
+  }
+
+  get x() {
+    return this.xSelect.value;
+  }
+
+  get y() {
+    return this.ySelect.value;
+  }
+
+  /** Call after any change of the Model: starts a new map if its inputs changed, else moves the marker. */
+  update() {
+    const base = new URLSearchParams(this.model.state_query());
+    base.delete(this.x);
+    base.delete(this.y);
+    const key = `${this.x}|${this.y}|${base}`;
+    if (key !== this.key) this.request(key);
+    else this.redraw();
+  }
+
+  /** Starts a new map (for the test and benchmark: also with unchanged inputs). */
+  refresh() {
+    this.key = null;
+    this.update();
+  }
+
+  request(key) {
+    this.key = key;
+    this.generation += 1;
+    this.requestedAt = performance.now();
+    this.firstMs = null;
+    this.mapMs = null;
+    this.state.fill(PENDING);
+    this.metrics.fill(Number.NaN);
+    this.failures.clear();
+    this.done = 0;
+    this.doneByLevel = LEVELS.map(() => 0);
+    this.paintedLevel = -1;
+    this.axes = {
+      x: this.axis(this.x),
+      y: this.axis(this.y),
+    };
+    const query = this.model.state_query();
+    const count = this.workers.length;
+    this.workers.forEach((worker, w) => {
+      const cells = [];
+      const levelEnds = [];
+      for (const levelCells of this.order.cellsOf) {
+        for (let i = w; i < levelCells.length; i += count) cells.push(levelCells[i]);
+        levelEnds.push(cells.length);
+      }
+      worker.postMessage({
+        generation: this.generation, query, x: this.x, y: this.y, points: POINTS,
+        cells: Int32Array.from(cells), levelEnds: levelEnds.slice(0, -1),
+      });
+    });
+    // Nothing of the previous map stays on screen.
+    this.painter.setCells(new Uint8ClampedArray(POINTS * POINTS * 4).fill(PENDING_RGB[0]));
+    this.stats.dataset.mapMs = "";
+    this.stats.dataset.mapFirstMs = "";
+    this.stats.dataset.mapLevel = "0";
+    this.stats.dataset.mapGeneration = String(this.generation);
+    this.showProgress();
+    this.redraw();
+  }
+
+  axis(name) {
+    const spec = this.specs.get(name);
+    const values = this.GainMap.axis_values(name, POINTS);
+    const label = spec.unit ? `${spec.symbol} (${spec.unit})` : spec.symbol;
+    return new MapAxis(values, spec.slider.scale === "log", label);
+  }
+
+  receive(message) {
+    if (message.ready) return;
+    if (message.fatal) {
+      this.showProblem(message.fatal);
+      return;
+    }
+    if (message.generation !== this.generation) {
+      this.dropped += 1;
+      return;
+    }
+    if (message.error) {
+      this.showProblem(`The map could not be computed: ${message.error}`);
+      return;
+    }
+    const failed = new Map(message.failures);
+    message.cells.forEach((cell, k) => {
+      this.metrics.set(message.metrics.subarray(k * METRICS_PER_CELL, (k + 1) * METRICS_PER_CELL), cell * METRICS_PER_CELL);
+      this.reported[2 * cell] = message.x[k];
+      this.reported[2 * cell + 1] = message.y[k];
+      if (failed.has(cell)) {
+        this.state[cell] = FAILED;
+        this.failures.set(cell, failed.get(cell));
+      } else {
+        this.state[cell] = DONE;
+      }
+      this.doneByLevel[this.order.levelOf[cell]] += 1;
+    });
+    this.done += message.cells.length;
+    let level = this.paintedLevel;
+    while (level + 1 < LEVELS.length && this.doneByLevel[level + 1] === this.order.cellsOf[level + 1].length) level += 1;
+    if (level > this.paintedLevel) {
+      this.paintedLevel = level;
+      const elapsed = performance.now() - this.requestedAt;
+      if (this.firstMs === null) this.firstMs = elapsed;
+      if (level === LEVELS.length - 1) this.mapMs = elapsed;
+      this.stats.dataset.mapLevel = String(LEVELS[level]);
+      this.paint();
+    }
+    this.showProgress();
+  }
+
+  showProgress() {
+    const total = POINTS * POINTS;
+    this.progress.max = total;
+    this.progress.value = this.done;
+    const failed = this.failures.size;
+    this.stats.dataset.mapCells = String(this.done);
+    this.stats.dataset.mapFailed = String(failed);
+    if (this.firstMs !== null) this.stats.dataset.mapFirstMs = this.firstMs.toFixed(1);
+    if (this.mapMs !== null) this.stats.dataset.mapMs = this.mapMs.toFixed(1);
+    const level = this.paintedLevel >= 0 ? `${LEVELS[this.paintedLevel]} × ${LEVELS[this.paintedLevel]}` : "nothing yet";
+    const timing = this.mapMs !== null
+      ? `done in ${this.mapMs.toFixed(0)} ms (first coarse map ${this.firstMs.toFixed(0)} ms)`
+      : `computing… showing ${level}`;
+    this.stats.textContent = `${this.done} of ${total} cells, ${failed} failed · ${timing} · ${this.workers.length} worker${this.workers.length > 1 ? "s" : ""}`;
+  }
+
+  showProblem(text) {
+    this.stats.textContent = text;
+    this.stats.classList.add("failed");
+  }
+
+  /** The metric shown, and its index among a cell's values. */
+  metric() {
+    const name = this.metricSelect.value;
+    const index = this.metricSpecs.findIndex((spec) => spec.name === name);
+    return { name, index, unit: this.metricSpecs[index].unit };
+  }
+
+  /** The block of cells painted with the value of `cell` at the level shown: its lower-left cell and size. */
+  blockOf({ ix, iy }) {
+    const size = this.paintedLevel >= 0 ? POINTS / LEVELS[this.paintedLevel] : 1;
+    return { ix: ix - (ix % size), iy: iy - (iy % size), size };
+  }
+
+  /** A cell's value of the shown metric: a number, or null (none or failed). */
+  valueOf(cell, index) {
+    const value = this.metrics[cell * METRICS_PER_CELL + index];
+    return Number.isFinite(value) ? value : null;
+  }
+
+  /** Builds the image of the level shown (once per refinement or metric/scale change), then redraws. */
+  paint() {
+    if (this.paintedLevel < 0) {
+      this.redraw();
+      return;
+    }
+    const size = POINTS / LEVELS[this.paintedLevel];
+    const { name, index, unit } = this.metric();
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let iy = 0; iy < POINTS; iy += size) {
+      for (let ix = 0; ix < POINTS; ix += size) {
+        const value = this.valueOf(iy * POINTS + ix, index);
+        if (value !== null) {
+          lo = Math.min(lo, value);
+          hi = Math.max(hi, value);
+        }
+      }
+    }
+    const label = `${METRIC_LABELS[name] ?? name} (${unit})`;
+    const colour = lo <= hi ? new ColourScale(lo, hi, this.scaleSelect.value === "log", label) : null;
+    const rgba = new Uint8ClampedArray(POINTS * POINTS * 4);
+    this.failedBlocks = [];
+    this.noValueBlocks = [];
+    for (let iy = 0; iy < POINTS; iy += size) {
+      for (let ix = 0; ix < POINTS; ix += size) {
+        const cell = iy * POINTS + ix;
+        const value = this.valueOf(cell, index);
+        let rgb = PENDING_RGB;
+        if (this.state[cell] === FAILED) {
+          rgb = FAILED_RGB;
+          this.failedBlocks.push([ix, iy, size]);
+        } else if (value === null) {
+          rgb = NO_VALUE_RGB;
+          this.noValueBlocks.push([ix, iy, size]);
+        } else {
+          rgb = colour.rgb(value);
+        }
+        for (let dy = 0; dy < size; dy += 1) {
+          const row = POINTS - 1 - (iy + dy);
+          for (let dx = 0; dx < size; dx += 1) {
+            const p = 4 * (row * POINTS + ix + dx);
+            rgba[p] = rgb[0];
+            rgba[p + 1] = rgb[1];
+            rgba[p + 2] = rgb[2];
+            rgba[p + 3] = 255;
+          }
+        }
+      }
+    }
+    this.colour = colour;
+    this.painter.setCells(rgba);
+    this.canvas.dataset.scale = colour?.log ? "log" : "linear";
+    this.scaleSelect.title = colour?.refusedLog ? "log scale needs positive values: shown linear" : "";
+    this.redraw();
+  }
+
+  /** The cell nearest to the current setting. */
+  markerCell() {
+    const nearest = (values, value) => {
+      let best = 0;
+      values.forEach((v, i) => {
+        if (Math.abs(v - value) < Math.abs(values[best] - value)) best = i;
+      });
+      return best;
+    };
+    return {
+      ix: nearest(this.axes.x.values, this.model.get_param(this.x)),
+      iy: nearest(this.axes.y.values, this.model.get_param(this.y)),
+    };
+  }
+
+  /** Draws the image, axes, colour bar, marker and cursor (no image rebuilt). */
+  redraw() {
+    if (!this.axes || this.painter.width === 0) return;
+    const painted = this.paintedLevel >= 0;
+    this.painter.draw({
+      x: this.axes.x,
+      y: this.axes.y,
+      colour: painted ? this.colour : null,
+      failed: painted ? this.failedBlocks : [],
+      noValue: painted ? this.noValueBlocks : [],
+      marker: { x: this.model.get_param(this.x), y: this.model.get_param(this.y) },
+      cursor: this.cursor && painted ? this.blockOf(this.cursor) : null,
+      message: painted ? (this.colour ? null : "no cell has a value of this metric") : "computing…",
+    });
+  }
+
+  moveCursor(cell) {
+    this.cursor = cell;
+    this.showReadout();
+    this.redraw();
+  }
+
+  /** The readout of the cell under the cursor: its two values, the metric, its status. */
+  showReadout() {
+    if (!this.cursor || this.paintedLevel < 0) {
+      this.readout.textContent = "Hover over the map (or focus it and use the arrow keys) to read a cell; click or Enter loads it.";
+      return;
+    }
+    const block = this.blockOf(this.cursor);
+    const cell = block.iy * POINTS + block.ix;
+    const { name, index, unit } = this.metric();
+    const describe = (param, value) => {
+      const spec = this.specs.get(param);
+      return `${spec.symbol} = ${formatNumber(value, 5)}${spec.unit ? ` ${spec.unit}` : ""}`;
+    };
+    const values = `${describe(this.x, this.axes.x.values[block.ix])}, ${describe(this.y, this.axes.y.values[block.iy])}`;
+    const label = METRIC_LABELS[name] ?? name;
+    let status;
+    if (this.state[cell] === FAILED) status = `run failed: ${this.failures.get(cell)}`;
+    else {
+      const value = this.valueOf(cell, index);
+      status = value === null ? `${label}: none (${NO_VALUE[name] ?? "no value"})` : `${label} ${formatNumber(value, 4)} ${unit}`;
+      status += " · ok";
+    }
+    const coarse = block.size > 1 ? ` (coarse: this value covers ${block.size} × ${block.size} cells)` : "";
+    this.readout.textContent = `${values}: ${status}${coarse}`;
+  }
+
+  /** Loads a cell's two values into the sliders (the value its block is painted with). */
+  load(cell) {
+    if (this.paintedLevel < 0) return;
+    const block = this.blockOf(cell);
+    this.moveCursor(cell);
+    this.onLoad([
+      [this.x, this.axes.x.values[block.ix]],
+      [this.y, this.axes.y.values[block.iy]],
+    ]);
+  }
+
+  /** For the tests: what is known of cell (ix, iy). */
+  cell(ix, iy) {
+    const cell = iy * POINTS + ix;
+    const metrics = {};
+    this.metricSpecs.forEach((spec, i) => {
+      metrics[spec.name] = this.valueOf(cell, i);
+    });
+    return {
+      x: this.axes.x.values[ix],
+      y: this.axes.y.values[iy],
+      reportedX: this.reported[2 * cell],
+      reportedY: this.reported[2 * cell + 1],
+      state: ["pending", "ok", "failed"][this.state[cell]],
+      failure: this.failures.get(cell) ?? null,
+      metrics,
+    };
+  }
+
+  /** For the tests: a cell's centre in page coordinates. */
+  pagePointOf(ix, iy) {
+    const box = this.canvas.getBoundingClientRect();
+    const { x, y } = this.painter.centreOf(ix, iy);
+    return { x: box.left + x, y: box.top + y };
+  }
+}
