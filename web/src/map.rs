@@ -43,6 +43,7 @@ fn slider_axis(name: &str, points: u32) -> Result<Axis, JsError> {
 /// ranges). Cell `index` is row-major, `y` outer: `x` index `index % points`,
 /// `y` index `index / points` (the order of `forcetrack sweep`'s CSV).
 #[wasm_bindgen]
+#[derive(Debug)]
 pub struct GainMap {
     sweep: Sweep,
 }

@@ -40,3 +40,58 @@ fn a_model_simulates_trial_b_in_a_worker() {
     assert!(model.set_param("ke", 60.0).is_ok());
     assert_eq!(run.describe_difference(&model), "k_e = 50 N/mⁿ");
 }
+
+#[wasm_bindgen_test]
+fn a_gain_map_cell_in_a_worker_is_the_cores_run_cell_for_its_values() {
+    use forcetrack_core::sweep::run_cell;
+    use forcetrack_core::{Params, Preset, SimConfig, Tolerance};
+    use forcetrack_web::GainMap;
+
+    let mut model = Model::new();
+    assert!(model.set_integrator("ode45").is_ok());
+    assert!(model.set_param("fd", 1.5).is_ok());
+    let map = GainMap::new(&model, "k", "bt", 64).unwrap_or_else(|_| panic!("a K × B_t map"));
+    assert_eq!(map.cells(), 4096);
+    let mut base = Params::preset(Preset::TrialB);
+    base.set("fd", 1.5).expect("F_d");
+    // The page's run settings: its step budget, the chosen integrator.
+    let config = SimConfig {
+        tolerance: Tolerance::Ode45,
+        max_steps: Some(50_000),
+        ..SimConfig::default()
+    };
+    for index in [0_u32, 63, 64 * 20 + 40, 4095] {
+        let (x, y) = (map.x_of(index), map.y_of(index));
+        let mut cell = [f64::NAN; 8];
+        let failure = map
+            .run_cell(index, &mut cell)
+            .unwrap_or_else(|_| panic!("cell {index}"));
+        let expected = run_cell(&base, &config, ("k", x), ("bt", y)).expect("the core's cell runs");
+        assert_eq!(failure, None, "cell {index}");
+        for ((name, value), got) in expected.entries().into_iter().zip(cell) {
+            match value {
+                Some(value) => assert_eq!(got.to_bits(), value.to_bits(), "cell {index} {name}"),
+                None => assert!(got.is_nan(), "cell {index} {name}: {got} for none"),
+            }
+        }
+    }
+    // The axes are the sliders' ranges, ends exact, and the same as axis_values.
+    let xs = GainMap::axis_values("k", 64).unwrap_or_default();
+    assert_eq!(
+        (xs[0], xs[63], map.x_of(63), map.y_of(4095)),
+        (1.0, 100.0, 100.0, 10.0)
+    );
+    let alpha = GainMap::axis_values("alpha", 64).unwrap_or_default();
+    assert_eq!((alpha[0], alpha[63]), (1e-9, 1e-5));
+    assert!(
+        (alpha[32] / alpha[31] - alpha[1] / alpha[0]).abs() < 1e-9,
+        "α's axis is log"
+    );
+    // A parameter without a slider is no axis.
+    assert!(GainMap::new(&model, "x0", "bt", 64).is_err());
+    assert!(GainMap::new(&model, "k", "k", 64).is_err());
+    // The state a worker starts from is the model's, exactly.
+    let mut copy = Model::new();
+    assert!(copy.apply_state_query(&model.state_query()).is_ok());
+    assert_eq!(copy.state_query(), "preset=trial-b&fd=1.5&integrator=ode45");
+}
