@@ -2,7 +2,8 @@
 //!
 //! - `serve [--port N]`: build the web demo and serve `www/` on 127.0.0.1.
 //! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
-//! - `bench-page`: the browser benchmark of the demo page (input→frame, memory, load).
+//! - `bench-page`: the browser benchmarks of the demo page (input→frame, memory,
+//!   load; then the gain map: request→coarse/final map, input→frame while mapping).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
@@ -43,7 +44,8 @@ tasks:
   serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
   test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
                      wasm-bindgen tests in headless Chromium, end-to-end test
-  bench-page         build, serve on a free port and run the browser benchmark
+  bench-page         build, serve on a free port and run the browser benchmarks
+                     (the page, then the gain map)
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
   bench-core [--rounds N]
                      scipy, native forcetrack and the page's wasm (headless Chromium)
@@ -243,7 +245,8 @@ fn bench_page() -> TaskResult {
     build_web(&tools)?;
     let browser = tools.browser()?;
     tools.npm_packages()?;
-    run_page_script(&browser, "bench.mjs").map(drop)
+    run_page_script(&browser, "bench.mjs")?;
+    run_page_script(&browser, "bench-map.mjs").map(drop)
 }
 
 /// `N passed, 0 failed` with N ≥ 1: the closing line the e2e script prints.
