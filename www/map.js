@@ -442,10 +442,10 @@ export class GainMapPanel {
     else {
       const value = this.valueOf(cell, index);
       status = value === null ? `${label}: none (${NO_VALUE[name] ?? "no value"})` : `${label} ${formatNumber(value, 4)} ${unit}`;
-      status += " · ok";
+      status += " (run ok)";
     }
     const coarse = block.size > 1 ? ` (coarse: this value covers ${block.size} × ${block.size} cells)` : "";
-    this.readout.textContent = `${values}: ${status}${coarse}`;
+    this.readout.textContent = `${values} → ${status}${coarse}`;
   }
 
   /** Loads a cell's two values into the sliders (the value its block is painted with). */
