@@ -113,14 +113,33 @@ pub(crate) fn parse(
                 })?
             }
             name => {
-                let number: f64 = value
-                    .parse()
-                    .map_err(|_| bad(format!("state: {name} = '{value}' is not a number")))?;
+                let number = parse_number(value)
+                    .ok_or_else(|| bad(format!("state: {name} = '{value}' is not a number")))?;
                 params.set(name, number)?;
             }
         }
     }
     Ok((params, settings, preset))
+}
+
+/// A decimal number (`25`, `-1.5e-7`), or `None`. In wasm it is
+/// JavaScript's `Number` that parses it: correctly rounded, as Rust's
+/// `str::parse` is, so the same `f64`, and Rust's parser (19 KB of wasm) is
+/// not linked; the text is checked to be decimal first (`Number` would also
+/// take `0x10`, `Infinity` and blanks).
+fn parse_number(text: &str) -> Option<f64> {
+    let decimal = !text.is_empty()
+        && text
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'));
+    if !decimal {
+        return None;
+    }
+    #[cfg(target_arch = "wasm32")]
+    let value = js_sys::Number::new(&JsValue::from_str(text)).value_of();
+    #[cfg(not(target_arch = "wasm32"))]
+    let value = text.parse::<f64>().ok()?;
+    value.is_finite().then_some(value)
 }
 
 /// The shorter of Rust's two shortest-round-trip spellings of `value`
@@ -220,6 +239,9 @@ mod tests {
         for (text, needle) in [
             ("preset=trial-c", "trial-c"),
             ("k=abc", "k = 'abc' is not a number"),
+            ("k=0x10", "k = '0x10' is not a number"),
+            ("k=", "k = '' is not a number"),
+            ("k=1e", "k = '1e' is not a number"),
             ("k=1e9", "out of range"),
             ("q=1", "unknown parameter 'q'"),
             ("k=1&k=2", "'k' is given twice"),

@@ -94,4 +94,22 @@ fn a_gain_map_cell_in_a_worker_is_the_cores_run_cell_for_its_values() {
     let mut copy = Model::new();
     assert!(copy.apply_state_query(&model.state_query()).is_ok());
     assert_eq!(copy.state_query(), "preset=trial-b&fd=1.5&integrator=ode45");
+    // Numbers parsed by JavaScript's `Number` in wasm come back bit for bit.
+    let mut tricky = Model::new();
+    for (name, value) in [
+        ("bt", 0.1 + 0.2),
+        ("alpha", 1.122_018_454_301_963_3e-7),
+        ("ke", 5.0 + 95.0 * (17.0 / 63.0)),
+    ] {
+        assert!(tricky.set_param(name, value).is_ok());
+    }
+    let mut back = Model::new();
+    assert!(back.apply_state_query(&tricky.state_query()).is_ok());
+    assert_eq!(back.state_query(), tricky.state_query());
+    for name in ["bt", "alpha", "ke"] {
+        let (a, b) = (back.get_param(name).ok(), tricky.get_param(name).ok());
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{name}");
+    }
+    assert!(back.apply_state_query("k=0x10").is_err());
+    assert!(back.apply_state_query("k=Infinity").is_err());
 }
