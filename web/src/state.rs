@@ -136,7 +136,7 @@ fn parse_number(text: &str) -> Option<f64> {
         return None;
     }
     #[cfg(target_arch = "wasm32")]
-    let value = js_sys::Number::new(&JsValue::from_str(text)).value_of();
+    let value = text.parse::<js_sys::Number>().ok()?.value_of();
     #[cfg(not(target_arch = "wasm32"))]
     let value = text.parse::<f64>().ok()?;
     value.is_finite().then_some(value)
