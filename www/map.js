@@ -111,7 +111,8 @@ export class GainMapPanel {
 
   fillSelects(schema) {
     for (const spec of schema.filter((s) => s.slider)) {
-      const text = spec.unit ? `${spec.symbol} (${spec.unit})` : spec.symbol;
+      const what = `${spec.symbol} ${spec.meaning.split(/[,:]/)[0]}`;
+      const text = spec.unit ? `${what} (${spec.unit})` : what;
       for (const select of [this.xSelect, this.ySelect]) {
         const option = new Option(text, spec.name);
         option.title = spec.meaning;
