@@ -5,7 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
-import { GainMapPanel } from "./map.js";
+import { GainMapPanel, startMapWorkers } from "./map.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -31,10 +31,13 @@ async function start() {
   // Imported here, not at the top, so that a missing or broken build shows a
   // readable message instead of a page stuck on "Loading…".
   let wasm;
+  let wasmModule;
   try {
     wasm = await import("./pkg/forcetrack_web.js");
     performance.mark("forcetrack:glue-loaded");
-    await wasm.default();
+    // Compiled once here and handed to the gain map's workers too.
+    wasmModule = await WebAssembly.compileStreaming(fetch(new URL("./pkg/forcetrack_web_bg.wasm", import.meta.url)));
+    await wasm.default({ module_or_path: wasmModule });
     performance.mark("forcetrack:wasm-ready");
   } catch (error) {
     statusBox.textContent =
@@ -52,7 +55,7 @@ async function start() {
   controls.describe(schema);
   // The gain map: a click loads a cell through the controls, as a slider does.
   const map = new GainMapPanel(document, {
-    GainMap, model, schema, metricSpecs: Run.metric_specs(),
+    workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
     onLoad: (pairs) => {
       for (const [name, value] of pairs) {
         controls.show(name, value);

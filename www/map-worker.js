@@ -4,7 +4,8 @@
 // that a newer request gets through, and it drops a job as soon as a newer
 // generation has arrived.
 //
-// In:  {generation, query, x, y, points, cells: Int32Array, levelEnds: number[]}
+// In:  {wasmModule} first, then jobs
+//      {generation, query, x, y, points, cells: Int32Array, levelEnds: number[]}
 //      (`query`: Model.state_query() of the page; `levelEnds`: positions in
 //      `cells` where a refinement level ends, so each level's last batch is
 //      posted at once)
@@ -93,18 +94,29 @@ async function drain() {
   running = false;
 }
 
+// The first message is {wasmModule}: the page's compiled WebAssembly.Module
+// (not fetched and compiled again here). Every later one is a job.
+let ready = null;
+
 /** Resolves true once the wasm is ready, false if it could not load. */
-const ready = init().then(
-  () => {
-    postMessage({ ready: true });
-    return true;
-  },
-  (error) => {
-    postMessage({ fatal: `the map's worker could not load the simulation: ${error?.message ?? error}` });
-    return false;
-  },
-);
+function start(wasmModule) {
+  return init({ module_or_path: wasmModule }).then(
+    () => {
+      postMessage({ ready: true });
+      return true;
+    },
+    (error) => {
+      postMessage({ fatal: `the map's worker could not load the simulation: ${error?.message ?? error}` });
+      return false;
+    },
+  );
+}
+
 onmessage = (event) => {
+  if (ready === null) {
+    ready = start(event.data.wasmModule);
+    return;
+  }
   const job = event.data;
   newest = job.generation;
   queued = job;

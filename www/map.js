@@ -60,13 +60,24 @@ function levelOrder() {
   return { levelOf, cellsOf };
 }
 
+/**
+ * The map's workers, `max(1, hardwareConcurrency − 1)`, started once; each
+ * instantiates the page's compiled wasm module (handed over by the panel).
+ */
+export function startMapWorkers() {
+  const count = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+  return Array.from({ length: count }, () => new Worker(new URL("./map-worker.js", import.meta.url), { type: "module" }));
+}
+
 export class GainMapPanel {
   /**
-   * `GainMap`: the wasm class (for its axes); `model`: the page's Model;
+   * `workers`: from startMapWorkers(); `GainMap`: the wasm class (for its
+   * axes); `wasmModule`: the compiled WebAssembly.Module the workers
+   * instantiate; `model`: the page's Model;
    * `schema`: Model.schema(); `metricSpecs`: Run.metric_specs();
    * `onLoad(pairs)`: sets `[[name, value], …]` as a slider would.
    */
-  constructor(root, { GainMap, model, schema, metricSpecs, onLoad }) {
+  constructor(root, { workers, GainMap, wasmModule, model, schema, metricSpecs, onLoad }) {
     this.GainMap = GainMap;
     this.model = model;
     this.onLoad = onLoad;
@@ -94,13 +105,12 @@ export class GainMapPanel {
     this.paintedLevel = -1;
     this.dropped = 0; // results of stale generations, dropped
 
-    const count = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
-    this.workers = Array.from({ length: count }, () => {
-      const worker = new Worker(new URL("./map-worker.js", import.meta.url), { type: "module" });
+    this.workers = workers;
+    for (const worker of workers) {
       worker.onmessage = (event) => this.receive(event.data);
       worker.onerror = (event) => this.showProblem(`The map's worker failed: ${event.message}`);
-      return worker;
-    });
+      worker.postMessage({ wasmModule });
+    }
 
     this.listen();
     new ResizeObserver(() => {
@@ -202,6 +212,7 @@ export class GainMapPanel {
   }
 
   request(key) {
+    if (this.generation === 0) performance.mark("forcetrack:map-first-request");
     this.key = key;
     this.generation += 1;
     this.requestedAt = performance.now();
@@ -249,7 +260,10 @@ export class GainMapPanel {
   }
 
   receive(message) {
-    if (message.ready) return;
+    if (message.ready) {
+      performance.mark("forcetrack:map-worker-ready");
+      return;
+    }
     if (message.fatal) {
       this.showProblem(message.fatal);
       return;
