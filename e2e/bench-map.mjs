@@ -33,7 +33,17 @@ try {
     return { ms: Number(stats.mapMs), firstMs: Number(stats.mapFirstMs), cells: Number(stats.mapCells), failed: Number(stats.mapFailed) };
   }, integrator);
 
-  await oneMap("accurate"); // the page's own first map, and warm workers
+  // The page's own first map, requested at the first plot while the workers
+  // are still instantiating their wasm.
+  const atLoad = await page.evaluate(async () => {
+    const stats = document.getElementById("map-stats").dataset;
+    while (stats.mapMs === "") await new Promise((done) => setTimeout(done, 10));
+    const mark = (name) => performance.getEntriesByName(`forcetrack:${name}`)[0]?.startTime ?? null;
+    return {
+      ms: Number(stats.mapMs), firstMs: Number(stats.mapFirstMs),
+      requestAt: mark("map-first-request"), workerReadyAt: mark("map-worker-ready"),
+    };
+  });
   const maps = { accurate: [], ode45: [] };
   for (let round = 0; round < ROUNDS; round += 1) {
     for (const integrator of ["accurate", "ode45"]) maps[integrator].push(await oneMap(integrator));
@@ -74,6 +84,7 @@ try {
   });
   report = {
     workers,
+    at_load: atLoad,
     map_accurate: summary(maps.accurate),
     map_ode45: summary(maps.ode45),
     input_to_frame_axis_slider_median_ms: quantile(axisSlider.latency, 0.5),
@@ -88,6 +99,8 @@ try {
       `-> first 8 × 8: min ${ms(s.first_min_ms)}, median ${ms(s.first_median_ms)} (target < 150 ms); ` +
       `${s.cell_us_per_worker.toFixed(0)} µs a cell per worker, ${s.failed} failed`);
   }
+  console.log(`  at page load (requested at the first plot, ${Math.round(atLoad.requestAt)} ms; a worker ready at ${Math.round(atLoad.workerReadyAt)} ms): ` +
+    `first 8 × 8 after ${ms(atLoad.firstMs)}, 64 × 64 after ${ms(atLoad.ms)}`);
   console.log(`slider input -> redrawn frame while a map computes (${INPUTS} inputs each, target < 16 ms median):`);
   console.log(`  K (an axis: the map goes on):  median ${ms(report.input_to_frame_axis_slider_median_ms)}, p90 ${ms(report.input_to_frame_axis_slider_p90_ms)}`);
   console.log(`  F_d (each input restarts it):  median ${ms(report.input_to_frame_other_slider_median_ms)}, p90 ${ms(report.input_to_frame_other_slider_p90_ms)}`);

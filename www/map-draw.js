@@ -1,8 +1,9 @@
 // Drawing of the gain map on its canvas: the cells as one image (built by
 // the caller as a points × points RGBA array, put once per refinement on a
 // small canvas and scaled up with smoothing off), patterns over the cells
-// without a colour (failed, no value), axes with ticks, symbols and units, a
-// colour bar, the marker of the current setting and the cell cursor. No wasm.
+// without a colour (failed, no value), axes with ticks, symbols and units and
+// a colour bar, all into a base layer redrawn only when they change; over it,
+// the marker of the current setting and the cell cursor. No wasm.
 
 /** Viridis (matplotlib), 9 samples from 0 to 1, interpolated linearly. */
 const VIRIDIS = [
@@ -140,6 +141,8 @@ export class MapPainter {
     this.cells.height = points;
     this.cellsContext = this.cells.getContext("2d");
     this.image = this.cellsContext.createImageData(points, points);
+    this.base = document.createElement("canvas");
+    this.baseContext = this.base.getContext("2d");
     this.ratio = 1;
     this.width = 0;
     this.height = 0;
@@ -168,8 +171,8 @@ export class MapPainter {
       c.fillStyle = "#fff";
       c.fillRect(0, 0, Math.max(1, r), Math.max(1, r));
     });
-    this.failedPattern = this.context.createPattern(hatch, "repeat");
-    this.noValuePattern = this.context.createPattern(dots, "repeat");
+    this.failedPattern = this.baseContext.createPattern(hatch, "repeat");
+    this.noValuePattern = this.baseContext.createPattern(dots, "repeat");
   }
 
   /** Reads the canvas's CSS size (after a resize only: it forces a layout). */
@@ -222,15 +225,17 @@ export class MapPainter {
   }
 
   /**
-   * Draws everything. `view`: {x: MapAxis, y: MapAxis, colour: ColourScale
-   * or null, failed: [[ix, iy, size]], noValue: [[ix, iy, size]], marker:
-   * {x, y} values or null, cursor: {ix, iy, size} or null, message}.
+   * Draws what changes only with a refinement, a metric, a scale or a resize
+   * into the base layer: the cells, their patterns, axes, colour bar and a
+   * message. `view`: {x: MapAxis, y: MapAxis, colour: ColourScale or null,
+   * failed: [[ix, iy, size]], noValue: [[ix, iy, size]], message}.
    */
-  draw(view) {
-    const c = this.context;
+  drawBase(view) {
+    this.base.width = this.canvas.width;
+    this.base.height = this.canvas.height;
+    const c = this.baseContext;
     const r = this.ratio;
     c.setTransform(r, 0, 0, r, 0, 0);
-    c.clearRect(0, 0, this.width, this.height);
     const p = this.plot();
     c.imageSmoothingEnabled = false;
     c.drawImage(this.cells, p.left, p.top, p.width, p.height);
@@ -241,8 +246,6 @@ export class MapPainter {
     c.strokeRect(p.left - 0.5, p.top - 0.5, p.width + 1, p.height + 1);
     this.drawAxes(view.x, view.y, p);
     if (view.colour) this.drawColourBar(view.colour, p);
-    if (view.cursor) this.drawCursor(view.cursor);
-    if (view.marker) this.drawMarker(view.x, view.y, view.marker, p);
     if (view.message) {
       c.fillStyle = MUTED;
       c.font = "13px system-ui, sans-serif";
@@ -250,6 +253,18 @@ export class MapPainter {
       c.textBaseline = "middle";
       c.fillText(view.message, p.left + p.width / 2, p.top + p.height / 2);
     }
+    this.axes = { x: view.x, y: view.y };
+  }
+
+  /** The base layer, then the marker at `marker` ({x, y} values) and the `cursor` block ({ix, iy, size} or null). */
+  draw(marker, cursor) {
+    const c = this.context;
+    c.setTransform(1, 0, 0, 1, 0, 0);
+    c.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    c.drawImage(this.base, 0, 0);
+    c.setTransform(this.ratio, 0, 0, this.ratio, 0, 0);
+    if (cursor) this.drawCursor(cursor);
+    if (marker && this.axes) this.drawMarker(this.axes.x, this.axes.y, marker, this.plot());
   }
 
   /** One fill of a pattern over blocks [ix, iy, size] of cells. */
@@ -264,7 +279,7 @@ export class MapPainter {
       path.rect(p.left + ix * cw, p.top + row * ch, size * cw, size * ch);
     }
     // Pattern tiles are in backing pixels: draw them untransformed.
-    const c = this.context;
+    const c = this.baseContext;
     c.save();
     c.fillStyle = pattern;
     c.setTransform(1, 0, 0, 1, 0, 0);
@@ -275,7 +290,7 @@ export class MapPainter {
   }
 
   drawAxes(x, y, p) {
-    const c = this.context;
+    const c = this.baseContext;
     c.fillStyle = INK;
     c.strokeStyle = MUTED;
     c.font = "11px system-ui, sans-serif";
@@ -310,7 +325,7 @@ export class MapPainter {
   }
 
   drawColourBar(colour, p) {
-    const c = this.context;
+    const c = this.baseContext;
     const left = p.left + p.width + 12;
     const width = 12;
     const gradient = c.createLinearGradient(0, p.top + p.height, 0, p.top);

@@ -115,7 +115,7 @@ export class GainMapPanel {
     this.listen();
     new ResizeObserver(() => {
       this.painter.resize();
-      this.redraw();
+      this.drawBase();
     }).observe(this.canvas);
   }
 
@@ -213,6 +213,7 @@ export class GainMapPanel {
 
   request(key) {
     if (this.generation === 0) performance.mark("forcetrack:map-first-request");
+    this.stats.classList.remove("failed");
     this.key = key;
     this.generation += 1;
     this.requestedAt = performance.now();
@@ -249,7 +250,7 @@ export class GainMapPanel {
     this.stats.dataset.mapLevel = "0";
     this.stats.dataset.mapGeneration = String(this.generation);
     this.showProgress();
-    this.redraw();
+    this.drawBase();
   }
 
   axis(name) {
@@ -346,7 +347,7 @@ export class GainMapPanel {
   /** Builds the image of the level shown (once per refinement or metric/scale change), then redraws. */
   paint() {
     if (this.paintedLevel < 0) {
-      this.redraw();
+      this.drawBase();
       return;
     }
     const size = POINTS / LEVELS[this.paintedLevel];
@@ -397,7 +398,7 @@ export class GainMapPanel {
     this.painter.setCells(rgba);
     this.canvas.dataset.scale = colour?.log ? "log" : "linear";
     this.scaleSelect.title = colour?.refusedLog ? "log scale needs positive values: shown linear" : "";
-    this.redraw();
+    this.drawBase();
   }
 
   /** The cell nearest to the current setting. */
@@ -415,20 +416,26 @@ export class GainMapPanel {
     };
   }
 
-  /** Draws the image, axes, colour bar, marker and cursor (no image rebuilt). */
-  redraw() {
+  /** Redraws the base layer (cells, patterns, axes, colour bar), then the marker and cursor. */
+  drawBase() {
     if (!this.axes || this.painter.width === 0) return;
     const painted = this.paintedLevel >= 0;
-    this.painter.draw({
+    this.painter.drawBase({
       x: this.axes.x,
       y: this.axes.y,
       colour: painted ? this.colour : null,
       failed: painted ? this.failedBlocks : [],
       noValue: painted ? this.noValueBlocks : [],
-      marker: { x: this.model.get_param(this.x), y: this.model.get_param(this.y) },
-      cursor: this.cursor && painted ? this.blockOf(this.cursor) : null,
       message: painted ? (this.colour ? null : "no cell has a value of this metric") : "computing…",
     });
+    this.redraw();
+  }
+
+  /** Draws the base layer with the marker and cursor over it (nothing else redrawn). */
+  redraw() {
+    if (!this.axes || this.painter.width === 0) return;
+    const marker = { x: this.model.get_param(this.x), y: this.model.get_param(this.y) };
+    this.painter.draw(marker, this.cursor && this.paintedLevel >= 0 ? this.blockOf(this.cursor) : null);
   }
 
   moveCursor(cell) {
