@@ -373,10 +373,12 @@ export class MapPainter {
     c.strokeRect(x - 2.5, y - 2.5, size * cw + 5, size * ch + 5);
   }
 
-  /** A ring at the current setting (clamped to the plot when outside the sliders' ranges). */
+  /** A ring at the current setting (dashed, at the plot's edge, when outside the sliders' ranges). */
   drawMarker(x, y, marker, p) {
-    const fx = Math.min(1, Math.max(0, x.fraction(marker.x)));
-    const fy = Math.min(1, Math.max(0, y.fraction(marker.y)));
+    const [rx, ry] = [x.fraction(marker.x), y.fraction(marker.y)];
+    const fx = Math.min(1, Math.max(0, rx));
+    const fy = Math.min(1, Math.max(0, ry));
+    const outside = fx !== rx || fy !== ry || !Number.isFinite(rx) || !Number.isFinite(ry);
     const px = p.left + fx * p.width;
     const py = p.top + (1 - fy) * p.height;
     const c = this.context;
@@ -387,6 +389,9 @@ export class MapPainter {
     c.stroke();
     c.lineWidth = 1.5;
     c.strokeStyle = "#d00000";
+    // Dashed at the plot's edge when the setting lies outside the sliders' ranges.
+    if (outside) c.setLineDash([2.5, 2]);
     c.stroke();
+    c.setLineDash([]);
   }
 }
