@@ -6,6 +6,7 @@
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
 import { Teach } from "./teach.js";
+import { GainMapPanel, startMapWorkers } from "./map.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -33,10 +34,13 @@ async function start() {
   // Imported here, not at the top, so that a missing or broken build shows a
   // readable message instead of a page stuck on "Loading…".
   let wasm;
+  let wasmModule;
   try {
     wasm = await import("./pkg/forcetrack_web.js");
     performance.mark("forcetrack:glue-loaded");
-    await wasm.default();
+    // Compiled once here and handed to the gain map's workers too.
+    wasmModule = await WebAssembly.compileStreaming(fetch(new URL("./pkg/forcetrack_web_bg.wasm", import.meta.url)));
+    await wasm.default({ module_or_path: wasmModule });
     performance.mark("forcetrack:wasm-ready");
   } catch (error) {
     statusBox.textContent =
@@ -45,7 +49,7 @@ async function start() {
     statusBox.classList.add("failed");
     return;
   }
-  const { Model, Run, Figure, init_panic_reporting, memory_bytes } = wasm;
+  const { Model, Run, Figure, GainMap, init_panic_reporting, memory_bytes } = wasm;
   init_panic_reporting("crash");
   const schema = Model.schema();
   const model = new Model();
@@ -53,6 +57,17 @@ async function start() {
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
+  // The gain map: a click loads a cell through the controls, as a slider does.
+  const map = new GainMapPanel(document, {
+    workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
+    onLoad: (pairs) => {
+      for (const [name, value] of pairs) {
+        controls.show(name, value);
+        onParamInput(name, value);
+      }
+    },
+  });
+
 
   // Two Runs for the adaptive result, swapped when a run succeeds (a failed
   // run leaves `shown` as it was), and one for the frozen-estimate overlay,
@@ -173,6 +188,7 @@ async function start() {
       }
     }
     showErrors();
+    map.update();
     return simulated;
   }
 
@@ -210,12 +226,15 @@ async function start() {
     requestFrame();
   }
 
+  /** A new value from a slider or number box (or a map cell loaded into them). */
+  function onParamInput(name, value) {
+    pendingParams.set(name, value);
+    if (name === "kt") ktMoved.hidden = false;
+    schedule();
+  }
+
   controls.listen(
-    (name, value) => {
-      pendingParams.set(name, value);
-      if (name === "kt") ktMoved.hidden = false;
-      schedule();
-    },
+    onParamInput,
     (name, text) => {
       errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
       showErrors();
@@ -293,7 +312,7 @@ async function start() {
 
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
-    model, figure, schema, redrawNow, memoryBytes: memory_bytes, columns: Run.columns(),
+    model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, firstPlotMs: null, frames: 0,
   };
 
@@ -306,6 +325,7 @@ async function start() {
   settingsChanged = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
+  map.update();
   statusBox.hidden = true;
 }
 
