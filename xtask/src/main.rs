@@ -291,9 +291,19 @@ pub(crate) fn build_web(tools: &Tools) -> TaskResult<u64> {
         .join(WASM_TARGET)
         .join("release/forcetrack_web.wasm");
     let mut bindgen = Command::new(wasm_bindgen);
+    // The name section (function names for stack traces, ~78 KB of 411 KB
+    // measured) is debug information a visitor need not download: a panic
+    // still reports its message (the panic hook), only a console stack
+    // shows `wasm-function[N]` instead of names. wasm-opt drops it too.
     bindgen
         .current_dir(&root)
-        .args(["--target", "web", "--out-dir", WEB_OUT_DIR])
+        .args([
+            "--target",
+            "web",
+            "--remove-name-section",
+            "--out-dir",
+            WEB_OUT_DIR,
+        ])
         .arg(&wasm_in);
     step("wasm-bindgen --target web", bindgen)?;
     let wasm_out = root.join(WEB_OUT_DIR).join("forcetrack_web_bg.wasm");
