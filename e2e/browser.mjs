@@ -61,6 +61,12 @@ export async function openPage(url, { viewport = { width: 1366, height: 768 }, d
   const origin = new URL(url).origin;
   const problems = [];
   const page = context.pages()[0] ?? (await context.newPage());
+  // Every Content-Security-Policy violation the page reports is a problem.
+  await context.addInitScript(() => {
+    document.addEventListener("securitypolicyviolation", (event) => {
+      console.error(`CSP violation: ${event.violatedDirective} blocked ${event.blockedURI}`);
+    });
+  });
   page.on("console", (message) => {
     if (message.type() === "error") problems.push(`console error: ${message.text()}`);
   });

@@ -162,6 +162,31 @@ try {
     await staleMarkerGone(page);
   });
 
+  await check("a number box applies only a complete value: typing 1e400 never runs its prefix 1e4", async () => {
+    const box = 'input[type=number][data-param="ke"]';
+    const keBefore = await page.evaluate(() => window.forcetrack.shown().param("ke"));
+    const runsBefore = await simulations(page);
+    const hashesBefore = await panelHashes(page);
+    await page.click(box, { clickCount: 3 });
+    await page.keyboard.type("1e400", { delay: 60 });
+    assert(await simulations(page) === runsBefore, "a keystroke ran a simulation");
+    await page.keyboard.press("Enter");
+    await page.waitForSelector("#param-error:not([hidden])", { timeout: 5_000 });
+    const message = await page.textContent("#param-error");
+    // The box cannot hold 1e400 (beyond a double): it says so with the range.
+    assert(message.includes("is not a number") && message.includes("allowed 0.01 to 100000"), `error text: ${message}`);
+    assert(await simulations(page) === runsBefore, "the refused value (or a prefix of it) was simulated");
+    const hashesAfter = await panelHashes(page);
+    assert(hashesAfter.every((hash, i) => hash === hashesBefore[i]), "plots changed after a refused value");
+    await staleMarkerSays(page, `k_e = ${keBefore}`);
+    // A pause in typing applies a complete value without Enter.
+    await page.click(box, { clickCount: 3 });
+    await page.keyboard.type("60", { delay: 60 });
+    await page.waitForFunction((runs) => window.forcetrack.model.simulations() > runs, runsBefore, { timeout: 5_000 });
+    assert(await page.evaluate(() => window.forcetrack.shown().param("ke")) === 60, "k_e = 60 was not applied after a pause");
+    await page.click("#reset");
+  });
+
   await check("a run that cannot be integrated (α = 1e-12) says why and keeps the last good plots", async () => {
     await settle(page);
     const hashesBefore = await panelHashes(page);
@@ -448,36 +473,33 @@ try {
     assert((await simulations(page)) === simulationsBefore, "the second resize re-simulated");
   });
 
-  await check("a Model runs in a Web Worker: the page's glue simulates trial B there", async () => {
+  await check("a Model runs in a Web Worker (the map's, same origin under the CSP): a cell equals the page's", async () => {
     const answer = await page.evaluate(async () => {
-      const glue = new URL("pkg/forcetrack_web.js", document.baseURI).href;
-      const source = `
-        try {
-          const { default: init, Model } = await import(${JSON.stringify(glue)});
-          await init();
-          const model = new Model();
-          model.load_preset("trial-b");
-          const run = model.simulate();
-          postMessage({ f_e: run.finals().f_e, hasWindow: typeof window !== "undefined", hasDocument: typeof document !== "undefined" });
-        } catch (error) {
-          postMessage({ error: String(error?.message ?? error) });
-        }`;
-      const url = URL.createObjectURL(new Blob([source], { type: "text/javascript" }));
-      const worker = new Worker(url, { type: "module" });
+      const glue = await import(new URL("pkg/forcetrack_web.js", document.baseURI).href);
+      const wasmModule = await WebAssembly.compileStreaming(fetch("pkg/forcetrack_web_bg.wasm"));
+      const worker = new Worker("map-worker.js", { type: "module" });
       try {
-        return await new Promise((resolve, reject) => {
-          worker.onmessage = (event) => resolve(event.data);
+        const cell = await new Promise((resolve, reject) => {
+          worker.onmessage = (event) => {
+            if (event.data.ready) return;
+            if (event.data.error) reject(new Error(event.data.error));
+            else resolve(Array.from(event.data.metrics));
+          };
           worker.onerror = (event) => reject(new Error(`worker error: ${event.message}`));
+          worker.postMessage({ wasmModule });
+          worker.postMessage({ generation: 1, query: "preset=trial-b", x: "k", y: "bt", points: 2, cells: Int32Array.of(0), levelEnds: [] });
           setTimeout(() => reject(new Error("no answer from the worker within 10 s")), 10_000);
         });
+        const model = new glue.Model();
+        const here = new Float64Array(8);
+        new glue.GainMap(model, "k", "bt", 2).run_cell(0, here);
+        return { cell, here: Array.from(here) };
       } finally {
         worker.terminate();
-        URL.revokeObjectURL(url);
       }
     });
-    assert(!answer.error, `the worker failed: ${answer.error}`);
-    assert(!answer.hasWindow && !answer.hasDocument, `not a worker scope: ${JSON.stringify(answer)}`);
-    assert(Math.abs(answer.f_e - 0.999908) < 1e-4, `F_e(5) in the worker = ${answer.f_e}`);
+    assert(answer.cell.length === 8, `the worker sent ${JSON.stringify(answer.cell)}`);
+    assert(answer.cell.every((v, i) => Object.is(v, answer.here[i])), `worker ${answer.cell} vs page ${answer.here}`);
   });
 
   await check("the time cursor reads out the trace at t (trial B at 1 s as MODEL.md) and the keyboard steps it", async () => {
@@ -559,6 +581,28 @@ try {
     assert(layout.widths[0] > 300, `plot too narrow: ${layout.widths[0]}`);
     assert(layout.scroll <= 390, `page scrolls sideways: ${layout.scroll}px`);
     await page.screenshot({ path: join(artifacts, "phone-390.png"), fullPage: true });
+  });
+
+  await check("a Content-Security-Policy is in force (an inline script is refused)", async () => {
+    const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', "content");
+    assert(csp?.includes("default-src 'self'") && csp.includes("script-src 'self' 'wasm-unsafe-eval'"), `CSP: ${csp}`);
+    const ran = await page.evaluate(() => new Promise((resolve) => {
+      window.__inlineRan = false;
+      const script = document.createElement("script");
+      script.textContent = "window.__inlineRan = true";
+      const refused = (event) => {
+        document.removeEventListener("securitypolicyviolation", refused);
+        event.stopImmediatePropagation();
+        resolve(window.__inlineRan);
+      };
+      document.addEventListener("securitypolicyviolation", refused, { capture: true });
+      document.body.append(script);
+      setTimeout(() => resolve(window.__inlineRan), 500);
+    }));
+    assert(ran === false, "an inline script ran despite the CSP");
+    // The probe's own violation was reported to the console: forget it.
+    const probe = (text) => text.includes("CSP violation: script-src") || text.includes("inline script");
+    for (let i = problems.length - 1; i >= 0; i -= 1) if (probe(problems[i])) problems.splice(i, 1);
   });
 
   await check("no console errors, page errors, failed or foreign requests", async () => {

@@ -235,8 +235,8 @@ async function start() {
 
   controls.listen(
     onParamInput,
-    (name, text) => {
-      errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
+    (name, why) => {
+      errors.set(name, `${controls.label(name)}: ${why}`);
       showErrors();
     },
   );

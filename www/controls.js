@@ -3,6 +3,9 @@
 // to values, and putting them in line with a Model. No wasm import: the
 // caller hands in the Model.
 
+/** How long typing must pause before a number box applies its value, ms. */
+const TYPING_PAUSE_MS = 800;
+
 /** A slider and a number box per parameter name. */
 export class Controls {
   constructor(root) {
@@ -54,7 +57,10 @@ export class Controls {
   show(name, value, { sliderOnly = false } = {}) {
     const pair = this.byName.get(name);
     if (pair?.range) pair.range.value = String(this.positionOf(name, value));
-    if (pair?.number && !sliderOnly) pair.number.value = this.format(name, value);
+    if (pair?.number && !sliderOnly) {
+      pair.number.value = this.format(name, value);
+      pair.number.dispatchEvent(new Event("forcetrack:shown"));
+    }
   }
 
   /** Puts every control in line with the Model's values. */
@@ -69,6 +75,7 @@ export class Controls {
 
   /** Gives each label the schema's one-line meaning as a tooltip. */
   describe(schema) {
+    this.ranges = new Map(schema.map((spec) => [spec.name, spec]));
     for (const spec of schema) {
       const range = this.byName.get(spec.name)?.range;
       const label = range ? range.ownerDocument.querySelector(`label[for="${range.id}"]`) : null;
@@ -84,19 +91,50 @@ export class Controls {
     for (const [name, pair] of this.byName) {
       pair.range?.addEventListener("input", () => {
         const value = this.valueAt(name, Number(pair.range.value));
-        if (pair.number) pair.number.value = this.format(name, value);
+        if (pair.number) {
+          pair.number.value = this.format(name, value);
+          pair.number.dispatchEvent(new Event("forcetrack:shown"));
+        }
         onValue(name, value);
       });
-      pair.number?.addEventListener("input", () => {
-        const text = pair.number.value.trim();
+      // A box applies what was typed only once it is complete: on Enter or
+      // leaving the box ("change"), or after a pause in typing; never a
+      // prefix on every keystroke (typing 1e400 must not run 1e4 first).
+      const box = pair.number;
+      if (!box) continue;
+      let pause = 0;
+      let applied = box.value;
+      const apply = () => {
+        clearTimeout(pause);
+        const text = box.value.trim();
+        if (text === applied) return;
+        applied = text;
         const value = Number(text);
-        if (text === "" || !Number.isFinite(value)) {
-          onNotANumber(name, pair.number.value);
+        // NaN is not a number; ±∞ (1e400) is one the Model refuses by its range.
+        if (text === "" || Number.isNaN(value)) {
+          // A number box holds "" for text that is no double (1e400, 1e): say
+          // what is allowed, since what was typed cannot be read back.
+          const spec = this.ranges?.get(name);
+          const range = spec ? ` (allowed ${spec.min} to ${spec.max}${spec.unit ? ` ${spec.unit}` : ""})` : "";
+          onNotANumber(name, box.validity?.badInput ? `what was typed is not a number${range}` : `"${box.value}" is not a number${range}`);
           return;
         }
         // The slider follows as far as it can; the Model decides what is allowed.
         this.show(name, value, { sliderOnly: true });
         onValue(name, value);
+      };
+      box.addEventListener("input", () => {
+        clearTimeout(pause);
+        pause = setTimeout(apply, TYPING_PAUSE_MS);
+      });
+      box.addEventListener("change", apply);
+      box.addEventListener("keydown", (event) => {
+        if (event.key === "Enter") apply();
+      });
+      // What a slider or a preset puts in the box is applied already.
+      box.addEventListener("forcetrack:shown", () => {
+        clearTimeout(pause);
+        applied = box.value.trim();
       });
     }
   }
