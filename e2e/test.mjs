@@ -569,6 +569,72 @@ try {
     await page.selectOption("#setpoint", "constant");
   });
 
+  await check("URL state: a link sets the page, bad values are refused by name, unknown keys listed; moving writes the URL", async () => {
+    const link = new URL("?preset=trial-a&k=40&bt=3&integrator=ode45&setpoint=ramp&foo=1&ke=abc&fd=1e9&k=7", url);
+    // Leaving a page while its workers still fetch the glue aborts those fetches.
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, link.href);
+    const state = await page.evaluate(() => ({
+      k: window.forcetrack.shown().param("k"),
+      bt: window.forcetrack.shown().param("bt"),
+      ke: window.forcetrack.shown().param("ke"),
+      integrator: document.getElementById("integrator").value,
+      setpoint: document.getElementById("setpoint").value,
+      note: document.getElementById("url-note").textContent,
+      error: document.getElementById("param-error").textContent,
+    }));
+    assert(state.k === 40 && state.bt === 3 && state.ke === 40, `applied ${JSON.stringify(state)}`);
+    assert(state.integrator === "ode45" && state.setpoint === "ramp", `selects ${JSON.stringify(state)}`);
+    assert(state.note.includes("foo") && state.note.includes("given twice, the first used: k"), `note: ${state.note}`);
+    assert(state.error.includes("'abc' from the link is not a number"), `error: ${state.error}`);
+    assert(state.error.includes("fd = 1000000000") || state.error.includes("fd = 1e9"), `error: ${state.error}`);
+    const before = await frames(page);
+    await page.focus("#k-range");
+    await page.keyboard.press("ArrowRight");
+    await waitForFrameAfter(page, before);
+    await page.waitForFunction(() => location.search.includes("k=41"), null, { timeout: 3_000 });
+    const search = await page.evaluate(() => location.search);
+    assert(search.includes("preset=trial-a") && search.includes("bt=3") && search.includes("integrator=ode45"), `URL ${search}`);
+    // The URL it wrote reproduces the page.
+    const shown = await page.evaluate(() => window.forcetrack.shown().metrics());
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, new URL(search, url).href);
+    const again = await page.evaluate(() => window.forcetrack.shown().metrics());
+    assert(JSON.stringify(again) === JSON.stringify(shown), `the written link gave ${JSON.stringify(again)}, not ${JSON.stringify(shown)}`);
+  });
+
+  await check("hostile URLs are harmless: no error, no script, nothing of the URL in the page's markup", async () => {
+    await page.waitForLoadState("networkidle");
+    const hostile = [
+      "?k=<script>alert(1)</script>", "?<img src=x onerror=alert(1)>=1", "?k=%E0%A4%A", "?k=%", "?preset=%00",
+      `?k=${"9".repeat(10_000)}`, `?${"k=1&".repeat(2_000)}`, "?k=NaN&bt=-Infinity&fd=1e-400&ke=1e400", "?k=0x10&bt= 5",
+      "?integrator=<b>x</b>&controller=%22onload=%22", "?setpoint=sine&fd_amplitude=5", "?ts=1e-9&seed=0.5", "?t_end=1e4&ts=1e-5",
+      "?ключ=значение&k=二十", "?k=1e-3&bt=1e-3&alpha=1e-12",
+    ];
+    for (const query of hostile) {
+      await page.goto(new URL(query, url).href);
+      // A link whose run cannot be made shows why instead of a plot.
+      await page.waitForFunction(
+        () => window.forcetrack && (window.forcetrack.frames > 0 || !document.getElementById("param-error").hidden),
+        null,
+        { timeout: 15_000 },
+      );
+      const view = await page.evaluate(() => ({
+        scripts: document.querySelectorAll("script").length,
+        images: document.querySelectorAll("img").length,
+        bold: document.querySelectorAll("b").length,
+        alerted: window.__alerted === true,
+        drawn: window.forcetrack.frames > 0,
+        said: document.getElementById("param-error").textContent,
+      }));
+      assert(view.scripts === 1 && view.images === 0 && view.bold === 0 && !view.alerted, `${query}: ${JSON.stringify(view)}`);
+      assert(view.drawn || view.said.length > 0, `${query}: nothing drawn and nothing said`);
+      await page.waitForLoadState("networkidle");
+    }
+    assert(problems.length === 0, problems.join("\n"));
+    await loadAndWaitForFirstPlot(page, url);
+  });
+
   await check("phone width: one column, plots full width", async () => {
     const before = await frames(page);
     await page.setViewportSize({ width: 390, height: 844 });

@@ -7,6 +7,7 @@ import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
 import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
+import { readUrlState, UrlWriter } from "./url-state.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -20,6 +21,7 @@ const controller = document.getElementById("controller");
 const baselineBox = document.getElementById("baseline");
 const setpointShape = document.getElementById("setpoint");
 const velocitySource = document.getElementById("velocity");
+const urlNote = document.getElementById("url-note");
 
 const controls = new Controls(document);
 
@@ -57,6 +59,16 @@ async function start() {
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
+  const urlWriter = new UrlWriter(model);
+  document.getElementById("copy-link").addEventListener("click", async () => {
+    const status = document.getElementById("copy-link-status");
+    try {
+      await navigator.clipboard.writeText(location.href);
+      status.textContent = "link copied";
+    } catch {
+      status.textContent = `copy this link: ${location.href}`;
+    }
+  });
   // The gain map: a click loads a cell through the controls, as a slider does.
   const map = new GainMapPanel(document, {
     workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
@@ -177,6 +189,7 @@ async function start() {
       }
     }
     pendingParams.clear();
+    if (changed) urlWriter.changed();
     const simulated = changed && simulateNow();
     if (simulated || layoutChanged) {
       layoutChanged = false;
@@ -316,6 +329,15 @@ async function start() {
     shown: () => shown, firstPlotMs: null, frames: 0,
   };
 
+  // The link's state first (hostile input made harmless: url-state.js).
+  const urlNotes = readUrlState(location.search, {
+    model, schema,
+    selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
+    refuse: (name, message) => errors.set(name, message),
+    label: (name) => controls.label(name),
+  });
+  urlNote.textContent = urlNotes.length > 0 ? `From the link: ${urlNotes.join("; ")}.` : "";
+  urlNote.hidden = urlNotes.length === 0;
   model.set_integrator(integrator.value);
   model.set_controller(controller.value);
   model.set_setpoint(setpointShape.value);
