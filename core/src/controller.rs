@@ -198,6 +198,8 @@ pub struct AdaptiveImpedance {
     adaptation_rates: (f64, f64),
     /// `m/M_t` of eq. (6).
     mass_ratio: f64,
+    /// `(m/M_t) B_t`, the weight of `ẋ_r` in eq. (6).
+    mass_ratio_b_t: f64,
     /// Projection interval of `k̂_e`, N/mⁿ.
     k_min: f64,
     /// See `k_min`.
@@ -229,6 +231,7 @@ impl AdaptiveImpedance {
             adaptation,
             adaptation_rates,
             mass_ratio: m / m_t,
+            mass_ratio_b_t: m / m_t * config.gains.b_t,
             k_min: config.k_hat_bounds.0,
             k_max: config.k_hat_bounds.1,
             setpoint: config.setpoint,
@@ -322,7 +325,7 @@ impl AdaptiveImpedance {
     ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`
     ///   as the paper does, so that its exact cancellation is visible here and
     ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
-    #[inline]
+    #[inline(always)]
     pub fn control_with(
         &self,
         measurement: &Measurement,
@@ -335,7 +338,10 @@ impl AdaptiveImpedance {
         let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
 
         let f_d = self.setpoint.value(measurement.t);
-        let f_d_rate = self.setpoint.rate(measurement.t);
+        // Ḟ_d/F_d and 1/k̂_e depend only on t and the estimate: computed
+        // beside the power below, so that no division waits for it.
+        let relative_f_d_rate = self.setpoint.rate(measurement.t) / f_d;
+        let inv_k_hat = 1.0 / k_hat;
         let force_ratio = f_d / k_hat;
         let penetration_ref = self.power_inv_n.pow(force_ratio);
         let x_r = self.x_e + penetration_ref;
@@ -355,15 +361,19 @@ impl AdaptiveImpedance {
             None => (0.0, 0.0, 0.0),
         };
 
-        // (F_d/k̂)^(1/n − 1) = (F_d/k̂)^(1/n) / (F_d/k̂): saves a powf.
-        let x_r_rate = (penetration_ref / force_ratio)
-            * (f_d_rate * k_hat - f_d * k_hat_rate)
-            * (self.inv_n / (k_hat * k_hat));
-        let error_rate = measurement.v - x_r_rate;
+        // ẋ_r = (1/n)(F_d/k̂)^(1/n−1)(Ḟ_d k̂ − F_d k̂̇)/k̂², eq. (29), written
+        // (1/n)(F_d/k̂)^(1/n)(Ḟ_d/F_d − k̂̇/k̂): the power already computed and
+        // no division after it.
+        let x_r_rate =
+            (self.inv_n * penetration_ref) * (relative_f_d_rate - k_hat_rate * inv_k_hat);
         let gamma = -k * sigma + k_t * error;
-        let f_in = self.mass_ratio * (-b_t * error_rate - k_t * error + gamma)
+        // F_in of eq. (6) with ė = ẋ − ẋ_r split, so that the terms known
+        // before ẋ_r are summed while it is computed:
+        // (m/M_t)(−B_t ẋ − K_t e + γ) + F̂_e + b ẋ + (m/M_t) B_t ẋ_r.
+        let f_in_without_x_r_rate = self.mass_ratio * (-b_t * measurement.v - k_t * error + gamma)
             + f_e_hat
             + self.b * measurement.v;
+        let f_in = f_in_without_x_r_rate + self.mass_ratio_b_t * x_r_rate;
 
         ControlOutput {
             f_in,

@@ -112,6 +112,9 @@ pub struct ClosedLoop {
     /// The controller's model has the tissue's `x_e` and `n`: its measured
     /// deformation is the tissue's, so one `powf` serves both.
     shares_deformation: bool,
+    /// `1/m` of the plant, kg⁻¹: eq. (3) multiplies by it (a division would
+    /// end every evaluation's dependency chain).
+    inv_m: f64,
     /// `(x*_r, k, b)` when `F_d` is constant: the ideal reference and the
     /// identifiable stiffness and damping V measures against, computed once.
     constant_targets: Option<(f64, Option<(f64, f64)>)>,
@@ -136,6 +139,7 @@ impl ClosedLoop {
             alpha: config.adaptation.alpha,
             beta: config.adaptation.beta,
             shares_deformation,
+            inv_m: 1.0 / plant.m,
             constant_targets: None,
         };
         if let Setpoint::Constant { f_d } = config.setpoint {
@@ -162,7 +166,7 @@ impl ClosedLoop {
     /// The state and its rate at time `t`: the controller computes `F_in`
     /// from the measurement, the tissue `F_e` from the true deformation, and
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
-    #[inline]
+    #[inline(always)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
         let measurement = Measurement {
             t,
@@ -188,7 +192,7 @@ impl ClosedLoop {
         );
         let rate = State {
             x: state.v,
-            v: (control.f_in - f_e - self.plant.b * state.v) / self.plant.m,
+            v: (control.f_in - (f_e + self.plant.b * state.v)) * self.inv_m,
             k_hat: control.k_hat_rate,
             b_hat: control.b_hat_rate,
         };

@@ -202,7 +202,7 @@ impl Power {
     /// `x^y`: within 0.52 ulp of the exact value as measured (1.29 for
     /// `y = 3/2`, whose shortcut has two roundings); see the module docs for
     /// the domain and the special values.
-    #[inline]
+    #[inline(always)]
     pub fn pow(&self, x: f64) -> f64 {
         match self.path {
             Path::General => self.general(x),
@@ -218,7 +218,7 @@ impl Power {
     }
 
     /// The general path, for any exponent in the domain.
-    #[inline]
+    #[inline(always)]
     fn general(&self, x: f64) -> f64 {
         let mut ix = x.to_bits();
         // Not a positive normal number: zero, subnormal, ∞, NaN or negative.
@@ -236,7 +236,7 @@ impl Power {
 
     /// `x^y` for `x = from_bits(ix)` positive and finite, `ix` normalised
     /// (see `general`).
-    #[inline]
+    #[inline(always)]
     fn positive(&self, ix: u64) -> f64 {
         // x = 2^k z, z in [OFF, 2 OFF), from the bits; i indexes the
         // subinterval of z.
