@@ -202,10 +202,32 @@ pub struct Dopri5<const N: usize, A> {
     previous_error_pow: f64,
     /// The last attempt was rejected: do not grow the next step.
     just_rejected: bool,
-    /// `err ↦ err^0.17` and `err ↦ err^0.04` of the PI controller.
+    /// `err² ↦ err^0.17` and `err² ↦ err^0.04` of the PI controller (the
+    /// powers 0.085 and 0.02 of the mean square).
     pi_powers: (Power, Power),
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
+}
+
+/// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
+/// one stage's input of an explicit Runge–Kutta method (Hairer–Nørsett–Wanner
+/// I, eq. II.1.8), or with `y = 0` its error estimate.
+#[inline(always)]
+fn stage<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    older: &[(f64, &[f64; N])],
+    (c_last, k_last): (f64, &[f64; N]),
+) -> [f64; N] {
+    let mut out = [0.0; N];
+    for (i, value) in out.iter_mut().enumerate() {
+        let mut sum = 0.0;
+        for (coef, k) in older {
+            sum += (h * coef) * k[i];
+        }
+        *value = (y[i] + sum) + (h * c_last) * k_last[i];
+    }
+    out
 }
 
 #[inline]
@@ -241,7 +263,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             h: 0.0,
             previous_error_pow: 1e-4_f64.powf(PI_BETA),
             just_rejected: false,
-            pi_powers: (Power::new(PI_EXPONENT), Power::new(PI_BETA)),
+            pi_powers: (Power::new(PI_EXPONENT / 2.0), Power::new(PI_BETA / 2.0)),
             dense: None,
             stats: SolverStats {
                 rhs_evals: 1,
@@ -288,6 +310,17 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             sum += r * r;
         }
         (sum / N as f64).sqrt()
+    }
+
+    /// `1/(atol + rtol·max(|a_i|, |b_i|))`: the inverse weights of
+    /// [`Self::error_norm`] (Hairer–Nørsett–Wanner eq. II.4.11).
+    #[inline]
+    fn inverse_scales(&self, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+        let mut out = [0.0; N];
+        for (i, value) in out.iter_mut().enumerate() {
+            *value = 1.0 / (self.options.atol + self.options.rtol * a[i].abs().max(b[i].abs()));
+        }
+        out
     }
 
     /// Hairer's `HINIT` (HNW I, §II.4, "starting step size"); one evaluation.
@@ -348,68 +381,78 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 });
             }
             let (t, y, k1) = (self.t, self.y, self.f);
-            let k2 = system.rhs(t + C2 * h, &axpy(&y, h, &[(A21, &k1)]));
-            let k3 = system.rhs(t + C3 * h, &axpy(&y, h, &[(A31, &k1), (A32, &k2)]));
+            // Each stage's input is y + h Σ a_ij k_j with the newest k_j added
+            // last, so that only a multiply and an add wait for the stage
+            // before (the rest is summed while that stage is evaluated).
+            let k2 = system.rhs(t + C2 * h, &stage(&y, h, &[], (A21, &k1)));
+            let k3 = system.rhs(t + C3 * h, &stage(&y, h, &[(A31, &k1)], (A32, &k2)));
             let k4 = system.rhs(
                 t + C4 * h,
-                &axpy(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+                &stage(&y, h, &[(A41, &k1), (A42, &k2)], (A43, &k3)),
             );
             let k5 = system.rhs(
                 t + C5 * h,
-                &axpy(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+                &stage(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3)], (A54, &k4)),
             );
             let t_new = if h == remaining { t_stop } else { t + h };
             let k6 = system.rhs(
                 t_new,
-                &axpy(
+                &stage(
                     &y,
                     h,
-                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4)],
+                    (A65, &k5),
                 ),
             );
-            let y_new = axpy(
+            let y_new = stage(
                 &y,
                 h,
-                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5)],
+                (A76, &k6),
             );
+            // The error weights are known before k7: their inverses are
+            // computed while it is evaluated.
+            let inv_scale = self.inverse_scales(&y, &y_new);
             let (k7, aux_new) = system.rhs_aux(t_new, &y_new);
             self.stats.rhs_evals += 6;
 
-            let error = axpy(
+            let error = stage(
                 &[0.0; N],
                 h,
-                &[
-                    (E1, &k1),
-                    (E3, &k3),
-                    (E4, &k4),
-                    (E5, &k5),
-                    (E6, &k6),
-                    (E7, &k7),
-                ],
+                &[(E1, &k1), (E3, &k3), (E4, &k4), (E5, &k5), (E6, &k6)],
+                (E7, &k7),
             );
-            let err = self.error_norm(&error, &y, &y_new);
-            if !err.is_finite() {
+            // err² (the mean square; err itself is never needed: err > 1 iff
+            // err² > 1, and err^p = (err²)^(p/2)).
+            let mut err_squared = 0.0;
+            for i in 0..N {
+                let r = error[i] * inv_scale[i];
+                err_squared += r * r;
+            }
+            let err_squared = err_squared * (1.0 / N as f64);
+            if !err_squared.is_finite() {
                 // A non-finite stage: shrink hard and retry; the budget ends it.
                 self.stats.rejected_steps += 1;
                 self.h = h * FAC_MIN;
                 continue;
             }
             // Hairer's dopri5.f: fac11 = err^0.17, PI-corrected by the
-            // previous accepted error^0.04.
-            let err_pow = self.pi_powers.0.pow(err);
-            if err > 1.0 {
+            // previous accepted error^0.04; the new step is
+            // h · clamp(SAFETY · err_prev^0.04 / err^0.17, FAC_MIN, FAC_MAX)
+            // (one division).
+            let err_pow = self.pi_powers.0.pow(err_squared);
+            if err_squared > 1.0 {
                 self.stats.rejected_steps += 1;
                 self.just_rejected = true;
-                self.h = h / (err_pow / SAFETY).min(1.0 / FAC_MIN);
+                self.h = h * (SAFETY / err_pow).max(FAC_MIN);
                 continue;
             }
-            let shrink =
-                (err_pow / self.previous_error_pow / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            let mut h_next = h / shrink;
+            let growth = (SAFETY * self.previous_error_pow / err_pow).clamp(FAC_MIN, FAC_MAX);
+            let mut h_next = h * growth;
             if self.just_rejected {
                 h_next = h_next.min(h);
             }
-            self.previous_error_pow = self.pi_powers.1.pow(err.max(1e-4));
+            self.previous_error_pow = self.pi_powers.1.pow(err_squared.max(1e-8));
             self.just_rejected = false;
 
             let mut dense = DenseStep {
