@@ -198,8 +198,8 @@ pub struct AdaptiveImpedance {
     adaptation_rates: (f64, f64),
     /// `m/M_t` of eq. (6).
     mass_ratio: f64,
-    /// `(m/M_t) B_t`, the weight of `ẋ_r` in eq. (6).
-    mass_ratio_b_t: f64,
+    /// `(m/M_t) B_t / n`: the weight of `ẋ_r` in eq. (6) times eq. (29)'s `1/n`.
+    mass_ratio_b_t_inv_n: f64,
     /// Projection interval of `k̂_e`, N/mⁿ.
     k_min: f64,
     /// See `k_min`.
@@ -231,7 +231,7 @@ impl AdaptiveImpedance {
             adaptation,
             adaptation_rates,
             mass_ratio: m / m_t,
-            mass_ratio_b_t: m / m_t * config.gains.b_t,
+            mass_ratio_b_t_inv_n: m / m_t * config.gains.b_t / n,
             k_min: config.k_hat_bounds.0,
             k_max: config.k_hat_bounds.1,
             setpoint: config.setpoint,
@@ -346,16 +346,21 @@ impl AdaptiveImpedance {
         let penetration_ref = self.power_inv_n.pow(force_ratio);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
-        let sigma = m_t * measurement.v + b_t * error;
+        // σ = M_t ẋ + B_t (x − x_e − (F_d/k̂)^(1/n)), eq. (9), with the part
+        // known before the power summed while it is computed.
+        let sigma =
+            (m_t * measurement.v + b_t * (measurement.x - self.x_e)) - b_t * penetration_ref;
 
         let (k_hat_rate, k_hat_law, b_hat_rate) = match self.adaptation {
             Some(_) => {
+                // The gains of eqs. (22), (23) times δⁿ (and δ̇), formed
+                // before σ is known.
                 let (k_gain, b_gain) = self.adaptation_rates;
-                let raw = -k_gain * sigma * depth_pow_n;
+                let raw = (-k_gain * depth_pow_n) * sigma;
                 let pushes_out = (estimates.k_hat <= self.k_min && raw < 0.0)
                     || (estimates.k_hat >= self.k_max && raw > 0.0);
                 let k_rate = if pushes_out { 0.0 } else { raw };
-                let b_rate = -b_gain * sigma * depth_pow_n * deformation.rate;
+                let b_rate = (-b_gain * depth_pow_n * deformation.rate) * sigma;
                 (k_rate, raw, b_rate)
             }
             None => (0.0, 0.0, 0.0),
@@ -363,17 +368,18 @@ impl AdaptiveImpedance {
 
         // ẋ_r = (1/n)(F_d/k̂)^(1/n−1)(Ḟ_d k̂ − F_d k̂̇)/k̂², eq. (29), written
         // (1/n)(F_d/k̂)^(1/n)(Ḟ_d/F_d − k̂̇/k̂): the power already computed and
-        // no division after it.
-        let x_r_rate =
-            (self.inv_n * penetration_ref) * (relative_f_d_rate - k_hat_rate * inv_k_hat);
+        // no division after it. It enters F_in as (m/M_t) B_t ẋ_r, i.e.
+        // c (Ḟ_d/F_d) − (c/k̂) k̂̇ with c = (m/M_t)(B_t/n)(F_d/k̂)^(1/n), whose
+        // factors are ready before k̂̇ is.
+        let c = self.mass_ratio_b_t_inv_n * penetration_ref;
+        let x_r_rate_term = c * relative_f_d_rate - (c * inv_k_hat) * k_hat_rate;
         let gamma = -k * sigma + k_t * error;
-        // F_in of eq. (6) with ė = ẋ − ẋ_r split, so that the terms known
-        // before ẋ_r are summed while it is computed:
-        // (m/M_t)(−B_t ẋ − K_t e + γ) + F̂_e + b ẋ + (m/M_t) B_t ẋ_r.
-        let f_in_without_x_r_rate = self.mass_ratio * (-b_t * measurement.v - k_t * error + gamma)
-            + f_e_hat
-            + self.b * measurement.v;
-        let f_in = f_in_without_x_r_rate + self.mass_ratio_b_t * x_r_rate;
+        // F_in of eq. (6), (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ, with
+        // ė = ẋ − ẋ_r split: (m/M_t)(−B_t ẋ − K_t e + γ) + (F̂_e + b ẋ) plus
+        // the term of ẋ_r above.
+        let f_in = (self.mass_ratio * ((-b_t * measurement.v - k_t * error) + gamma)
+            + (f_e_hat + self.b * measurement.v))
+            + x_r_rate_term;
 
         ControlOutput {
             f_in,
