@@ -18,12 +18,15 @@
 //! `cargo test --release -p forcetrack-tests --test power -- --ignored`
 //! runs the large version (tens of millions of pairs) and prints its figures.
 
-use forcetrack_core::power::{Power, MAX_EXPONENT, MIN_EXPONENT};
+use forcetrack_core::power::{AnchoredPower, Power, MAX_EXPONENT, MIN_EXPONENT};
 
 /// The bound asserted for the general path (measured: about 0.52 ulp).
 const GENERAL_BOUND_ULP: f64 = 1.0;
 /// The bound asserted for `y = 3/2` (`x·√x`, two roundings).
 const SQRT_CUBE_BOUND_ULP: f64 = 1.5;
+
+/// The bound asserted for `AnchoredPower` (its docs derive 1.7 ulp).
+const ANCHORED_BOUND_ULP: f64 = 2.0;
 
 /// SplitMix64: a small deterministic generator (the tests need no crate).
 struct Rng(u64);
@@ -765,5 +768,69 @@ fn large_accuracy_run() {
         let (ours, powf) = accuracy(13, 1_000_000, |_| y);
         ours.report(&format!("Power::pow, y = {y}"));
         powf.report(&format!("f64::powf, y = {y}"));
+    }
+}
+
+/// Runs of neighbouring bases, as the rows of a trace give them: each base a
+/// random relative step (up to 2^-4, so that both the series and the
+/// re-anchoring are taken) from the last, for the simulation's exponents
+/// and across the whole domain of `y`, every result within
+/// `ANCHORED_BOUND_ULP` of the reference.
+#[test]
+fn anchored_power_within_two_ulp_on_runs_of_neighbouring_bases() {
+    let mut rng = Rng(11);
+    let mut stats = Stats::default();
+    let mut exponents: Vec<f64> = (0..=20)
+        .flat_map(|step| {
+            let n = 1.0 + 0.05 * f64::from(step);
+            [n, 1.0 / n]
+        })
+        .collect();
+    exponents.extend((0..40).map(|_| rng.log_uniform(MIN_EXPONENT, MAX_EXPONENT)));
+    for &y in &exponents {
+        let mut anchored = AnchoredPower::new(Power::new(y));
+        let mut x = rng.log_uniform(1e-6, 1e3);
+        for _ in 0..2_000 {
+            let scale = if rng.unit() < 0.1 {
+                1.0 / 16.0
+            } else {
+                1.0 / 256.0
+            };
+            x *= 1.0 + scale * rng.uniform(-1.0, 1.0);
+            let error = ulp_error(anchored.pow(x), x, y);
+            assert!(error <= ANCHORED_BOUND_ULP, "{x:e}^{y}: {error} ulp");
+            stats.add(error, x, y);
+        }
+    }
+    stats.report("AnchoredPower::pow, runs of neighbouring bases");
+}
+
+/// `AnchoredPower` returns what `Power::pow` does on special bases, at the
+/// anchor itself, and after them still works near its anchor.
+#[test]
+fn anchored_power_special_values_and_the_anchor_itself() {
+    for y in [0.3, 1.0 / 1.8, 1.5, 1.8, 2.0, 3.0] {
+        let power = Power::new(y);
+        let mut anchored = AnchoredPower::new(power);
+        let x0 = 0.11;
+        assert_eq!(anchored.pow(x0).to_bits(), power.pow(x0).to_bits());
+        assert_eq!(anchored.pow(x0).to_bits(), power.pow(x0).to_bits());
+        for x in [
+            0.0,
+            -0.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            5e-324,
+        ] {
+            let (a, b) = (anchored.pow(x), power.pow(x));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{x}^{y}"
+            );
+        }
+        let x = x0 * (1.0 + 1e-3);
+        assert!(ulp_error(anchored.pow(x), x, y) <= ANCHORED_BOUND_ULP);
     }
 }

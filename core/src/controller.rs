@@ -238,6 +238,16 @@ impl AdaptiveImpedance {
         }
     }
 
+    /// `δ ↦ δⁿ` for the model's `n` (eqs. 22, 23 and `F̂_e`).
+    pub fn depth_power(&self) -> &Power {
+        &self.power_n
+    }
+
+    /// `r ↦ r^(1/n)` of eq. (28).
+    pub fn reference_power(&self) -> &Power {
+        &self.power_inv_n
+    }
+
     /// Tissue boundary `x_e`, m.
     pub fn x_e(&self) -> f64 {
         self.x_e
@@ -332,18 +342,34 @@ impl AdaptiveImpedance {
         deformation: &Deformation,
         estimates: &Estimates,
     ) -> ControlOutput {
+        self.control_with_reference(measurement, deformation, estimates, |ratio| {
+            self.power_inv_n.pow(ratio)
+        })
+    }
+
+    /// [`Self::control_with`] with `(F_d/k̂_e)^(1/n)` of eq. (28) computed by
+    /// `reference_pow` (the rows of a trace pass an
+    /// [`AnchoredPower`](crate::power::AnchoredPower) of
+    /// [`Self::reference_power`]).
+    #[inline(always)]
+    pub(crate) fn control_with_reference(
+        &self,
+        measurement: &Measurement,
+        deformation: &Deformation,
+        estimates: &Estimates,
+        reference_pow: impl FnOnce(f64) -> f64,
+    ) -> ControlOutput {
         let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
         let k_hat = self.project(estimates.k_hat);
         let depth_pow_n = deformation.depth_pow_n;
         let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
 
-        let f_d = self.setpoint.value(measurement.t);
         // Ḟ_d/F_d and 1/k̂_e depend only on t and the estimate: computed
         // beside the power below, so that no division waits for it.
-        let relative_f_d_rate = self.setpoint.rate(measurement.t) / f_d;
+        let (f_d, relative_f_d_rate) = self.setpoint.value_and_relative_rate(measurement.t);
         let inv_k_hat = 1.0 / k_hat;
         let force_ratio = f_d / k_hat;
-        let penetration_ref = self.power_inv_n.pow(force_ratio);
+        let penetration_ref = reference_pow(force_ratio);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
         // σ = M_t ẋ + B_t (x − x_e − (F_d/k̂)^(1/n)), eq. (9), with the part

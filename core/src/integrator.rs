@@ -150,6 +150,8 @@ pub struct SolverStats {
 pub struct DenseStep<const N: usize> {
     t_start: f64,
     h: f64,
+    /// `1/h`: the interpolant's `θ = (t − t_start)/h` is a multiply.
+    inv_h: f64,
     r1: [f64; N],
     r2: [f64; N],
     r3: [f64; N],
@@ -162,7 +164,7 @@ impl<const N: usize> DenseStep<N> {
     /// function on that component needs; the same arithmetic as [`Self::at`]).
     #[inline]
     pub fn component(&self, t: f64, i: usize) -> f64 {
-        let theta = (t - self.t_start) / self.h;
+        let theta = (t - self.t_start) * self.inv_h;
         let theta1 = 1.0 - theta;
         self.r1[i]
             + theta
@@ -172,7 +174,7 @@ impl<const N: usize> DenseStep<N> {
     /// The interpolated state at `t` (4th order; exact at both ends).
     #[inline]
     pub fn at(&self, t: f64) -> [f64; N] {
-        let theta = (t - self.t_start) / self.h;
+        let theta = (t - self.t_start) * self.inv_h;
         let theta1 = 1.0 - theta;
         let mut out = [0.0; N];
         for (i, value) in out.iter_mut().enumerate() {
@@ -458,6 +460,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             let mut dense = DenseStep {
                 t_start: t,
                 h,
+                inv_h: 1.0 / h,
                 r1: y,
                 r2: [0.0; N],
                 r3: [0.0; N],

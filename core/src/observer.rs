@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 
 use crate::events::Event;
 use crate::integrator::DenseStep;
-use crate::plant::{ClosedLoop, Evaluation, Sample, State};
+use crate::plant::{ClosedLoop, Evaluation, RowPowers, Sample, State};
 
 /// The state, its rate and what the evaluation there computed, at one time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,6 +74,13 @@ impl StepView<'_> {
     /// Everything at `t` in the step (one evaluation of the closed loop).
     pub fn sample_at(&self, t: f64) -> Sample {
         self.system.sample(t, &self.state_at(t))
+    }
+
+    /// [`Self::sample_at`] with the powers anchored at the previous row's
+    /// ([`ClosedLoop::sample_near`]).
+    #[inline]
+    pub fn sample_near(&self, t: f64, powers: &mut RowPowers) -> Sample {
+        self.system.sample_near(t, &self.state_at(t), powers)
     }
 
     /// The contact force `F_e` at `t` in the step (only the tissue's law on

@@ -8,6 +8,7 @@ use crate::controller::{
 use crate::error::SimError;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
+use crate::power::AnchoredPower;
 use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
@@ -168,27 +169,44 @@ impl ClosedLoop {
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
     #[inline(always)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
+        self.rates_with(t, state, &mut DirectPowers)
+    }
+
+    /// [`Self::rates`] with its powers taken by `powers`.
+    #[inline(always)]
+    fn rates_with(
+        &self,
+        t: f64,
+        state: &State,
+        powers: &mut impl EvaluationPowers,
+    ) -> (State, Evaluation) {
         let measurement = Measurement {
             t,
             x: state.x,
             v: state.v,
         };
         let controller = &self.controller;
-        let measured = controller.deformation(&measurement);
+        let measured = Deformation::with_pow(state.x, state.v, controller.x_e(), |depth| {
+            powers.model_depth(self, depth)
+        });
         let deformation = if self.shares_deformation {
             measured
         } else {
-            self.plant.tissue.deform(state.x, state.v)
+            let tissue = &self.plant.tissue;
+            Deformation::with_pow(state.x, state.v, tissue.x_e, |depth| {
+                powers.tissue_depth(self, depth)
+            })
         };
         let f_e_unclamped = self.plant.tissue.unclamped_force(&deformation);
         let f_e = f_e_unclamped.max(0.0);
-        let control = controller.control_with(
+        let control = controller.control_with_reference(
             &measurement,
             &measured,
             &Estimates {
                 k_hat: state.k_hat,
                 b_hat: state.b_hat,
             },
+            |ratio| powers.reference(self, ratio),
         );
         let rate = State {
             x: state.v,
@@ -213,6 +231,7 @@ impl ClosedLoop {
     /// controller cannot model exactly (Kelvin–Voigt, or another `n`, `x_e`)
     /// `k_e`, `b_e` here are the identifiable values
     /// ([`Tissue::identifiable`]), or the true ones where none exist.
+    #[inline(always)]
     pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
         let control = eval.control;
         let (x_r_star, identifiable) = self.targets(control.f_d);
@@ -236,6 +255,15 @@ impl ClosedLoop {
     /// Everything at one instant; see [`ClosedLoop::sample_from`].
     pub fn sample(&self, t: f64, state: &State) -> Sample {
         let (rate, eval) = self.rates(t, state);
+        self.sample_from(t, state, rate, &eval)
+    }
+
+    /// [`Self::sample`] with the powers anchored at the previous row's
+    /// bases ([`RowPowers`]): what the rows of an output grid use, within
+    /// 1.7 ulp of [`Self::sample`]'s powers.
+    #[inline]
+    pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
+        let (rate, eval) = self.rates_with(t, state, powers);
         self.sample_from(t, state, rate, &eval)
     }
 
@@ -276,6 +304,72 @@ impl OdeSystem<4> for ClosedLoop {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
+    }
+}
+
+/// The three powers one evaluation takes: the controller's `δⁿ` and
+/// `(F_d/k̂_e)^(1/n)` (eqs. 22, 23, 28), and the tissue's `δⁿ` (eq. 2) when
+/// its `x_e` or `n` differ from the controller's.
+trait EvaluationPowers {
+    /// `δⁿ` with the controller's `n`, `δ` in m.
+    fn model_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64;
+    /// `δⁿ` with the tissue's `n`, `δ` in m.
+    fn tissue_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64;
+    /// `(F_d/k̂_e)^(1/n)`, of the ratio `F_d/k̂_e` in mⁿ.
+    fn reference(&mut self, system: &ClosedLoop, ratio: f64) -> f64;
+}
+
+/// Each power by [`Power::pow`](crate::power::Power::pow).
+struct DirectPowers;
+
+impl EvaluationPowers for DirectPowers {
+    #[inline(always)]
+    fn model_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64 {
+        system.controller.depth_power().pow(depth)
+    }
+    #[inline(always)]
+    fn tissue_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64 {
+        system.plant.tissue.depth_power().pow(depth)
+    }
+    #[inline(always)]
+    fn reference(&mut self, system: &ClosedLoop, ratio: f64) -> f64 {
+        system.controller.reference_power().pow(ratio)
+    }
+}
+
+/// The powers of the rows of an output grid, each an [`AnchoredPower`]: a
+/// row's bases are close to the previous row's, and a base within 2^-6 of
+/// the anchor costs a short series instead of a whole power.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowPowers {
+    model_depth: AnchoredPower,
+    tissue_depth: AnchoredPower,
+    reference: AnchoredPower,
+}
+
+impl RowPowers {
+    /// The powers of `system`, with no anchor yet.
+    pub fn new(system: &ClosedLoop) -> Self {
+        RowPowers {
+            model_depth: AnchoredPower::new(*system.controller.depth_power()),
+            tissue_depth: AnchoredPower::new(*system.plant.tissue.depth_power()),
+            reference: AnchoredPower::new(*system.controller.reference_power()),
+        }
+    }
+}
+
+impl EvaluationPowers for RowPowers {
+    #[inline(always)]
+    fn model_depth(&mut self, _: &ClosedLoop, depth: f64) -> f64 {
+        self.model_depth.pow(depth)
+    }
+    #[inline(always)]
+    fn tissue_depth(&mut self, _: &ClosedLoop, depth: f64) -> f64 {
+        self.tissue_depth.pow(depth)
+    }
+    #[inline(always)]
+    fn reference(&mut self, _: &ClosedLoop, ratio: f64) -> f64 {
+        self.reference.pow(ratio)
     }
 }
 

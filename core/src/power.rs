@@ -319,6 +319,114 @@ impl Power {
     }
 }
 
+/// Relative distance from the anchor within which [`AnchoredPower`] uses its
+/// series: `|x/x₀ − 1| ≤ 2^-6`.
+const ANCHOR_RADIUS: f64 = 1.0 / 64.0;
+/// Terms of [`AnchoredPower`]'s series.
+const ANCHOR_TERMS: usize = 9;
+
+/// `x ↦ x^y` for a run of neighbouring bases (the rows of an output grid,
+/// one after the other): the last base `x₀` that [`Power::pow`] raised is
+/// kept with its power `x₀^y`, and a base with `|x/x₀ − 1| ≤ 2^-6` is raised
+/// as `x₀^y (1 + ρ)^y`, `ρ = (x − x₀)/x₀`, by the binomial series
+/// `(1 + ρ)^y = 1 + Σ_{j=1..9} C(y, j) ρʲ` (Abramowitz–Stegun 3.6.8): a
+/// subtraction, a multiply and a degree-9 polynomial instead of the table
+/// look-ups and the `exp2` of [`Power::pow`]. Any other base is raised by
+/// [`Power::pow`] and becomes the anchor (if positive and normal, with a
+/// normal power).
+///
+/// # Accuracy
+/// `x − x₀` is exact (Sterbenz's lemma: `x` is within a factor 2 of `x₀`),
+/// so `ρ` carries one rounding of the multiply by `1/x₀` and one of `1/x₀`
+/// (relative error ≤ 2^-52, i.e. ≤ 2^-56 of the result for `|yρ| ≤ 2^-4`);
+/// the first neglected term is below `0.02·2^-60`; the polynomial's rounding
+/// is below 2^-57 of the result. What remains is the anchor's own error
+/// (≤ 0.52 ulp of `x₀^y`, which is up to 1.07 ulp of the result when
+/// the result is in the binade below) and the final rounding: within 1.7 ulp
+/// (`tests/power.rs` asserts 2 over runs of neighbouring bases and measures
+/// 1.35, mean 0.31, over 164,000 of them). Exponents
+/// with a shortcut (1, 2, ½, 3/2) always take [`Power::pow`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnchoredPower {
+    power: Power,
+    /// `C(y, j)` for `j = 1..=9`.
+    binomial: [f64; ANCHOR_TERMS],
+    /// `x₀` (NaN: no anchor yet, every comparison fails).
+    base: f64,
+    /// `1/x₀`.
+    inv_base: f64,
+    /// `x₀^y` as [`Power::pow`] gave it.
+    value: f64,
+}
+
+impl AnchoredPower {
+    /// `power` with no anchor yet.
+    pub fn new(power: Power) -> Self {
+        let y = power.exponent;
+        let mut binomial = [0.0; ANCHOR_TERMS];
+        let mut c = 1.0;
+        for (j, b) in binomial.iter_mut().enumerate() {
+            c *= (y - j as f64) / (j + 1) as f64;
+            *b = c;
+        }
+        let none = if power.path == Path::General {
+            f64::NAN
+        } else {
+            // Never near: the shortcut is cheaper than the series.
+            f64::INFINITY
+        };
+        AnchoredPower {
+            power,
+            binomial,
+            base: none,
+            inv_base: 0.0,
+            value: f64::NAN,
+        }
+    }
+
+    /// The power it computes.
+    pub fn power(&self) -> &Power {
+        &self.power
+    }
+
+    /// `x^y`, within 1.7 ulp (see the type's docs); the special values as
+    /// [`Power::pow`].
+    #[inline(always)]
+    pub fn pow(&mut self, x: f64) -> f64 {
+        // NaN (no anchor, or x NaN) and ∞ fail the comparison.
+        let rho = (x - self.base) * self.inv_base;
+        if rho.abs() <= ANCHOR_RADIUS {
+            // Σ C(y, j) ρ^(j−1), j = 1..9, by Estrin's scheme (a short
+            // dependency chain: the rows are many and each waits for it).
+            let b = &self.binomial;
+            let rho2 = rho * rho;
+            let rho4 = rho2 * rho2;
+            let low = (b[0] + rho * b[1]) + rho2 * (b[2] + rho * b[3]);
+            let high = (b[4] + rho * b[5]) + rho2 * (b[6] + rho * b[7]);
+            let q = low + rho4 * (high + rho4 * b[8]);
+            return self.value + self.value * (rho * q);
+        }
+        self.reanchor(x)
+    }
+
+    /// `x^y` by [`Power::pow`], and `x` the new anchor if it can be one.
+    #[inline(never)]
+    fn reanchor(&mut self, x: f64) -> f64 {
+        let value = self.power.pow(x);
+        if self.power.path == Path::General
+            && x >= f64::MIN_POSITIVE
+            && x < f64::INFINITY
+            && value >= f64::MIN_POSITIVE
+            && value < f64::INFINITY
+        {
+            self.base = x;
+            self.inv_base = 1.0 / x;
+            self.value = value;
+        }
+        value
+    }
+}
+
 /// `scale·(1 + t)` when `|E| ≥ 1000` (`s` its head), where `scale`'s
 /// exponent field may have wrapped: overflow, the subnormal range, and the
 /// double rounding there avoided as in Arm's `exp`'s `specialcase`.

@@ -40,6 +40,19 @@ impl Setpoint {
         }
     }
 
+    /// `(F_d(t), Ḟ_d(t)/F_d(t))`, N and 1/s: what eqs. (28), (29) need
+    /// (for a constant set-point no division is made).
+    #[inline]
+    pub fn value_and_relative_rate(&self, t: f64) -> (f64, f64) {
+        match *self {
+            Setpoint::Constant { f_d } => (f_d, 0.0),
+            Setpoint::Sine { .. } => {
+                let f_d = self.value(t);
+                (f_d, self.rate(t) / f_d)
+            }
+        }
+    }
+
     /// `Ḟ_d(t)`, N/s.
     #[inline]
     pub fn rate(&self, t: f64) -> f64 {

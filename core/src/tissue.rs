@@ -62,12 +62,19 @@ impl Deformation {
     /// in wasm, within 0.52 ulp).
     #[inline]
     pub fn with_power(x: f64, v: f64, x_e: f64, n: &Power) -> Self {
+        Deformation::with_pow(x, v, x_e, |depth| n.pow(depth))
+    }
+
+    /// Eq. (5) with `δⁿ` computed by `pow_n` (for the rows of a trace, an
+    /// [`AnchoredPower`](crate::power::AnchoredPower)).
+    #[inline(always)]
+    pub fn with_pow(x: f64, v: f64, x_e: f64, pow_n: impl FnOnce(f64) -> f64) -> Self {
         if x > x_e {
             let depth = x - x_e;
             Deformation {
                 depth,
                 rate: v,
-                depth_pow_n: n.pow(depth),
+                depth_pow_n: pow_n(depth),
             }
         } else {
             Deformation {
@@ -116,6 +123,11 @@ impl Tissue {
             x_e,
             power_n: Power::new(n),
         }
+    }
+
+    /// `δ ↦ δⁿ` for the tissue's `n`.
+    pub fn depth_power(&self) -> &Power {
+        &self.power_n
     }
 
     /// The tissue's deformation (5) at position `x` (m) and velocity `v` (m/s).

@@ -4,8 +4,9 @@
 
 use std::ops::ControlFlow;
 
+use crate::controller::ControlOutput;
 use crate::observer::{Observer, Point, StepView};
-use crate::plant::{ClosedLoop, Sample, State};
+use crate::plant::{ClosedLoop, RowPowers, Sample, State};
 
 /// The output times `t = i·dt` for `i·dt ≤ t_end`, plus `t_end` itself when
 /// it is not on that grid.
@@ -70,15 +71,29 @@ impl Sample {
     }
 }
 
-/// Takes the rows of an output grid, one [`Sample`] at a time.
+/// Takes the rows of an output grid, one [`Sample`] at a time, or the rows
+/// of one step together.
 pub trait RowSink {
     /// One row; `Break` stops the run (an output that failed).
     fn row(&mut self, sample: &Sample) -> ControlFlow<()>;
+
+    /// Consecutive rows, in order (by default one [`Self::row`] each).
+    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
+        for sample in samples {
+            self.row(sample)?;
+        }
+        ControlFlow::Continue(())
+    }
 }
 
 impl RowSink for Trace {
     fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
         self.push(sample);
+        ControlFlow::Continue(())
+    }
+
+    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
+        self.extend(samples);
         ControlFlow::Continue(())
     }
 }
@@ -87,7 +102,42 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
     fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
         (**self).row(sample)
     }
+
+    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
+        (**self).rows(samples)
+    }
 }
+
+/// Rows a [`GridSampler`] gathers before handing them over together.
+const ROW_BATCH: usize = 32;
+
+/// A placeholder row for the batch buffer (never handed over).
+const EMPTY_SAMPLE: Sample = {
+    let state = State {
+        x: 0.0,
+        v: 0.0,
+        k_hat: 0.0,
+        b_hat: 0.0,
+    };
+    Sample {
+        t: 0.0,
+        state,
+        rate: state,
+        f_e: 0.0,
+        control: ControlOutput {
+            f_in: 0.0,
+            k_hat_rate: 0.0,
+            k_hat_law: 0.0,
+            b_hat_rate: 0.0,
+            x_r: 0.0,
+            sigma: 0.0,
+            f_e_hat: 0.0,
+            f_d: 0.0,
+        },
+        x_r_star: 0.0,
+        lyapunov: 0.0,
+    }
+};
 
 /// Hands a sink the [`Sample`] at every output time, as the run passes it:
 /// rows are produced while integrating, so memory does not depend on their
@@ -97,6 +147,11 @@ pub struct GridSampler<S> {
     grid: OutputGrid,
     next_row: u64,
     sink: S,
+    /// The rows' powers, anchored at the previous row's bases (set by `start`).
+    powers: Option<RowPowers>,
+    /// The rows of the current step not yet handed over (a column appends
+    /// many values at once faster than one at a time).
+    batch: [Sample; ROW_BATCH],
 }
 
 impl<S: RowSink> GridSampler<S> {
@@ -106,6 +161,8 @@ impl<S: RowSink> GridSampler<S> {
             grid,
             next_row: 0,
             sink,
+            powers: None,
+            batch: [EMPTY_SAMPLE; ROW_BATCH],
         }
     }
 
@@ -123,6 +180,7 @@ impl<S: RowSink> GridSampler<S> {
 impl<S: RowSink> Observer for GridSampler<S> {
     fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
         self.next_row = 0;
+        self.powers = Some(RowPowers::new(system));
         if self.grid.rows > 0 && self.grid.time(0) <= first.t {
             let mut y = first.y;
             y[2] = system.controller.project(y[2]);
@@ -134,15 +192,24 @@ impl<S: RowSink> Observer for GridSampler<S> {
     }
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        let powers = self
+            .powers
+            .get_or_insert_with(|| RowPowers::new(step.system));
+        let mut gathered = 0;
         while self.next_row < self.grid.rows {
             let t = self.grid.time(self.next_row);
             if t > step.end.t {
                 break;
             }
-            self.sink.row(&step.sample_at(t))?;
+            self.batch[gathered] = step.sample_near(t, powers);
+            gathered += 1;
             self.next_row += 1;
+            if gathered == ROW_BATCH {
+                self.sink.rows(&self.batch)?;
+                gathered = 0;
+            }
         }
-        ControlFlow::Continue(())
+        self.sink.rows(&self.batch[..gathered])
     }
 }
 
@@ -238,6 +305,24 @@ impl Trace {
         }
         self.f_d.clear();
         self.f_d.reserve(rows);
+    }
+
+    /// Appends consecutive rows, column by column.
+    pub fn extend(&mut self, samples: &[Sample]) {
+        self.t.extend(samples.iter().map(|s| s.t));
+        self.x.extend(samples.iter().map(|s| s.state.x));
+        self.v.extend(samples.iter().map(|s| s.state.v));
+        self.x_r.extend(samples.iter().map(|s| s.control.x_r));
+        self.x_r_star.extend(samples.iter().map(|s| s.x_r_star));
+        self.k_hat.extend(samples.iter().map(|s| s.state.k_hat));
+        self.b_hat.extend(samples.iter().map(|s| s.state.b_hat));
+        self.f_e.extend(samples.iter().map(|s| s.f_e));
+        self.f_e_hat
+            .extend(samples.iter().map(|s| s.control.f_e_hat));
+        self.f_in.extend(samples.iter().map(|s| s.control.f_in));
+        self.sigma.extend(samples.iter().map(|s| s.control.sigma));
+        self.lyapunov.extend(samples.iter().map(|s| s.lyapunov));
+        self.f_d.extend(samples.iter().map(|s| s.control.f_d));
     }
 
     /// Appends one row.
