@@ -50,23 +50,36 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
     // Each evaluation takes its input from the previous one's output (by a
     // negligible 1e-30 nudge), as the stages of a Runge–Kutta step do: this
     // times the latency of one evaluation, not the throughput of many
-    // independent ones overlapped by the processor.
-    let evals = 1_000_000;
-    let mut batches = Vec::with_capacity(9);
-    for _ in 0..9 {
-        let start = Instant::now();
-        let mut input = state;
-        for i in 0..evals {
-            let (rate, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
-            input.v = state.v + 1e-30 * rate.v;
+    // independent ones overlapped by the processor. All four components are
+    // chained (`rhs_ns`), as in a stage; until 15 Dec 2026 only ẋ was
+    // (`rhs_v_chain_ns`, kept for comparison), which let the powers of
+    // x, k̂_e (constant inputs) overlap across evaluations and so understated
+    // the latency.
+    let time_chain = |all_four: bool| {
+        let evals = 1_000_000;
+        let mut batches = Vec::with_capacity(9);
+        for _ in 0..9 {
+            let start = Instant::now();
+            let mut input = state;
+            for i in 0..evals {
+                let (rate, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
+                input.v = state.v + 1e-30 * rate.v;
+                if all_four {
+                    input.x = state.x + 1e-30 * rate.x;
+                    input.k_hat = state.k_hat + 1e-30 * rate.k_hat;
+                    input.b_hat = state.b_hat + 1e-30 * rate.b_hat;
+                }
+            }
+            black_box(input);
+            batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
         }
-        black_box(input);
-        batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
-    }
-    let rhs_ns = median(&mut batches);
+        median(&mut batches)
+    };
+    let rhs_ns = time_chain(true);
+    let rhs_v_chain_ns = time_chain(false);
     let stats = result.stats;
     let line = format!(
-        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
+        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
         stats.steps,
         stats.rejected_steps,
         stats.rhs_evals,

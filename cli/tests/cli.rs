@@ -100,7 +100,14 @@ fn bench_prints_one_line_of_keys() {
     assert!(output.status.success(), "{}", stderr(&output));
     let text = stdout(&output);
     assert_eq!(text.lines().count(), 1);
-    for key in ["runs=3", "per_run_us=", "steps=", "rhs_evals=", "rhs_ns="] {
+    for key in [
+        "runs=3",
+        "per_run_us=",
+        "steps=",
+        "rhs_evals=",
+        "rhs_ns=",
+        "rhs_v_chain_ns=",
+    ] {
         assert!(text.contains(key), "{key} missing from {text}");
     }
 }
