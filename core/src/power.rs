@@ -414,10 +414,8 @@ impl AnchoredPower {
     fn reanchor(&mut self, x: f64) -> f64 {
         let value = self.power.pow(x);
         if self.power.path == Path::General
-            && x >= f64::MIN_POSITIVE
-            && x < f64::INFINITY
-            && value >= f64::MIN_POSITIVE
-            && value < f64::INFINITY
+            && (f64::MIN_POSITIVE..f64::INFINITY).contains(&x)
+            && (f64::MIN_POSITIVE..f64::INFINITY).contains(&value)
         {
             self.base = x;
             self.inv_base = 1.0 / x;
