@@ -108,6 +108,7 @@ struct Rounds {
     solve_us: Vec<f64>,
     metrics_us: Vec<f64>,
     rhs_ns: Vec<f64>,
+    rhs_v_chain_ns: Vec<f64>,
     rhs_evals: f64,
     wasm_per_run_us: Vec<f64>,
     wasm_solve_us: Vec<f64>,
@@ -160,6 +161,8 @@ pub fn bench_core(rounds: usize) -> TaskResult {
         seen.solve_us.push(number(&keys, "solve_us", what)?);
         seen.metrics_us.push(number(&keys, "metrics_us", what)?);
         seen.rhs_ns.push(number(&keys, "rhs_ns", what)?);
+        seen.rhs_v_chain_ns
+            .push(number(&keys, "rhs_v_chain_ns", what)?);
         seen.rhs_evals = number(&keys, "rhs_evals", what)?;
         let wasm_output = run_page_script(&browser, "bench-core.mjs")?;
         let wasm_line = wasm_output
@@ -197,6 +200,8 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     let (metrics, metrics_hi) = spread(&seen.metrics_us);
     let (rhs, rhs_hi) = spread(&seen.rhs_ns);
     let overhead = per_run * 1e3 / (seen.rhs_evals * rhs);
+    let (rhs_v, rhs_v_hi) = spread(&seen.rhs_v_chain_ns);
+    let overhead_v = per_run * 1e3 / (seen.rhs_evals * rhs_v);
     let (wasm_per_run, wasm_per_run_hi) = spread(&seen.wasm_per_run_us);
     let (wasm_solve, wasm_solve_hi) = spread(&seen.wasm_solve_us);
     println!(
@@ -207,8 +212,11 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     println!("  forcetrack per run (2-row trace + metrics): {per_run:.1} µs ({per_run:.1}–{per_run_hi:.1})");
     println!("  forcetrack bare solve: {solve:.1} µs ({solve:.1}–{solve_hi:.1}); metrics only: {metrics:.1} µs ({metrics:.1}–{metrics_hi:.1})");
     println!(
-        "  one right-hand side: {rhs:.1} ns ({rhs:.1}–{rhs_hi:.1}); {} evaluations",
+        "  one right-hand side, all four components chained: {rhs:.1} ns ({rhs:.1}–{rhs_hi:.1}); {} evaluations",
         seen.rhs_evals
+    );
+    println!(
+        "  the same, only ẋ chained (the definition before 15 Dec 2026): {rhs_v:.1} ns ({rhs_v:.1}–{rhs_v_hi:.1}); overhead by it {overhead_v:.2}"
     );
     println!("  wasm in headless Chromium, per run: {wasm_per_run:.1} µs ({wasm_per_run:.1}–{wasm_per_run_hi:.1}); bare solve {wasm_solve:.1} µs ({wasm_solve:.1}–{wasm_solve_hi:.1})");
     println!(
