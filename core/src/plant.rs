@@ -258,9 +258,10 @@ impl ClosedLoop {
         self.sample_from(t, state, rate, &eval)
     }
 
-    /// [`Self::sample`] with the powers anchored at the previous row's
-    /// bases ([`RowPowers`]): what the rows of an output grid use, within
-    /// 1.7 ulp of [`Self::sample`]'s powers.
+    /// [`Self::sample`] at time `t` (s) with the powers of eqs. (2), (28)
+    /// anchored at the previous row's bases ([`RowPowers`]): what the rows of
+    /// an output grid use, each power within 1.7 ulp of the exact value (as
+    /// [`Self::sample`]'s are within 0.52).
     #[inline]
     pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
         let (rate, eval) = self.rates_with(t, state, powers);

@@ -65,8 +65,9 @@ impl Deformation {
         Deformation::with_pow(x, v, x_e, |depth| n.pow(depth))
     }
 
-    /// Eq. (5) with `δⁿ` computed by `pow_n` (for the rows of a trace, an
-    /// [`AnchoredPower`](crate::power::AnchoredPower)).
+    /// Eq. (5) from position `x` (m), velocity `v` (m/s) and boundary `x_e`
+    /// (m), with `δⁿ` computed by `pow_n` from `δ` (m) (for the rows of a
+    /// trace, an [`AnchoredPower`](crate::power::AnchoredPower)).
     #[inline(always)]
     pub fn with_pow(x: f64, v: f64, x_e: f64, pow_n: impl FnOnce(f64) -> f64) -> Self {
         if x > x_e {
@@ -125,7 +126,7 @@ impl Tissue {
         }
     }
 
-    /// `δ ↦ δⁿ` for the tissue's `n`.
+    /// `δ ↦ δⁿ` for the tissue's `n` (eq. 2; `δ` in m, `δⁿ` in mⁿ).
     pub fn depth_power(&self) -> &Power {
         &self.power_n
     }
