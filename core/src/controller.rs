@@ -9,7 +9,7 @@
 //! contact force. It computes the deformation from its measurement.
 
 use crate::params::Params;
-use crate::power::Power;
+use crate::power::{Power, Raise};
 use crate::setpoint::Setpoint;
 use crate::tissue::Deformation;
 
@@ -342,9 +342,7 @@ impl AdaptiveImpedance {
         deformation: &Deformation,
         estimates: &Estimates,
     ) -> ControlOutput {
-        self.control_with_reference(measurement, deformation, estimates, |ratio| {
-            self.power_inv_n.pow(ratio)
-        })
+        self.control_with_reference(measurement, deformation, estimates, &self.power_inv_n)
     }
 
     /// [`Self::control_with`] with `(F_d/k̂_e)^(1/n)` of eq. (28) computed by
@@ -357,7 +355,7 @@ impl AdaptiveImpedance {
         measurement: &Measurement,
         deformation: &Deformation,
         estimates: &Estimates,
-        reference_pow: impl FnOnce(f64) -> f64,
+        mut reference_pow: impl Raise,
     ) -> ControlOutput {
         let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
         let k_hat = self.project(estimates.k_hat);
@@ -369,7 +367,7 @@ impl AdaptiveImpedance {
         let (f_d, relative_f_d_rate) = self.setpoint.value_and_relative_rate(measurement.t);
         let inv_k_hat = 1.0 / k_hat;
         let force_ratio = f_d / k_hat;
-        let penetration_ref = reference_pow(force_ratio);
+        let penetration_ref = reference_pow.raise(force_ratio);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
         // σ = M_t ẋ + B_t (x − x_e − (F_d/k̂)^(1/n)), eq. (9), with the part

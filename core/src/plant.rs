@@ -8,7 +8,7 @@ use crate::controller::{
 use crate::error::SimError;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
-use crate::power::AnchoredPower;
+use crate::power::{AnchoredPower, Raise};
 use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
@@ -169,16 +169,26 @@ impl ClosedLoop {
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
     #[inline(always)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
-        self.rates_with(t, state, &mut DirectPowers)
+        self.rates_with(
+            t,
+            state,
+            self.controller.depth_power(),
+            self.plant.tissue.depth_power(),
+            self.controller.reference_power(),
+        )
     }
 
-    /// [`Self::rates`] with its powers taken by `powers`.
+    /// [`Self::rates`] with its three powers taken by `model_depth` (the
+    /// controller's `δⁿ`), `tissue_depth` (the tissue's, used when its `x_e`
+    /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28).
     #[inline(always)]
     fn rates_with(
         &self,
         t: f64,
         state: &State,
-        powers: &mut impl EvaluationPowers,
+        model_depth: impl Raise,
+        tissue_depth: impl Raise,
+        reference: impl Raise,
     ) -> (State, Evaluation) {
         let measurement = Measurement {
             t,
@@ -186,16 +196,12 @@ impl ClosedLoop {
             v: state.v,
         };
         let controller = &self.controller;
-        let measured = Deformation::with_pow(state.x, state.v, controller.x_e(), |depth| {
-            powers.model_depth(self, depth)
-        });
+        let measured = Deformation::with_pow(state.x, state.v, controller.x_e(), model_depth);
         let deformation = if self.shares_deformation {
             measured
         } else {
             let tissue = &self.plant.tissue;
-            Deformation::with_pow(state.x, state.v, tissue.x_e, |depth| {
-                powers.tissue_depth(self, depth)
-            })
+            Deformation::with_pow(state.x, state.v, tissue.x_e, tissue_depth)
         };
         let f_e_unclamped = self.plant.tissue.unclamped_force(&deformation);
         let f_e = f_e_unclamped.max(0.0);
@@ -206,7 +212,7 @@ impl ClosedLoop {
                 k_hat: state.k_hat,
                 b_hat: state.b_hat,
             },
-            |ratio| powers.reference(self, ratio),
+            reference,
         );
         let rate = State {
             x: state.v,
@@ -264,7 +270,13 @@ impl ClosedLoop {
     /// [`Self::sample`]'s are within 0.52).
     #[inline]
     pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
-        let (rate, eval) = self.rates_with(t, state, powers);
+        let (rate, eval) = self.rates_with(
+            t,
+            state,
+            &mut powers.model_depth,
+            &mut powers.tissue_depth,
+            &mut powers.reference,
+        );
         self.sample_from(t, state, rate, &eval)
     }
 
@@ -302,39 +314,9 @@ impl OdeSystem<4> for ClosedLoop {
         (rate.to_array(), eval)
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
-    }
-}
-
-/// The three powers one evaluation takes: the controller's `δⁿ` and
-/// `(F_d/k̂_e)^(1/n)` (eqs. 22, 23, 28), and the tissue's `δⁿ` (eq. 2) when
-/// its `x_e` or `n` differ from the controller's.
-trait EvaluationPowers {
-    /// `δⁿ` with the controller's `n`, `δ` in m.
-    fn model_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64;
-    /// `δⁿ` with the tissue's `n`, `δ` in m.
-    fn tissue_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64;
-    /// `(F_d/k̂_e)^(1/n)`, of the ratio `F_d/k̂_e` in mⁿ.
-    fn reference(&mut self, system: &ClosedLoop, ratio: f64) -> f64;
-}
-
-/// Each power by [`Power::pow`](crate::power::Power::pow).
-struct DirectPowers;
-
-impl EvaluationPowers for DirectPowers {
-    #[inline(always)]
-    fn model_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64 {
-        system.controller.depth_power().pow(depth)
-    }
-    #[inline(always)]
-    fn tissue_depth(&mut self, system: &ClosedLoop, depth: f64) -> f64 {
-        system.plant.tissue.depth_power().pow(depth)
-    }
-    #[inline(always)]
-    fn reference(&mut self, system: &ClosedLoop, ratio: f64) -> f64 {
-        system.controller.reference_power().pow(ratio)
     }
 }
 
@@ -356,21 +338,6 @@ impl RowPowers {
             tissue_depth: AnchoredPower::new(*system.plant.tissue.depth_power()),
             reference: AnchoredPower::new(*system.controller.reference_power()),
         }
-    }
-}
-
-impl EvaluationPowers for RowPowers {
-    #[inline(always)]
-    fn model_depth(&mut self, _: &ClosedLoop, depth: f64) -> f64 {
-        self.model_depth.pow(depth)
-    }
-    #[inline(always)]
-    fn tissue_depth(&mut self, _: &ClosedLoop, depth: f64) -> f64 {
-        self.tissue_depth.pow(depth)
-    }
-    #[inline(always)]
-    fn reference(&mut self, _: &ClosedLoop, ratio: f64) -> f64 {
-        self.reference.pow(ratio)
     }
 }
 

@@ -319,6 +319,29 @@ impl Power {
     }
 }
 
+/// `x ↦ x^y` for one fixed `y`, as an evaluation of the closed loop takes
+/// its powers: a [`Power`] (through a reference) or an [`AnchoredPower`].
+/// A trait rather than a closure so that the power is always inlined into
+/// the stage that needs it.
+pub trait Raise {
+    /// `x^y`.
+    fn raise(&mut self, x: f64) -> f64;
+}
+
+impl Raise for &Power {
+    #[inline(always)]
+    fn raise(&mut self, x: f64) -> f64 {
+        self.pow(x)
+    }
+}
+
+impl Raise for &mut AnchoredPower {
+    #[inline(always)]
+    fn raise(&mut self, x: f64) -> f64 {
+        self.pow(x)
+    }
+}
+
 /// Relative distance from the anchor within which [`AnchoredPower`] uses its
 /// series: `|x/x₀ − 1| ≤ 2^-6`.
 const ANCHOR_RADIUS: f64 = 1.0 / 64.0;

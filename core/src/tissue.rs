@@ -1,6 +1,6 @@
 //! Tissue contact models: Hunt–Crossley (eqs. 2/4) and Kelvin–Voigt (eq. 1).
 
-use crate::power::Power;
+use crate::power::{Power, Raise};
 
 /// Which contact law the simulated tissue follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -62,20 +62,20 @@ impl Deformation {
     /// in wasm, within 0.52 ulp).
     #[inline]
     pub fn with_power(x: f64, v: f64, x_e: f64, n: &Power) -> Self {
-        Deformation::with_pow(x, v, x_e, |depth| n.pow(depth))
+        Deformation::with_pow(x, v, x_e, n)
     }
 
     /// Eq. (5) from position `x` (m), velocity `v` (m/s) and boundary `x_e`
     /// (m), with `δⁿ` computed by `pow_n` from `δ` (m) (for the rows of a
     /// trace, an [`AnchoredPower`](crate::power::AnchoredPower)).
     #[inline(always)]
-    pub fn with_pow(x: f64, v: f64, x_e: f64, pow_n: impl FnOnce(f64) -> f64) -> Self {
+    pub fn with_pow(x: f64, v: f64, x_e: f64, mut pow_n: impl Raise) -> Self {
         if x > x_e {
             let depth = x - x_e;
             Deformation {
                 depth,
                 rate: v,
-                depth_pow_n: pow_n(depth),
+                depth_pow_n: pow_n.raise(depth),
             }
         } else {
             Deformation {
