@@ -192,6 +192,10 @@ impl<S: RowSink> Observer for GridSampler<S> {
     }
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        // Most steps of a coarse grid hold no row: leave at once.
+        if self.next_row >= self.grid.rows || self.grid.time(self.next_row) > step.end.t {
+            return ControlFlow::Continue(());
+        }
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
@@ -208,6 +212,9 @@ impl<S: RowSink> Observer for GridSampler<S> {
                 self.sink.rows(&self.batch)?;
                 gathered = 0;
             }
+        }
+        if gathered == 0 {
+            return ControlFlow::Continue(());
         }
         self.sink.rows(&self.batch[..gathered])
     }
