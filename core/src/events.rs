@@ -188,6 +188,27 @@ impl StateEvents {
         }
     }
 
+    /// True when no quarter sample of the step below can show a flipped
+    /// event function while `k̂_e` is free: bounds on the interpolant's `x`
+    /// and `k̂_e` over the whole step ([`DenseStep::component_bounds`], with
+    /// the end state `end`) lie strictly on the current side of every
+    /// boundary and inside `[k_min, k_max]`. Most steps end here, without
+    /// the three interpolations.
+    fn surely_none(&self, dense: &DenseStep<4>, end: &[f64; 4]) -> bool {
+        let (x_lo, x_hi) = dense.component_bounds(0);
+        let (x_lo, x_hi) = (x_lo.min(end[0]), x_hi.max(end[0]));
+        let boundaries_clear = self.boundaries[..self.boundary_count].iter().all(|b| {
+            if b.beyond {
+                x_lo > b.at
+            } else {
+                x_hi < b.at
+            }
+        });
+        let (k_lo, k_hi) = dense.component_bounds(2);
+        let (k_lo, k_hi) = (k_lo.min(end[2]), k_hi.max(end[2]));
+        boundaries_clear && k_lo >= self.k_bounds.0 && k_hi <= self.k_bounds.1
+    }
+
     /// The first event inside the step `[t0, t1]` whose interpolant is
     /// `dense` and whose end state is `end`, also one that goes in and out
     /// again within it (the interpolant is sampled at quarter steps), located
@@ -201,6 +222,9 @@ impl StateEvents {
         end: &[f64; 4],
         law: impl Fn(f64, &[f64; 4]) -> f64,
     ) -> Option<Event> {
+        if self.projection == Projection::Free && self.surely_none(dense, end) {
+            return None;
+        }
         let mut t_prev = t0;
         for quarter in 1..=4 {
             let t = if quarter == 4 {

@@ -171,6 +171,21 @@ impl<const N: usize> DenseStep<N> {
                 * (self.r2[i] + theta1 * (self.r3[i] + theta * (self.r4[i] + theta1 * self.r5[i])))
     }
 
+    /// Bounds `(lo, hi)` on component `i` of the interpolant over the whole
+    /// step, as computed in floating point by [`Self::component`]:
+    /// `y(θ) = r1 + θ r2 + θ(1−θ)(r3 + θ(r4 + (1−θ) r5))` with
+    /// `θ(1−θ) ≤ 1/4`, so `y` stays within `(|r3| + |r4| + |r5|)/4` of the
+    /// chord's range, widened by `2^-48` of the magnitudes involved for the
+    /// rounding of the evaluation.
+    #[inline]
+    pub fn component_bounds(&self, i: usize) -> (f64, f64) {
+        let (start, chord_end) = (self.r1[i], self.r1[i] + self.r2[i]);
+        let bulge = 0.25 * (self.r3[i].abs() + self.r4[i].abs() + self.r5[i].abs());
+        let rounding = (start.abs() + self.r2[i].abs() + 4.0 * bulge) * (16.0 * f64::EPSILON);
+        let slack = bulge + rounding;
+        (start.min(chord_end) - slack, start.max(chord_end) + slack)
+    }
+
     /// The interpolated state at `t` (4th order; exact at both ends).
     #[inline]
     pub fn at(&self, t: f64) -> [f64; N] {
