@@ -9,7 +9,7 @@
 //! contact force. It computes the deformation from its measurement.
 
 use crate::params::Params;
-use crate::power::Power;
+use crate::power::{Power, Raise};
 use crate::setpoint::Setpoint;
 use crate::tissue::Deformation;
 
@@ -198,6 +198,8 @@ pub struct AdaptiveImpedance {
     adaptation_rates: (f64, f64),
     /// `m/M_t` of eq. (6).
     mass_ratio: f64,
+    /// `(m/M_t) B_t / n`: the weight of `ẋ_r` in eq. (6) times eq. (29)'s `1/n`.
+    mass_ratio_b_t_inv_n: f64,
     /// Projection interval of `k̂_e`, N/mⁿ.
     k_min: f64,
     /// See `k_min`.
@@ -229,10 +231,21 @@ impl AdaptiveImpedance {
             adaptation,
             adaptation_rates,
             mass_ratio: m / m_t,
+            mass_ratio_b_t_inv_n: m / m_t * config.gains.b_t / n,
             k_min: config.k_hat_bounds.0,
             k_max: config.k_hat_bounds.1,
             setpoint: config.setpoint,
         }
+    }
+
+    /// `δ ↦ δⁿ` for the model's `n` (eqs. 22, 23 and `F̂_e`).
+    pub fn depth_power(&self) -> &Power {
+        &self.power_n
+    }
+
+    /// `r ↦ r^(1/n)` of eq. (28).
+    pub fn reference_power(&self) -> &Power {
+        &self.power_inv_n
     }
 
     /// Tissue boundary `x_e`, m.
@@ -329,48 +342,75 @@ impl AdaptiveImpedance {
     ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`
     ///   as the paper does, so that its exact cancellation is visible here and
     ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
-    #[inline]
+    #[inline(always)]
     pub fn control_with(
         &self,
         measurement: &Measurement,
         deformation: &Deformation,
         estimates: &Estimates,
     ) -> ControlOutput {
+        self.control_with_reference(measurement, deformation, estimates, &self.power_inv_n)
+    }
+
+    /// [`Self::control_with`] with `(F_d/k̂_e)^(1/n)` of eq. (28) computed by
+    /// `reference_pow` (the rows of a trace pass an
+    /// [`AnchoredPower`](crate::power::AnchoredPower) of
+    /// [`Self::reference_power`]).
+    #[inline(always)]
+    pub(crate) fn control_with_reference(
+        &self,
+        measurement: &Measurement,
+        deformation: &Deformation,
+        estimates: &Estimates,
+        mut reference_pow: impl Raise,
+    ) -> ControlOutput {
         let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
         let k_hat = self.project(estimates.k_hat);
         let depth_pow_n = deformation.depth_pow_n;
         let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
 
-        let f_d = self.setpoint.value(measurement.t);
-        let f_d_rate = self.setpoint.rate(measurement.t);
+        // Ḟ_d/F_d and 1/k̂_e depend only on t and the estimate: computed
+        // beside the power below, so that no division waits for it.
+        let (f_d, relative_f_d_rate) = self.setpoint.value_and_relative_rate(measurement.t);
+        let inv_k_hat = 1.0 / k_hat;
         let force_ratio = f_d / k_hat;
-        let penetration_ref = self.power_inv_n.pow(force_ratio);
+        let penetration_ref = reference_pow.raise(force_ratio);
         let x_r = self.x_e + penetration_ref;
         let error = measurement.x - x_r;
-        let sigma = m_t * measurement.v + b_t * error;
+        // σ = M_t ẋ + B_t (x − x_e − (F_d/k̂)^(1/n)), eq. (9), with the part
+        // known before the power summed while it is computed.
+        let sigma =
+            (m_t * measurement.v + b_t * (measurement.x - self.x_e)) - b_t * penetration_ref;
 
         let (k_hat_rate, k_hat_law, b_hat_rate) = match self.adaptation {
             Some(_) => {
+                // The gains of eqs. (22), (23) times δⁿ (and δ̇), formed
+                // before σ is known.
                 let (k_gain, b_gain) = self.adaptation_rates;
-                let raw = -k_gain * sigma * depth_pow_n;
+                let raw = (-k_gain * depth_pow_n) * sigma;
                 let pushes_out = (estimates.k_hat <= self.k_min && raw < 0.0)
                     || (estimates.k_hat >= self.k_max && raw > 0.0);
                 let k_rate = if pushes_out { 0.0 } else { raw };
-                let b_rate = -b_gain * sigma * depth_pow_n * deformation.rate;
+                let b_rate = (-b_gain * depth_pow_n * deformation.rate) * sigma;
                 (k_rate, raw, b_rate)
             }
             None => (0.0, 0.0, 0.0),
         };
 
-        // (F_d/k̂)^(1/n − 1) = (F_d/k̂)^(1/n) / (F_d/k̂): saves a powf.
-        let x_r_rate = (penetration_ref / force_ratio)
-            * (f_d_rate * k_hat - f_d * k_hat_rate)
-            * (self.inv_n / (k_hat * k_hat));
-        let error_rate = measurement.v - x_r_rate;
+        // ẋ_r = (1/n)(F_d/k̂)^(1/n−1)(Ḟ_d k̂ − F_d k̂̇)/k̂², eq. (29), written
+        // (1/n)(F_d/k̂)^(1/n)(Ḟ_d/F_d − k̂̇/k̂): the power already computed and
+        // no division after it. It enters F_in as (m/M_t) B_t ẋ_r, i.e.
+        // c (Ḟ_d/F_d) − (c/k̂) k̂̇ with c = (m/M_t)(B_t/n)(F_d/k̂)^(1/n), whose
+        // factors are ready before k̂̇ is.
+        let c = self.mass_ratio_b_t_inv_n * penetration_ref;
+        let x_r_rate_term = c * relative_f_d_rate - (c * inv_k_hat) * k_hat_rate;
         let gamma = -k * sigma + k_t * error;
-        let f_in = self.mass_ratio * (-b_t * error_rate - k_t * error + gamma)
-            + f_e_hat
-            + self.b * measurement.v;
+        // F_in of eq. (6), (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ, with
+        // ė = ẋ − ẋ_r split: (m/M_t)(−B_t ẋ − K_t e + γ) + (F̂_e + b ẋ) plus
+        // the term of ẋ_r above.
+        let f_in = (self.mass_ratio * ((-b_t * measurement.v - k_t * error) + gamma)
+            + (f_e_hat + self.b * measurement.v))
+            + x_r_rate_term;
 
         ControlOutput {
             f_in,

@@ -8,6 +8,7 @@ use crate::controller::{
 use crate::error::SimError;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
+use crate::power::{AnchoredPower, Raise};
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
 /// The simulated state: robot position and velocity, controller estimates.
@@ -111,6 +112,9 @@ pub struct ClosedLoop {
     /// The controller's model has the tissue's `x_e` and `n`: its measured
     /// deformation is the tissue's, so one `powf` serves both.
     shares_deformation: bool,
+    /// `1/m` of the plant, kg⁻¹: eq. (3) multiplies by it (a division would
+    /// end every evaluation's dependency chain).
+    inv_m: f64,
     /// `(x*_r, k, b)` when `F_d` is constant: the ideal reference and the
     /// identifiable stiffness and damping V measures against, computed once.
     constant_targets: Option<(f64, Option<(f64, f64)>)>,
@@ -150,6 +154,7 @@ impl ClosedLoop {
             alpha: config.adaptation.alpha,
             beta: config.adaptation.beta,
             shares_deformation,
+            inv_m: 1.0 / plant.m,
             constant_targets: None,
             actuator: Actuator {
                 f_max: f64::INFINITY,
@@ -180,29 +185,52 @@ impl ClosedLoop {
     /// The state and its rate at time `t`: the controller computes `F_in`
     /// from the measurement, the tissue `F_e` from the true deformation, and
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
-    #[inline]
+    #[inline(always)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
+        self.rates_with(
+            t,
+            state,
+            self.controller.depth_power(),
+            self.plant.tissue.depth_power(),
+            self.controller.reference_power(),
+        )
+    }
+
+    /// [`Self::rates`] with its three powers taken by `model_depth` (the
+    /// controller's `δⁿ`), `tissue_depth` (the tissue's, used when its `x_e`
+    /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28).
+    #[inline(always)]
+    fn rates_with(
+        &self,
+        t: f64,
+        state: &State,
+        model_depth: impl Raise,
+        tissue_depth: impl Raise,
+        reference: impl Raise,
+    ) -> (State, Evaluation) {
         let measurement = Measurement {
             t,
             x: state.x,
             v: state.v,
         };
         let controller = &self.controller;
-        let measured = controller.deformation(&measurement);
+        let measured = Deformation::with_pow(state.x, state.v, controller.x_e(), model_depth);
         let deformation = if self.shares_deformation {
             measured
         } else {
-            self.plant.tissue.deform(state.x, state.v)
+            let tissue = &self.plant.tissue;
+            Deformation::with_pow(state.x, state.v, tissue.x_e, tissue_depth)
         };
         let f_e_unclamped = self.plant.tissue.unclamped_force(&deformation);
         let f_e = f_e_unclamped.max(0.0);
-        let control = controller.control_with(
+        let control = controller.control_with_reference(
             &measurement,
             &measured,
             &Estimates {
                 k_hat: state.k_hat,
                 b_hat: state.b_hat,
             },
+            reference,
         );
         let mut control = control;
         let (k_hat_rate, b_hat_rate) = match self.actuator.held {
@@ -222,7 +250,7 @@ impl ClosedLoop {
         };
         let rate = State {
             x: state.v,
-            v: (control.f_in - f_e - self.plant.b * state.v) / self.plant.m,
+            v: (control.f_in - (f_e + self.plant.b * state.v)) * self.inv_m,
             k_hat: k_hat_rate,
             b_hat: b_hat_rate,
         };
@@ -243,6 +271,7 @@ impl ClosedLoop {
     /// controller cannot model exactly (Kelvin–Voigt, or another `n`, `x_e`)
     /// `k_e`, `b_e` here are the identifiable values
     /// ([`Tissue::identifiable`]), or the true ones where none exist.
+    #[inline(always)]
     pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
         let control = eval.control;
         let (x_r_star, identifiable) = self.targets(control.f_d);
@@ -266,6 +295,22 @@ impl ClosedLoop {
     /// Everything at one instant; see [`ClosedLoop::sample_from`].
     pub fn sample(&self, t: f64, state: &State) -> Sample {
         let (rate, eval) = self.rates(t, state);
+        self.sample_from(t, state, rate, &eval)
+    }
+
+    /// [`Self::sample`] at time `t` (s) with the powers of eqs. (2), (28)
+    /// anchored at the previous row's bases ([`RowPowers`]): what the rows of
+    /// an output grid use, each power within 1.7 ulp of the exact value (as
+    /// [`Self::sample`]'s are within 0.52).
+    #[inline]
+    pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
+        let (rate, eval) = self.rates_with(
+            t,
+            state,
+            &mut powers.model_depth,
+            &mut powers.tissue_depth,
+            &mut powers.reference,
+        );
         self.sample_from(t, state, rate, &eval)
     }
 
@@ -303,9 +348,30 @@ impl OdeSystem<4> for ClosedLoop {
         (rate.to_array(), eval)
     }
 
-    #[inline]
+    #[inline(always)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
+    }
+}
+
+/// The powers of the rows of an output grid, each an [`AnchoredPower`]: a
+/// row's bases are close to the previous row's, and a base within 2^-6 of
+/// the anchor costs a short series instead of a whole power.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowPowers {
+    model_depth: AnchoredPower,
+    tissue_depth: AnchoredPower,
+    reference: AnchoredPower,
+}
+
+impl RowPowers {
+    /// The powers of `system`, with no anchor yet.
+    pub fn new(system: &ClosedLoop) -> Self {
+        RowPowers {
+            model_depth: AnchoredPower::new(*system.controller.depth_power()),
+            tissue_depth: AnchoredPower::new(*system.plant.tissue.depth_power()),
+            reference: AnchoredPower::new(*system.controller.reference_power()),
+        }
     }
 }
 
