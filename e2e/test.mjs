@@ -635,6 +635,40 @@ try {
     await loadAndWaitForFirstPlot(page, url);
   });
 
+  await check("the page's CSV equals its 'Run this in the CLI' command's output (1e-9 of each column's largest magnitude)", async () => {
+    const cli = process.env.FORCETRACK_CLI;
+    assert(cli, "FORCETRACK_CLI (the forcetrack binary) is not set: cargo xtask test sets it");
+    await page.fill('input[type="number"][data-param="k"]', "40");
+    await page.keyboard.press("Enter");
+    await page.selectOption("#setpoint", "ramp");
+    await page.waitForFunction(() => document.getElementById("cli-command").textContent.includes("--setpoint ramp")
+      && document.getElementById("cli-command").textContent.includes("k=40"), null, { timeout: 5_000 });
+    const { command, csv, stem } = await page.evaluate(() => ({
+      command: document.getElementById("cli-command").textContent,
+      csv: window.forcetrack.shown().csv(),
+      stem: window.forcetrack.shown().file_stem(),
+    }));
+    assert(stem === "forcetrack-trial-b-k40", `file name ${stem}`);
+    const args = command.split(" ").slice(1);
+    assert(command.startsWith("forcetrack simulate ") && args.every((a) => !a.includes("'")), `command: ${command}`);
+    const { execFileSync } = await import("node:child_process");
+    const fromCli = execFileSync(cli, args, { encoding: "utf8", maxBuffer: 64 * 1024 * 1024 });
+    const parse = (text) => text.trim().split("\n").map((line) => line.split(","));
+    const [pageRows, cliRows] = [parse(csv), parse(fromCli)];
+    assert(pageRows[0].join(",") === cliRows[0].join(","), `headers ${pageRows[0]} vs ${cliRows[0]}`);
+    assert(pageRows.length === cliRows.length, `${pageRows.length} rows in the page, ${cliRows.length} from the CLI`);
+    for (let j = 0; j < pageRows[0].length; j += 1) {
+      let largest = 0;
+      let worst = 0;
+      for (let i = 1; i < cliRows.length; i += 1) {
+        largest = Math.max(largest, Math.abs(Number(cliRows[i][j])));
+        worst = Math.max(worst, Math.abs(Number(pageRows[i][j]) - Number(cliRows[i][j])));
+      }
+      assert(worst <= 1e-9 * Math.max(largest, 1e-300), `column ${pageRows[0][j]}: ${worst} apart, largest ${largest}`);
+    }
+    await page.click("#reset");
+  });
+
   await check("phone width: one column, plots full width", async () => {
     const before = await frames(page);
     await page.setViewportSize({ width: 390, height: 844 });

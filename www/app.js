@@ -22,6 +22,17 @@ const baselineBox = document.getElementById("baseline");
 const setpointShape = document.getElementById("setpoint");
 const velocitySource = document.getElementById("velocity");
 const urlNote = document.getElementById("url-note");
+const cliCommand = document.getElementById("cli-command");
+const exportStatus = document.getElementById("export-status");
+
+/** Offers `text` as a file download named `name`. */
+function download(name, text, type) {
+  const link = document.createElement("a");
+  link.href = URL.createObjectURL(new Blob([text], { type }));
+  link.download = name;
+  link.click();
+  setTimeout(() => URL.revokeObjectURL(link.href), 1000);
+}
 
 const controls = new Controls(document);
 
@@ -60,6 +71,20 @@ async function start() {
   controls.describe(schema);
   const teach = new Teach(Run.columns());
   const urlWriter = new UrlWriter(model);
+  document.getElementById("export-csv").addEventListener("click", () => {
+    if (shown.is_empty()) return;
+    const name = `${shown.file_stem()}.csv`;
+    download(name, shown.csv(), "text/csv");
+    exportStatus.textContent = `saved ${name}`;
+  });
+  document.getElementById("copy-cli").addEventListener("click", async () => {
+    try {
+      await navigator.clipboard.writeText(cliCommand.textContent);
+      exportStatus.textContent = "command copied";
+    } catch {
+      exportStatus.textContent = "select the command below to copy it";
+    }
+  });
   document.getElementById("copy-link").addEventListener("click", async () => {
     const status = document.getElementById("copy-link-status");
     try {
@@ -122,7 +147,10 @@ async function start() {
     const drawMs = baselineShown ? figure.draw_with_baseline(shown, baseline) : figure.draw(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
-    if (simulated) teach.setRun(shown);
+    if (simulated) {
+      teach.setRun(shown);
+      cliCommand.textContent = shown.cli_command();
+    }
     const stats = shown.stats();
     const simMs = simulated ? lastSimMs : 0;
     frameStats.dataset.simMs = lastSimMs.toFixed(3);

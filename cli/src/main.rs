@@ -21,8 +21,8 @@ use forcetrack_core::implementation::Velocity;
 use forcetrack_core::linear::linearise;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample, Shape,
-    SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
+    push_csv_line, run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink,
+    Sample, Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
 use output::{Output, OutputError};
@@ -283,21 +283,15 @@ impl RunArgs {
 /// Streams CSV rows; the first write error stops the run and is kept.
 struct CsvRows<'a> {
     out: &'a mut Output,
+    line: String,
     error: Option<io::Error>,
 }
 
 impl RowSink for CsvRows<'_> {
     fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
-        let mut write = || -> io::Result<()> {
-            for (j, value) in sample.csv_values().iter().enumerate() {
-                let separator = if j == 0 { "" } else { "," };
-                // `{:?}` prints the shortest string that round-trips the f64
-                // (exponent for tiny values).
-                write!(self.out, "{separator}{value:?}")?;
-            }
-            writeln!(self.out)
-        };
-        match write() {
+        self.line.clear();
+        push_csv_line(&sample.csv_values(), &mut self.line);
+        match self.out.write_all(self.line.as_bytes()) {
             Ok(()) => ControlFlow::Continue(()),
             Err(error) => {
                 self.error = Some(error);
@@ -323,6 +317,7 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
         grid,
         CsvRows {
             out: &mut out,
+            line: String::new(),
             error: None,
         },
     );

@@ -72,4 +72,6 @@ pub use plant::{ClosedLoop, Plant, Sample, State};
 pub use schema::{ParamSpec, PARAMS};
 pub use setpoint::{Setpoint, Shape};
 pub use tissue::TissueKind;
-pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS, CSV_COLUMN_UNITS};
+pub use trace::{
+    push_csv_line, GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS, CSV_COLUMN_UNITS,
+};

@@ -51,6 +51,20 @@ pub const CSV_COLUMNS: [&str; 13] = [
     "lyapunov", "f_d",
 ];
 
+/// Appends one CSV line of `values` as `forcetrack simulate` writes it
+/// (and the page's CSV export): each value by `{:?}`, the shortest text that
+/// reads back as the same `f64` (an exponent for tiny and huge values),
+/// comma separated, then a newline.
+pub fn push_csv_line(values: &[f64], out: &mut String) {
+    use std::fmt::Write as _;
+    for (j, value) in values.iter().enumerate() {
+        let separator = if j == 0 { "" } else { "," };
+        // Writing into a String cannot fail.
+        let _ = write!(out, "{separator}{value:?}");
+    }
+    out.push('\n');
+}
+
 /// Symbol and unit of each of [`CSV_COLUMNS`], in that order (for a
 /// readout or a legend: `("F_e", "N")`).
 pub const CSV_COLUMN_UNITS: [(&str, &str); 13] = [

@@ -3,15 +3,47 @@
 
 use forcetrack_core::linear::linearise_at;
 use forcetrack_core::setpoint::Shape;
-use forcetrack_core::{State, CSV_COLUMNS, CSV_COLUMN_UNITS};
+use forcetrack_core::{push_csv_line, State, CSV_COLUMNS, CSV_COLUMN_UNITS};
 use js_sys::{Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
 use crate::js::{js_error, optional, put};
 use crate::run::Run;
+use crate::state::{cli_command, file_stem};
 
 #[wasm_bindgen]
 impl Run {
+    /// The run's trace as CSV, exactly as `forcetrack simulate` writes it
+    /// (the same header and number formatting; the core's `push_csv_line`).
+    pub fn csv(&self) -> String {
+        let mut text = CSV_COLUMNS.join(",");
+        text.push('\n');
+        if !self.is_filled() {
+            return text;
+        }
+        let columns = self.result.trace.csv_columns();
+        let mut values = [0.0; CSV_COLUMNS.len()];
+        for i in 0..self.result.trace.len() {
+            for (value, (_, column)) in values.iter_mut().zip(&columns) {
+                *value = column[i];
+            }
+            push_csv_line(&values, &mut text);
+        }
+        text
+    }
+
+    /// The `forcetrack simulate …` command whose CSV is this run's (the
+    /// page's output grid `--dt` included): "Run this in the CLI".
+    pub fn cli_command(&self) -> String {
+        cli_command(&self.params, &self.config, self.preset)
+    }
+
+    /// A file name for what this run holds: `forcetrack-trial-b-k40.csv`
+    /// (the preset and the first few parameters that differ from it).
+    pub fn file_stem(&self) -> String {
+        file_stem(&self.params, self.preset)
+    }
+
     /// Number of output rows (0 for an empty Run).
     pub fn rows(&self) -> usize {
         if self.is_filled() {

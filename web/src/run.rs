@@ -21,7 +21,7 @@ pub struct Run {
     pub(crate) result: SimResult,
     pub(crate) params: Params,
     pub(crate) config: SimConfig,
-    preset: Preset,
+    pub(crate) preset: Preset,
     filled: bool,
     sim_ms: f64,
 }

@@ -20,10 +20,11 @@ use wasm_bindgen::prelude::*;
 use crate::js::js_error;
 use crate::model::{controller_name, integrator_name, Model};
 
-/// The query of a state (see the module docs).
-pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> String {
+/// The parameters of `params` that differ from `preset`'s, in schema
+/// order: a derived one only when set explicitly.
+fn differing(params: &Params, preset: Preset) -> Vec<(&'static str, f64)> {
     let start = Params::preset(preset);
-    let mut parts = vec![format!("preset={}", preset.name())];
+    let mut out = Vec::new();
     for spec in PARAMS {
         let (Ok(ours), Ok(theirs)) = (params.get(spec.name), start.get(spec.name)) else {
             continue;
@@ -34,8 +35,75 @@ pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> St
             _ => false,
         };
         if !same {
-            parts.push(format!("{}={}", spec.name, shortest(ours.value())));
+            out.push((spec.name, ours.value()));
         }
+    }
+    out
+}
+
+/// The `forcetrack simulate` command that writes the CSV of a run made by
+/// the page with these inputs (its output grid `dt` included).
+pub(crate) fn cli_command(params: &Params, config: &SimConfig, preset: Preset) -> String {
+    let mut words = vec![
+        "forcetrack simulate".to_string(),
+        format!("--preset {}", preset.name()),
+    ];
+    for (name, value) in differing(params, preset) {
+        words.push(format!("--set {name}={}", shortest(value)));
+    }
+    match config.tolerance {
+        Tolerance::Accurate => {}
+        Tolerance::Ode45 => words.push("--ode45".into()),
+        Tolerance::Custom { rtol, atol } => words.push(format!(
+            "--rtol {} --atol {}",
+            shortest(rtol),
+            shortest(atol)
+        )),
+    }
+    if config.controller == ControllerKind::Fixed {
+        words.push("--controller fixed".into());
+    }
+    if config.tissue != forcetrack_core::TissueKind::HuntCrossley {
+        words.push(format!("--tissue {}", config.tissue.name()));
+    }
+    if params.setpoint.shape != Shape::Constant {
+        words.push(format!("--setpoint {}", params.setpoint.shape.name()));
+    }
+    if params.implementation.velocity != Velocity::Measured {
+        words.push(format!(
+            "--velocity {}",
+            params.implementation.velocity.name()
+        ));
+    }
+    words.push(format!("--dt {}", shortest(config.dt)));
+    words.join(" ")
+}
+
+/// `forcetrack-<preset>[-<name><value>…]`, at most three differing
+/// parameters, characters a file name can hold (`forcetrack-trial-b-k40-bt3`).
+pub(crate) fn file_stem(params: &Params, preset: Preset) -> String {
+    let mut stem = format!("forcetrack-{}", preset.name());
+    for (name, value) in differing(params, preset).into_iter().take(3) {
+        let value: String = shortest(value)
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        stem.push_str(&format!("-{}{value}", name.replace('_', "")));
+    }
+    stem
+}
+
+/// The query of a state (see the module docs).
+pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> String {
+    let mut parts = vec![format!("preset={}", preset.name())];
+    for (name, value) in differing(params, preset) {
+        parts.push(format!("{name}={}", shortest(value)));
     }
     if settings.tolerance != Tolerance::Accurate {
         parts.push(format!(

@@ -234,7 +234,10 @@ fn test_all() -> TaskResult {
     step("wasm-bindgen tests in headless Chromium", wasm_tests)?;
 
     tools.npm_packages()?;
-    let summary = run_page_script(&browser, "test.mjs")?;
+    // The native tests above built the CLI (debug profile): the e2e test
+    // runs the page's "Run this in the CLI" command with it.
+    let cli = tools.target_dir().join("debug").join("forcetrack");
+    let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli)])?;
     let passed_line = summary
         .lines()
         .rev()
@@ -317,6 +320,16 @@ pub(crate) fn build_web(tools: &Tools) -> TaskResult<u64> {
 /// Serves `www/` on a free port in this process and runs `e2e/<script>` with
 /// node against it. Streams the script's output and returns it.
 pub(crate) fn run_page_script(browser: &tools::Browser, script: &str) -> TaskResult<String> {
+    run_page_script_with(browser, script, &[])
+}
+
+/// [`run_page_script`] with more environment for the script (the CLI's
+/// path, for the check that the page's CSV is the CLI's).
+pub(crate) fn run_page_script_with(
+    browser: &tools::Browser,
+    script: &str,
+    env: &[(&str, PathBuf)],
+) -> TaskResult<String> {
     let root = repo_root();
     let server = server::bind(0)?;
     let addr: SocketAddr = server::local_addr(&server)?;
@@ -335,6 +348,7 @@ pub(crate) fn run_page_script(browser: &tools::Browser, script: &str) -> TaskRes
             root.join(WEB_OUT_DIR).join("forcetrack_web_bg.wasm"),
         )
         .env("FORCETRACK_ARTIFACTS", root.join("e2e-artifacts"))
+        .envs(env.iter().map(|(key, value)| (*key, value)))
         .stdout(Stdio::piped())
         .spawn()
         .map_err(|e| format!("could not start `node e2e/{script}`: {e}"))?;
