@@ -342,7 +342,10 @@ impl AdaptiveImpedance {
     ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`
     ///   as the paper does, so that its exact cancellation is visible here and
     ///   testable; the closed loop is `σ̇ = −Kσ − (M_t/m)F̃_e`, eq. (11).
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn control_with(
         &self,
         measurement: &Measurement,
@@ -356,7 +359,10 @@ impl AdaptiveImpedance {
     /// `reference_pow` (the rows of a trace pass an
     /// [`AnchoredPower`](crate::power::AnchoredPower) of
     /// [`Self::reference_power`]).
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub(crate) fn control_with_reference(
         &self,
         measurement: &Measurement,

@@ -185,7 +185,10 @@ impl ClosedLoop {
     /// The state and its rate at time `t`: the controller computes `F_in`
     /// from the measurement, the tissue `F_e` from the true deformation, and
     /// the robot (3) `m ẍ + b ẋ = F_in − F_e` gives the acceleration.
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
         self.rates_with(
             t,
@@ -199,7 +202,10 @@ impl ClosedLoop {
     /// [`Self::rates`] with its three powers taken by `model_depth` (the
     /// controller's `δⁿ`), `tissue_depth` (the tissue's, used when its `x_e`
     /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28).
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn rates_with(
         &self,
         t: f64,
@@ -271,7 +277,10 @@ impl ClosedLoop {
     /// controller cannot model exactly (Kelvin–Voigt, or another `n`, `x_e`)
     /// `k_e`, `b_e` here are the identifiable values
     /// ([`Tissue::identifiable`]), or the true ones where none exist.
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
         let control = eval.control;
         let (x_r_star, identifiable) = self.targets(control.f_d);
@@ -348,7 +357,10 @@ impl OdeSystem<4> for ClosedLoop {
         (rate.to_array(), eval)
     }
 
-    #[inline(always)]
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
     }

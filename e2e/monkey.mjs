@@ -1,0 +1,144 @@
+// A seeded monkey test of the page in headless Chromium (`cargo xtask test`
+// runs it after test.mjs): MONKEY_ACTIONS random actions (10,000 by default)
+// on sliders, number boxes (random text), selects, presets, the gain map,
+// the time cursor and the viewport, plus a hostile URL now and then. Fails
+// on any console error, uncaught exception or CSP violation, on "NaN" in any
+// number the page shows, on wasm memory growth after warm-up, and if after
+// the storm a slider no longer redraws within a frame. Prints one line per
+// phase and `N passed, M failed` as test.mjs does.
+import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
+
+const url = pageUrl();
+const ACTIONS = Number(process.env.MONKEY_ACTIONS ?? 10_000);
+const SEED = Number(process.env.MONKEY_SEED ?? 20261215);
+
+/** mulberry32: a small seeded generator, so a failure names a reproducible run. */
+function generator(seed) {
+  let state = seed >>> 0;
+  return () => {
+    state = (state + 0x6d2b79f5) >>> 0;
+    let t = state;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+const random = generator(SEED);
+const pick = (list) => list[Math.floor(random() * list.length)];
+
+const TEXTS = ["", "-", "1e", "1e400", "-1e400", "NaN", "0", "-0", "1e-400", "abc", "0x10", "  7 ", "9".repeat(300),
+  "1.5", "25", "0.001", "1e9", "-5", "<b>x</b>", "٣", "1,5", "Infinity"];
+const QUERIES = ["?k=<script>x</script>", "?k=%", "?ke=1e400&bt=-1", `?k=${"9".repeat(5000)}`, "?setpoint=sine&fd_amplitude=3",
+  "?ts=0.01&noise_x=0.01&delay_samples=1", "?preset=trial-a&t_end=0.001", "?%E0%A4%A=1", "?integrator=ode45&controller=frozen"];
+
+const results = [];
+function report(name, ok, detail = "") {
+  results.push(ok);
+  console.log(`${ok ? "ok  " : "FAIL"}  ${name}${detail ? `\n      ${detail}` : ""}`);
+}
+
+const { page, problems, close } = await openPage(url);
+let failure = null;
+try {
+  await loadAndWaitForFirstPlot(page, url);
+  const sliders = await page.evaluate(() => [...document.querySelectorAll('input[type="range"]')].map((el) => el.id).filter(Boolean));
+  const boxes = await page.evaluate(() => [...document.querySelectorAll('input[type="number"][data-param]')].map((el) => el.dataset.param));
+  const selects = await page.evaluate(() => [...document.querySelectorAll("select")].map((el) => ({ id: el.id, values: [...el.options].map((o) => o.value) })));
+  let memoryAfterWarmUp = null;
+  let largestMemory = 0;
+  const started = Date.now();
+  for (let i = 0; i < ACTIONS && !failure; i += 1) {
+    const kind = random();
+    try {
+      if (kind < 0.4) {
+        const id = pick(sliders);
+        const position = random();
+        await page.evaluate(([id, position]) => {
+          const el = document.getElementById(id);
+          const min = Number(el.min);
+          const max = Number(el.max);
+          el.value = String(min + position * (max - min));
+          el.dispatchEvent(new Event("input", { bubbles: true }));
+        }, [id, position]);
+      } else if (kind < 0.6) {
+        const name = pick(boxes);
+        const text = pick(TEXTS);
+        await page.evaluate(([name, text]) => {
+          const el = document.querySelector(`input[type="number"][data-param="${name}"]`);
+          el.value = text;
+          el.dispatchEvent(new Event("input", { bubbles: true }));
+          el.dispatchEvent(new Event("change", { bubbles: true }));
+        }, [name, text]);
+      } else if (kind < 0.72) {
+        const select = pick(selects);
+        const value = pick(select.values);
+        await page.evaluate(([id, value]) => {
+          const el = document.getElementById(id);
+          el.value = value;
+          el.dispatchEvent(new Event("change", { bubbles: true }));
+        }, [select.id, value]);
+      } else if (kind < 0.78) {
+        await page.evaluate((which) => document.querySelectorAll("button[data-preset], #reset")[which]?.click(), Math.floor(random() * 3));
+      } else if (kind < 0.88) {
+        const box = await page.locator("#gain-map").boundingBox();
+        if (box) await page.mouse.click(box.x + random() * box.width, box.y + random() * box.height);
+      } else if (kind < 0.95) {
+        await page.evaluate((position) => {
+          const el = document.getElementById("cursor-time");
+          el.value = String(position * Number(el.max));
+          el.dispatchEvent(new Event("input", { bubbles: true }));
+        }, random());
+      } else if (kind < 0.995) {
+        await page.setViewportSize({ width: 360 + Math.floor(random() * 1600), height: 480 + Math.floor(random() * 700) });
+      } else {
+        await page.waitForLoadState("networkidle");
+        await page.goto(new URL(pick(QUERIES), url).href);
+        await page.waitForFunction(() => window.forcetrack, null, { timeout: 15_000 });
+      }
+    } catch (error) {
+      failure = `action ${i}: ${error.message}`;
+      break;
+    }
+    if (i % 250 === 249) {
+      const view = await page.evaluate(() => ({
+        memory: window.forcetrack.memoryBytes(),
+        shownText: [document.getElementById("metrics").textContent, document.getElementById("cursor-readout").textContent,
+          document.getElementById("frame-stats").textContent, document.getElementById("map-stats")?.textContent ?? ""].join(" "),
+      }));
+      if (/\bNaN\b/.test(view.shownText)) failure = `action ${i}: NaN shown: ${view.shownText.slice(0, 300)}`;
+      largestMemory = Math.max(largestMemory, view.memory);
+      if (i === 1999) memoryAfterWarmUp = view.memory;
+    }
+    if (problems.length > 0) failure = `action ${i}: ${problems.join("; ")}`;
+  }
+  report(`${ACTIONS} seeded actions (seed ${SEED}) in ${((Date.now() - started) / 1000).toFixed(0)} s: no console error, exception or NaN`, failure === null, failure ?? "");
+
+  // Memory: the page's buffers are reused, so after warm-up it stays put (a
+  // hostile URL reloads the page, which resets the measure; allow one growth
+  // step of the wasm memory, 64 KiB pages, for the largest run seen).
+  const finalMemory = await page.evaluate(() => window.forcetrack.memoryBytes());
+  const grown = memoryAfterWarmUp === null ? 0 : largestMemory - memoryAfterWarmUp;
+  report(`wasm memory after warm-up ${memoryAfterWarmUp} bytes, largest seen ${largestMemory}, final ${finalMemory}`,
+    memoryAfterWarmUp === null || grown <= 16 * 1024 * 1024, `grew by ${grown} bytes`);
+
+  // Still alive: a slider answers within a frame.
+  await page.waitForLoadState("networkidle");
+  await loadAndWaitForFirstPlot(page, url);
+  await page.setViewportSize({ width: 1366, height: 768 });
+  const latency = await page.evaluate(() => new Promise((resolve) => {
+    const el = document.getElementById("k-range");
+    const before = window.forcetrack.frames;
+    const startedAt = performance.now();
+    el.value = String(Number(el.value) + 1);
+    el.dispatchEvent(new Event("input", { bubbles: true }));
+    const poll = () => (window.forcetrack.frames > before ? resolve(performance.now() - startedAt) : requestAnimationFrame(poll));
+    poll();
+  }));
+  report(`after the storm a slider redraws in ${latency.toFixed(1)} ms`, latency < 100, "");
+  report("no console errors, page errors or CSP violations", problems.length === 0, problems.slice(0, 5).join("\n      "));
+} finally {
+  await close();
+}
+const failed = results.filter((ok) => !ok).length;
+console.log(`${results.length - failed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
