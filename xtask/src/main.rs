@@ -248,6 +248,19 @@ fn test_all() -> TaskResult {
             "end-to-end test: expected a last line `N passed, 0 failed`, got `{passed_line}`"
         ));
     }
+    // 10,000 seeded random actions (sliders, random text in boxes, selects,
+    // presets, map clicks, the cursor, resizes, hostile URLs).
+    let monkey = run_page_script(&browser, "monkey.mjs")?;
+    let monkey_line = monkey
+        .lines()
+        .rev()
+        .find(|line| !line.trim().is_empty())
+        .unwrap_or("");
+    if !is_all_passed_line(monkey_line) {
+        return Err(format!(
+            "monkey test: expected a last line `N passed, 0 failed`, got `{monkey_line}`"
+        ));
+    }
     println!("\nAll checks passed (wasm {} KB).", wasm_bytes / 1024);
     Ok(())
 }
