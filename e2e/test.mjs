@@ -669,6 +669,19 @@ try {
     await page.click("#reset");
   });
 
+  await check("the gain map's CSV has the sweep's columns and the cells the map shows", async () => {
+    await page.waitForFunction(() => document.getElementById("map-stats").dataset.mapCells === "4096", null, { timeout: 30_000 });
+    const csv = await page.evaluate(() => window.forcetrack.map.csv());
+    const lines = csv.trim().split("\n");
+    assert(lines[0] === "k,bt,status,contact_time,settling_time,peak_force,overshoot_pct,final_force_error,final_k_hat_error,iae,peak_abs_f_in", `header ${lines[0]}`);
+    assert(lines.length === 4097, `${lines.length - 1} rows`);
+    // Row-major, y outer: the first 64 rows share B_t, and K runs over the slider's range.
+    const first = lines[1].split(",");
+    const row64 = lines[64].split(",");
+    assert(first[1] === row64[1] && Number(first[0]) < Number(row64[0]), `rows 1 and 64: ${first.slice(0, 2)} ${row64.slice(0, 2)}`);
+    assert(lines.slice(1).every((line) => line.split(",")[2] === "ok" || line.split(",")[2].startsWith('"')), "a status is neither ok nor a quoted reason");
+  });
+
   await check("phone width: one column, plots full width", async () => {
     const before = await frames(page);
     await page.setViewportSize({ width: 390, height: 844 });

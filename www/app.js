@@ -77,6 +77,16 @@ async function start() {
     download(name, shown.csv(), "text/csv");
     exportStatus.textContent = `saved ${name}`;
   });
+  document.getElementById("export-map").addEventListener("click", () => {
+    const csv = map.csv();
+    if (csv === null) {
+      exportStatus.textContent = "the map is not finished yet";
+      return;
+    }
+    const name = `forcetrack-map-${document.getElementById("map-x").value}-${document.getElementById("map-y").value}.csv`;
+    download(name, csv, "text/csv");
+    exportStatus.textContent = `saved ${name}`;
+  });
   document.getElementById("copy-cli").addEventListener("click", async () => {
     try {
       await navigator.clipboard.writeText(cliCommand.textContent);

@@ -253,6 +253,31 @@ export class GainMapPanel {
     this.drawBase();
   }
 
+  /**
+   * The finished map as CSV with the columns of `forcetrack sweep`
+   * (`<x>,<y>,status,` then the metric names; rows y outer, x inner; a
+   * failed cell's reason quoted, its metrics empty; `none` for no value),
+   * or null while it is not complete.
+   */
+  csv() {
+    if (!this.axes || this.done < POINTS * POINTS) return null;
+    const lines = [[this.xSelect.value, this.ySelect.value, "status", ...this.metricSpecs.map((m) => m.name)].join(",")];
+    for (let cell = 0; cell < POINTS * POINTS; cell += 1) {
+      const values = [String(this.reported[2 * cell]), String(this.reported[2 * cell + 1])];
+      if (this.state[cell] === FAILED) {
+        values.push(`"${String(this.failures.get(cell)).replaceAll('"', '""')}"`, ...this.metricSpecs.map(() => ""));
+      } else {
+        values.push("ok");
+        for (let m = 0; m < METRICS_PER_CELL; m += 1) {
+          const value = this.metrics[cell * METRICS_PER_CELL + m];
+          values.push(Number.isNaN(value) ? "none" : String(value));
+        }
+      }
+      lines.push(values.join(","));
+    }
+    return `${lines.join("\n")}\n`;
+  }
+
   axis(name) {
     const spec = this.specs.get(name);
     const values = this.GainMap.axis_values(name, POINTS);
