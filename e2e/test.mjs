@@ -682,6 +682,19 @@ try {
     assert(lines.slice(1).every((line) => line.split(",")[2] === "ok" || line.split(",")[2].startsWith('"')), "a status is neither ok nor a quoted reason");
   });
 
+  await check("a control's meaning from the schema shows on focus (α: how slowly k̂_e adapts)", async () => {
+    await page.focus("#alpha-range");
+    const meaning = await page.evaluate(() => {
+      const el = document.getElementById("meaning-alpha");
+      return { text: el?.textContent ?? "", visible: el ? getComputedStyle(el).display !== "none" : false,
+        described: document.getElementById("alpha-range").getAttribute("aria-describedby") };
+    });
+    assert(meaning.visible && meaning.text.includes("how slowly k̂_e adapts") && meaning.described === "meaning-alpha", JSON.stringify(meaning));
+    await page.focus("#beta-range");
+    const beta = await page.evaluate(() => document.getElementById("meaning-beta")?.textContent ?? "");
+    assert(beta.includes("how slowly b̂_e adapts"), beta);
+  });
+
   await check("phone width: one column, plots full width", async () => {
     const before = await frames(page);
     await page.setViewportSize({ width: 390, height: 844 });

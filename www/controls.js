@@ -73,13 +73,30 @@ export class Controls {
     for (const [name, pair] of this.byName) pair.number?.setAttribute("aria-invalid", String(bad.has(name)));
   }
 
-  /** Gives each label the schema's one-line meaning as a tooltip. */
+  /**
+   * Gives each control the schema's one-line meaning: as the label's
+   * tooltip (hover), and as a line under the control shown while it is
+   * hovered or focused, which its inputs name as their description (screen
+   * readers read it on focus).
+   */
   describe(schema) {
     this.ranges = new Map(schema.map((spec) => [spec.name, spec]));
     for (const spec of schema) {
-      const range = this.byName.get(spec.name)?.range;
-      const label = range ? range.ownerDocument.querySelector(`label[for="${range.id}"]`) : null;
-      if (label && !label.title) label.title = `${spec.symbol}: ${spec.meaning}`;
+      const pair = this.byName.get(spec.name);
+      const input = pair?.range ?? pair?.number;
+      if (!input) continue;
+      const document = input.ownerDocument;
+      const label = pair.range ? document.querySelector(`label[for="${pair.range.id}"]`) : null;
+      const text = `${spec.symbol}: ${spec.meaning}`;
+      if (label && !label.title) label.title = text;
+      const row = input.closest(".control");
+      if (!row || row.querySelector(".meaning")) continue;
+      const meaning = document.createElement("p");
+      meaning.className = "meaning";
+      meaning.id = `meaning-${spec.name}`;
+      meaning.textContent = text;
+      row.append(meaning);
+      for (const element of [pair.range, pair.number]) element?.setAttribute("aria-describedby", meaning.id);
     }
   }
 
