@@ -34,6 +34,12 @@ impl MeasuredCanvas {
         let inner = CanvasBackend::with_canvas_object(canvas.clone())?;
         Some(MeasuredCanvas { inner, context })
     }
+
+    /// The canvas's 2D context (the one plotters draws with), for state
+    /// plotters does not set, like a line dash.
+    pub fn context(&self) -> &CanvasRenderingContext2d {
+        &self.context
+    }
 }
 
 impl DrawingBackend for MeasuredCanvas {

@@ -1,12 +1,14 @@
 use std::fmt::Display;
 use std::ops::Range;
 
-use forcetrack_core::{Params, SimResult};
+use forcetrack_core::{Params, SimResult, Trace};
+use js_sys::Array;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use web_sys::HtmlCanvasElement;
+use wasm_bindgen::JsValue;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::canvas::MeasuredCanvas;
 use crate::series::{decade_range, decimate_into, padded_range, tick_decimals, tick_label};
@@ -16,10 +18,90 @@ const BLUE: RGBColor = RGBColor(0, 114, 178);
 const ORANGE: RGBColor = RGBColor(230, 159, 0);
 const GREEN: RGBColor = RGBColor(0, 158, 115);
 const VERMILION: RGBColor = RGBColor(213, 94, 0);
-const PURPLE: RGBColor = RGBColor(204, 121, 167);
 const INK: RGBColor = RGBColor(40, 40, 40);
 const GRID: RGBColor = RGBColor(238, 238, 238);
 const GRID_BOLD: RGBColor = RGBColor(214, 214, 214);
+
+/// Runs that can be drawn over the current one: five pinned runs and the
+/// frozen-estimate baseline.
+pub const OVERLAY_SLOTS: usize = 6;
+
+/// How an overlay looks in every panel: a colour and a dash pattern (on/off
+/// lengths in CSS px), each its own, so overlays differ in both (readable
+/// with a colour-vision deficiency, and in grey). The colours are Paul Tol's
+/// "muted" scheme, darker than and apart from the current run's Okabe–Ito
+/// colours; overlays are drawn dashed on top of the current run, so a curve
+/// that coincides with it (or with another overlay) still shows through the
+/// gaps.
+#[derive(Debug, Clone, Copy)]
+pub struct OverlayStyle {
+    pub colour: RGBColor,
+    pub dash: &'static [f64],
+}
+
+pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
+    OverlayStyle {
+        colour: RGBColor(136, 34, 85), // wine
+        dash: &[10.0, 4.0],
+    },
+    OverlayStyle {
+        colour: RGBColor(51, 34, 136), // indigo
+        dash: &[2.0, 3.0],
+    },
+    OverlayStyle {
+        colour: RGBColor(153, 153, 51), // olive
+        dash: &[10.0, 3.0, 2.0, 3.0],
+    },
+    OverlayStyle {
+        colour: RGBColor(204, 102, 119), // rose
+        dash: &[5.0, 5.0],
+    },
+    OverlayStyle {
+        colour: RGBColor(68, 170, 153), // teal
+        dash: &[14.0, 3.0, 2.0, 3.0, 2.0, 3.0],
+    },
+    OverlayStyle {
+        colour: RGBColor(170, 68, 153), // purple: the frozen-estimate baseline
+        dash: &[18.0, 5.0],
+    },
+];
+
+/// Overlay line width, CSS px (the current run's main curves are 2).
+const OVERLAY_WIDTH: f64 = 2.0;
+
+/// The curves of a run drawn over the current one: its main curve of each
+/// panel (`x`, `k̂_e`, `F_e`, `V`). A copy, so the Figure keeps it for every
+/// redraw (a resize) without holding the Run; its buffers are reused when
+/// the slot is set again.
+#[derive(Debug, Default, Clone)]
+pub struct Overlay {
+    pub shown: bool,
+    pub t_end: f64,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    k_hat: Vec<f64>,
+    f_e: Vec<f64>,
+    lyapunov: Vec<f64>,
+}
+
+impl Overlay {
+    /// Copies the plotted columns of `trace` (no allocation once the buffers
+    /// have grown to its length).
+    pub fn copy_from(&mut self, trace: &Trace, t_end: f64) {
+        self.t.clone_from(&trace.t);
+        self.x.clone_from(&trace.x);
+        self.k_hat.clone_from(&trace.k_hat);
+        self.f_e.clone_from(&trace.f_e);
+        self.lyapunov.clone_from(&trace.lyapunov);
+        self.t_end = t_end;
+        self.shown = true;
+    }
+
+    /// Stops drawing it (the buffers stay for the next copy).
+    pub fn clear(&mut self) {
+        self.shown = false;
+    }
+}
 
 /// V spans decades; deeper than this would squash its interesting part.
 const LYAPUNOV_MAX_DECADES: i32 = 7;
@@ -34,7 +116,7 @@ pub struct Panels {
     pub position: HtmlCanvasElement,
     /// k̂_e against the true k_e.
     pub stiffness: HtmlCanvasElement,
-    /// F_e, F̂_e, F_d (and the frozen-estimate baseline).
+    /// F_e, F̂_e, F_d.
     pub force: HtmlCanvasElement,
     /// Lyapunov function V (log) and sliding variable σ.
     pub energy: HtmlCanvasElement,
@@ -76,13 +158,31 @@ pub struct Scratch {
     values: Vec<f64>,
 }
 
-/// What to draw: the run and, optionally, the frozen-estimate run.
+/// What to draw: the run, and the overlays (slot `i` in
+/// `OVERLAY_STYLES[i]`; those not shown are skipped).
 #[derive(Debug, Clone, Copy)]
 pub struct Frame<'a> {
     pub result: &'a SimResult,
-    pub baseline: Option<&'a SimResult>,
+    pub overlays: &'a [Overlay],
     pub params: &'a Params,
+    /// The time axis' end: the longest horizon of the run and its overlays.
     pub t_end: f64,
+}
+
+impl<'a> Frame<'a> {
+    /// The overlays shown, with their styles.
+    fn shown_overlays(&self) -> impl Iterator<Item = (&'a Overlay, OverlayStyle)> {
+        self.overlays
+            .iter()
+            .zip(OVERLAY_STYLES)
+            .filter(|(overlay, _)| overlay.shown)
+    }
+
+    /// One column of every shown overlay (for the axis ranges).
+    fn overlay_columns(&self, column: fn(&Overlay) -> &[f64]) -> impl Iterator<Item = &'a [f64]> {
+        self.shown_overlays()
+            .map(move |(overlay, _)| column(overlay))
+    }
 }
 
 type Area = DrawingArea<MeasuredCanvas, Shift>;
@@ -96,19 +196,52 @@ pub fn draw_all(
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
-    draw_position(&area(&panels.position)?, look, frame, scratch)
+    draw_position(&panel(&panels.position)?, look, frame, scratch)
         .map_err(|e| format!("position panel: {e}"))?;
-    draw_stiffness(&area(&panels.stiffness)?, look, frame, scratch)
+    draw_stiffness(&panel(&panels.stiffness)?, look, frame, scratch)
         .map_err(|e| format!("stiffness panel: {e}"))?;
-    draw_force(&area(&panels.force)?, look, frame, scratch)
+    draw_force(&panel(&panels.force)?, look, frame, scratch)
         .map_err(|e| format!("force panel: {e}"))?;
-    draw_energy(&area(&panels.energy)?, look, frame, scratch)
+    draw_energy(&panel(&panels.energy)?, look, frame, scratch)
         .map_err(|e| format!("Lyapunov panel: {e}"))
 }
 
-fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
+/// One canvas to draw on: plotters' drawing area, and the canvas's own 2D
+/// context for what plotters does not set (the line dash of overlays).
+struct Panel {
+    root: Area,
+    context: CanvasRenderingContext2d,
+}
+
+fn panel(canvas: &HtmlCanvasElement) -> Result<Panel, String> {
     let backend = MeasuredCanvas::new(canvas).ok_or("the canvas has no 2D context")?;
-    Ok(backend.into_drawing_area())
+    let context = backend.context().clone();
+    Ok(Panel {
+        root: backend.into_drawing_area(),
+        context,
+    })
+}
+
+/// Draws with the canvas's own line dash `pattern` (CSS px), then back to
+/// solid lines. A curve is one canvas path, so its dashes run on along it
+/// (plotters' dashed series would draw one segment per dash).
+fn with_dash<T>(
+    context: &CanvasRenderingContext2d,
+    look: Look,
+    pattern: &[f64],
+    draw: impl FnOnce() -> Result<T, String>,
+) -> Result<T, String> {
+    let segments: Array = pattern
+        .iter()
+        .map(|length| JsValue::from_f64(length * look.scale))
+        .collect();
+    context
+        .set_line_dash(&segments)
+        .map_err(|_| "the canvas refused a line dash")?;
+    let drawn = draw();
+    // Back to solid whatever happened: the next panel's drawing must not inherit it.
+    let _ = context.set_line_dash(&Array::new());
+    drawn
 }
 
 fn failed(error: impl Display) -> String {
@@ -294,21 +427,64 @@ fn draw_dashed(
         .map_err(failed)
 }
 
+/// Draws `column` of every shown overlay over the current run, each in its
+/// colour and dash; values below `floor` are drawn at it (a log axis).
+fn draw_overlays<CT>(
+    chart: &mut ChartContext<'_, MeasuredCanvas, CT>,
+    panel: &Panel,
+    look: Look,
+    frame: Frame<'_>,
+    (column, floor): (fn(&Overlay) -> &[f64], Option<f64>),
+    scratch: &mut Scratch,
+) -> Result<(), String>
+where
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    let columns = plot_columns(chart.plotting_area());
+    for (overlay, style) in frame.shown_overlays() {
+        let values = match floor {
+            Some(floor) => {
+                scratch.values.clear();
+                scratch
+                    .values
+                    .extend(column(overlay).iter().map(|&v| v.max(floor)));
+                &scratch.values[..]
+            }
+            None => column(overlay),
+        };
+        decimate_into(&overlay.t, values, columns, &mut scratch.points);
+        let line = style.colour.stroke_width(look.px(OVERLAY_WIDTH));
+        let points = &scratch.points;
+        with_dash(&panel.context, look, style.dash, || {
+            chart
+                .draw_series(LineSeries::new(points.iter().copied(), line))
+                .map(drop)
+                .map_err(failed)
+        })?;
+    }
+    Ok(())
+}
+
 /// Panel 1: robot position, the online and ideal references, the boundary.
 fn draw_position(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
     let x_e = frame.params.x_e;
-    let y_range = padded_range([
-        &trace.x[..],
-        &trace.x_r[..],
-        &trace.x_r_star[..],
-        &[x_e][..],
-    ]);
+    let y_range = padded_range(
+        [
+            &trace.x[..],
+            &trace.x_r[..],
+            &trace.x_r_star[..],
+            &[x_e][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.x)),
+    );
     let mut chart = linear_chart(root, look, "Position", "position (m)", frame.t_end, y_range)?;
     let columns = plot_columns(chart.plotting_area());
     let boundary = look.thin(INK);
@@ -333,6 +509,7 @@ fn draw_position(
             style,
         )?;
     }
+    draw_overlays(&mut chart, panel, look, frame, (|o| &o.x, None), scratch)?;
     let keys = [
         key("x  robot", robot),
         key("x_r  online reference (28)", online),
@@ -350,14 +527,19 @@ fn draw_position(
 
 /// Panel 2: the stiffness estimate converging to the truth.
 fn draw_stiffness(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
     let k_e = frame.params.k_e;
-    let y_range = padded_range([&trace.k_hat[..], &[k_e][..]]);
+    let y_range = padded_range(
+        [&trace.k_hat[..], &[k_e][..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.k_hat)),
+    );
     let mut chart = linear_chart(
         root,
         look,
@@ -377,6 +559,14 @@ fn draw_stiffness(
         &mut scratch.points,
         estimate,
     )?;
+    draw_overlays(
+        &mut chart,
+        panel,
+        look,
+        frame,
+        (|o| &o.k_hat, None),
+        scratch,
+    )?;
     let keys = [
         key("k̂_e  estimate, law (22)", estimate),
         dashed_key("k_e  true stiffness", truth),
@@ -390,22 +580,25 @@ fn draw_stiffness(
     )
 }
 
-/// Panel 3: tissue force, its estimate, the set-point, and the baseline.
+/// Panel 3: tissue force, its estimate and the set-point.
 fn draw_force(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
-    let baseline_force = frame.baseline.map(|b| &b.trace.f_e[..]).unwrap_or(&[]);
-    let y_range = padded_range([
-        &trace.f_e[..],
-        &trace.f_e_hat[..],
-        &trace.f_d[..],
-        baseline_force,
-        &[0.0][..],
-    ]);
+    let y_range = padded_range(
+        [
+            &trace.f_e[..],
+            &trace.f_e_hat[..],
+            &trace.f_d[..],
+            &[0.0][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.f_e)),
+    );
     let mut chart = linear_chart(
         root,
         look,
@@ -418,16 +611,6 @@ fn draw_force(
     let desired = look.thin(INK);
     decimate_into(&trace.t, &trace.f_d, columns, &mut scratch.points);
     draw_dashed(&mut chart, look, &scratch.points, desired)?;
-    let frozen = look.thin(PURPLE);
-    if let Some(baseline) = frame.baseline {
-        draw_trace(
-            &mut chart,
-            (&baseline.trace.t, &baseline.trace.f_e),
-            columns,
-            &mut scratch.points,
-            frozen,
-        )?;
-    }
     let (estimate, force) = (look.thin(GREEN), look.line(BLUE));
     for (values, style) in [(&trace.f_e_hat, estimate), (&trace.f_e, force)] {
         draw_trace(
@@ -438,31 +621,36 @@ fn draw_force(
             style,
         )?;
     }
-    let all_keys = [
+    draw_overlays(&mut chart, panel, look, frame, (|o| &o.f_e, None), scratch)?;
+    let keys = [
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
         dashed_key("F_d  desired force", desired),
-        key("F_e with frozen estimates", frozen),
     ];
-    let shown = if frame.baseline.is_some() { 4 } else { 3 };
     draw_legend(
         root,
         chart.plotting_area().get_pixel_range(),
         look,
-        &all_keys[..shown],
+        &keys,
         Corner::Bottom,
     )
 }
 
 /// Panel 4: V on a log axis (left), σ on a linear one (right).
 fn draw_energy(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
-    let v_range = decade_range(&trace.lyapunov, LYAPUNOV_MAX_DECADES);
+    let v_range = decade_range(
+        [&trace.lyapunov[..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.lyapunov)),
+        LYAPUNOV_MAX_DECADES,
+    );
     let v_floor = v_range.start;
     let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
     let sigma_decimals = tick_decimals(&sigma_range, Y_TICKS);
@@ -516,6 +704,14 @@ fn draw_energy(
     chart
         .draw_series(LineSeries::new(scratch.points.iter().copied(), v_style))
         .map_err(failed)?;
+    draw_overlays(
+        &mut chart,
+        panel,
+        look,
+        frame,
+        (|o| &o.lyapunov, Some(v_floor)),
+        scratch,
+    )?;
     let keys = [
         key("V  Lyapunov (13), left axis", v_style),
         key("σ = M_t ẋ + B_t e, right axis", sigma_style),

@@ -62,6 +62,10 @@ impl Run {
     /// The inputs that differ between this run and `params`/`settings`, as
     /// "symbol = value unit" of this run's values, comma separated.
     pub(crate) fn difference(&self, params: &Params, settings: &SimConfig) -> String {
+        self.difference_in(params, settings, Units::Shown)
+    }
+
+    fn difference_in(&self, params: &Params, settings: &SimConfig, units: Units) -> String {
         let mut parts = Vec::new();
         for spec in PARAMS {
             let (Ok(ours), Ok(theirs)) = (self.params.get(spec.name), params.get(spec.name)) else {
@@ -72,7 +76,10 @@ impl Run {
                 continue;
             }
             if ours.value() != theirs.value() {
-                parts.push(describe(spec, ours.value()));
+                parts.push(match units {
+                    Units::Shown => describe(spec, ours.value()),
+                    Units::Left => format!("{} = {}", spec.symbol, significant(ours.value())),
+                });
             }
         }
         if integrator_name(self.config.tolerance) != integrator_name(settings.tolerance) {
@@ -89,6 +96,13 @@ impl Run {
         }
         parts.join(", ")
     }
+}
+
+/// Whether a difference names the units (a banner) or not (a legend entry).
+#[derive(Debug, Clone, Copy)]
+enum Units {
+    Shown,
+    Left,
 }
 
 /// `symbol = value unit`, as the page shows an input (`B_t = 3 N·s/m`).
@@ -222,6 +236,25 @@ impl Run {
         self.difference(&model.params, &model.settings)
     }
 
+    /// What differs between the inputs of this run and those of `current`
+    /// (another Run: the one a pinned run is drawn over), as this run's
+    /// values with units, like [`Run::describe_difference`]: `K = 40 1/s,
+    /// B_t = 3 N·s/m`. Empty when they agree.
+    pub fn describe_difference_from(&self, current: &Run) -> String {
+        self.difference(&current.params, &current.config)
+    }
+
+    /// The same difference as a legend names it, without units: `K = 40,
+    /// B_t = 3` (`same inputs` when they agree).
+    pub fn difference_label(&self, current: &Run) -> String {
+        let label = self.difference_in(&current.params, &current.config, Units::Left);
+        if label.is_empty() {
+            "same inputs".to_owned()
+        } else {
+            label
+        }
+    }
+
     /// The settings the run was made with, as a plain object: `integrator`,
     /// `controller` and `preset` (the one its parameters started from).
     pub fn settings(&self) -> Object {
@@ -284,6 +317,22 @@ mod tests {
             run.difference(&now, &settings),
             "n = 1.8, B_t = 3 N·s/m, K = 6 1/s, accurate integrator, adaptive controller"
         );
+    }
+
+    #[test]
+    fn a_legend_label_names_the_pinned_runs_values_against_the_current_run() {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("k", 40.0).expect("K");
+        params.set("bt", 3.0).expect("B_t");
+        let pinned = run_of(&params);
+        let current = run_of(&Params::preset(Preset::TrialB));
+        assert_eq!(pinned.difference_label(&current), "B_t = 3, K = 40");
+        assert_eq!(
+            pinned.describe_difference_from(&current),
+            "B_t = 3 N·s/m, K = 40 1/s"
+        );
+        assert_eq!(current.difference_label(&current.copy()), "same inputs");
+        assert_eq!(current.describe_difference_from(&current), "");
     }
 
     #[test]

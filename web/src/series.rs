@@ -68,10 +68,17 @@ pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f6
 }
 
 /// A logarithmic axis range from the decade below the smallest positive value
-/// to the decade above the largest, at most `max_decades` deep (so a value
+/// of every series to the decade above the largest, at most `max_decades` deep (so a value
 /// that reaches 1e-30 does not squash the interesting part).
-pub fn decade_range(values: &[f64], max_decades: i32) -> Range<f64> {
-    let positive = values.iter().copied().filter(|v| v.is_finite() && *v > 0.0);
+pub fn decade_range<'a>(
+    series: impl IntoIterator<Item = &'a [f64]>,
+    max_decades: i32,
+) -> Range<f64> {
+    let positive = series
+        .into_iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0);
     let (lo, hi) = positive.fold((f64::INFINITY, 0.0_f64), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
     });
@@ -154,11 +161,11 @@ mod tests {
 
     #[test]
     fn log_range_spans_whole_decades_and_is_capped() {
-        assert_eq!(decade_range(&[3e-5, 0.04, 0.0, -1.0], 12), 1e-5..1e-1);
-        let capped = decade_range(&[1e-30, 2.0], 6);
+        assert_eq!(decade_range([&[3e-5, 0.04, 0.0, -1.0][..]], 12), 1e-5..1e-1);
+        let capped = decade_range([&[1e-30][..], &[2.0][..]], 6);
         assert_eq!(capped, 1e-5..10.0);
-        assert_eq!(decade_range(&[0.0], 6), 1e-12..1.0);
+        assert_eq!(decade_range([&[0.0][..]], 6), 1e-12..1.0);
         // An exact power of ten at the top still gets headroom.
-        assert_eq!(decade_range(&[1.0, 0.5], 6).end, 10.0);
+        assert_eq!(decade_range([&[1.0, 0.5][..]], 6).end, 10.0);
     }
 }

@@ -278,8 +278,11 @@ fn the_figure_paints_all_four_canvases_at_their_css_size_and_never_simulates() {
     let simulations = model.simulations();
 
     let mut figure = new_figure();
+    figure
+        .set_overlay(Figure::overlay_slots() - 1, &baseline)
+        .unwrap_or_else(|e| panic!("overlay: {}", message(e)));
     let draw_ms = figure
-        .draw_with_baseline(&run, &baseline)
+        .draw(&run)
         .unwrap_or_else(|e| panic!("draw: {}", message(e)));
     assert!(draw_ms >= 0.0);
     let ratio = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
@@ -303,6 +306,129 @@ fn the_figure_paints_all_four_canvases_at_their_css_size_and_never_simulates() {
     // An empty Run is refused, not drawn.
     let error = message(figure.draw(&Run::new()).expect_err("empty run"));
     assert!(error.contains("no result"), "{error}");
+}
+
+/// Pixels of `canvas` within 8 of `colour` in each channel.
+fn pixels_of(canvas: &HtmlCanvasElement, colour: &str) -> usize {
+    let channel = |at: usize| u8::from_str_radix(&colour[at..at + 2], 16).expect("hex colour");
+    let wanted = [channel(1), channel(3), channel(5)];
+    let context: CanvasRenderingContext2d = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into().ok())
+        .expect("a 2D context");
+    let data = context
+        .get_image_data(
+            0.0,
+            0.0,
+            f64::from(canvas.width()),
+            f64::from(canvas.height()),
+        )
+        .expect("pixels")
+        .data();
+    data.chunks_exact(4)
+        .filter(|px| (0..3).all(|i| px[i].abs_diff(wanted[i]) <= 8))
+        .count()
+}
+
+#[wasm_bindgen_test]
+fn overlays_are_drawn_in_every_panel_in_their_own_styles_until_cleared() {
+    let styles = Figure::overlay_styles();
+    assert_eq!(styles.length(), Figure::overlay_slots());
+    assert_eq!(Figure::overlay_slots(), 6);
+    let colours: Vec<String> = styles.iter().map(|style| text(&style, "colour")).collect();
+    let dashes: Vec<String> = styles
+        .iter()
+        .map(|style| format!("{:?}", field(&style, "dash")))
+        .collect();
+    for i in 0..colours.len() {
+        for j in 0..i {
+            assert_ne!(colours[i], colours[j], "slots {j} and {i} share a colour");
+            assert_ne!(dashes[i], dashes[j], "slots {j} and {i} share a dash");
+        }
+    }
+
+    let mut model = Model::new();
+    let current = simulate_model(&mut model);
+    model
+        .set_param("k", 60.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    let pinned = simulate_model(&mut model);
+    assert_eq!(pinned.difference_label(&current), "K = 60");
+    assert_eq!(current.difference_label(&current.copy()), "same inputs");
+    let mut figure = new_figure();
+    // A pinned run identical to the current one must still show (dashed, on top).
+    figure
+        .set_overlay(0, &current.copy())
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    figure
+        .set_overlay(1, &pinned)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    figure
+        .draw(&current)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    for canvas in ensure_canvases() {
+        for colour in &colours[..2] {
+            let count = pixels_of(&canvas, colour);
+            assert!(count > 30, "{}: {count} pixels of {colour}", canvas.id());
+        }
+    }
+    // The Figure keeps its own copy: freeing the pinned Run changes nothing drawn.
+    drop(pinned);
+    figure.invalidate_layout();
+    figure
+        .draw(&current)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    assert!(pixels_of(&ensure_canvases()[2], &colours[1]) > 30);
+    figure
+        .clear_overlay(1)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    figure
+        .draw(&current)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    for canvas in ensure_canvases() {
+        assert!(pixels_of(&canvas, &colours[0]) > 30, "{}", canvas.id());
+        assert_eq!(pixels_of(&canvas, &colours[1]), 0, "{}", canvas.id());
+    }
+    figure.clear_overlays();
+    figure
+        .draw(&current)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    assert_eq!(pixels_of(&ensure_canvases()[0], &colours[0]), 0);
+    // Wrong slots and empty runs are refused.
+    let error = message(figure.set_overlay(6, &current).expect_err("slot 6"));
+    assert!(error.contains("0 to 5"), "{error}");
+    let error = message(figure.set_overlay(0, &Run::new()).expect_err("empty"));
+    assert!(error.contains("no result"), "{error}");
+    assert!(figure.clear_overlay(9).is_err());
+}
+
+#[wasm_bindgen_test]
+fn pinning_and_unpinning_overlays_does_not_grow_wasm_memory() {
+    let mut model = Model::new();
+    let mut figure = new_figure();
+    let shown = simulate_model(&mut model);
+    let mut cycle = |count: usize| {
+        for i in 0..count {
+            let pinned = shown.copy();
+            figure
+                .set_overlay((i % 5) as u32, &pinned)
+                .unwrap_or_else(|e| panic!("{}", message(e)));
+            drop(pinned); // what `run.free()` does from JavaScript
+            if i % 7 == 0 {
+                figure.clear_overlays();
+            }
+            figure
+                .draw(&shown)
+                .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+        }
+    };
+    cycle(20);
+    let before = memory_bytes();
+    cycle(200);
+    let after = memory_bytes();
+    assert_eq!(after, before, "grew from {before} to {after} bytes");
 }
 
 #[wasm_bindgen_test]
@@ -352,7 +478,10 @@ fn simulating_and_drawing_into_reused_runs_does_not_grow_wasm_memory() {
                 .simulate_baseline_into(&mut baseline)
                 .unwrap_or_else(|e| panic!("{}", message(e)));
             figure
-                .draw_with_baseline(&shown, &baseline)
+                .set_overlay(Figure::overlay_slots() - 1, &baseline)
+                .unwrap_or_else(|e| panic!("overlay: {}", message(e)));
+            figure
+                .draw(&shown)
                 .unwrap_or_else(|e| panic!("draw: {}", message(e)));
         }
     };
