@@ -5,6 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
+import { PinnedRuns, overlaySwatch } from "./pins.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -49,6 +50,27 @@ async function start() {
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
+  // Overlay slots: the pinned runs take all but the last, the frozen-estimate baseline the last.
+  const overlayStyles = Figure.overlay_styles();
+  const baselineSlot = Figure.overlay_slots() - 1;
+  const baselineKey = document.getElementById("baseline-key");
+  baselineKey.prepend(overlaySwatch(overlayStyles[baselineSlot]));
+  const pins = new PinnedRuns({
+    list: document.getElementById("pinned"),
+    pinButton: document.getElementById("pin"),
+    unpinAllButton: document.getElementById("unpin-all"),
+    table: document.getElementById("pin-table"),
+    figure,
+    slots: baselineSlot,
+    styles: overlayStyles,
+    metricSpecs: Run.metric_specs(),
+    labelOf: (name) => [...(document.querySelector(`#metrics [data-metric="${name}"]`)
+      ?.previousElementSibling?.childNodes ?? [])].map((node) => node.cloneNode(true)),
+    onChange: () => {
+      layoutChanged = true; // a redraw without simulating, as after a resize
+      schedule();
+    },
+  });
 
   // Two Runs for the adaptive result, swapped when a run succeeds (a failed
   // run leaves `shown` as it was), and one for the frozen-estimate overlay,
@@ -75,10 +97,12 @@ async function start() {
     if (baselineShown) {
       try {
         model.simulate_baseline_into(baseline);
+        figure.set_overlay(baselineSlot, baseline);
       } catch {
         baselineShown = false; // the overlay is left out; the run itself is fine
       }
     }
+    if (!baselineShown) figure.clear_overlay(baselineSlot);
     lastSimMs = performance.now() - started;
     return true;
   }
@@ -88,7 +112,9 @@ async function start() {
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
-    const drawMs = baselineShown ? figure.draw_with_baseline(shown, baseline) : figure.draw(shown);
+    const drawMs = figure.draw(shown);
+    baselineKey.hidden = !baselineShown;
+    pins.update(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
     const stats = shown.stats();
@@ -280,7 +306,7 @@ async function start() {
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes,
-    shown: () => shown, firstPlotMs: null, frames: 0,
+    shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
   };
 
   model.set_integrator(integrator.value);

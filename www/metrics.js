@@ -30,6 +30,13 @@ const MISSING = {
   baseline_final_force: "off",
 };
 
+/** A metric's value as the page shows it (`null`: what its absence means). */
+export function formatMetric(key, value, unit) {
+  return (value === null || value === undefined) && MISSING[key]
+    ? MISSING[key]
+    : fmt(value, DIGITS[key] ?? 4, unit);
+}
+
 export class MetricsStrip {
   /**
    * `metricSpecs`: Run.metric_specs(); `schema`: Model.schema() (for the
@@ -60,10 +67,7 @@ export class MetricsStrip {
   show(values) {
     for (const cell of this.cells) {
       const key = cell.dataset.metric;
-      const value = values[key] ?? null;
-      cell.textContent = value === null && MISSING[key]
-        ? MISSING[key]
-        : fmt(value, DIGITS[key] ?? 4, this.units[key]);
+      cell.textContent = formatMetric(key, values[key] ?? null, this.units[key]);
     }
   }
 }

@@ -28,41 +28,50 @@ pub const OVERLAY_SLOTS: usize = 6;
 
 /// How an overlay looks in every panel: a colour and a dash pattern (on/off
 /// lengths in CSS px), each its own, so overlays differ in both (readable
-/// with a colour-vision deficiency, and in grey). The colours are Paul Tol's
-/// "muted" scheme, darker than and apart from the current run's Okabe–Ito
-/// colours; overlays are drawn dashed on top of the current run, so a curve
-/// that coincides with it (or with another overlay) still shows through the
-/// gaps.
+/// with a colour-vision deficiency, and in grey). The pins' colours are from
+/// Paul Tol's "muted" scheme, apart from the current run's Okabe–Ito colours;
+/// the baseline is a neutral grey (a reference, as it was). Overlays are
+/// drawn on top of the current run, which shows through their gaps.
+///
+/// Curves that coincide exactly (a pin of the current run, two runs apart
+/// only in `K_t`, which cancels) must all stay visible, whichever is on top.
+/// So every pattern has the same period, [`DASH_PERIOD`]: its first 18 px are
+/// the slot's own shape (long dash, dots, dash-dot, …), drawn over each
+/// other; then each slot has a 3 px window where it alone is on (slot `i` at
+/// `18 + 3i`), and the last 3 px are left to the current run.
 #[derive(Debug, Clone, Copy)]
 pub struct OverlayStyle {
     pub colour: RGBColor,
     pub dash: &'static [f64],
 }
 
+/// The common period of the overlays' dash patterns, CSS px.
+pub const DASH_PERIOD: f64 = 39.0;
+
 pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
     OverlayStyle {
-        colour: RGBColor(136, 34, 85), // wine
-        dash: &[10.0, 4.0],
+        colour: RGBColor(136, 34, 85), // wine: a long dash (its window joins it)
+        dash: &[21.0, 18.0],
     },
     OverlayStyle {
-        colour: RGBColor(51, 34, 136), // indigo
-        dash: &[2.0, 3.0],
+        colour: RGBColor(51, 34, 136), // indigo: dots
+        dash: &[2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 3.0, 3.0, 15.0],
     },
     OverlayStyle {
-        colour: RGBColor(153, 153, 51), // olive
-        dash: &[10.0, 3.0, 2.0, 3.0],
+        colour: RGBColor(153, 153, 51), // olive: dash-dot
+        dash: &[10.0, 3.0, 2.0, 9.0, 3.0, 12.0],
     },
     OverlayStyle {
-        colour: RGBColor(204, 102, 119), // rose
-        dash: &[5.0, 5.0],
+        colour: RGBColor(204, 102, 119), // rose: two dashes
+        dash: &[6.0, 3.0, 6.0, 12.0, 3.0, 9.0],
     },
     OverlayStyle {
-        colour: RGBColor(68, 170, 153), // teal
-        dash: &[14.0, 3.0, 2.0, 3.0, 2.0, 3.0],
+        colour: RGBColor(68, 170, 153), // teal: three short dashes
+        dash: &[4.0, 2.0, 4.0, 2.0, 4.0, 14.0, 3.0, 6.0],
     },
     OverlayStyle {
-        colour: RGBColor(170, 68, 153), // purple: the frozen-estimate baseline
-        dash: &[18.0, 5.0],
+        colour: RGBColor(119, 119, 119), // grey, the frozen-estimate baseline: dash and tick
+        dash: &[14.0, 19.0, 3.0, 3.0],
     },
 ];
 
@@ -723,4 +732,50 @@ fn draw_energy(
         &keys,
         Corner::Middle,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether a dash pattern is on at `at` px along its period.
+    fn is_on(dash: &[f64], at: f64) -> bool {
+        let mut start = 0.0;
+        for (i, length) in dash.iter().enumerate() {
+            if at < start + length {
+                return i % 2 == 0;
+            }
+            start += length;
+        }
+        false
+    }
+
+    #[test]
+    fn every_overlay_has_its_own_colour_and_a_pattern_of_the_common_period() {
+        for (i, style) in OVERLAY_STYLES.iter().enumerate() {
+            assert_eq!(style.dash.len() % 2, 0, "slot {i}: on/off pairs");
+            assert_eq!(style.dash.iter().sum::<f64>(), DASH_PERIOD, "slot {i}");
+            for other in &OVERLAY_STYLES[..i] {
+                assert_ne!(style.colour, other.colour, "slot {i}'s colour");
+                assert_ne!(style.dash, other.dash, "slot {i}'s dash");
+            }
+        }
+    }
+
+    #[test]
+    fn coincident_overlays_each_keep_a_window_of_their_own_and_leave_one_to_the_run() {
+        // Sample the middle of each pixel of the period.
+        for step in 0..DASH_PERIOD as usize {
+            let at = step as f64 + 0.5;
+            let on: Vec<usize> = (0..OVERLAY_SLOTS)
+                .filter(|&slot| is_on(OVERLAY_STYLES[slot].dash, at))
+                .collect();
+            let window = (at - 18.0) / 3.0;
+            if (0.0..OVERLAY_SLOTS as f64).contains(&window) {
+                assert_eq!(on, vec![window as usize], "at {at} px");
+            } else if at >= 18.0 {
+                assert!(on.is_empty(), "the current run's window at {at} px: {on:?}");
+            }
+        }
+    }
 }
