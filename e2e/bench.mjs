@@ -1,6 +1,7 @@
 // Page benchmark of www/ in headless Chromium (`cargo xtask bench-page`):
 // time to first plot, slider input → redrawn frame, wasm memory over 1000
-// redraws, and the size of the wasm the page loads. Prints a readable report
+// redraws, and the size of the wasm the page loads. BENCH_PINS=N (0 to 5)
+// pins N runs first (K = 20, 30, …), drawn over every redraw measured. Prints a readable report
 // and one JSON line; exits non-zero if wasm memory grew over the redraws.
 import { statSync, readFileSync } from "node:fs";
 import { gzipSync } from "node:zlib";
@@ -11,6 +12,7 @@ const url = pageUrl();
 const wasmPath = process.env.FORCETRACK_WASM ?? join(import.meta.dirname, "..", "www", "pkg", "forcetrack_web_bg.wasm");
 const INPUTS = Number(process.env.BENCH_INPUTS ?? 100);
 const REDRAWS = Number(process.env.BENCH_REDRAWS ?? 1000);
+const PINS = Number(process.env.BENCH_PINS ?? 0);
 
 const quantile = (values, q) => {
   const sorted = [...values].sort((a, b) => a - b);
@@ -31,6 +33,18 @@ try {
     }
     return phases;
   });
+
+  const pinned = await page.evaluate((count) => {
+    const { model, redrawNow } = window.forcetrack;
+    for (let i = 0; i < count; i += 1) {
+      model.set_param("k", 20 + 10 * i);
+      redrawNow();
+      document.getElementById("pin").click();
+    }
+    model.set_param("k", 25);
+    redrawNow();
+    return window.forcetrack.pins().length;
+  }, PINS);
 
   // Inputs arrive at random moments relative to the display's frames, as a
   // user's do; each waits for the redraw it caused.
@@ -77,6 +91,7 @@ try {
   const wasmGzipBytes = gzipSync(readFileSync(wasmPath)).length;
   const work = inputs.sim.map((s, i) => s + inputs.draw[i]);
   report = {
+    pins: pinned,
     first_plot_ms: firstPlotMs,
     startup_ms: startup,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
@@ -93,6 +108,7 @@ try {
   };
   console.log(`first plot after navigation start:  ${ms(firstPlotMs)}`);
   console.log(`  start-up phases (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
+  console.log(`pinned runs drawn over each redraw: ${pinned}`);
   console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}`);
   console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
   console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);

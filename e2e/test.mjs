@@ -391,7 +391,10 @@ try {
       await clickAndRedraw(page, "#pin");
     }
     await setNumber(page, "k", 10);
-    await page.evaluate(() => document.activeElement?.blur());
+    await page.evaluate(() => {
+      document.activeElement?.blur();
+      window.scrollTo(0, 0);
+    });
     await settle(page);
     await page.screenshot({ path: join(artifacts, "pins-1366x768.png") });
     await page.screenshot({ path: join(artifacts, "pins-1366x768-full.png"), fullPage: true });

@@ -50,6 +50,17 @@ async function start() {
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
+
+  // Two Runs for the adaptive result, swapped when a run succeeds (a failed
+  // run leaves `shown` as it was), and one for the frozen-estimate overlay,
+  // which always belongs to `shown`. Their buffers are reused: no allocation
+  // once warm.
+  let shown = new Run();
+  let next = new Run();
+  const baseline = new Run();
+  let baselineShown = false;
+  let lastSimMs = 0;
+
   // Overlay slots: the pinned runs take all but the last, the frozen-estimate baseline the last.
   const overlayStyles = Figure.overlay_styles();
   const baselineSlot = Figure.overlay_slots() - 1;
@@ -66,21 +77,12 @@ async function start() {
     metricSpecs: Run.metric_specs(),
     labelOf: (name) => [...(document.querySelector(`#metrics [data-metric="${name}"]`)
       ?.previousElementSibling?.childNodes ?? [])].map((node) => node.cloneNode(true)),
+    shown: () => shown,
     onChange: () => {
       layoutChanged = true; // a redraw without simulating, as after a resize
       schedule();
     },
   });
-
-  // Two Runs for the adaptive result, swapped when a run succeeds (a failed
-  // run leaves `shown` as it was), and one for the frozen-estimate overlay,
-  // which always belongs to `shown`. Their buffers are reused: no allocation
-  // once warm.
-  let shown = new Run();
-  let next = new Run();
-  const baseline = new Run();
-  let baselineShown = false;
-  let lastSimMs = 0;
 
   /** Simulates the Model's inputs; true when `shown` changed. */
   function simulateNow() {

@@ -8,15 +8,20 @@ import { formatMetric } from "./metrics.js";
 
 const SVG = "http://www.w3.org/2000/svg";
 
-/** A short line drawn as an overlay slot's curves are (colour and dash), for a legend. */
+/**
+ * A short line drawn as an overlay slot's curves are (colour and dash), for
+ * a legend: one whole period of its dash.
+ */
 export function overlaySwatch(style) {
+  const period = style.dash.reduce((sum, length) => sum + length, 0);
+  const width = String(Math.ceil(period));
   const svg = document.createElementNS(SVG, "svg");
   svg.setAttribute("class", "swatch");
-  svg.setAttribute("width", "32");
+  svg.setAttribute("width", width);
   svg.setAttribute("height", "10");
   svg.setAttribute("aria-hidden", "true");
   const line = document.createElementNS(SVG, "line");
-  for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", 32], ["y2", 5]]) line.setAttribute(name, String(value));
+  for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]]) line.setAttribute(name, String(value));
   line.setAttribute("stroke", style.colour);
   line.setAttribute("stroke-width", "2");
   line.setAttribute("stroke-dasharray", style.dash.join(" "));
@@ -29,18 +34,20 @@ export class PinnedRuns {
    * `figure`: the page's Figure; pins use its overlay slots 0 to `slots` − 1
    * (`styles`: Figure.overlay_styles()). `metricSpecs`: Run.metric_specs().
    * `labelOf(name)`: the nodes naming a metric (cloned from the metrics
-   * strip). `onChange()`: the figure needs a redraw (nothing to simulate).
+   * strip). `shown()`: the Run on screen, the one "Pin this run" copies.
+   * `onChange()`: the figure needs a redraw (nothing to simulate).
    */
-  constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange }) {
-    Object.assign(this, { list, table, figure, slots, styles, metricSpecs, labelOf, onChange });
-    /** Oldest first: `{ run, slot, metrics, label, title }`. */
+  constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange }) {
+    Object.assign(this, { list, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange });
+    /** Oldest first: `{ run, slot, metrics, label, title, nodes }`. */
     this.pins = [];
+    /** The Run the pins are drawn over and named against (the one on screen). */
     this.current = null;
     this.currentCells = [];
     pinButton.addEventListener("click", () => {
-      if (this.current && !this.current.is_empty()) this.pin(this.current);
+      const run = shown();
+      if (!run.is_empty()) this.pin(run);
     });
-    this.unpinAllButton = unpinAllButton;
     unpinAllButton.addEventListener("click", () => this.unpinAll());
     this.render();
   }
@@ -57,7 +64,7 @@ export class PinnedRuns {
     const slot = [...Array(this.slots).keys()].find((s) => !taken.has(s));
     const copy = run.copy();
     this.figure.set_overlay(slot, copy);
-    this.pins.push({ run: copy, slot, metrics: copy.metrics(), label: null, title: "" });
+    this.pins.push({ run: copy, slot, metrics: copy.metrics(), label: "", title: "", nodes: null });
     this.changed();
   }
 
@@ -72,30 +79,13 @@ export class PinnedRuns {
   }
 
   /**
-   * The current run changed (a new frame): re-label the pins by what differs
-   * from it and refresh its column of the table.
+   * A new frame shows `current`: name the pins by what differs from it and
+   * refresh its column of the table (the pins' columns never change).
    */
   update(current) {
     this.current = current;
-    if (this.relabel()) this.render();
-    else this.fillCurrent();
-  }
-
-  /** Names each pin by what differs from the current run; true if a name changed. */
-  relabel() {
-    let relabelled = false;
-    for (const pin of this.pins) {
-      const label = this.current ? pin.run.difference_label(this.current) : "";
-      if (label !== pin.label) {
-        pin.label = label;
-        const description = this.current ? pin.run.describe_difference_from(this.current) : "";
-        pin.title = description
-          ? `pinned run, made with ${description}`
-          : "pinned run, made with the same inputs as the current run";
-        relabelled = true;
-      }
-    }
-    return relabelled;
+    this.relabel();
+    this.fillCurrent();
   }
 
   remove(pin) {
@@ -105,26 +95,39 @@ export class PinnedRuns {
   }
 
   changed() {
-    this.relabel();
     this.render();
     this.onChange();
   }
 
-  /** Rebuilds the list and the table from the pins (a pin or unpin, or new labels). */
-  render() {
-    this.unpinAllButton.hidden = this.pins.length === 0;
-    this.list.replaceChildren(...this.pins.map((pin) => this.item(pin)));
-    this.table.hidden = this.pins.length === 0;
-    this.currentCells = [];
-    if (this.pins.length === 0) return;
-    const head = document.createElement("tr");
-    head.append(this.cell("th", "metric"), this.cell("th", "current run"));
+  /** Names each pin (its legend entry and column) by what differs from the current run. */
+  relabel() {
     for (const pin of this.pins) {
-      const th = this.cell("th", "");
-      th.append(overlaySwatch(this.styles[pin.slot]), document.createTextNode(pin.label ?? ""));
-      th.title = pin.title;
-      head.append(th);
+      const label = this.current ? pin.run.difference_label(this.current) : "";
+      if (label === pin.label) continue;
+      const description = this.current ? pin.run.describe_difference_from(this.current) : "";
+      pin.label = label;
+      pin.title = description
+        ? `pinned run, made with ${description}`
+        : "pinned run, made with the same inputs as the current run";
+      if (!pin.nodes) continue;
+      const { item, name, unpin, heading, headingName } = pin.nodes;
+      name.textContent = label;
+      item.title = pin.title;
+      unpin.setAttribute("aria-label", `unpin the run with ${label}`);
+      headingName.textContent = label;
+      heading.title = pin.title;
     }
+  }
+
+  /** Rebuilds the list and the table from the pins (after a pin or an unpin). */
+  render() {
+    for (const pin of this.pins) pin.nodes = this.nodesOf(pin);
+    this.relabel();
+    this.unpinAllButton.hidden = this.pins.length === 0;
+    this.list.replaceChildren(...this.pins.map((pin) => pin.nodes.item));
+    this.table.hidden = this.pins.length === 0;
+    const head = document.createElement("tr");
+    head.append(this.cell("th", "metric"), this.cell("th", "current run"), ...this.pins.map((pin) => pin.nodes.heading));
     for (const th of head.children) th.scope = "col";
     const rows = this.metricSpecs.map((spec) => {
       const row = document.createElement("tr");
@@ -143,22 +146,24 @@ export class PinnedRuns {
     this.fillCurrent();
   }
 
-  item(pin) {
-    const li = document.createElement("li");
-    li.className = "overlay-key";
-    li.dataset.slot = String(pin.slot);
-    const label = document.createElement("span");
-    label.className = "pin-label";
-    label.textContent = pin.label ?? "";
-    li.title = pin.title;
-    const unpin = document.createElement("button");
+  /** A pin's legend entry (`li`, with its unpin button) and table heading, named by `relabel`. */
+  nodesOf(pin) {
+    const item = document.createElement("li");
+    item.className = "overlay-key";
+    item.dataset.slot = String(pin.slot);
+    const name = this.cell("span", pin.label);
+    name.className = "pin-label";
+    const unpin = this.cell("button", "×");
     unpin.type = "button";
     unpin.className = "unpin";
-    unpin.textContent = "×";
-    unpin.setAttribute("aria-label", `unpin the run with ${pin.label ?? ""}`);
     unpin.addEventListener("click", () => this.unpin(pin));
-    li.append(overlaySwatch(this.styles[pin.slot]), label, unpin);
-    return li;
+    item.append(overlaySwatch(this.styles[pin.slot]), name, unpin);
+    const heading = this.cell("th", "");
+    const headingName = this.cell("span", pin.label);
+    heading.append(overlaySwatch(this.styles[pin.slot]), headingName);
+    // Named afresh by `relabel`.
+    pin.label = null;
+    return { item, name, unpin, heading, headingName };
   }
 
   cell(tag, text) {

@@ -11,7 +11,10 @@ use wasm_bindgen::JsValue;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::canvas::MeasuredCanvas;
-use crate::series::{decade_range, decimate_into, padded_range, tick_decimals, tick_label};
+use crate::series::{
+    decade_range, decimate_into, padded_range, simplify_into, tick_decimals, tick_label,
+    SimplifyScratch,
+};
 
 // Okabe–Ito colours: distinguishable with the common colour-vision deficiencies.
 const BLUE: RGBColor = RGBColor(0, 114, 178);
@@ -35,7 +38,7 @@ pub const OVERLAY_SLOTS: usize = 6;
 ///
 /// Curves that coincide exactly (a pin of the current run, two runs apart
 /// only in `K_t`, which cancels) must all stay visible, whichever is on top.
-/// So every pattern has the same period, [`DASH_PERIOD`]: its first 18 px are
+/// So every pattern has the same period, 39 px: its first 18 px are
 /// the slot's own shape (long dash, dots, dash-dot, …), drawn over each
 /// other; then each slot has a 3 px window where it alone is on (slot `i` at
 /// `18 + 3i`), and the last 3 px are left to the current run.
@@ -44,9 +47,6 @@ pub struct OverlayStyle {
     pub colour: RGBColor,
     pub dash: &'static [f64],
 }
-
-/// The common period of the overlays' dash patterns, CSS px.
-pub const DASH_PERIOD: f64 = 39.0;
 
 pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
     OverlayStyle {
@@ -77,6 +77,10 @@ pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
 
 /// Overlay line width, CSS px (the current run's main curves are 2).
 const OVERLAY_WIDTH: f64 = 2.0;
+
+/// How far an overlay's drawn polyline may pass from its decimated points,
+/// CSS px: invisible under a 2 px line (plotters rounds to whole pixels anyway).
+const SIMPLIFY_TOLERANCE_PX: f64 = 0.5;
 
 /// The curves of a run drawn over the current one: its main curve of each
 /// panel (`x`, `k̂_e`, `F_e`, `V`). A copy, so the Figure keeps it for every
@@ -165,6 +169,9 @@ impl Look {
 pub struct Scratch {
     points: Vec<(f64, f64)>,
     values: Vec<f64>,
+    pixels: Vec<(f64, f64)>,
+    simplified: Vec<(f64, f64)>,
+    simplify: SimplifyScratch,
 }
 
 /// What to draw: the run, and the overlays (slot `i` in
@@ -436,6 +443,9 @@ fn draw_dashed(
         .map_err(failed)
 }
 
+/// Which of an overlay's columns a panel draws.
+type OverlayColumn = fn(&Overlay) -> &[f64];
+
 /// Draws `column` of every shown overlay over the current run, each in its
 /// colour and dash; values below `floor` are drawn at it (a log axis).
 fn draw_overlays<CT>(
@@ -443,7 +453,7 @@ fn draw_overlays<CT>(
     panel: &Panel,
     look: Look,
     frame: Frame<'_>,
-    (column, floor): (fn(&Overlay) -> &[f64], Option<f64>),
+    (column, floor): (OverlayColumn, Option<f64>),
     scratch: &mut Scratch,
 ) -> Result<(), String>
 where
@@ -462,8 +472,23 @@ where
             None => column(overlay),
         };
         decimate_into(&overlay.t, values, columns, &mut scratch.points);
+        // Up to six overlays of four panels: fewer vertices keep the
+        // redraw and the browser's rasterising of the dashes cheap.
+        let area = chart.plotting_area();
+        scratch.pixels.clear();
+        scratch.pixels.extend(scratch.points.iter().map(|point| {
+            let (x, y) = area.map_coordinate(point);
+            (f64::from(x), f64::from(y))
+        }));
+        simplify_into(
+            &scratch.points,
+            &scratch.pixels,
+            SIMPLIFY_TOLERANCE_PX * look.scale,
+            &mut scratch.simplify,
+            &mut scratch.simplified,
+        );
         let line = style.colour.stroke_width(look.px(OVERLAY_WIDTH));
-        let points = &scratch.points;
+        let points = &scratch.simplified;
         with_dash(&panel.context, look, style.dash, || {
             chart
                 .draw_series(LineSeries::new(points.iter().copied(), line))
@@ -737,6 +762,9 @@ fn draw_energy(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The common period of the overlays' dash patterns, CSS px.
+    const DASH_PERIOD: f64 = 39.0;
 
     /// Whether a dash pattern is on at `at` px along its period.
     fn is_on(dash: &[f64], at: f64) -> bool {

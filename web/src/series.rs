@@ -44,6 +44,71 @@ pub fn decimate_into(t: &[f64], y: &[f64], columns: usize, out: &mut Vec<(f64, f
     out.push((t[len - 1], y[len - 1]));
 }
 
+/// Scratch of [`simplify_into`], reused between calls.
+#[derive(Debug, Default)]
+pub struct SimplifyScratch {
+    keep: Vec<bool>,
+    spans: Vec<(usize, usize)>,
+}
+
+/// Keeps the points of the polyline `points` that deviate from the chord of
+/// their neighbours kept by more than `tolerance` (Ramer–Douglas–Peucker), in
+/// the device-pixel positions `pixels` gives for them (`pixels[i]` is where
+/// `points[i]` lands): a smooth stretch needs a few points, not two per pixel
+/// column, while every kink and peak stays. Both ends are always kept. `out`
+/// is cleared and reused.
+pub fn simplify_into(
+    points: &[(f64, f64)],
+    pixels: &[(f64, f64)],
+    tolerance: f64,
+    scratch: &mut SimplifyScratch,
+    out: &mut Vec<(f64, f64)>,
+) {
+    out.clear();
+    let len = points.len().min(pixels.len());
+    if len <= 2 {
+        out.extend_from_slice(&points[..len]);
+        return;
+    }
+    scratch.keep.clear();
+    scratch.keep.resize(len, false);
+    scratch.keep[0] = true;
+    scratch.keep[len - 1] = true;
+    scratch.spans.clear();
+    scratch.spans.push((0, len - 1));
+    while let Some((first, last)) = scratch.spans.pop() {
+        if last <= first + 1 {
+            continue;
+        }
+        let (a, b) = (pixels[first], pixels[last]);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let chord = dx.hypot(dy);
+        let mut farthest = (0.0, first);
+        for (i, p) in pixels.iter().enumerate().take(last).skip(first + 1) {
+            let distance = if chord > 0.0 {
+                ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / chord
+            } else {
+                (p.0 - a.0).hypot(p.1 - a.1)
+            };
+            if distance > farthest.0 {
+                farthest = (distance, i);
+            }
+        }
+        if farthest.0 > tolerance && farthest.1 > first {
+            scratch.keep[farthest.1] = true;
+            scratch.spans.push((first, farthest.1));
+            scratch.spans.push((farthest.1, last));
+        }
+    }
+    out.extend(
+        points[..len]
+            .iter()
+            .zip(&scratch.keep)
+            .filter(|(_, keep)| **keep)
+            .map(|(point, _)| *point),
+    );
+}
+
 /// A linear axis range covering every finite value of every series, with a
 /// small margin so curves do not touch the frame. A flat series gets a
 /// visible band around its value.
@@ -129,6 +194,45 @@ mod tests {
         assert_eq!(out.first(), Some(&(0.0, 0.0)));
         assert_eq!(out.last(), Some(&(t[9999], 0.0)));
         assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "time order");
+    }
+
+    #[test]
+    fn simplification_keeps_the_ends_kinks_and_peaks_and_drops_straight_runs() {
+        // A ramp, a one-point spike, a plateau: in pixels = the points.
+        let mut points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, i as f64 * 0.5)).collect();
+        points.extend((100..200).map(|i| (i as f64, 50.0)));
+        points[150].1 = 60.0;
+        let mut scratch = SimplifyScratch::default();
+        let mut out = Vec::new();
+        simplify_into(&points, &points, 0.5, &mut scratch, &mut out);
+        assert_eq!(
+            out,
+            vec![
+                (0.0, 0.0),
+                (100.0, 50.0),
+                (149.0, 50.0),
+                (150.0, 60.0),
+                (151.0, 50.0),
+                (199.0, 50.0)
+            ]
+        );
+        // Every point dropped lies within the tolerance of the line drawn.
+        let wiggle: Vec<(f64, f64)> = (0..500)
+            .map(|i| (i as f64, (i as f64 * 0.05).sin() * 40.0))
+            .collect();
+        simplify_into(&wiggle, &wiggle, 0.5, &mut scratch, &mut out);
+        assert!(out.len() < 120, "{} points kept", out.len());
+        for (x, y) in &wiggle {
+            let segment = out
+                .windows(2)
+                .find(|w| w[0].0 <= *x && *x <= w[1].0)
+                .expect("covered");
+            let (a, b) = (segment[0], segment[1]);
+            let on_line = a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0).max(1e-12);
+            assert!((on_line - y).abs() < 1.0, "at {x}: {y} vs {on_line}");
+        }
+        simplify_into(&points[..2], &points[..2], 0.5, &mut scratch, &mut out);
+        assert_eq!(out, points[..2].to_vec());
     }
 
     #[test]
