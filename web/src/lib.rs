@@ -14,8 +14,9 @@
 //!   ([`Run::describe_difference`]). Its trace stays in wasm memory; JS gets
 //!   small objects (metrics, final values, counters).
 //! - [`Figure`] (`figure.rs`): the four panel canvases and the drawing
-//!   (`plot.rs`, `series.rs`, `canvas.rs`). Drawing never simulates: a resize
-//!   redraws the Run already on screen.
+//!   (`plot.rs`, `series.rs`, `canvas.rs`), with overlay slots for other runs
+//!   (pinned runs, the frozen-estimate baseline) drawn over the current one.
+//!   Drawing never simulates: a resize redraws the Run already on screen.
 //!
 //! No physics lives here: every number plotted comes from
 //! [`forcetrack_core::simulate_into`].
