@@ -38,7 +38,7 @@ export class PinnedRuns {
    * `onChange()`: the figure needs a redraw (nothing to simulate).
    */
   constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange }) {
-    Object.assign(this, { list, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange });
+    Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange });
     /** Oldest first: `{ run, slot, metrics, label, title, nodes }`. */
     this.pins = [];
     /** The Run the pins are drawn over and named against (the one on screen). */
@@ -69,13 +69,17 @@ export class PinnedRuns {
   }
 
   unpin(pin) {
+    const next = this.pins[this.pins.indexOf(pin) + 1] ?? this.pins.at(-2);
     this.remove(pin);
     this.changed();
+    // The focused button is gone: keyboard users go on from the next one.
+    (next?.nodes.unpin ?? this.pinButton).focus();
   }
 
   unpinAll() {
     for (const pin of [...this.pins]) this.remove(pin);
     this.changed();
+    this.pinButton.focus();
   }
 
   /**
