@@ -6,6 +6,8 @@
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
 import { PinnedRuns, overlaySwatch } from "./pins.js";
+import { Teach } from "./teach.js";
+import { GainMapPanel, startMapWorkers } from "./map.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -17,6 +19,8 @@ const presetNote = document.getElementById("preset-note");
 const integrator = document.getElementById("integrator");
 const controller = document.getElementById("controller");
 const baselineBox = document.getElementById("baseline");
+const setpointShape = document.getElementById("setpoint");
+const velocitySource = document.getElementById("velocity");
 
 const controls = new Controls(document);
 
@@ -31,10 +35,13 @@ async function start() {
   // Imported here, not at the top, so that a missing or broken build shows a
   // readable message instead of a page stuck on "Loading…".
   let wasm;
+  let wasmModule;
   try {
     wasm = await import("./pkg/forcetrack_web.js");
     performance.mark("forcetrack:glue-loaded");
-    await wasm.default();
+    // Compiled once here and handed to the gain map's workers too.
+    wasmModule = await WebAssembly.compileStreaming(fetch(new URL("./pkg/forcetrack_web_bg.wasm", import.meta.url)));
+    await wasm.default({ module_or_path: wasmModule });
     performance.mark("forcetrack:wasm-ready");
   } catch (error) {
     statusBox.textContent =
@@ -43,13 +50,25 @@ async function start() {
     statusBox.classList.add("failed");
     return;
   }
-  const { Model, Run, Figure, init_panic_reporting, memory_bytes } = wasm;
+  const { Model, Run, Figure, GainMap, init_panic_reporting, memory_bytes } = wasm;
   init_panic_reporting("crash");
   const schema = Model.schema();
   const model = new Model();
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
+  const teach = new Teach(Run.columns());
+  // The gain map: a click loads a cell through the controls, as a slider does.
+  const map = new GainMapPanel(document, {
+    workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
+    onLoad: (pairs) => {
+      for (const [name, value] of pairs) {
+        controls.show(name, value);
+        onParamInput(name, value);
+      }
+    },
+  });
+
 
   // Two Runs for the adaptive result, swapped when a run succeeds (a failed
   // run leaves `shown` as it was), and one for the frozen-estimate overlay,
@@ -119,6 +138,7 @@ async function start() {
     pins.update(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
+    if (simulated) teach.setRun(shown);
     const stats = shown.stats();
     const simMs = simulated ? lastSimMs : 0;
     frameStats.dataset.simMs = lastSimMs.toFixed(3);
@@ -196,6 +216,7 @@ async function start() {
       }
     }
     showErrors();
+    map.update();
     return simulated;
   }
 
@@ -233,12 +254,15 @@ async function start() {
     requestFrame();
   }
 
+  /** A new value from a slider or number box (or a map cell loaded into them). */
+  function onParamInput(name, value) {
+    pendingParams.set(name, value);
+    if (name === "kt") ktMoved.hidden = false;
+    schedule();
+  }
+
   controls.listen(
-    (name, value) => {
-      pendingParams.set(name, value);
-      if (name === "kt") ktMoved.hidden = false;
-      schedule();
-    },
+    onParamInput,
     (name, text) => {
       errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
       showErrors();
@@ -256,6 +280,9 @@ async function start() {
   for (const button of document.querySelectorAll("button[data-preset]")) {
     button.addEventListener("click", () => {
       model.load_preset(button.dataset.preset);
+      // A preset sets the paper's parameters; the chosen shapes stay.
+      model.set_setpoint(setpointShape.value);
+      model.set_velocity(velocitySource.value);
       presetNote.hidden = button.dataset.preset !== "trial-a";
       syncControls();
       settingsChanged = true;
@@ -266,11 +293,15 @@ async function start() {
   const applySettings = () => {
     model.set_integrator(integrator.value);
     model.set_controller(controller.value);
+    model.set_setpoint(setpointShape.value);
+    model.set_velocity(velocitySource.value);
     settingsChanged = true;
     schedule();
   };
   integrator.addEventListener("change", applySettings);
   controller.addEventListener("change", applySettings);
+  setpointShape.addEventListener("change", applySettings);
+  velocitySource.addEventListener("change", applySettings);
   baselineBox.addEventListener("change", applySettings);
 
   document.getElementById("reset").addEventListener("click", () => {
@@ -278,6 +309,8 @@ async function start() {
     model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
     integrator.value = "accurate";
     controller.value = "adaptive";
+    setpointShape.value = "constant";
+    velocitySource.value = "measured";
     baselineBox.checked = true;
     presetNote.hidden = true;
     syncControls();
@@ -307,17 +340,20 @@ async function start() {
 
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
-    model, figure, schema, redrawNow, memoryBytes: memory_bytes,
+    model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
   };
 
   model.set_integrator(integrator.value);
   model.set_controller(controller.value);
+  model.set_setpoint(setpointShape.value);
+  model.set_velocity(velocitySource.value);
   controls.syncWith(model);
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
+  map.update();
   statusBox.hidden = true;
 }
 

@@ -8,6 +8,7 @@
 
 mod bench;
 mod output;
+mod sweep;
 
 use std::io::{self, Write};
 use std::ops::ControlFlow;
@@ -16,9 +17,11 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
+use forcetrack_core::implementation::Velocity;
+use forcetrack_core::linear::linearise;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample,
+    run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink, Sample, Shape,
     SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
@@ -50,6 +53,34 @@ enum Command {
     /// Print the metrics, one `name=value` a line (computed at the
     /// integrator's resolution: --dt does not change them).
     Metrics(RunArgs),
+    /// Print the metrics of every cell of a grid over two parameters as CSV
+    /// (`x,y,status,` then the metric names; rows y outer, x inner), the
+    /// cells computed in parallel; the output is the same for any --threads.
+    Sweep {
+        #[command(flatten)]
+        run: RunArgs,
+        /// Horizontal axis: NAME=LO:HI:N or NAME=LO:HI:N:log (N from 2 to 1024).
+        #[arg(long, value_name = "NAME=LO:HI:N[:log]", allow_hyphen_values = true)]
+        x: String,
+        /// Vertical axis (the outer loop of the rows), as --x.
+        #[arg(long, value_name = "NAME=LO:HI:N[:log]", allow_hyphen_values = true)]
+        y: String,
+        /// Worker threads, 1 to 1024 (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Compute only the I-th of N contiguous blocks of rows (1-based; the
+        /// header is in shard 1, so the shards concatenated are the whole).
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Write to FILE instead of stdout: nothing is left there unless the
+        /// whole sweep was written.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Linearise the closed loop at the equilibrium the run approaches:
+    /// `name=value` lines (the equilibrium, the predicted and measured
+    /// settling times), then one eigenvalue a line as `re,im` (1/s).
+    Poles(RunArgs),
     /// Print the parameter table: name, unit, allowed min and max, default, meaning.
     Params,
     /// Time whole simulations (with trace, metrics only, bare solve) and one
@@ -73,6 +104,14 @@ enum PresetArg {
 enum ControllerArg {
     Adaptive,
     Fixed,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum SetpointArg {
+    Constant,
+    Step,
+    Ramp,
+    Sine,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -117,6 +156,24 @@ struct RunArgs {
     /// Tissue contact law of the plant (the controller always assumes Hunt–Crossley).
     #[arg(long, value_enum, default_value = "hunt-crossley")]
     tissue: TissueArg,
+    /// Shape of the set-point F_d(t): constant fd; a smooth (C¹) step or a
+    /// ramp from fd to fd2 between fd_t1 and fd_t1 + fd_rise; fd plus a sine
+    /// of fd_amplitude at fd_frequency (set those with --set).
+    #[arg(long, value_enum, default_value = "constant")]
+    setpoint: SetpointArg,
+    /// The sampled controller's velocity: its sensor (with noise_v), or the
+    /// backward difference of measured positions (set ts with --set).
+    #[arg(long, value_enum, default_value = "measured")]
+    velocity: VelocityArg,
+    /// Seed of the measurement noise (the same as --set seed=N).
+    #[arg(long)]
+    seed: Option<u32>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum VelocityArg {
+    Measured,
+    Difference,
 }
 
 /// Why a command did not succeed.
@@ -172,6 +229,21 @@ impl RunArgs {
                 .set(name, value)
                 .map_err(|e| Failure::Input(e.to_string()))?;
         }
+        if let Some(seed) = self.seed {
+            params
+                .set("seed", f64::from(seed))
+                .map_err(|e| Failure::Input(e.to_string()))?;
+        }
+        params.implementation.velocity = match self.velocity {
+            VelocityArg::Measured => Velocity::Measured,
+            VelocityArg::Difference => Velocity::Difference,
+        };
+        params.setpoint.shape = match self.setpoint {
+            SetpointArg::Constant => Shape::Constant,
+            SetpointArg::Step => Shape::Step,
+            SetpointArg::Ramp => Shape::Ramp,
+            SetpointArg::Sine => Shape::Sine,
+        };
         let (accurate_rtol, accurate_atol) = Tolerance::Accurate.rtol_atol();
         let tolerance = if self.ode45 {
             Tolerance::Ode45
@@ -291,6 +363,33 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     Ok(out.commit()?)
 }
 
+fn poles(args: &RunArgs) -> Result<(), Failure> {
+    let (params, config) = args.build()?;
+    let (found, metrics) = linearise(&params, &config)?;
+    // `{:?}` of an f64: the shortest text that reads back, with an exponent
+    // for tiny values (the zero pole is ~1e-35).
+    let optional = |value: Option<f64>| value.map_or("none".to_string(), |v| format!("{v:?}"));
+    let state = found.equilibrium;
+    let mut text = format!(
+        "f_d={:?}\nx={:?}\nv={:?}\nk_hat={:?}\nb_hat={:?}\nnewton_iterations={}\npredicted_settling_time={}\nmeasured_settling_time={}\n",
+        found.f_d,
+        state.x,
+        state.v,
+        state.k_hat,
+        state.b_hat,
+        found.newton_iterations,
+        optional(found.predicted_settling_time()),
+        optional(metrics.settling_time),
+    );
+    for pole in &found.poles {
+        text.push_str(&format!("{:?},{:?}\n", pole.re, pole.im));
+    }
+    let mut out = Output::open(None).map_err(Failure::Input)?;
+    out.write_all(text.as_bytes())
+        .map_err(|e| OutputError::from_io(&e, "stdout"))?;
+    Ok(out.commit()?)
+}
+
 fn params_table() -> Result<(), Failure> {
     let mut out = Output::open(None).map_err(Failure::Input)?;
     let mut text = String::from("name unit min max default meaning\n");
@@ -317,6 +416,25 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Simulate { run, output } => simulate(&run, output),
         Command::Metrics(args) => metrics(&args),
+        Command::Sweep {
+            run,
+            x,
+            y,
+            threads,
+            shard,
+            output,
+        } => {
+            let (params, config) = run.build()?;
+            let args = sweep::SweepArgs {
+                x,
+                y,
+                threads,
+                shard,
+                output,
+            };
+            sweep::sweep(&args, params, config)
+        }
+        Command::Poles(args) => poles(&args),
         Command::Params => params_table(),
         Command::Bench { run, runs } => {
             let (params, config) = run.build()?;

@@ -29,24 +29,30 @@
 //! | (28) | online reference `x_r` | [`controller::AdaptiveImpedance::reference`] |
 //! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
 //!
-//! Modules, each importing only those listed after it: `timing` (the
-//! benchmarks' loop), `driver` (the
+//! Modules, each importing only those listed after it: `sweep` (a grid of
+//! runs over two parameters), `linear` (equilibrium, Jacobian, poles),
+//! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
-//! `plant`, `controller`, `params`, `setpoint`, `events`, `integrator`,
+//! `plant`, `sampling` (the sampled controller), `controller`, `params`,
+//! `implementation`, `setpoint`, `events`, `integrator`,
 //! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
 
 pub mod controller;
 pub mod driver;
 pub mod error;
 pub mod events;
+pub mod implementation;
 pub mod integrator;
+pub mod linear;
 pub mod metrics;
 pub mod observer;
 pub mod params;
 pub mod plant;
 pub mod power;
+pub mod sampling;
 pub mod schema;
 pub mod setpoint;
+pub mod sweep;
 pub mod timing;
 pub mod tissue;
 pub mod trace;
@@ -64,6 +70,6 @@ pub use observer::{Observer, Point, StepView};
 pub use params::{ParamValue, Params, Preset};
 pub use plant::{ClosedLoop, Plant, Sample, State};
 pub use schema::{ParamSpec, PARAMS};
-pub use setpoint::Setpoint;
+pub use setpoint::{Setpoint, Shape};
 pub use tissue::TissueKind;
-pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS};
+pub use trace::{GridSampler, OutputGrid, RowSink, Trace, CSV_COLUMNS, CSV_COLUMN_UNITS};

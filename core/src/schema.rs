@@ -6,7 +6,7 @@
 //! ([`check`]), [`crate::Params::set`]/[`crate::Params::get`], the CLI and the
 //! page read this table, and a test checks the page's controls against it.
 
-use crate::error::ParamError;
+use crate::error::{number, ParamError};
 
 /// How a slider maps its position to the value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,6 +58,10 @@ pub enum Group {
     Model,
     /// The controller's gains, set-point and estimate bounds.
     Controller,
+    /// The shape of a time-varying set-point `F_d(t)`.
+    Setpoint,
+    /// The controller on a real computer: sampling, noise, saturation.
+    Implementation,
     /// Initial state and initial estimates.
     Initial,
     /// The run itself (horizon).
@@ -71,6 +75,8 @@ impl Group {
             Group::Plant => "plant",
             Group::Model => "model",
             Group::Controller => "controller",
+            Group::Setpoint => "set-point",
+            Group::Implementation => "implementation",
             Group::Initial => "initial",
             Group::Run => "run",
         }
@@ -98,6 +104,8 @@ pub struct ParamSpec {
     pub default: Default,
     /// Part of the experiment.
     pub group: Group,
+    /// Only whole numbers are allowed (a count, a seed).
+    pub whole: bool,
 }
 
 impl ParamSpec {
@@ -140,6 +148,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.1, 5.0, 0.1),
         default: Default::Value(1.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "b",
@@ -151,6 +160,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 2.0, 0.05),
         default: Default::Value(0.05),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "ke",
@@ -162,6 +172,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(5.0, 200.0, 1.0),
         default: Default::Value(50.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "be",
@@ -173,6 +184,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 50.0, 0.5),
         default: Default::Value(10.0),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "n",
@@ -184,6 +196,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 2.0, 0.05),
         default: Default::Value(1.8),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "xe",
@@ -195,6 +208,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.1),
         group: Group::Plant,
+        whole: false,
     },
     ParamSpec {
         name: "m_model",
@@ -206,6 +220,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's m"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "b_model",
@@ -217,6 +232,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's b"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "n_model",
@@ -228,6 +244,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's n"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "xe_model",
@@ -239,6 +256,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("the plant's xe"),
         group: Group::Model,
+        whole: false,
     },
     ParamSpec {
         name: "mt",
@@ -250,6 +268,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.1, 5.0, 0.1),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "bt",
@@ -261,6 +280,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.2, 10.0, 0.1),
         default: Default::Value(2.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "kt",
@@ -272,6 +292,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.0, 10.0, 0.5),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "k",
@@ -283,6 +304,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 100.0, 1.0),
         default: Default::Value(25.0),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "alpha",
@@ -294,6 +316,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: log_slider(1e-9, 1e-5, 0.05),
         default: Default::Value(1e-7),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "beta",
@@ -305,6 +328,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: log_slider(1e-7, 1e-3, 0.05),
         default: Default::Value(1e-5),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "fd",
@@ -316,6 +340,67 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(0.05, 5.0, 0.05),
         default: Default::Value(1.0),
         group: Group::Controller,
+        whole: false,
+    },
+    ParamSpec {
+        name: "fd2",
+        symbol: "F_d2",
+        unit: "N",
+        meaning: "set-point after a step or ramp (--setpoint step|ramp)",
+        min: 1e-3,
+        max: 1e3,
+        slider: slider(0.05, 5.0, 0.05),
+        default: Default::Derived("twice fd"),
+        group: Group::Setpoint,
+        whole: false,
+    },
+    ParamSpec {
+        name: "fd_t1",
+        symbol: "t_1",
+        unit: "s",
+        meaning: "start of a step's or ramp's rise",
+        min: 0.0,
+        max: 1e4,
+        slider: slider(0.0, 10.0, 0.1),
+        default: Default::Value(2.0),
+        group: Group::Setpoint,
+        whole: false,
+    },
+    ParamSpec {
+        name: "fd_rise",
+        symbol: "t_rise",
+        unit: "s",
+        meaning: "duration of a step's or ramp's rise from fd to fd2",
+        min: 1e-3,
+        max: 1e4,
+        slider: log_slider(0.01, 10.0, 0.05),
+        default: Default::Value(0.5),
+        group: Group::Setpoint,
+        whole: false,
+    },
+    ParamSpec {
+        name: "fd_amplitude",
+        symbol: "A_d",
+        unit: "N",
+        meaning: "amplitude of a sine set-point (--setpoint sine), below 0.99 fd",
+        min: 0.0,
+        max: 1e3,
+        slider: slider(0.0, 2.5, 0.01),
+        default: Default::Derived("half of fd"),
+        group: Group::Setpoint,
+        whole: false,
+    },
+    ParamSpec {
+        name: "fd_frequency",
+        symbol: "f_d",
+        unit: "Hz",
+        meaning: "frequency of a sine set-point",
+        min: 0.0,
+        max: 100.0,
+        slider: slider(0.0, 5.0, 0.05),
+        default: Default::Value(0.5),
+        group: Group::Setpoint,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat_min",
@@ -327,6 +412,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("a tenth of k̂_e(0)"),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat_max",
@@ -338,6 +424,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("unbounded"),
         group: Group::Controller,
+        whole: false,
     },
     ParamSpec {
         name: "x0",
@@ -349,6 +436,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.09),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "v0",
@@ -360,6 +448,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Value(0.0),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat0",
@@ -371,6 +460,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("k_hat0_pct of ke"),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "b_hat0",
@@ -382,6 +472,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: None,
         default: Default::Derived("k_hat0_pct of be"),
         group: Group::Initial,
+        whole: false,
     },
     ParamSpec {
         name: "k_hat0_pct",
@@ -394,6 +485,80 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(10.0, 200.0, 5.0),
         default: Default::Value(75.0),
         group: Group::Initial,
+        whole: false,
+    },
+    ParamSpec {
+        name: "ts",
+        symbol: "T_s",
+        unit: "s",
+        meaning: "sample period of a digital controller (0: the paper's continuous controller); at least 1e-5 s when set",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 0.05, 0.0005),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "delay_samples",
+        symbol: "d",
+        unit: "",
+        meaning: "computation delay of the sampled controller: 0 or 1 sample",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 1.0, 1.0),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: true,
+    },
+    ParamSpec {
+        name: "noise_x",
+        symbol: "σ_x",
+        unit: "m",
+        meaning: "standard deviation of the Gaussian noise on the measured x, per sample",
+        min: 0.0,
+        max: 1.0,
+        slider: slider(0.0, 0.001, 0.00001),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "noise_v",
+        symbol: "σ_v",
+        unit: "m/s",
+        meaning: "standard deviation of the Gaussian noise on the measured ẋ, per sample",
+        min: 0.0,
+        max: 10.0,
+        slider: slider(0.0, 0.05, 0.0005),
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: false,
+    },
+    ParamSpec {
+        name: "seed",
+        symbol: "seed",
+        unit: "",
+        meaning: "seed of the measurement noise (a whole number): one seed, one run",
+        min: 0.0,
+        max: 4294967295.0,
+        slider: None,
+        default: Default::Value(1.0),
+        group: Group::Implementation,
+        whole: true,
+    },
+    ParamSpec {
+        name: "f_max",
+        symbol: "F_max",
+        unit: "N",
+        meaning: "actuator saturation: |F_in| is clipped to it",
+        min: 1e-3,
+        max: 1e6,
+        // No slider yet: the page needs an "unbounded" position first.
+        slider: None,
+        default: Default::Derived("unbounded"),
+        group: Group::Implementation,
+        whole: false,
     },
     ParamSpec {
         name: "t_end",
@@ -405,6 +570,7 @@ pub const PARAMS: &[ParamSpec] = &[
         slider: slider(1.0, 20.0, 0.5),
         default: Default::Value(5.0),
         group: Group::Run,
+        whole: false,
     },
 ];
 
@@ -457,9 +623,22 @@ pub fn check_range(
     Ok(value)
 }
 
-/// Checks a value against its parameter's allowed range.
+/// Checks a value against its parameter's allowed range (and that it is
+/// whole, for a count or a seed).
 pub fn check(spec: &ParamSpec, value: f64) -> Result<f64, ParamError> {
-    check_range(spec.name, value, spec.min, spec.max, spec.unit)
+    let value = check_range(spec.name, value, spec.min, spec.max, spec.unit)?;
+    if spec.whole && value.fract() != 0.0 {
+        return Err(ParamError::Inconsistent {
+            what: format!(
+                "{} = {} is not a whole number: allowed whole numbers from {} to {}",
+                spec.name,
+                number(value),
+                number(spec.min),
+                number(spec.max)
+            ),
+        });
+    }
+    Ok(value)
 }
 
 #[cfg(test)]

@@ -2,10 +2,13 @@
 //!
 //! - `serve [--port N]`: build the web demo and serve `www/` on 127.0.0.1.
 //! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
-//! - `bench-page`: the browser benchmark of the demo page (input→frame, memory, load).
+//! - `bench-page`: the browser benchmarks of the demo page (input→frame, memory,
+//!   load; then the gain map: request→coarse/final map, input→frame while mapping).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
+//! - `bench-sweep [--rounds N]`: `forcetrack sweep` on 1 and 2 threads beside
+//!   one run (`bench_sweep.rs`).
 //!
 //! One small dependency (`serde_json`, for `cargo metadata` and
 //! `e2e/package-lock.json`; the static server is std only, `server.rs` says
@@ -15,6 +18,7 @@
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
 mod bench_core;
+mod bench_sweep;
 mod server;
 mod tools;
 
@@ -43,12 +47,16 @@ tasks:
   serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
   test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
                      wasm-bindgen tests in headless Chromium, end-to-end test
-  bench-page         build, serve on a free port and run the browser benchmark
+  bench-page         build, serve on a free port and run the browser benchmarks
+                     (the page, then the gain map)
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
   bench-core [--rounds N]
                      scipy, native forcetrack and the page's wasm (headless Chromium)
                      on trial B, interleaved N rounds (default 5): minima of medians,
                      ratios, overhead
+  bench-sweep [--rounds N]
+                     forcetrack sweep of K × B_t (64 × 64) on 1 and 2 threads and
+                     4,096 cells at trial B beside one run, interleaved N rounds
 ";
 
 fn main() -> ExitCode {
@@ -59,6 +67,9 @@ fn main() -> ExitCode {
         Some("test") => test_all(),
         Some("bench-page") => bench_page(),
         Some("bench-core") => bench_core::parse_rounds(&args[1..]).and_then(bench_core::bench_core),
+        Some("bench-sweep") => {
+            bench_sweep::parse_rounds(&args[1..]).and_then(bench_sweep::bench_sweep)
+        }
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
         Some("help" | "--help" | "-h") | None => {
             print!("{USAGE}");
@@ -243,7 +254,8 @@ fn bench_page() -> TaskResult {
     build_web(&tools)?;
     let browser = tools.browser()?;
     tools.npm_packages()?;
-    run_page_script(&browser, "bench.mjs").map(drop)
+    run_page_script(&browser, "bench.mjs")?;
+    run_page_script(&browser, "bench-map.mjs").map(drop)
 }
 
 /// `N passed, 0 failed` with N ≥ 1: the closing line the e2e script prints.
