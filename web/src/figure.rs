@@ -126,12 +126,7 @@ impl Figure {
             .iter()
             .map(|style| {
                 let object = Object::new();
-                let plotters::style::RGBColor(red, green, blue) = style.colour;
-                put(
-                    &object,
-                    "colour",
-                    format!("#{red:02x}{green:02x}{blue:02x}").into(),
-                );
+                put(&object, "colour", style.colour.into());
                 let dash: Array = style
                     .dash
                     .iter()

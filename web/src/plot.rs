@@ -44,33 +44,34 @@ pub const OVERLAY_SLOTS: usize = 6;
 /// `18 + 3i`), and the last 3 px are left to the current run.
 #[derive(Debug, Clone, Copy)]
 pub struct OverlayStyle {
-    pub colour: RGBColor,
+    /// A CSS colour, `#rrggbb`.
+    pub colour: &'static str,
     pub dash: &'static [f64],
 }
 
 pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
     OverlayStyle {
-        colour: RGBColor(136, 34, 85), // wine: a long dash (its window joins it)
+        colour: "#882255", // wine: a long dash (its window joins it)
         dash: &[21.0, 18.0],
     },
     OverlayStyle {
-        colour: RGBColor(51, 34, 136), // indigo: dots
+        colour: "#332288", // indigo: dots
         dash: &[2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 3.0, 3.0, 15.0],
     },
     OverlayStyle {
-        colour: RGBColor(153, 153, 51), // olive: dash-dot
+        colour: "#999933", // olive: dash-dot
         dash: &[10.0, 3.0, 2.0, 9.0, 3.0, 12.0],
     },
     OverlayStyle {
-        colour: RGBColor(204, 102, 119), // rose: two dashes
+        colour: "#cc6677", // rose: two dashes
         dash: &[6.0, 3.0, 6.0, 12.0, 3.0, 9.0],
     },
     OverlayStyle {
-        colour: RGBColor(68, 170, 153), // teal: three short dashes
+        colour: "#44aa99", // teal: three short dashes
         dash: &[4.0, 2.0, 4.0, 2.0, 4.0, 14.0, 3.0, 6.0],
     },
     OverlayStyle {
-        colour: RGBColor(119, 119, 119), // grey, the frozen-estimate baseline: dash and tick
+        colour: "#777777", // grey, the frozen-estimate baseline: dash and tick
         dash: &[14.0, 19.0, 3.0, 3.0],
     },
 ];
@@ -449,7 +450,7 @@ type OverlayColumn = fn(&Overlay) -> &[f64];
 /// Draws `column` of every shown overlay over the current run, each in its
 /// colour and dash; values below `floor` are drawn at it (a log axis).
 fn draw_overlays<CT>(
-    chart: &mut ChartContext<'_, MeasuredCanvas, CT>,
+    area: &DrawingArea<MeasuredCanvas, CT>,
     panel: &Panel,
     look: Look,
     frame: Frame<'_>,
@@ -459,7 +460,7 @@ fn draw_overlays<CT>(
 where
     CT: CoordTranslate<From = (f64, f64)>,
 {
-    let columns = plot_columns(chart.plotting_area());
+    let columns = plot_columns(area);
     for (overlay, style) in frame.shown_overlays() {
         let values = match floor {
             Some(floor) => {
@@ -472,31 +473,47 @@ where
             None => column(overlay),
         };
         decimate_into(&overlay.t, values, columns, &mut scratch.points);
-        // Up to six overlays of four panels: fewer vertices keep the
-        // redraw and the browser's rasterising of the dashes cheap.
-        let area = chart.plotting_area();
         scratch.pixels.clear();
         scratch.pixels.extend(scratch.points.iter().map(|point| {
             let (x, y) = area.map_coordinate(point);
             (f64::from(x), f64::from(y))
         }));
+        // Up to six overlays of four panels: fewer vertices keep the
+        // redraw and the browser's rasterising of the dashes cheap.
         simplify_into(
-            &scratch.points,
             &scratch.pixels,
             SIMPLIFY_TOLERANCE_PX * look.scale,
             &mut scratch.simplify,
             &mut scratch.simplified,
         );
-        let line = style.colour.stroke_width(look.px(OVERLAY_WIDTH));
-        let points = &scratch.simplified;
-        with_dash(&panel.context, look, style.dash, || {
-            chart
-                .draw_series(LineSeries::new(points.iter().copied(), line))
-                .map(drop)
-                .map_err(failed)
-        })?;
+        stroke_overlay(&panel.context, look, style, &scratch.simplified)?;
     }
     Ok(())
+}
+
+/// Strokes a polyline of device pixels in an overlay's colour, width and
+/// dash, straight on the canvas: a plain path needs none of plotters' series
+/// machinery (which the log axis would instantiate a second time).
+fn stroke_overlay(
+    context: &CanvasRenderingContext2d,
+    look: Look,
+    style: OverlayStyle,
+    path: &[(f64, f64)],
+) -> Result<(), String> {
+    let Some((&(x, y), rest)) = path.split_first() else {
+        return Ok(());
+    };
+    context.set_stroke_style_str(style.colour);
+    context.set_line_width(f64::from(look.px(OVERLAY_WIDTH)));
+    with_dash(context, look, style.dash, || {
+        context.begin_path();
+        context.move_to(x, y);
+        for &(x, y) in rest {
+            context.line_to(x, y);
+        }
+        context.stroke();
+        Ok(())
+    })
 }
 
 /// Panel 1: robot position, the online and ideal references, the boundary.
@@ -543,7 +560,14 @@ fn draw_position(
             style,
         )?;
     }
-    draw_overlays(&mut chart, panel, look, frame, (|o| &o.x, None), scratch)?;
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.x, None),
+        scratch,
+    )?;
     let keys = [
         key("x  robot", robot),
         key("x_r  online reference (28)", online),
@@ -594,7 +618,7 @@ fn draw_stiffness(
         estimate,
     )?;
     draw_overlays(
-        &mut chart,
+        chart.plotting_area(),
         panel,
         look,
         frame,
@@ -655,7 +679,14 @@ fn draw_force(
             style,
         )?;
     }
-    draw_overlays(&mut chart, panel, look, frame, (|o| &o.f_e, None), scratch)?;
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.f_e, None),
+        scratch,
+    )?;
     let keys = [
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
@@ -739,7 +770,7 @@ fn draw_energy(
         .draw_series(LineSeries::new(scratch.points.iter().copied(), v_style))
         .map_err(failed)?;
     draw_overlays(
-        &mut chart,
+        chart.plotting_area(),
         panel,
         look,
         frame,

@@ -51,23 +51,21 @@ pub struct SimplifyScratch {
     spans: Vec<(usize, usize)>,
 }
 
-/// Keeps the points of the polyline `points` that deviate from the chord of
-/// their neighbours kept by more than `tolerance` (Ramer–Douglas–Peucker), in
-/// the device-pixel positions `pixels` gives for them (`pixels[i]` is where
-/// `points[i]` lands): a smooth stretch needs a few points, not two per pixel
-/// column, while every kink and peak stays. Both ends are always kept. `out`
-/// is cleared and reused.
+/// Keeps the points of the polyline `pixels` (device pixels) that deviate
+/// from the chord of their neighbours kept by more than `tolerance`
+/// (Ramer–Douglas–Peucker): a smooth stretch needs a few points, not two per
+/// pixel column, while every kink and peak stays. Both ends are always kept.
+/// `out` is cleared and reused.
 pub fn simplify_into(
-    points: &[(f64, f64)],
     pixels: &[(f64, f64)],
     tolerance: f64,
     scratch: &mut SimplifyScratch,
     out: &mut Vec<(f64, f64)>,
 ) {
     out.clear();
-    let len = points.len().min(pixels.len());
+    let len = pixels.len();
     if len <= 2 {
-        out.extend_from_slice(&points[..len]);
+        out.extend_from_slice(pixels);
         return;
     }
     scratch.keep.clear();
@@ -101,7 +99,7 @@ pub fn simplify_into(
         }
     }
     out.extend(
-        points[..len]
+        pixels
             .iter()
             .zip(&scratch.keep)
             .filter(|(_, keep)| **keep)
@@ -204,7 +202,7 @@ mod tests {
         points[150].1 = 60.0;
         let mut scratch = SimplifyScratch::default();
         let mut out = Vec::new();
-        simplify_into(&points, &points, 0.5, &mut scratch, &mut out);
+        simplify_into(&points, 0.5, &mut scratch, &mut out);
         assert_eq!(
             out,
             vec![
@@ -220,7 +218,7 @@ mod tests {
         let wiggle: Vec<(f64, f64)> = (0..500)
             .map(|i| (i as f64, (i as f64 * 0.05).sin() * 40.0))
             .collect();
-        simplify_into(&wiggle, &wiggle, 0.5, &mut scratch, &mut out);
+        simplify_into(&wiggle, 0.5, &mut scratch, &mut out);
         assert!(out.len() < 120, "{} points kept", out.len());
         for (x, y) in &wiggle {
             let segment = out
@@ -231,7 +229,7 @@ mod tests {
             let on_line = a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0).max(1e-12);
             assert!((on_line - y).abs() < 1.0, "at {x}: {y} vs {on_line}");
         }
-        simplify_into(&points[..2], &points[..2], 0.5, &mut scratch, &mut out);
+        simplify_into(&points[..2], 0.5, &mut scratch, &mut out);
         assert_eq!(out, points[..2].to_vec());
     }
 
