@@ -16,7 +16,7 @@ export function overlaySwatch(style) {
   const period = style.dash.reduce((sum, length) => sum + length, 0);
   const width = String(Math.ceil(period));
   const svg = document.createElementNS(SVG, "svg");
-  svg.setAttribute("class", "swatch");
+  svg.setAttribute("class", "overlay-swatch");
   svg.setAttribute("width", width);
   svg.setAttribute("height", "10");
   svg.setAttribute("aria-hidden", "true");
