@@ -8,6 +8,7 @@ import { MetricsStrip } from "./metrics.js";
 import { PinnedRuns, overlaySwatch } from "./pins.js";
 import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
+import { readUrlState, UrlWriter } from "./url-state.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -21,6 +22,7 @@ const controller = document.getElementById("controller");
 const baselineBox = document.getElementById("baseline");
 const setpointShape = document.getElementById("setpoint");
 const velocitySource = document.getElementById("velocity");
+const urlNote = document.getElementById("url-note");
 
 const controls = new Controls(document);
 
@@ -58,6 +60,16 @@ async function start() {
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
+  const urlWriter = new UrlWriter(model);
+  document.getElementById("copy-link").addEventListener("click", async () => {
+    const status = document.getElementById("copy-link-status");
+    try {
+      await navigator.clipboard.writeText(location.href);
+      status.textContent = "link copied";
+    } catch {
+      status.textContent = `copy this link: ${location.href}`;
+    }
+  });
   // The gain map: a click loads a cell through the controls, as a slider does.
   const map = new GainMapPanel(document, {
     workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
@@ -205,6 +217,7 @@ async function start() {
       }
     }
     pendingParams.clear();
+    if (changed) urlWriter.changed();
     const simulated = changed && simulateNow();
     if (simulated || layoutChanged) {
       layoutChanged = false;
@@ -263,8 +276,8 @@ async function start() {
 
   controls.listen(
     onParamInput,
-    (name, text) => {
-      errors.set(name, `${controls.label(name)}: "${text}" is not a number`);
+    (name, why) => {
+      errors.set(name, `${controls.label(name)}: ${why}`);
       showErrors();
     },
   );
@@ -344,6 +357,15 @@ async function start() {
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
   };
 
+  // The link's state first (hostile input made harmless: url-state.js).
+  const urlNotes = readUrlState(location.search, {
+    model, schema,
+    selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
+    refuse: (name, message) => errors.set(name, message),
+    label: (name) => controls.label(name),
+  });
+  urlNote.textContent = urlNotes.length > 0 ? `From the link: ${urlNotes.join("; ")}.` : "";
+  urlNote.hidden = urlNotes.length === 0;
   model.set_integrator(integrator.value);
   model.set_controller(controller.value);
   model.set_setpoint(setpointShape.value);
