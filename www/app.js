@@ -5,6 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
+import { PinnedRuns, overlaySwatch } from "./pins.js";
 import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
 import { readUrlState, UrlWriter } from "./url-state.js";
@@ -126,6 +127,29 @@ async function start() {
   let baselineShown = false;
   let lastSimMs = 0;
 
+  // Overlay slots: the pinned runs take all but the last, the frozen-estimate baseline the last.
+  const overlayStyles = Figure.overlay_styles();
+  const baselineSlot = Figure.overlay_slots() - 1;
+  const baselineKey = document.getElementById("baseline-key");
+  baselineKey.prepend(overlaySwatch(overlayStyles[baselineSlot]));
+  const pins = new PinnedRuns({
+    list: document.getElementById("pinned"),
+    pinButton: document.getElementById("pin"),
+    unpinAllButton: document.getElementById("unpin-all"),
+    table: document.getElementById("pin-table"),
+    figure,
+    slots: baselineSlot,
+    styles: overlayStyles,
+    metricSpecs: Run.metric_specs(),
+    labelOf: (name) => [...(document.querySelector(`#metrics [data-metric="${name}"]`)
+      ?.previousElementSibling?.childNodes ?? [])].map((node) => node.cloneNode(true)),
+    shown: () => shown,
+    onChange: () => {
+      layoutChanged = true; // a redraw without simulating, as after a resize
+      schedule();
+    },
+  });
+
   /** Simulates the Model's inputs; true when `shown` changed. */
   function simulateNow() {
     const started = performance.now();
@@ -141,10 +165,12 @@ async function start() {
     if (baselineShown) {
       try {
         model.simulate_baseline_into(baseline);
+        figure.set_overlay(baselineSlot, baseline);
       } catch {
         baselineShown = false; // the overlay is left out; the run itself is fine
       }
     }
+    if (!baselineShown) figure.clear_overlay(baselineSlot);
     lastSimMs = performance.now() - started;
     return true;
   }
@@ -154,7 +180,9 @@ async function start() {
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
-    const drawMs = baselineShown ? figure.draw_with_baseline(shown, baseline) : figure.draw(shown);
+    const drawMs = figure.draw(shown);
+    baselineKey.hidden = !baselineShown;
+    pins.update(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
     if (simulated) {
@@ -364,7 +392,7 @@ async function start() {
   // For the end-to-end test and the page benchmark (see e2e/).
   window.forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
-    shown: () => shown, firstPlotMs: null, frames: 0,
+    shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
   };
 
   // The link's state first (hostile input made harmless: url-state.js).

@@ -14,8 +14,9 @@
 //!   ([`Run::describe_difference`]). Its trace stays in wasm memory; JS gets
 //!   small objects (metrics, final values, counters).
 //! - [`Figure`] (`figure.rs`): the four panel canvases and the drawing
-//!   (`plot.rs`, `series.rs`, `canvas.rs`). Drawing never simulates: a resize
-//!   redraws the Run already on screen.
+//!   (`plot.rs`, `series.rs`, `canvas.rs`), with overlay slots for other runs
+//!   (pinned runs, the frozen-estimate baseline) drawn over the current one.
+//!   Drawing never simulates: a resize redraws the Run already on screen.
 //!
 //! - [`GainMap`] (`map.rs`): the cells of the gain map over two sliders'
 //!   ranges from a Model's setting, run one by one in the page's Web Workers

@@ -1,25 +1,121 @@
 use std::fmt::Display;
 use std::ops::Range;
 
-use forcetrack_core::{Params, SimResult};
+use forcetrack_core::{Params, SimResult, Trace};
+use js_sys::Array;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use web_sys::HtmlCanvasElement;
+use wasm_bindgen::JsValue;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::canvas::MeasuredCanvas;
-use crate::series::{decade_range, decimate_into, padded_range, tick_decimals, tick_label};
+use crate::series::{
+    decade_range, decimate_into, padded_range, simplify_into, tick_decimals, tick_label,
+    SimplifyScratch,
+};
 
 // Okabe–Ito colours: distinguishable with the common colour-vision deficiencies.
 const BLUE: RGBColor = RGBColor(0, 114, 178);
 const ORANGE: RGBColor = RGBColor(230, 159, 0);
 const GREEN: RGBColor = RGBColor(0, 158, 115);
 const VERMILION: RGBColor = RGBColor(213, 94, 0);
-const PURPLE: RGBColor = RGBColor(204, 121, 167);
 const INK: RGBColor = RGBColor(40, 40, 40);
 const GRID: RGBColor = RGBColor(238, 238, 238);
 const GRID_BOLD: RGBColor = RGBColor(214, 214, 214);
+
+/// Runs that can be drawn over the current one: five pinned runs and the
+/// frozen-estimate baseline.
+pub const OVERLAY_SLOTS: usize = 6;
+
+/// How an overlay looks in every panel: a colour and a dash pattern (on/off
+/// lengths in CSS px), each its own, so overlays differ in both (readable
+/// with a colour-vision deficiency, and in grey). The pins' colours are from
+/// Paul Tol's "muted" scheme, apart from the current run's Okabe–Ito colours;
+/// the baseline is a neutral grey (a reference, as it was). Overlays are
+/// drawn on top of the current run, which shows through their gaps.
+///
+/// Curves that coincide exactly (a pin of the current run, two runs apart
+/// only in `K_t`, which cancels) must all stay visible, whichever is on top.
+/// So every pattern has the same period, 39 px: its first 18 px are
+/// the slot's own shape (long dash, dots, dash-dot, …), drawn over each
+/// other; then each slot has a 3 px window where it alone is on (slot `i` at
+/// `18 + 3i`), and the last 3 px are left to the current run.
+#[derive(Debug, Clone, Copy)]
+pub struct OverlayStyle {
+    /// A CSS colour, `#rrggbb`.
+    pub colour: &'static str,
+    pub dash: &'static [f64],
+}
+
+pub const OVERLAY_STYLES: [OverlayStyle; OVERLAY_SLOTS] = [
+    OverlayStyle {
+        colour: "#882255", // wine: a long dash (its window joins it)
+        dash: &[21.0, 18.0],
+    },
+    OverlayStyle {
+        colour: "#332288", // indigo: dots
+        dash: &[2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 3.0, 3.0, 15.0],
+    },
+    OverlayStyle {
+        colour: "#999933", // olive: dash-dot
+        dash: &[10.0, 3.0, 2.0, 9.0, 3.0, 12.0],
+    },
+    OverlayStyle {
+        colour: "#cc6677", // rose: two dashes
+        dash: &[6.0, 3.0, 6.0, 12.0, 3.0, 9.0],
+    },
+    OverlayStyle {
+        colour: "#44aa99", // teal: three short dashes
+        dash: &[4.0, 2.0, 4.0, 2.0, 4.0, 14.0, 3.0, 6.0],
+    },
+    OverlayStyle {
+        colour: "#777777", // grey, the frozen-estimate baseline: dash and tick
+        dash: &[14.0, 19.0, 3.0, 3.0],
+    },
+];
+
+/// Overlay line width, CSS px (the current run's main curves are 2).
+const OVERLAY_WIDTH: f64 = 2.0;
+
+/// How far an overlay's drawn polyline may pass from its decimated points,
+/// CSS px: invisible under a 2 px line (plotters rounds to whole pixels anyway).
+const SIMPLIFY_TOLERANCE_PX: f64 = 0.5;
+
+/// The curves of a run drawn over the current one: its main curve of each
+/// panel (`x`, `k̂_e`, `F_e`, `V`). A copy, so the Figure keeps it for every
+/// redraw (a resize) without holding the Run; its buffers are reused when
+/// the slot is set again.
+#[derive(Debug, Default, Clone)]
+pub struct Overlay {
+    pub shown: bool,
+    pub t_end: f64,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    k_hat: Vec<f64>,
+    f_e: Vec<f64>,
+    lyapunov: Vec<f64>,
+}
+
+impl Overlay {
+    /// Copies the plotted columns of `trace` (no allocation once the buffers
+    /// have grown to its length).
+    pub fn copy_from(&mut self, trace: &Trace, t_end: f64) {
+        self.t.clone_from(&trace.t);
+        self.x.clone_from(&trace.x);
+        self.k_hat.clone_from(&trace.k_hat);
+        self.f_e.clone_from(&trace.f_e);
+        self.lyapunov.clone_from(&trace.lyapunov);
+        self.t_end = t_end;
+        self.shown = true;
+    }
+
+    /// Stops drawing it (the buffers stay for the next copy).
+    pub fn clear(&mut self) {
+        self.shown = false;
+    }
+}
 
 /// V spans decades; deeper than this would squash its interesting part.
 const LYAPUNOV_MAX_DECADES: i32 = 7;
@@ -34,7 +130,7 @@ pub struct Panels {
     pub position: HtmlCanvasElement,
     /// k̂_e against the true k_e.
     pub stiffness: HtmlCanvasElement,
-    /// F_e, F̂_e, F_d (and the frozen-estimate baseline).
+    /// F_e, F̂_e, F_d.
     pub force: HtmlCanvasElement,
     /// Lyapunov function V (log) and sliding variable σ.
     pub energy: HtmlCanvasElement,
@@ -74,15 +170,36 @@ impl Look {
 pub struct Scratch {
     points: Vec<(f64, f64)>,
     values: Vec<f64>,
+    pixels: Vec<(f64, f64)>,
+    simplified: Vec<(f64, f64)>,
+    simplify: SimplifyScratch,
 }
 
-/// What to draw: the run and, optionally, the frozen-estimate run.
+/// What to draw: the run, and the overlays (slot `i` in
+/// `OVERLAY_STYLES[i]`; those not shown are skipped).
 #[derive(Debug, Clone, Copy)]
 pub struct Frame<'a> {
     pub result: &'a SimResult,
-    pub baseline: Option<&'a SimResult>,
+    pub overlays: &'a [Overlay],
     pub params: &'a Params,
+    /// The time axis' end: the longest horizon of the run and its overlays.
     pub t_end: f64,
+}
+
+impl<'a> Frame<'a> {
+    /// The overlays shown, with their styles.
+    fn shown_overlays(&self) -> impl Iterator<Item = (&'a Overlay, OverlayStyle)> {
+        self.overlays
+            .iter()
+            .zip(OVERLAY_STYLES)
+            .filter(|(overlay, _)| overlay.shown)
+    }
+
+    /// One column of every shown overlay (for the axis ranges).
+    fn overlay_columns(&self, column: fn(&Overlay) -> &[f64]) -> impl Iterator<Item = &'a [f64]> {
+        self.shown_overlays()
+            .map(move |(overlay, _)| column(overlay))
+    }
 }
 
 type Area = DrawingArea<MeasuredCanvas, Shift>;
@@ -96,19 +213,52 @@ pub fn draw_all(
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
-    draw_position(&area(&panels.position)?, look, frame, scratch)
+    draw_position(&panel(&panels.position)?, look, frame, scratch)
         .map_err(|e| format!("position panel: {e}"))?;
-    draw_stiffness(&area(&panels.stiffness)?, look, frame, scratch)
+    draw_stiffness(&panel(&panels.stiffness)?, look, frame, scratch)
         .map_err(|e| format!("stiffness panel: {e}"))?;
-    draw_force(&area(&panels.force)?, look, frame, scratch)
+    draw_force(&panel(&panels.force)?, look, frame, scratch)
         .map_err(|e| format!("force panel: {e}"))?;
-    draw_energy(&area(&panels.energy)?, look, frame, scratch)
+    draw_energy(&panel(&panels.energy)?, look, frame, scratch)
         .map_err(|e| format!("Lyapunov panel: {e}"))
 }
 
-fn area(canvas: &HtmlCanvasElement) -> Result<Area, String> {
+/// One canvas to draw on: plotters' drawing area, and the canvas's own 2D
+/// context for what plotters does not set (the line dash of overlays).
+struct Panel {
+    root: Area,
+    context: CanvasRenderingContext2d,
+}
+
+fn panel(canvas: &HtmlCanvasElement) -> Result<Panel, String> {
     let backend = MeasuredCanvas::new(canvas).ok_or("the canvas has no 2D context")?;
-    Ok(backend.into_drawing_area())
+    let context = backend.context().clone();
+    Ok(Panel {
+        root: backend.into_drawing_area(),
+        context,
+    })
+}
+
+/// Draws with the canvas's own line dash `pattern` (CSS px), then back to
+/// solid lines. A curve is one canvas path, so its dashes run on along it
+/// (plotters' dashed series would draw one segment per dash).
+fn with_dash<T>(
+    context: &CanvasRenderingContext2d,
+    look: Look,
+    pattern: &[f64],
+    draw: impl FnOnce() -> Result<T, String>,
+) -> Result<T, String> {
+    let segments: Array = pattern
+        .iter()
+        .map(|length| JsValue::from_f64(length * look.scale))
+        .collect();
+    context
+        .set_line_dash(&segments)
+        .map_err(|_| "the canvas refused a line dash")?;
+    let drawn = draw();
+    // Back to solid whatever happened: the next panel's drawing must not inherit it.
+    let _ = context.set_line_dash(&Array::new());
+    drawn
 }
 
 fn failed(error: impl Display) -> String {
@@ -294,21 +444,98 @@ fn draw_dashed(
         .map_err(failed)
 }
 
+/// Which of an overlay's columns a panel draws.
+type OverlayColumn = fn(&Overlay) -> &[f64];
+
+/// Draws `column` of every shown overlay over the current run, each in its
+/// colour and dash; values below `floor` are drawn at it (a log axis).
+fn draw_overlays<CT>(
+    area: &DrawingArea<MeasuredCanvas, CT>,
+    panel: &Panel,
+    look: Look,
+    frame: Frame<'_>,
+    (column, floor): (OverlayColumn, Option<f64>),
+    scratch: &mut Scratch,
+) -> Result<(), String>
+where
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    let columns = plot_columns(area);
+    for (overlay, style) in frame.shown_overlays() {
+        let values = match floor {
+            Some(floor) => {
+                scratch.values.clear();
+                scratch
+                    .values
+                    .extend(column(overlay).iter().map(|&v| v.max(floor)));
+                &scratch.values[..]
+            }
+            None => column(overlay),
+        };
+        decimate_into(&overlay.t, values, columns, &mut scratch.points);
+        scratch.pixels.clear();
+        scratch.pixels.extend(scratch.points.iter().map(|point| {
+            let (x, y) = area.map_coordinate(point);
+            (f64::from(x), f64::from(y))
+        }));
+        // Up to six overlays of four panels: fewer vertices keep the
+        // redraw and the browser's rasterising of the dashes cheap.
+        simplify_into(
+            &scratch.pixels,
+            SIMPLIFY_TOLERANCE_PX * look.scale,
+            &mut scratch.simplify,
+            &mut scratch.simplified,
+        );
+        stroke_overlay(&panel.context, look, style, &scratch.simplified)?;
+    }
+    Ok(())
+}
+
+/// Strokes a polyline of device pixels in an overlay's colour, width and
+/// dash, straight on the canvas: a plain path needs none of plotters' series
+/// machinery (which the log axis would instantiate a second time).
+fn stroke_overlay(
+    context: &CanvasRenderingContext2d,
+    look: Look,
+    style: OverlayStyle,
+    path: &[(f64, f64)],
+) -> Result<(), String> {
+    let Some((&(x, y), rest)) = path.split_first() else {
+        return Ok(());
+    };
+    context.set_stroke_style_str(style.colour);
+    context.set_line_width(f64::from(look.px(OVERLAY_WIDTH)));
+    with_dash(context, look, style.dash, || {
+        context.begin_path();
+        context.move_to(x, y);
+        for &(x, y) in rest {
+            context.line_to(x, y);
+        }
+        context.stroke();
+        Ok(())
+    })
+}
+
 /// Panel 1: robot position, the online and ideal references, the boundary.
 fn draw_position(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
     let x_e = frame.params.x_e;
-    let y_range = padded_range([
-        &trace.x[..],
-        &trace.x_r[..],
-        &trace.x_r_star[..],
-        &[x_e][..],
-    ]);
+    let y_range = padded_range(
+        [
+            &trace.x[..],
+            &trace.x_r[..],
+            &trace.x_r_star[..],
+            &[x_e][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.x)),
+    );
     let mut chart = linear_chart(root, look, "Position", "position (m)", frame.t_end, y_range)?;
     let columns = plot_columns(chart.plotting_area());
     let boundary = look.thin(INK);
@@ -333,6 +560,14 @@ fn draw_position(
             style,
         )?;
     }
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.x, None),
+        scratch,
+    )?;
     let keys = [
         key("x  robot", robot),
         key("x_r  online reference (28)", online),
@@ -350,14 +585,19 @@ fn draw_position(
 
 /// Panel 2: the stiffness estimate converging to the truth.
 fn draw_stiffness(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
     let k_e = frame.params.k_e;
-    let y_range = padded_range([&trace.k_hat[..], &[k_e][..]]);
+    let y_range = padded_range(
+        [&trace.k_hat[..], &[k_e][..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.k_hat)),
+    );
     let mut chart = linear_chart(
         root,
         look,
@@ -377,6 +617,14 @@ fn draw_stiffness(
         &mut scratch.points,
         estimate,
     )?;
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.k_hat, None),
+        scratch,
+    )?;
     let keys = [
         key("k̂_e  estimate, law (22)", estimate),
         dashed_key("k_e  true stiffness", truth),
@@ -390,22 +638,25 @@ fn draw_stiffness(
     )
 }
 
-/// Panel 3: tissue force, its estimate, the set-point, and the baseline.
+/// Panel 3: tissue force, its estimate and the set-point.
 fn draw_force(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
-    let baseline_force = frame.baseline.map(|b| &b.trace.f_e[..]).unwrap_or(&[]);
-    let y_range = padded_range([
-        &trace.f_e[..],
-        &trace.f_e_hat[..],
-        &trace.f_d[..],
-        baseline_force,
-        &[0.0][..],
-    ]);
+    let y_range = padded_range(
+        [
+            &trace.f_e[..],
+            &trace.f_e_hat[..],
+            &trace.f_d[..],
+            &[0.0][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.f_e)),
+    );
     let mut chart = linear_chart(
         root,
         look,
@@ -418,16 +669,6 @@ fn draw_force(
     let desired = look.thin(INK);
     decimate_into(&trace.t, &trace.f_d, columns, &mut scratch.points);
     draw_dashed(&mut chart, look, &scratch.points, desired)?;
-    let frozen = look.thin(PURPLE);
-    if let Some(baseline) = frame.baseline {
-        draw_trace(
-            &mut chart,
-            (&baseline.trace.t, &baseline.trace.f_e),
-            columns,
-            &mut scratch.points,
-            frozen,
-        )?;
-    }
     let (estimate, force) = (look.thin(GREEN), look.line(BLUE));
     for (values, style) in [(&trace.f_e_hat, estimate), (&trace.f_e, force)] {
         draw_trace(
@@ -438,31 +679,43 @@ fn draw_force(
             style,
         )?;
     }
-    let all_keys = [
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.f_e, None),
+        scratch,
+    )?;
+    let keys = [
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
         dashed_key("F_d  desired force", desired),
-        key("F_e with frozen estimates", frozen),
     ];
-    let shown = if frame.baseline.is_some() { 4 } else { 3 };
     draw_legend(
         root,
         chart.plotting_area().get_pixel_range(),
         look,
-        &all_keys[..shown],
+        &keys,
         Corner::Bottom,
     )
 }
 
 /// Panel 4: V on a log axis (left), σ on a linear one (right).
 fn draw_energy(
-    root: &Area,
+    panel: &Panel,
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
+    let root = &panel.root;
     let trace = &frame.result.trace;
-    let v_range = decade_range(&trace.lyapunov, LYAPUNOV_MAX_DECADES);
+    let v_range = decade_range(
+        [&trace.lyapunov[..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.lyapunov)),
+        LYAPUNOV_MAX_DECADES,
+    );
     let v_floor = v_range.start;
     let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
     let sigma_decimals = tick_decimals(&sigma_range, Y_TICKS);
@@ -516,6 +769,14 @@ fn draw_energy(
     chart
         .draw_series(LineSeries::new(scratch.points.iter().copied(), v_style))
         .map_err(failed)?;
+    draw_overlays(
+        chart.plotting_area(),
+        panel,
+        look,
+        frame,
+        (|o| &o.lyapunov, Some(v_floor)),
+        scratch,
+    )?;
     let keys = [
         key("V  Lyapunov (13), left axis", v_style),
         key("σ = M_t ẋ + B_t e, right axis", sigma_style),
@@ -527,4 +788,53 @@ fn draw_energy(
         &keys,
         Corner::Middle,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The common period of the overlays' dash patterns, CSS px.
+    const DASH_PERIOD: f64 = 39.0;
+
+    /// Whether a dash pattern is on at `at` px along its period.
+    fn is_on(dash: &[f64], at: f64) -> bool {
+        let mut start = 0.0;
+        for (i, length) in dash.iter().enumerate() {
+            if at < start + length {
+                return i % 2 == 0;
+            }
+            start += length;
+        }
+        false
+    }
+
+    #[test]
+    fn every_overlay_has_its_own_colour_and_a_pattern_of_the_common_period() {
+        for (i, style) in OVERLAY_STYLES.iter().enumerate() {
+            assert_eq!(style.dash.len() % 2, 0, "slot {i}: on/off pairs");
+            assert_eq!(style.dash.iter().sum::<f64>(), DASH_PERIOD, "slot {i}");
+            for other in &OVERLAY_STYLES[..i] {
+                assert_ne!(style.colour, other.colour, "slot {i}'s colour");
+                assert_ne!(style.dash, other.dash, "slot {i}'s dash");
+            }
+        }
+    }
+
+    #[test]
+    fn coincident_overlays_each_keep_a_window_of_their_own_and_leave_one_to_the_run() {
+        // Sample the middle of each pixel of the period.
+        for step in 0..DASH_PERIOD as usize {
+            let at = step as f64 + 0.5;
+            let on: Vec<usize> = (0..OVERLAY_SLOTS)
+                .filter(|&slot| is_on(OVERLAY_STYLES[slot].dash, at))
+                .collect();
+            let window = (at - 18.0) / 3.0;
+            if (0.0..OVERLAY_SLOTS as f64).contains(&window) {
+                assert_eq!(on, vec![window as usize], "at {at} px");
+            } else if at >= 18.0 {
+                assert!(on.is_empty(), "the current run's window at {at} px: {on:?}");
+            }
+        }
+    }
 }

@@ -44,6 +44,69 @@ pub fn decimate_into(t: &[f64], y: &[f64], columns: usize, out: &mut Vec<(f64, f
     out.push((t[len - 1], y[len - 1]));
 }
 
+/// Scratch of [`simplify_into`], reused between calls.
+#[derive(Debug, Default)]
+pub struct SimplifyScratch {
+    keep: Vec<bool>,
+    spans: Vec<(usize, usize)>,
+}
+
+/// Keeps the points of the polyline `pixels` (device pixels) that deviate
+/// from the chord of their neighbours kept by more than `tolerance`
+/// (Ramer–Douglas–Peucker): a smooth stretch needs a few points, not two per
+/// pixel column, while every kink and peak stays. Both ends are always kept.
+/// `out` is cleared and reused.
+pub fn simplify_into(
+    pixels: &[(f64, f64)],
+    tolerance: f64,
+    scratch: &mut SimplifyScratch,
+    out: &mut Vec<(f64, f64)>,
+) {
+    out.clear();
+    let len = pixels.len();
+    if len <= 2 {
+        out.extend_from_slice(pixels);
+        return;
+    }
+    scratch.keep.clear();
+    scratch.keep.resize(len, false);
+    scratch.keep[0] = true;
+    scratch.keep[len - 1] = true;
+    scratch.spans.clear();
+    scratch.spans.push((0, len - 1));
+    while let Some((first, last)) = scratch.spans.pop() {
+        if last <= first + 1 {
+            continue;
+        }
+        let (a, b) = (pixels[first], pixels[last]);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let chord = dx.hypot(dy);
+        let mut farthest = (0.0, first);
+        for (i, p) in pixels.iter().enumerate().take(last).skip(first + 1) {
+            let distance = if chord > 0.0 {
+                ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / chord
+            } else {
+                (p.0 - a.0).hypot(p.1 - a.1)
+            };
+            if distance > farthest.0 {
+                farthest = (distance, i);
+            }
+        }
+        if farthest.0 > tolerance && farthest.1 > first {
+            scratch.keep[farthest.1] = true;
+            scratch.spans.push((first, farthest.1));
+            scratch.spans.push((farthest.1, last));
+        }
+    }
+    out.extend(
+        pixels
+            .iter()
+            .zip(&scratch.keep)
+            .filter(|(_, keep)| **keep)
+            .map(|(point, _)| *point),
+    );
+}
+
 /// A linear axis range covering every finite value of every series, with a
 /// small margin so curves do not touch the frame. A flat series gets a
 /// visible band around its value.
@@ -68,10 +131,17 @@ pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f6
 }
 
 /// A logarithmic axis range from the decade below the smallest positive value
-/// to the decade above the largest, at most `max_decades` deep (so a value
+/// of every series to the decade above the largest, at most `max_decades` deep (so a value
 /// that reaches 1e-30 does not squash the interesting part).
-pub fn decade_range(values: &[f64], max_decades: i32) -> Range<f64> {
-    let positive = values.iter().copied().filter(|v| v.is_finite() && *v > 0.0);
+pub fn decade_range<'a>(
+    series: impl IntoIterator<Item = &'a [f64]>,
+    max_decades: i32,
+) -> Range<f64> {
+    let positive = series
+        .into_iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0);
     let (lo, hi) = positive.fold((f64::INFINITY, 0.0_f64), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
     });
@@ -125,6 +195,45 @@ mod tests {
     }
 
     #[test]
+    fn simplification_keeps_the_ends_kinks_and_peaks_and_drops_straight_runs() {
+        // A ramp, a one-point spike, a plateau: in pixels = the points.
+        let mut points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, i as f64 * 0.5)).collect();
+        points.extend((100..200).map(|i| (i as f64, 50.0)));
+        points[150].1 = 60.0;
+        let mut scratch = SimplifyScratch::default();
+        let mut out = Vec::new();
+        simplify_into(&points, 0.5, &mut scratch, &mut out);
+        assert_eq!(
+            out,
+            vec![
+                (0.0, 0.0),
+                (100.0, 50.0),
+                (149.0, 50.0),
+                (150.0, 60.0),
+                (151.0, 50.0),
+                (199.0, 50.0)
+            ]
+        );
+        // Every point dropped lies within the tolerance of the line drawn.
+        let wiggle: Vec<(f64, f64)> = (0..500)
+            .map(|i| (i as f64, (i as f64 * 0.05).sin() * 40.0))
+            .collect();
+        simplify_into(&wiggle, 0.5, &mut scratch, &mut out);
+        assert!(out.len() < 120, "{} points kept", out.len());
+        for (x, y) in &wiggle {
+            let segment = out
+                .windows(2)
+                .find(|w| w[0].0 <= *x && *x <= w[1].0)
+                .expect("covered");
+            let (a, b) = (segment[0], segment[1]);
+            let on_line = a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0).max(1e-12);
+            assert!((on_line - y).abs() < 1.0, "at {x}: {y} vs {on_line}");
+        }
+        simplify_into(&points[..2], 0.5, &mut scratch, &mut out);
+        assert_eq!(out, points[..2].to_vec());
+    }
+
+    #[test]
     fn short_series_pass_through_unchanged() {
         let mut out = vec![(9.0, 9.0)];
         decimate_into(&[0.0, 1.0], &[2.0, 3.0], 100, &mut out);
@@ -154,11 +263,11 @@ mod tests {
 
     #[test]
     fn log_range_spans_whole_decades_and_is_capped() {
-        assert_eq!(decade_range(&[3e-5, 0.04, 0.0, -1.0], 12), 1e-5..1e-1);
-        let capped = decade_range(&[1e-30, 2.0], 6);
+        assert_eq!(decade_range([&[3e-5, 0.04, 0.0, -1.0][..]], 12), 1e-5..1e-1);
+        let capped = decade_range([&[1e-30][..], &[2.0][..]], 6);
         assert_eq!(capped, 1e-5..10.0);
-        assert_eq!(decade_range(&[0.0], 6), 1e-12..1.0);
+        assert_eq!(decade_range([&[0.0][..]], 6), 1e-12..1.0);
         // An exact power of ten at the top still gets headroom.
-        assert_eq!(decade_range(&[1.0, 0.5], 6).end, 10.0);
+        assert_eq!(decade_range([&[1.0, 0.5][..]], 6).end, 10.0);
     }
 }

@@ -1,0 +1,199 @@
+// Pinned runs: copies of the current Run kept to compare with it. Each is a
+// Run handle (its data stays in wasm; unpinning frees it), drawn by the
+// Figure over the current run in its own overlay slot (colour and dash), and
+// listed in `#pinned` (the overlays' legend: what differs from the current
+// run) and in a table of metrics beside the current run's. The oldest pin
+// goes when a new one does not fit.
+import { formatMetric } from "./metrics.js";
+
+const SVG = "http://www.w3.org/2000/svg";
+
+/**
+ * A short line drawn as an overlay slot's curves are (colour and dash), for
+ * a legend: one whole period of its dash.
+ */
+export function overlaySwatch(style) {
+  const period = style.dash.reduce((sum, length) => sum + length, 0);
+  const width = String(Math.ceil(period));
+  const svg = document.createElementNS(SVG, "svg");
+  svg.setAttribute("class", "overlay-swatch");
+  svg.setAttribute("width", width);
+  svg.setAttribute("height", "10");
+  svg.setAttribute("aria-hidden", "true");
+  const line = document.createElementNS(SVG, "line");
+  for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]]) line.setAttribute(name, String(value));
+  line.setAttribute("stroke", style.colour);
+  line.setAttribute("stroke-width", "2");
+  line.setAttribute("stroke-dasharray", style.dash.join(" "));
+  svg.append(line);
+  return svg;
+}
+
+export class PinnedRuns {
+  /**
+   * `figure`: the page's Figure; pins use its overlay slots 0 to `slots` − 1
+   * (`styles`: Figure.overlay_styles()). `metricSpecs`: Run.metric_specs().
+   * `labelOf(name)`: the nodes naming a metric (cloned from the metrics
+   * strip). `shown()`: the Run on screen, the one "Pin this run" copies.
+   * `onChange()`: the figure needs a redraw (nothing to simulate).
+   */
+  constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange }) {
+    Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange });
+    /** Oldest first: `{ run, slot, metrics, label, title, nodes }`. */
+    this.pins = [];
+    /** The Run the pins are drawn over and named against (the one on screen). */
+    this.current = null;
+    this.currentCells = [];
+    pinButton.addEventListener("click", () => {
+      const run = shown();
+      if (!run.is_empty()) this.pin(run);
+    });
+    unpinAllButton.addEventListener("click", () => this.unpinAll());
+    this.render();
+  }
+
+  /** The pinned Run handles, oldest first (for the end-to-end test). */
+  runs() {
+    return this.pins.map((pin) => pin.run);
+  }
+
+  /** Keeps a copy of `run`; when all slots are taken, the oldest pin goes first. */
+  pin(run) {
+    if (this.pins.length >= this.slots) this.remove(this.pins[0]);
+    const taken = new Set(this.pins.map((pin) => pin.slot));
+    const slot = [...Array(this.slots).keys()].find((s) => !taken.has(s));
+    const copy = run.copy();
+    this.figure.set_overlay(slot, copy);
+    this.pins.push({ run: copy, slot, metrics: copy.metrics(), label: "", title: "", nodes: null });
+    this.changed();
+  }
+
+  unpin(pin) {
+    const next = this.pins[this.pins.indexOf(pin) + 1] ?? this.pins.at(-2);
+    this.remove(pin);
+    this.changed();
+    // The focused button is gone: keyboard users go on from the next one.
+    (next?.nodes.unpin ?? this.pinButton).focus();
+  }
+
+  unpinAll() {
+    for (const pin of [...this.pins]) this.remove(pin);
+    this.changed();
+    this.pinButton.focus();
+  }
+
+  /**
+   * A new frame shows `current`: name the pins by what differs from it and
+   * refresh its column of the table (the pins' columns never change).
+   */
+  update(current) {
+    this.current = current;
+    this.relabel();
+    this.fillCurrent();
+  }
+
+  remove(pin) {
+    this.pins.splice(this.pins.indexOf(pin), 1);
+    this.figure.clear_overlay(pin.slot);
+    pin.run.free();
+  }
+
+  changed() {
+    this.render();
+    this.onChange();
+  }
+
+  /** Names each pin (its legend entry and column) by what differs from the current run. */
+  relabel() {
+    for (const pin of this.pins) {
+      const label = this.current ? pin.run.difference_label(this.current) : "";
+      if (label === pin.label) continue;
+      const description = this.current ? pin.run.describe_difference_from(this.current) : "";
+      pin.label = label;
+      pin.title = description
+        ? `pinned run, made with ${description}`
+        : "pinned run, made with the same inputs as the current run";
+      if (!pin.nodes) continue;
+      const { item, name, unpin, heading, headingName } = pin.nodes;
+      name.textContent = label;
+      item.title = pin.title;
+      unpin.setAttribute("aria-label", `unpin the run with ${label}`);
+      headingName.textContent = label;
+      heading.title = pin.title;
+    }
+  }
+
+  /** Rebuilds the list and the table from the pins (after a pin or an unpin). */
+  render() {
+    for (const pin of this.pins) pin.nodes = this.nodesOf(pin);
+    this.relabel();
+    this.unpinAllButton.hidden = this.pins.length === 0;
+    this.list.replaceChildren(...this.pins.map((pin) => pin.nodes.item));
+    this.table.hidden = this.pins.length === 0;
+    const head = document.createElement("tr");
+    head.append(this.cell("th", "metric"), this.cell("th", "current run"), ...this.pins.map((pin) => pin.nodes.heading));
+    for (const th of head.children) th.scope = "col";
+    const rows = this.metricSpecs.map((spec) => {
+      const row = document.createElement("tr");
+      const name = this.cell("th", "");
+      name.scope = "row";
+      name.title = spec.meaning;
+      name.append(...this.labelOf(spec.name));
+      if (spec.unit) name.append(document.createTextNode(` (${spec.unit})`));
+      row.append(name, this.valueCell(spec, "current", null));
+      for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name]));
+      return row;
+    });
+    this.table.tHead.replaceChildren(head);
+    this.table.tBodies[0].replaceChildren(...rows);
+    this.currentCells = [...this.table.querySelectorAll('td[data-run="current"]')];
+    this.fillCurrent();
+  }
+
+  /** A pin's legend entry (`li`, with its unpin button) and table heading, named by `relabel`. */
+  nodesOf(pin) {
+    const item = document.createElement("li");
+    item.className = "overlay-key";
+    item.dataset.slot = String(pin.slot);
+    const name = this.cell("span", pin.label);
+    name.className = "pin-label";
+    const unpin = this.cell("button", "×");
+    unpin.type = "button";
+    unpin.className = "unpin";
+    unpin.addEventListener("click", () => this.unpin(pin));
+    item.append(overlaySwatch(this.styles[pin.slot]), name, unpin);
+    const heading = this.cell("th", "");
+    const headingName = this.cell("span", pin.label);
+    heading.append(overlaySwatch(this.styles[pin.slot]), headingName);
+    // Named afresh by `relabel`.
+    pin.label = null;
+    return { item, name, unpin, heading, headingName };
+  }
+
+  cell(tag, text) {
+    const cell = document.createElement(tag);
+    cell.textContent = text;
+    return cell;
+  }
+
+  valueCell(spec, column, value) {
+    const td = document.createElement("td");
+    td.dataset.metric = spec.name;
+    td.dataset.run = column;
+    this.fill(td, spec, value ?? null);
+    return td;
+  }
+
+  fill(td, spec, value) {
+    // The exact number, for the test's comparison with Run.metrics().
+    td.dataset.value = value === null ? "" : String(value);
+    td.textContent = formatMetric(spec.name, value, ""); // the unit is in the row's name
+  }
+
+  /** The current run's column (the only one that changes from frame to frame). */
+  fillCurrent() {
+    if (!this.current || this.currentCells.length === 0) return;
+    const metrics = this.current.metrics();
+    this.metricSpecs.forEach((spec, i) => this.fill(this.currentCells[i], spec, metrics[spec.name] ?? null));
+  }
+}
