@@ -1,6 +1,6 @@
 // A seeded monkey test of the page in headless Chromium (`cargo xtask test`
 // runs it after test.mjs): MONKEY_ACTIONS random actions (10,000 by default)
-// on sliders, number boxes (random text), selects, presets, the gain map,
+// on sliders, number boxes (random text), selects, presets, pins, the gain map,
 // the time cursor and the viewport, plus a hostile URL now and then. Fails
 // on any console error, uncaught exception or CSP violation, on "NaN" in any
 // number the page shows, on wasm memory growth after warm-up, and if after
@@ -79,6 +79,14 @@ try {
         }, [select.id, value]);
       } else if (kind < 0.78) {
         await page.evaluate((which) => document.querySelectorAll("button[data-preset], #reset")[which]?.click(), Math.floor(random() * 3));
+      } else if (kind < 0.82) {
+        // Pin, unpin one, or unpin all.
+        await page.evaluate((which) => {
+          const unpins = document.querySelectorAll("#pinned button.unpin");
+          if (which < 0.6) document.getElementById("pin").click();
+          else if (which < 0.9 && unpins.length > 0) unpins[Math.floor(which * 10) % unpins.length].click();
+          else document.getElementById("unpin-all")?.click();
+        }, random());
       } else if (kind < 0.88) {
         const box = await page.locator("#gain-map").boundingBox();
         if (box) await page.mouse.click(box.x + random() * box.width, box.y + random() * box.height);
