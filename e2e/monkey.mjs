@@ -121,14 +121,16 @@ try {
   }
   report(`${ACTIONS} seeded actions (seed ${SEED}) in ${((Date.now() - started) / 1000).toFixed(0)} s: no console error, exception or NaN`, failure === null, failure ?? "");
 
-  // Memory: the page's buffers are reused, so after warm-up it stays put. A
-  // leak over 8,000 actions would be many MB; the largest run's buffers may
-  // grow the memory once (measured: 256 KiB, four 64 KiB pages), so 1 MiB is
-  // the bound. A hostile URL reloads the page and starts a new instance.
+  // Memory: the page's buffers are reused, so after warm-up only what is
+  // held may grow it: up to five pinned Runs (5,001 rows × 13 columns, 0.5
+  // MiB each) and the Figure's six overlay slots (1.2 MiB), so 4 MiB is the
+  // bound; a leak over 8,000 actions would pass it. Measured: +256 KiB
+  // without pins, +1.4 MiB with them. A hostile URL reloads the page and
+  // starts a new instance.
   const finalMemory = await page.evaluate(() => window.forcetrack.memoryBytes());
   const grown = memoryAfterWarmUp === null ? 0 : largestMemory - memoryAfterWarmUp;
   report(`wasm memory after warm-up (action 2,000) ${memoryAfterWarmUp} bytes, largest seen ${largestMemory}, final ${finalMemory}`,
-    memoryAfterWarmUp !== null && grown <= 1024 * 1024, `grew by ${grown} bytes`);
+    memoryAfterWarmUp !== null && grown <= 4 * 1024 * 1024, `grew by ${grown} bytes`);
 
   // Still alive: a slider answers within a frame.
   await page.waitForLoadState("networkidle");
