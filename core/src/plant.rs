@@ -248,9 +248,12 @@ impl ClosedLoop {
                 (0.0, 0.0)
             }
             None => {
-                control.f_in = control
-                    .f_in
-                    .clamp(-self.actuator.f_max, self.actuator.f_max);
+                // Only a saturating actuator pays for the bound (f64::clamp
+                // checks its own bounds on every call).
+                let f_max = self.actuator.f_max;
+                if control.f_in.abs() > f_max {
+                    control.f_in = f_max.copysign(control.f_in);
+                }
                 (control.k_hat_rate, control.b_hat_rate)
             }
         };
