@@ -39,7 +39,7 @@ fn number(keys: &BTreeMap<String, String>, key: &str, what: &str) -> TaskResult<
 }
 
 /// Minimum and maximum of a side's per-round figures.
-fn spread(values: &[f64]) -> (f64, f64) {
+pub(crate) fn spread(values: &[f64]) -> (f64, f64) {
     values
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
@@ -87,9 +87,10 @@ fn capture(mut command: Command, what: &str) -> TaskResult<String> {
     Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
-/// Parses `--rounds N`.
-pub fn parse_rounds(args: &[String]) -> TaskResult<usize> {
-    let Some(value) = option_value(args, "--rounds", "bench-core")? else {
+/// Parses `--rounds N` of the benchmark task `task` (`bench-core`,
+/// `bench-sweep`): 5 by default, 3 to 100.
+pub fn parse_rounds(args: &[String], task: &str) -> TaskResult<usize> {
+    let Some(value) = option_value(args, "--rounds", task)? else {
         return Ok(DEFAULT_ROUNDS);
     };
     value
@@ -235,11 +236,17 @@ mod tests {
 
     #[test]
     fn rounds_default_and_bounds() {
-        assert_eq!(parse_rounds(&[]).unwrap(), DEFAULT_ROUNDS);
-        assert_eq!(parse_rounds(&["--rounds".into(), "7".into()]).unwrap(), 7);
-        assert_eq!(parse_rounds(&["--rounds=3".into()]).unwrap(), 3);
-        assert!(parse_rounds(&["--rounds".into(), "2".into()]).is_err());
-        assert!(parse_rounds(&["--rounds".into(), "x".into()]).is_err());
+        assert_eq!(parse_rounds(&[], "bench-core").unwrap(), DEFAULT_ROUNDS);
+        assert_eq!(
+            parse_rounds(&["--rounds".into(), "7".into()], "bench-core").unwrap(),
+            7
+        );
+        assert_eq!(
+            parse_rounds(&["--rounds=3".into()], "bench-core").unwrap(),
+            3
+        );
+        assert!(parse_rounds(&["--rounds".into(), "2".into()], "bench-core").is_err());
+        assert!(parse_rounds(&["--rounds".into(), "x".into()], "bench-core").is_err());
     }
 
     #[test]

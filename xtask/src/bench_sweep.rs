@@ -11,28 +11,15 @@
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
+use crate::bench_core::spread;
 use crate::tools::Tools;
-use crate::{cargo_cmd, option_value, step, TaskResult};
-
-const DEFAULT_ROUNDS: usize = 5;
-const MIN_ROUNDS: usize = 3;
+use crate::{cargo_cmd, step, TaskResult};
 
 /// The sweep: K × B_t over their slider ranges, 64 × 64.
 const PLANE: [&str; 4] = ["--x", "k=5:100:64", "--y", "bt=0.5:10:64"];
 /// 64 × 64 cells that are all (to a millionth) trial B's setting, K = 25, B_t = 2.
 const AT_TRIAL_B: [&str; 4] = ["--x", "k=25:25.000025:64", "--y", "bt=2:2.000002:64"];
 const CELLS: f64 = 4096.0;
-
-pub fn parse_rounds(args: &[String]) -> TaskResult<usize> {
-    let Some(value) = option_value(args, "--rounds", "bench-sweep")? else {
-        return Ok(DEFAULT_ROUNDS);
-    };
-    value
-        .parse()
-        .ok()
-        .filter(|n| (MIN_ROUNDS..=100).contains(n))
-        .ok_or_else(|| format!("`--rounds {value}` is out of range: allowed {MIN_ROUNDS} to 100"))
-}
 
 /// Wall time of one `forcetrack sweep`, s (its CSV is read and dropped).
 fn sweep_seconds(forcetrack: &std::path::Path, axes: &[&str], threads: &str) -> TaskResult<f64> {
@@ -74,14 +61,6 @@ fn single_run_us(forcetrack: &std::path::Path) -> TaskResult<f64> {
         .ok_or_else(|| "forcetrack bench printed no per_run_us".to_string())
 }
 
-fn min_max(values: &[f64]) -> (f64, f64) {
-    values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        })
-}
-
 pub fn bench_sweep(rounds: usize) -> TaskResult {
     let tools = Tools::new()?;
     step(
@@ -107,10 +86,10 @@ pub fn bench_sweep(rounds: usize) -> TaskResult {
             at_b[round - 1] * 1e6 / CELLS
         );
     }
-    let (single_us, single_hi) = min_max(&single);
-    let (p1, p1_hi) = min_max(&plane_1);
-    let (p2, p2_hi) = min_max(&plane_2);
-    let (b, b_hi) = min_max(&at_b);
+    let (single_us, single_hi) = spread(&single);
+    let (p1, p1_hi) = spread(&plane_1);
+    let (p2, p2_hi) = spread(&plane_2);
+    let (b, b_hi) = spread(&at_b);
     let at_b_cell_us = b * 1e6 / CELLS;
     println!("\nminimum over {rounds} rounds (max seen), {cores} cores:");
     println!("  forcetrack bench --dt 5 (trial B, one run): {single_us:.1} µs ({single_hi:.1})");

@@ -66,9 +66,11 @@ fn main() -> ExitCode {
         Some("serve") => parse_port(&args[1..]).and_then(serve),
         Some("test") => test_all(),
         Some("bench-page") => bench_page(),
-        Some("bench-core") => bench_core::parse_rounds(&args[1..]).and_then(bench_core::bench_core),
+        Some("bench-core") => {
+            bench_core::parse_rounds(&args[1..], "bench-core").and_then(bench_core::bench_core)
+        }
         Some("bench-sweep") => {
-            bench_sweep::parse_rounds(&args[1..]).and_then(bench_sweep::bench_sweep)
+            bench_core::parse_rounds(&args[1..], "bench-sweep").and_then(bench_sweep::bench_sweep)
         }
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
         Some("help" | "--help" | "-h") | None => {
@@ -238,29 +240,11 @@ fn test_all() -> TaskResult {
     // runs the page's "Run this in the CLI" command with it.
     let cli = tools.target_dir().join("debug").join("forcetrack");
     let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli)])?;
-    let passed_line = summary
-        .lines()
-        .rev()
-        .find(|line| !line.trim().is_empty())
-        .unwrap_or("");
-    if !is_all_passed_line(passed_line) {
-        return Err(format!(
-            "end-to-end test: expected a last line `N passed, 0 failed`, got `{passed_line}`"
-        ));
-    }
+    require_all_passed(&summary, "end-to-end test")?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
-    // presets, map clicks, the cursor, resizes, hostile URLs).
+    // presets, pins, map clicks, the cursor, resizes, hostile URLs).
     let monkey = run_page_script(&browser, "monkey.mjs")?;
-    let monkey_line = monkey
-        .lines()
-        .rev()
-        .find(|line| !line.trim().is_empty())
-        .unwrap_or("");
-    if !is_all_passed_line(monkey_line) {
-        return Err(format!(
-            "monkey test: expected a last line `N passed, 0 failed`, got `{monkey_line}`"
-        ));
-    }
+    require_all_passed(&monkey, "monkey test")?;
     println!("\nAll checks passed (wasm {} KB).", wasm_bytes / 1024);
     Ok(())
 }
@@ -272,6 +256,22 @@ fn bench_page() -> TaskResult {
     tools.npm_packages()?;
     run_page_script(&browser, "bench.mjs")?;
     run_page_script(&browser, "bench-map.mjs").map(drop)
+}
+
+/// Fails unless a page script's last non-empty line is `N passed, 0 failed`.
+fn require_all_passed(output: &str, what: &str) -> TaskResult {
+    let last = output
+        .lines()
+        .rev()
+        .find(|line| !line.trim().is_empty())
+        .unwrap_or("");
+    if is_all_passed_line(last) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what}: expected a last line `N passed, 0 failed`, got `{last}`"
+        ))
+    }
 }
 
 /// `N passed, 0 failed` with N ≥ 1: the closing line the e2e script prints.
