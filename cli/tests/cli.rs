@@ -1,24 +1,13 @@
 //! The `forcetrack` binary as a user meets it: output format, exit codes,
 //! one-line errors, and no partial CSV on failure.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
 use forcetrack_tests::{Table, COLUMNS};
 
-fn forcetrack(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-        .args(args)
-        .output()
-        .expect("run forcetrack")
-}
+mod common;
 
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).expect("utf-8")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).expect("utf-8")
-}
+use common::{forcetrack, stderr, stdout};
 
 #[test]
 fn simulate_writes_the_header_and_one_row_per_output_time() {

@@ -2,23 +2,11 @@
 //! and shards change no byte, bad axes are one line and exit 2, closed and
 //! full outputs are handled.
 
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
-fn forcetrack(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-        .args(args)
-        .stdin(Stdio::null())
-        .output()
-        .expect("run forcetrack")
-}
+mod common;
 
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).expect("utf-8")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).expect("utf-8")
-}
+use common::{forcetrack, stderr, stdout};
 
 /// A small grid with a failed row: with α = 1e-12 (a very fast stiffness
 /// adaptation) no K finishes 2 s within the step budget.
