@@ -5,16 +5,9 @@
 // `poles`) and never simulates or redraws the traces. No wasm import: the
 // caller hands in the column list.
 
-const SPEEDS = [0.1, 0.25, 1];
+import { formatNumber } from "./map-draw.js";
 
-/** Four significant digits, an exponent for the very small and large. */
-function short(value) {
-  if (!Number.isFinite(value)) return "—";
-  if (value === 0) return "0";
-  const magnitude = Math.abs(value);
-  if (magnitude < 1e-3 || magnitude >= 1e5) return value.toExponential(3);
-  return String(Number(value.toPrecision(4)));
-}
+const SPEEDS = [0.1, 0.25, 1];
 
 /** A canvas's 2D context sized to its CSS box × devicePixelRatio. */
 function fitted(canvas) {
@@ -89,17 +82,7 @@ export class Teach {
     const rows = run.rows();
     if (rows === 0) return;
     const geometry = run.geometry();
-    let low = Math.min(geometry.x_e, geometry.x_e_model);
-    let high = low;
-    let force = 1e-9;
-    for (let i = 0; i < rows; i += Math.max(1, Math.floor(rows / 500))) {
-      const row = run.row(i);
-      for (const name of ["x", "x_r", "x_r_star"]) {
-        low = Math.min(low, row[this.index[name]]);
-        high = Math.max(high, row[this.index[name]]);
-      }
-      force = Math.max(force, Math.abs(row[this.index.f_in]), Math.abs(row[this.index.f_e]));
-    }
+    const { low, high, force } = run.extent();
     this.extent = { low, high, force, geometry };
     this.cursor.max = String(geometry.t_end);
     this.cursor.step = "any";
@@ -161,11 +144,11 @@ export class Teach {
     const row = this.currentRow();
     if (!row) return;
     const t = row[this.index.t];
-    this.cursorLabel.textContent = `t = ${short(t)} s`;
-    this.cursor.setAttribute("aria-valuetext", `t = ${short(t)} s`);
+    this.cursorLabel.textContent = `t = ${formatNumber(t)} s`;
+    this.cursor.setAttribute("aria-valuetext", `t = ${formatNumber(t)} s`);
     this.readout.dataset.t = String(t);
     this.columns.forEach((column, i) => {
-      this.readoutCells[i].textContent = `${short(row[i])} ${column.unit}`;
+      this.readoutCells[i].textContent = `${formatNumber(row[i])} ${column.unit}`;
       this.readoutCells[i].dataset.value = String(row[i]);
     });
     this.drawSchematic(row);
@@ -259,8 +242,8 @@ export class Teach {
     const f_in = row[this.index.f_in];
     const f_e = row[this.index.f_e];
     // F_in pushes the mass (drawn from its back face), F_e pushes back (from its front face).
-    arrow(context, face - 60, ground - 100, face - 60 + f_in * pixelsPerNewton, "rgb(33, 102, 172)", `F_in = ${short(f_in)} N`);
-    if (f_e > 0) arrow(context, face, ground - 82, face - f_e * pixelsPerNewton, "rgb(178, 24, 43)", `F_e = ${short(f_e)} N`);
+    arrow(context, face - 60, ground - 100, face - 60 + f_in * pixelsPerNewton, "rgb(33, 102, 172)", `F_in = ${formatNumber(f_in)} N`);
+    if (f_e > 0) arrow(context, face, ground - 82, face - f_e * pixelsPerNewton, "rgb(178, 24, 43)", `F_e = ${formatNumber(f_e)} N`);
     const bar = Math.min(120, pixelsPerNewton * 10 ** Math.floor(Math.log10(120 / pixelsPerNewton)));
     const barNewtons = bar / pixelsPerNewton;
     context.strokeStyle = context.fillStyle = ink;
@@ -268,8 +251,8 @@ export class Teach {
     context.moveTo(12, 20);
     context.lineTo(12 + bar, 20);
     context.stroke();
-    context.fillText(`${short(barNewtons)} N`, 14 + bar, 24);
-    context.fillText(`t = ${short(row[this.index.t])} s`, 12, 42);
+    context.fillText(`${formatNumber(barNewtons)} N`, 14 + bar, 24);
+    context.fillText(`t = ${formatNumber(row[this.index.t])} s`, 12, 42);
   }
 
   /** The poles in the complex plane, with the predicted and measured settling times. */
@@ -307,8 +290,8 @@ export class Teach {
     context.fillStyle = ink;
     context.fillText("Re λ (1/s)", margin, originY - 6);
     context.fillText("Im λ (rad/s)", originX - 78, 14);
-    context.fillText(short(-reachRe), originX - reachRe * scaleRe - 12, originY + 14);
-    context.fillText(short(reachIm), originX + 4, originY - reachIm * scaleIm + 4);
+    context.fillText(formatNumber(-reachRe), originX - reachRe * scaleRe - 12, originY + 14);
+    context.fillText(formatNumber(reachIm), originX + 4, originY - reachIm * scaleIm + 4);
     const scale = { re: scaleRe, im: scaleIm };
     context.strokeStyle = "rgb(178, 24, 43)";
     context.lineWidth = 2;
@@ -325,10 +308,10 @@ export class Teach {
     this.polePlot.dataset.poles = String(poles.length);
     this.polePlot.dataset.values = JSON.stringify(poles);
     const predicted = this.poles.predicted_settling_time;
-    const list = poles.map(([re, im]) => (im === 0 ? short(re) : `${short(re)} ${im > 0 ? "+" : "−"} ${short(Math.abs(im))}i`));
+    const list = poles.map(([re, im]) => (im === 0 ? formatNumber(re) : `${formatNumber(re)} ${im > 0 ? "+" : "−"} ${formatNumber(Math.abs(im))}i`));
     this.poleNote.textContent =
       `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
-      `${predicted == null ? "—" : `${short(predicted)} s`}; measured: ${measured == null ? "not settled" : `${short(measured)} s`}. ` +
+      `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
       "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped.";
   }
 }

@@ -104,6 +104,32 @@ impl Run {
             .collect()
     }
 
+    /// The schematic's scale over the whole run: `low`, `high` (the least
+    /// and largest of x, x_r, x*_r and both boundaries, m) and `force` (the
+    /// largest |F_in| or F_e, N; at least 1e-9).
+    pub fn extent(&self) -> Object {
+        let trace = &self.result.trace;
+        let params = &self.params;
+        let boundary = params.x_e.min(params.model_x_e());
+        let (mut low, mut high) = (boundary, params.x_e.max(params.model_x_e()));
+        for column in [&trace.x, &trace.x_r, &trace.x_r_star] {
+            for &value in column.iter() {
+                low = low.min(value);
+                high = high.max(value);
+            }
+        }
+        let force = trace
+            .f_in
+            .iter()
+            .chain(&trace.f_e)
+            .fold(1e-9_f64, |largest, value| largest.max(value.abs()));
+        let object = Object::new();
+        put(&object, "low", low.into());
+        put(&object, "high", high.into());
+        put(&object, "force", force.into());
+        object
+    }
+
     /// What the schematic needs besides a row: `x_e` (the tissue's boundary,
     /// m), `x_e_model` (the controller's, m), `f_max` (N, `null` when
     /// unbounded), `t_end` (s) and `sampled` (the controller's period, s, 0
