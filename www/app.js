@@ -9,6 +9,8 @@ import { PinnedRuns, overlaySwatch } from "./pins.js";
 import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
 import { readUrlState, UrlWriter } from "./url-state.js";
+import { PanelCursors } from "./cursor.js";
+import { wireFigureExport, wireView } from "./view.js";
 
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
@@ -26,10 +28,10 @@ const urlNote = document.getElementById("url-note");
 const cliCommand = document.getElementById("cli-command");
 const exportStatus = document.getElementById("export-status");
 
-/** Offers `text` as a file download named `name`. */
-function download(name, text, type) {
+/** Offers `contents` (text of MIME `type`, or a Blob) as a file download named `name`. */
+function download(name, contents, type) {
   const link = document.createElement("a");
-  link.href = URL.createObjectURL(new Blob([text], { type }));
+  link.href = URL.createObjectURL(contents instanceof Blob ? contents : new Blob([contents], { type }));
   link.download = name;
   link.click();
   setTimeout(() => URL.revokeObjectURL(link.href), 1000);
@@ -67,10 +69,12 @@ async function start() {
   init_panic_reporting("crash");
   const schema = Model.schema();
   const model = new Model();
-  const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-energy");
+  const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-actuator", "plot-energy");
+  const cursors = new PanelCursors(figure, Run.columns());
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
+  teach.onTime = (t) => cursors.setTime(t);
   const urlWriter = new UrlWriter(model);
   document.getElementById("export-csv").addEventListener("click", () => {
     if (shown.is_empty()) return;
@@ -88,6 +92,7 @@ async function start() {
     download(name, csv, "text/csv");
     exportStatus.textContent = `saved ${name}`;
   });
+  wireFigureExport({ figure, shown: () => shown, download, status: exportStatus });
   document.getElementById("copy-cli").addEventListener("click", async () => {
     try {
       await navigator.clipboard.writeText(cliCommand.textContent);
@@ -181,6 +186,7 @@ async function start() {
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
     const drawMs = figure.draw(shown);
+    cursors.drawn(shown, getComputedStyle(document.documentElement).getPropertyValue("--cursor").trim());
     baselineKey.hidden = !baselineShown;
     pins.update(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
@@ -377,6 +383,17 @@ async function start() {
     layoutChanged = true;
     schedule();
   }).observe(plotsBox);
+
+  wireView({
+    select: document.getElementById("view"),
+    figure,
+    onChange: () => {
+      figure.invalidate_layout(); // the projector's text changes the layout
+      layoutChanged = true;
+      schedule();
+      teach.redraw();
+    },
+  });
 
   /** Simulates and draws at once (for the page benchmark); null if the run failed. */
   function redrawNow() {

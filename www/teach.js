@@ -54,6 +54,8 @@ export class Teach {
     this.polePlot = document.getElementById("pole-plot");
     this.poleNote = document.getElementById("pole-note");
     this.run = null;
+    /** Called with the cursor's time whenever it moves (the panels' cursor line). */
+    this.onTime = null;
     this.extent = null;
     this.poles = null;
     this.playing = false;
@@ -147,6 +149,7 @@ export class Teach {
     this.cursorLabel.textContent = `t = ${formatNumber(t)} s`;
     this.cursor.setAttribute("aria-valuetext", `t = ${formatNumber(t)} s`);
     this.readout.dataset.t = String(t);
+    this.onTime?.(t);
     this.columns.forEach((column, i) => {
       this.readoutCells[i].textContent = `${formatNumber(row[i])} ${column.unit}`;
       this.readoutCells[i].dataset.value = String(row[i]);

@@ -1,5 +1,6 @@
 //! `forcetrack`: simulate the paper's adaptive impedance controller from the
-//! command line (CSV traces, metrics, the parameter table, timing).
+//! command line (CSV traces, metrics, sweeps, poles, figures, the parameter
+//! table, timing).
 //!
 //! Exit codes: 0 success (also when stdout's reader closes early), 2 bad
 //! input (one line on stderr naming what was wrong, the value and the
@@ -8,6 +9,7 @@
 
 mod bench;
 mod output;
+mod plot;
 mod sweep;
 
 use std::io::{self, Write};
@@ -81,6 +83,10 @@ enum Command {
     /// `name=value` lines (the equilibrium, the predicted and measured
     /// settling times), then one eigenvalue a line as `re,im` (1/s).
     Poles(RunArgs),
+    /// Draw the run's panels (position, stiffness estimate, contact force,
+    /// actuator force, Lyapunov function with σ) into an SVG or PNG file, with
+    /// the page's drawing code: the paper's figure for a report.
+    Plot(plot::PlotArgs),
     /// Print the parameter table: name, unit, allowed min and max, default, meaning.
     Params,
     /// Time whole simulations (with trace, metrics only, bare solve) and one
@@ -129,7 +135,7 @@ fn set_help() -> String {
 }
 
 #[derive(Args, Debug)]
-struct RunArgs {
+pub(crate) struct RunArgs {
     /// Start from one of the paper's trials (trial A is a reconstruction).
     #[arg(long, value_enum, default_value = "trial-b")]
     preset: PresetArg,
@@ -177,7 +183,7 @@ enum VelocityArg {
 }
 
 /// Why a command did not succeed.
-enum Failure {
+pub(crate) enum Failure {
     /// Bad input: exit 2.
     Input(String),
     /// A failed run or output: exit 1.
@@ -430,6 +436,10 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             sweep::sweep(&args, params, config)
         }
         Command::Poles(args) => poles(&args),
+        Command::Plot(args) => {
+            let (params, config) = args.run.build()?;
+            plot::plot(&args, &params, &config)
+        }
         Command::Params => params_table(),
         Command::Bench { run, runs } => {
             let (params, config) = run.build()?;

@@ -1,11 +1,17 @@
-//! plotters-canvas's `CanvasBackend` with fast text measurement.
+//! The page's plotters backend: a canvas (plotters-canvas's `CanvasBackend`)
+//! or an SVG document (plotters' `SVGBackend`, for the page's export), both
+//! measuring text with a canvas's own `measureText`.
 //!
-//! plotters measures text on wasm32 by appending a `<span>` to the document
-//! and reading its `offsetWidth`, a forced page layout per label (tens per
-//! frame). This wrapper answers the same question with the canvas's own
-//! `measureText`, which needs no layout, and delegates all drawing unchanged.
+//! - plotters measures text on wasm32 by appending a `<span>` to the document
+//!   and reading its `offsetWidth`, a forced page layout per label (tens per
+//!   frame); `measureText` needs no layout.
+//! - One backend type for both targets: the panels' drawing code (generic
+//!   over the backend) is compiled once for it, not once per target (a
+//!   second copy cost about 90 KB of wasm).
 
-use plotters::prelude::DrawingBackend;
+use std::fmt;
+
+use plotters::prelude::{DrawingBackend, SVGBackend};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
@@ -13,52 +19,117 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-type CanvasError = <CanvasBackend as DrawingBackend>::ErrorType;
-type Failure = DrawingErrorKind<CanvasError>;
+/// A drawing failure of either target, as text.
+#[derive(Debug)]
+pub struct BackendError(String);
 
-/// A canvas backend whose `estimate_text_size` uses `measureText`.
-/// (No `Debug`: `CanvasBackend` has none.)
-pub struct MeasuredCanvas {
-    inner: CanvasBackend,
+impl fmt::Display for BackendError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BackendError {}
+
+type Failure = DrawingErrorKind<BackendError>;
+
+fn failure<E: std::error::Error + Send + Sync>(error: DrawingErrorKind<E>) -> Failure {
+    match error {
+        DrawingErrorKind::DrawingError(e) => {
+            DrawingErrorKind::DrawingError(BackendError(e.to_string()))
+        }
+        DrawingErrorKind::FontError(e) => DrawingErrorKind::FontError(e),
+    }
+}
+
+enum Target<'a> {
+    Canvas(CanvasBackend),
+    Svg(SVGBackend<'a>),
+}
+
+/// A canvas or an SVG document whose `estimate_text_size` uses a canvas's
+/// `measureText`. (No `Debug`: `CanvasBackend` has none.)
+pub struct PageBackend<'a> {
+    target: Target<'a>,
     context: CanvasRenderingContext2d,
 }
 
-impl MeasuredCanvas {
-    /// `None` if the canvas has no 2D context.
-    pub fn new(canvas: &HtmlCanvasElement) -> Option<Self> {
-        let context = canvas
-            .get_context("2d")
-            .ok()??
-            .dyn_into::<CanvasRenderingContext2d>()
-            .ok()?;
-        let inner = CanvasBackend::with_canvas_object(canvas.clone())?;
-        Some(MeasuredCanvas { inner, context })
-    }
+fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
+    canvas
+        .get_context("2d")
+        .ok()??
+        .dyn_into::<CanvasRenderingContext2d>()
+        .ok()
+}
 
-    /// The canvas's 2D context (the one plotters draws with), for state
-    /// plotters does not set, like a line dash.
-    pub fn context(&self) -> &CanvasRenderingContext2d {
-        &self.context
+impl PageBackend<'static> {
+    /// Draws on `canvas`; `None` if it has no 2D context.
+    pub fn canvas(canvas: &HtmlCanvasElement) -> Option<Self> {
+        let context = context_of(canvas)?;
+        let inner = CanvasBackend::with_canvas_object(canvas.clone())?;
+        Some(PageBackend {
+            target: Target::Canvas(inner),
+            context,
+        })
     }
 }
 
-impl DrawingBackend for MeasuredCanvas {
-    type ErrorType = CanvasError;
+impl<'a> PageBackend<'a> {
+    /// Writes an SVG document of `size` px into `document`, measuring text
+    /// with `measure`'s context (a canvas need not be on the page for that).
+    pub fn svg(
+        document: &'a mut String,
+        size: (u32, u32),
+        measure: &HtmlCanvasElement,
+    ) -> Option<Self> {
+        Some(PageBackend {
+            target: Target::Svg(SVGBackend::with_string(document, size)),
+            context: context_of(measure)?,
+        })
+    }
+
+    /// The canvas's 2D context (the one plotters draws with on a canvas),
+    /// for state plotters does not set, like a line dash.
+    pub fn context(&self) -> &CanvasRenderingContext2d {
+        &self.context
+    }
+
+    /// Whether this draws on a canvas (its context strokes the dashes).
+    pub fn is_canvas(&self) -> bool {
+        matches!(self.target, Target::Canvas(_))
+    }
+}
+
+/// Forwards a call to the target, its error turned into a [`BackendError`].
+macro_rules! forward {
+    ($self:ident, $backend:ident => $call:expr) => {
+        match &mut $self.target {
+            Target::Canvas($backend) => $call.map_err(failure),
+            Target::Svg($backend) => $call.map_err(failure),
+        }
+    };
+}
+
+impl DrawingBackend for PageBackend<'_> {
+    type ErrorType = BackendError;
 
     fn get_size(&self) -> (u32, u32) {
-        self.inner.get_size()
+        match &self.target {
+            Target::Canvas(backend) => backend.get_size(),
+            Target::Svg(backend) => backend.get_size(),
+        }
     }
 
     fn ensure_prepared(&mut self) -> Result<(), Failure> {
-        self.inner.ensure_prepared()
+        forward!(self, backend => backend.ensure_prepared())
     }
 
     fn present(&mut self) -> Result<(), Failure> {
-        self.inner.present()
+        forward!(self, backend => backend.present())
     }
 
     fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Failure> {
-        self.inner.draw_pixel(point, color)
+        forward!(self, backend => backend.draw_pixel(point, color))
     }
 
     fn draw_line<S: BackendStyle>(
@@ -67,7 +138,7 @@ impl DrawingBackend for MeasuredCanvas {
         to: BackendCoord,
         style: &S,
     ) -> Result<(), Failure> {
-        self.inner.draw_line(from, to, style)
+        forward!(self, backend => backend.draw_line(from, to, style))
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -77,7 +148,7 @@ impl DrawingBackend for MeasuredCanvas {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+        forward!(self, backend => backend.draw_rect(upper_left, bottom_right, style, fill))
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -85,7 +156,7 @@ impl DrawingBackend for MeasuredCanvas {
         path: I,
         style: &S,
     ) -> Result<(), Failure> {
-        self.inner.draw_path(path, style)
+        forward!(self, backend => backend.draw_path(path, style))
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -95,7 +166,7 @@ impl DrawingBackend for MeasuredCanvas {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        self.inner.draw_circle(center, radius, style, fill)
+        forward!(self, backend => backend.draw_circle(center, radius, style, fill))
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -103,7 +174,7 @@ impl DrawingBackend for MeasuredCanvas {
         vertices: I,
         style: &S,
     ) -> Result<(), Failure> {
-        self.inner.fill_polygon(vertices, style)
+        forward!(self, backend => backend.fill_polygon(vertices, style))
     }
 
     fn draw_text<S: BackendTextStyle>(
@@ -112,7 +183,7 @@ impl DrawingBackend for MeasuredCanvas {
         style: &S,
         pos: BackendCoord,
     ) -> Result<(), Failure> {
-        self.inner.draw_text(text, style, pos)
+        forward!(self, backend => backend.draw_text(text, style, pos))
     }
 
     fn estimate_text_size<S: BackendTextStyle>(
@@ -143,6 +214,6 @@ impl DrawingBackend for MeasuredCanvas {
         size: (u32, u32),
         src: &[u8],
     ) -> Result<(), Failure> {
-        self.inner.blit_bitmap(pos, size, src)
+        forward!(self, backend => backend.blit_bitmap(pos, size, src))
     }
 }

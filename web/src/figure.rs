@@ -1,25 +1,32 @@
-//! [`Figure`]: the four panel canvases and everything about drawing on them.
+//! [`Figure`]: the five panel canvases and everything about drawing on them.
 //! Drawing never simulates: a resize redraws the Run already there, with the
 //! overlays (pinned runs, the frozen-estimate baseline) set on the Figure.
 
+use forcetrack_plot::export::Size;
+use forcetrack_plot::{
+    Frame, Look, Overlay, Panel, PlotArea, Scratch, Theme, OVERLAY_SLOTS, OVERLAY_STYLES,
+};
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
+use crate::canvas::PageBackend;
 use crate::js::{now_ms, put};
-use crate::plot::{self, Frame, Look, Overlay, Panels, Scratch, OVERLAY_SLOTS, OVERLAY_STYLES};
+use crate::plot;
 use crate::run::Run;
 
-/// The four panels of the paper's figs. 2/3 (position, stiffness estimate,
-/// force, Lyapunov function with σ), drawn from a [`Run`] with plotters, and
-/// up to [`Figure::overlay_slots`] other runs drawn over it: the main curve
-/// of each panel (`x`, `k̂_e`, `F_e`, `V`), each slot in its own colour and
-/// dash ([`Figure::overlay_styles`]).
+/// The five panels (position, stiffness estimate, contact force, actuator
+/// force, Lyapunov function with σ: the paper's figs. 2/3 and F_in), drawn
+/// from a [`Run`] by `forcetrack-plot`, and up to [`Figure::overlay_slots`]
+/// other runs drawn over it: the main curve of each panel (`x`, `k̂_e`,
+/// `F_e`, `F_in`, `V`), each slot in its own colour and dash
+/// ([`Figure::overlay_styles`]).
 #[wasm_bindgen]
 #[derive(Debug)]
 pub struct Figure {
-    panels: Panels,
+    /// One canvas per panel, in `Panel::ALL`'s order.
+    canvases: [HtmlCanvasElement; Panel::ALL.len()],
     /// Device pixel ratio the canvases were last fitted at; `None` until the
     /// first fit and after [`Figure::invalidate_layout`]. Reading the CSS size
     /// forces a page layout, so it is done only when the layout changed.
@@ -27,32 +34,42 @@ pub struct Figure {
     scratch: Scratch,
     /// Slot `i` is drawn in `OVERLAY_STYLES[i]`.
     overlays: [Overlay; OVERLAY_SLOTS],
+    theme: Theme,
+    /// Where each panel's data went at the last draw, in device px, and the
+    /// device pixel ratio then.
+    areas: Vec<(Panel, PlotArea)>,
+    drawn_scale: f64,
 }
 
 #[wasm_bindgen]
 impl Figure {
-    /// Binds to the four panel canvases by element id.
+    /// Binds to the five panel canvases by element id.
     #[wasm_bindgen(constructor)]
     pub fn new(
         position_id: &str,
         stiffness_id: &str,
         force_id: &str,
+        actuator_id: &str,
         energy_id: &str,
     ) -> Result<Figure, JsError> {
         Ok(Figure {
-            panels: Panels {
-                position: canvas_by_id(position_id)?,
-                stiffness: canvas_by_id(stiffness_id)?,
-                force: canvas_by_id(force_id)?,
-                energy: canvas_by_id(energy_id)?,
-            },
+            canvases: [
+                canvas_by_id(position_id)?,
+                canvas_by_id(stiffness_id)?,
+                canvas_by_id(force_id)?,
+                canvas_by_id(actuator_id)?,
+                canvas_by_id(energy_id)?,
+            ],
             fitted_scale: None,
             scratch: Scratch::default(),
             overlays: Default::default(),
+            theme: Theme::LIGHT,
+            areas: Vec::with_capacity(Panel::ALL.len()),
+            drawn_scale: 1.0,
         })
     }
 
-    /// Draws `run` on all four panels, and over it the overlays set with
+    /// Draws `run` on all five panels, and over it the overlays set with
     /// [`Figure::set_overlay`]; the time axis spans the longest horizon of
     /// them all. Returns the drawing time in ms. Throws when `run` is empty
     /// or a canvas fails.
@@ -69,21 +86,118 @@ impl Figure {
                 scale
             }
         };
-        let t_end = self
-            .overlays
-            .iter()
-            .filter(|overlay| overlay.shown)
-            .map(|overlay| overlay.t_end)
-            .fold(run.params.t_end, f64::max);
-        let frame = Frame {
-            result: &run.result,
-            overlays: &self.overlays,
-            params: &run.params,
-            t_end,
-        };
-        plot::draw_all(&self.panels, Look { scale }, frame, &mut self.scratch)
-            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+        let frame = frame_of(&self.overlays, run);
+        let look = Look::new(scale, self.theme);
+        self.areas.clear();
+        for (canvas, panel) in self.canvases.iter().zip(Panel::ALL) {
+            let mut areas = plot::draw_on_canvas(canvas, &[panel], look, frame, &mut self.scratch)
+                .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+            if let Some(area) = areas.pop() {
+                self.areas.push((panel, area));
+            }
+        }
+        self.drawn_scale = scale;
         Ok(now_ms() - started)
+    }
+
+    /// Where each panel's data went at the last [`Figure::draw`], for a
+    /// time cursor or a crosshair drawn over it: an array of `{panel, left,
+    /// top, width, height, t0, t1}`, the rectangle in CSS px from the
+    /// canvas's top left, `t0`…`t1` the time it spans (s), left to right.
+    pub fn plot_areas(&self) -> Array {
+        let css = |px: i32| f64::from(px) / self.drawn_scale;
+        self.areas
+            .iter()
+            .map(|(panel, area)| {
+                let object = Object::new();
+                put(&object, "panel", panel.name().into());
+                put(&object, "left", css(area.x.start).into());
+                put(&object, "top", css(area.y.start).into());
+                put(&object, "width", css(area.x.end - area.x.start).into());
+                put(&object, "height", css(area.y.end - area.y.start).into());
+                put(&object, "t0", area.t.start.into());
+                put(&object, "t1", area.t.end.into());
+                JsValue::from(object)
+            })
+            .collect()
+    }
+
+    /// Chooses how the panels look from the next [`Figure::draw`] on:
+    /// `light`, `dark` or `projector` (lines at least 3 px, text at least
+    /// 16 px). Throws, naming the choices, for anything else.
+    pub fn set_theme(&mut self, name: &str) -> Result<(), JsError> {
+        self.theme = Theme::named(name).map_err(|e| JsError::new(&e))?;
+        Ok(())
+    }
+
+    /// The theme's name.
+    pub fn theme(&self) -> String {
+        self.theme.name.to_owned()
+    }
+
+    /// `run` (with the overlays, in the current theme) as an SVG document:
+    /// `panel` one panel's name (`position`, `stiffness`, `force`,
+    /// `actuator`, `energy`) or `all` (stacked), `width` × `panel_height`
+    /// CSS px per panel. The same drawing code as the canvases and as
+    /// `forcetrack plot --output FIG.svg`.
+    pub fn svg(
+        &mut self,
+        run: &Run,
+        panel: &str,
+        width: u32,
+        panel_height: u32,
+    ) -> Result<String, JsError> {
+        let panels = panels_named(panel)?;
+        let size = Size {
+            width,
+            panel_height,
+            scale: 1.0,
+        };
+        let pixels = size
+            .pixels(panels.len())
+            .map_err(|e: String| JsError::new(&e))?;
+        self.filled(run)?;
+        let mut document = String::new();
+        // Text is measured on a panel's canvas (fonts as on screen).
+        let backend = PageBackend::svg(&mut document, pixels, &self.canvases[0])
+            .ok_or_else(|| JsError::new("the canvas has no 2D context to measure text"))?;
+        let frame = frame_of(&self.overlays, run);
+        let look = Look::new(1.0, self.theme);
+        plot::draw_stacked(backend, &panels, look, frame, &mut Scratch::default())
+            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+        Ok(document)
+    }
+
+    /// Draws `run` (with the overlays, in the current theme) on `canvas`,
+    /// sized here to `width` × `panel_height` CSS px per panel at `scale`
+    /// device px per CSS px (2 for a PNG for slides): `panel` as for
+    /// [`Figure::svg`]. The page turns the canvas into a PNG.
+    pub fn draw_export(
+        &mut self,
+        canvas: &HtmlCanvasElement,
+        run: &Run,
+        panel: &str,
+        width: u32,
+        panel_height: u32,
+        scale: f64,
+    ) -> Result<(), JsError> {
+        let panels = panels_named(panel)?;
+        let size = Size {
+            width,
+            panel_height,
+            scale,
+        };
+        let (pixels_wide, pixels_high) = size
+            .pixels(panels.len())
+            .map_err(|e: String| JsError::new(&e))?;
+        self.filled(run)?;
+        canvas.set_width(pixels_wide);
+        canvas.set_height(pixels_high);
+        let frame = frame_of(&self.overlays, run);
+        let look = Look::new(scale, self.theme);
+        plot::draw_on_canvas(canvas, &panels, look, frame, &mut self.scratch)
+            .map(drop)
+            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))
     }
 
     /// Draws `run` over the current run from the next [`Figure::draw`] on,
@@ -119,14 +233,16 @@ impl Figure {
     }
 
     /// How each overlay slot is drawn, for a legend drawn outside the
-    /// canvases: an array, one `{colour, dash}` per slot, `colour` a CSS
-    /// colour (`#882255`), `dash` the on/off lengths in CSS px.
+    /// canvases: an array, one `{colour, colour_on_dark, dash}` per slot,
+    /// the colours CSS colours (`#882255`; the second on the dark theme),
+    /// `dash` the on/off lengths in CSS px.
     pub fn overlay_styles() -> Array {
         OVERLAY_STYLES
             .iter()
             .map(|style| {
                 let object = Object::new();
                 put(&object, "colour", style.colour.into());
+                put(&object, "colour_on_dark", style.colour_on_dark.into());
                 let dash: Array = style
                     .dash
                     .iter()
@@ -143,6 +259,31 @@ impl Figure {
     /// [`Figure::draw`] the Run on screen again); the next draw re-reads them.
     pub fn invalidate_layout(&mut self) {
         self.fitted_scale = None;
+    }
+}
+
+impl Figure {
+    fn filled(&self, run: &Run) -> Result<(), JsError> {
+        if run.is_filled() {
+            Ok(())
+        } else {
+            Err(JsError::new("nothing to draw: the run holds no result"))
+        }
+    }
+}
+
+/// `run` and the overlays shown; the time axis spans the longest horizon.
+fn frame_of<'a>(overlays: &'a [Overlay], run: &'a Run) -> Frame<'a> {
+    let t_end = overlays
+        .iter()
+        .filter(|overlay| overlay.shown)
+        .map(|overlay| overlay.t_end)
+        .fold(run.params.t_end, f64::max);
+    Frame {
+        result: &run.result,
+        params: &run.params,
+        overlays,
+        t_end,
     }
 }
 
@@ -164,14 +305,8 @@ impl Figure {
             .map(|window| window.device_pixel_ratio())
             .filter(|ratio| ratio.is_finite() && *ratio > 0.0)
             .unwrap_or(1.0);
-        let panels = [
-            &self.panels.position,
-            &self.panels.stiffness,
-            &self.panels.force,
-            &self.panels.energy,
-        ];
         let mut laid_out = true;
-        for canvas in panels {
+        for canvas in &self.canvases {
             let (css_width, css_height) = (canvas.client_width(), canvas.client_height());
             if css_width <= 0 || css_height <= 0 {
                 laid_out = false;
@@ -194,6 +329,16 @@ impl Figure {
             1.0
         }
     }
+}
+
+/// `all` → every panel; a panel's name → that one.
+fn panels_named(name: &str) -> Result<Vec<Panel>, JsError> {
+    if name == "all" {
+        return Ok(Panel::ALL.to_vec());
+    }
+    Panel::named(name)
+        .map(|panel| vec![panel])
+        .map_err(|e| JsError::new(&format!("{e}, or all")))
 }
 
 fn canvas_by_id(id: &str) -> Result<HtmlCanvasElement, JsError> {

@@ -13,8 +13,9 @@
 //!   what is on screen can always say what made it
 //!   ([`Run::describe_difference`]). Its trace stays in wasm memory; JS gets
 //!   small objects (metrics, final values, counters).
-//! - [`Figure`] (`figure.rs`): the four panel canvases and the drawing
-//!   (`plot.rs`, `series.rs`, `canvas.rs`), with overlay slots for other runs
+//! - [`Figure`] (`figure.rs`): the five panel canvases, drawn by the shared
+//!   `forcetrack-plot` crate (the code `forcetrack plot` draws files with)
+//!   through `plot.rs` and `canvas.rs`, with overlay slots for other runs
 //!   (pinned runs, the frozen-estimate baseline) drawn over the current one.
 //!   Drawing never simulates: a resize redraws the Run already on screen.
 //!
@@ -53,7 +54,6 @@ mod map;
 mod model;
 mod plot;
 mod run;
-mod series;
 mod state;
 
 pub use figure::Figure;

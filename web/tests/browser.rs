@@ -22,12 +22,18 @@ const X_AT_5S: f64 = 0.213790;
 const F_E_AT_5S: f64 = 0.999908;
 const TOLERANCE: f64 = 1e-4;
 
-const PANEL_IDS: [&str; 4] = ["t-position", "t-stiffness", "t-force", "t-energy"];
+const PANEL_IDS: [&str; 5] = [
+    "t-position",
+    "t-stiffness",
+    "t-force",
+    "t-actuator",
+    "t-energy",
+];
 
 /// The page, as served (checked against the schema below).
 const INDEX_HTML: &str = include_str!("../../www/index.html");
 
-/// Adds (once) four laid-out 480×300 canvases with the given ids.
+/// Adds (once) five laid-out 480×300 canvases with the given ids.
 fn ensure_canvases() -> Vec<HtmlCanvasElement> {
     let document = web_sys::window()
         .and_then(|w| w.document())
@@ -56,8 +62,14 @@ fn ensure_canvases() -> Vec<HtmlCanvasElement> {
 
 fn new_figure() -> Figure {
     ensure_canvases();
-    Figure::new(PANEL_IDS[0], PANEL_IDS[1], PANEL_IDS[2], PANEL_IDS[3])
-        .unwrap_or_else(|e| panic!("Figure::new: {}", message(e)))
+    Figure::new(
+        PANEL_IDS[0],
+        PANEL_IDS[1],
+        PANEL_IDS[2],
+        PANEL_IDS[3],
+        PANEL_IDS[4],
+    )
+    .unwrap_or_else(|e| panic!("Figure::new: {}", message(e)))
 }
 
 fn simulate_model(model: &mut Model) -> Run {
@@ -265,7 +277,7 @@ fn a_failed_run_leaves_its_target_empty_and_the_shown_run_says_what_made_it() {
 }
 
 #[wasm_bindgen_test]
-fn the_figure_paints_all_four_canvases_at_their_css_size_and_never_simulates() {
+fn the_figure_paints_all_five_canvases_at_their_css_size_and_never_simulates() {
     let mut model = Model::new();
     let run = simulate_model(&mut model);
     let mut baseline = Run::new();
@@ -693,4 +705,83 @@ fn a_seed_gives_the_same_noisy_run_as_natively() {
             trace.f_in[i]
         );
     }
+}
+
+#[wasm_bindgen_test]
+fn the_figure_publishes_its_plot_areas_and_exports_svg_and_a_2x_bitmap() {
+    let mut model = Model::new();
+    let run = simulate_model(&mut model);
+    let mut figure = new_figure();
+    figure
+        .draw(&run)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    let areas = figure.plot_areas();
+    assert_eq!(areas.length(), 5);
+    for (i, area) in areas.iter().enumerate() {
+        let (left, top) = (number(&area, "left"), number(&area, "top"));
+        let (width, height) = (number(&area, "width"), number(&area, "height"));
+        // Inside the 480×300 canvas, with room left for the axes and the legend.
+        assert!(left > 20.0 && top > 20.0, "{i}: {left}, {top}");
+        assert!(
+            left + width < 480.0 && top + height < 300.0,
+            "{i}: {width} × {height}"
+        );
+        assert!(width > 250.0 && height > 120.0, "{i}: {width} × {height}");
+        assert_eq!((number(&area, "t0"), number(&area, "t1")), (0.0, 5.0));
+    }
+    assert_eq!(text(&areas.get(3), "panel"), "actuator");
+
+    let svg = figure
+        .svg(&run, "all", 640, 260)
+        .unwrap_or_else(|e| panic!("svg: {}", message(e)));
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for caption in [
+        "Position",
+        "Stiffness estimate",
+        "Contact force",
+        "Actuator force",
+    ] {
+        assert!(svg.contains(caption), "{caption} missing from the SVG");
+    }
+    assert!(
+        svg.contains("height=\"1300\""),
+        "five panels of 260 px stacked"
+    );
+    let one = figure
+        .svg(&run, "force", 640, 260)
+        .unwrap_or_else(|e| panic!("svg: {}", message(e)));
+    assert!(one.contains("Contact force") && !one.contains("Position"));
+    let refused = figure
+        .svg(&run, "velocity", 640, 260)
+        .map(drop)
+        .map_err(message);
+    assert!(refused.unwrap_err().contains("\"velocity\""));
+
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .expect("a document");
+    let canvas: HtmlCanvasElement = document
+        .create_element("canvas")
+        .expect("create canvas")
+        .dyn_into()
+        .expect("a canvas");
+    figure
+        .draw_export(&canvas, &run, "energy", 640, 260, 2.0)
+        .unwrap_or_else(|e| panic!("draw_export: {}", message(e)));
+    assert_eq!((canvas.width(), canvas.height()), (1280, 520));
+    assert!(ink(&canvas) > 0.01);
+    let too_big = figure
+        .draw_export(&canvas, &run, "all", 640, 260, 40.0)
+        .map_err(message);
+    assert!(too_big.unwrap_err().contains("scale 40"));
+
+    figure
+        .set_theme("dark")
+        .unwrap_or_else(|e| panic!("theme: {}", message(e)));
+    assert_eq!(figure.theme(), "dark");
+    assert!(figure
+        .set_theme("neon")
+        .map_err(message)
+        .unwrap_err()
+        .contains("projector"));
 }

@@ -1,5 +1,4 @@
-//! Pure helpers for the plots: decimation and axis ranges. No browser types
-//! here, so these are tested natively.
+//! Pure helpers for the plots: decimation, axis ranges and tick labels.
 
 use std::ops::Range;
 
@@ -174,6 +173,30 @@ pub fn tick_label(value: f64, decimals: usize) -> String {
     }
 }
 
+/// The label of a tick at `exponent` on an axis of log₁₀ values: `10⁻³`,
+/// `1`, `10`, `10²`; nothing between whole decades.
+pub fn decade_label(exponent: f64) -> String {
+    let whole = exponent.round();
+    if (exponent - whole).abs() > 1e-6 || !whole.is_finite() {
+        return String::new();
+    }
+    match whole as i64 {
+        0 => "1".to_owned(),
+        1 => "10".to_owned(),
+        power => {
+            const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+            let mut label = String::from("10");
+            if power < 0 {
+                label.push('⁻');
+            }
+            for digit in power.unsigned_abs().to_string().bytes() {
+                label.push(DIGITS[usize::from(digit - b'0')]);
+            }
+            label
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -269,5 +292,15 @@ mod tests {
         assert_eq!(decade_range([&[0.0][..]], 6), 1e-12..1.0);
         // An exact power of ten at the top still gets headroom.
         assert_eq!(decade_range([&[1.0, 0.5][..]], 6).end, 10.0);
+    }
+
+    #[test]
+    fn decade_labels_are_powers_of_ten_in_superscript() {
+        assert_eq!(decade_label(-3.0), "10⁻³");
+        assert_eq!(decade_label(0.0), "1");
+        assert_eq!(decade_label(1.0), "10");
+        assert_eq!(decade_label(12.0), "10¹²");
+        assert_eq!(decade_label(-2.5), "");
+        assert_eq!(decade_label(f64::NAN), "");
     }
 }

@@ -1,0 +1,1004 @@
+//! The five panels of a run (the paper's figs. 2/3 and the actuator force),
+//! drawn with plotters on any backend: the page's canvas, SVG, a bitmap.
+
+use std::borrow::Cow;
+use std::ops::Range;
+
+use forcetrack_core::{Params, SimResult, Trace};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::marks::{held_intervals, rising_intervals, LYAPUNOV_RISE_TOLERANCE};
+use crate::series::{
+    decade_label, decade_range, decimate_into, padded_range, simplify_into, tick_decimals,
+    tick_label, SimplifyScratch,
+};
+use crate::style::{parse_hex, Look, OverlayStyle, OVERLAY_STYLES};
+use crate::text;
+
+/// One panel of the figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Panel {
+    /// x, x_r, x*_r and the tissue boundary x_e.
+    Position,
+    /// k̂_e against the true k_e, with the projection's bounds when active.
+    Stiffness,
+    /// F_e, F̂_e, F_d.
+    Force,
+    /// The actuator force F_in, eq. (6), with ±f_max when set.
+    Actuator,
+    /// The Lyapunov function V (log) and the sliding variable σ.
+    Energy,
+}
+
+impl Panel {
+    /// In the page's order (top left to bottom right) and a report's.
+    pub const ALL: [Panel; 5] = [
+        Panel::Position,
+        Panel::Stiffness,
+        Panel::Force,
+        Panel::Actuator,
+        Panel::Energy,
+    ];
+
+    /// Its name in the page and the CLI (`--panel`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Panel::Position => "position",
+            Panel::Stiffness => "stiffness",
+            Panel::Force => "force",
+            Panel::Actuator => "actuator",
+            Panel::Energy => "energy",
+        }
+    }
+
+    /// The panel called `name`, or an error naming the choices.
+    pub fn named(name: &str) -> Result<Panel, String> {
+        Panel::ALL
+            .into_iter()
+            .find(|panel| panel.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "unknown panel {name:?}: the panels are position, stiffness, force, actuator and energy"
+                )
+            })
+    }
+}
+
+/// The curves of a run drawn over the current one: its main curve of each
+/// panel (`x`, `k̂_e`, `F_e`, `F_in`, `V`). A copy, so a figure keeps it for
+/// every redraw (a resize) without holding the run; its buffers are reused
+/// when the slot is set again.
+#[derive(Debug, Default, Clone)]
+pub struct Overlay {
+    pub shown: bool,
+    pub t_end: f64,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    k_hat: Vec<f64>,
+    f_e: Vec<f64>,
+    f_in: Vec<f64>,
+    lyapunov: Vec<f64>,
+}
+
+impl Overlay {
+    /// Copies the plotted columns of `trace` (no allocation once the buffers
+    /// have grown to its length).
+    pub fn copy_from(&mut self, trace: &Trace, t_end: f64) {
+        self.t.clone_from(&trace.t);
+        self.x.clone_from(&trace.x);
+        self.k_hat.clone_from(&trace.k_hat);
+        self.f_e.clone_from(&trace.f_e);
+        self.f_in.clone_from(&trace.f_in);
+        self.lyapunov.clone_from(&trace.lyapunov);
+        self.t_end = t_end;
+        self.shown = true;
+    }
+
+    /// Stops drawing it (the buffers stay for the next copy).
+    pub fn clear(&mut self) {
+        self.shown = false;
+    }
+}
+
+/// What to draw: the run, the inputs that made it, and the overlays (slot
+/// `i` in `OVERLAY_STYLES[i]`; those not shown are skipped).
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    pub result: &'a SimResult,
+    pub params: &'a Params,
+    pub overlays: &'a [Overlay],
+    /// The time axis' end: the longest horizon of the run and its overlays.
+    pub t_end: f64,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame of one run alone, its own horizon on the time axis.
+    pub fn single(result: &'a SimResult, params: &'a Params) -> Frame<'a> {
+        Frame {
+            result,
+            params,
+            overlays: &[],
+            t_end: params.t_end,
+        }
+    }
+
+    /// The overlays shown, with their styles.
+    fn shown_overlays(&self) -> impl Iterator<Item = (&'a Overlay, OverlayStyle)> {
+        self.overlays
+            .iter()
+            .zip(OVERLAY_STYLES)
+            .filter(|(overlay, _)| overlay.shown)
+    }
+
+    /// One column of every shown overlay (for the axis ranges).
+    fn overlay_columns(&self, column: OverlayColumn) -> impl Iterator<Item = &'a [f64]> {
+        self.shown_overlays()
+            .map(move |(overlay, _)| column(overlay))
+    }
+}
+
+/// Strokes a dashed polyline. The page's canvas does it natively
+/// (`setLineDash`, one path, the dashes running on along it); other
+/// backends get [`SegmentDasher`], which cuts the dashes itself.
+pub trait Dasher {
+    /// Strokes `path` (backend pixels, as `DrawingArea::map_coordinate`
+    /// gives them) in `colour`, `width` px wide, with the on/off lengths
+    /// `pattern` (backend px).
+    fn stroke<DB: DrawingBackend>(
+        &mut self,
+        root: &DrawingArea<DB, Shift>,
+        path: &[(f64, f64)],
+        colour: RGBColor,
+        width: u32,
+        pattern: &[f64],
+    ) -> Result<(), String>;
+}
+
+/// Dashes cut into plotters paths: one path per dash.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct SegmentDasher;
+
+impl Dasher for SegmentDasher {
+    fn stroke<DB: DrawingBackend>(
+        &mut self,
+        root: &DrawingArea<DB, Shift>,
+        path: &[(f64, f64)],
+        colour: RGBColor,
+        width: u32,
+        pattern: &[f64],
+    ) -> Result<(), String> {
+        let (base_x, base_y) = root.get_base_pixel();
+        let local = |(x, y): (f64, f64)| {
+            (
+                (x - f64::from(base_x)).round() as i32,
+                (y - f64::from(base_y)).round() as i32,
+            )
+        };
+        let style = colour.stroke_width(width);
+        for dash in dashes(path, pattern) {
+            let points: Vec<(i32, i32)> = dash.into_iter().map(local).collect();
+            root.draw(&PathElement::new(points, style))
+                .map_err(failed)?;
+        }
+        Ok(())
+    }
+}
+
+/// The "on" pieces of `path` under the repeating on/off `pattern` (lengths
+/// in the path's units, measured along it). A pattern with no positive
+/// length draws the path solid.
+pub fn dashes(path: &[(f64, f64)], pattern: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let period: f64 = pattern.iter().filter(|l| **l > 0.0).sum();
+    if path.len() < 2 || period <= 0.0 {
+        return if path.len() >= 2 {
+            vec![path.to_vec()]
+        } else {
+            Vec::new()
+        };
+    }
+    let mut pieces = Vec::new();
+    let mut current: Vec<(f64, f64)> = vec![path[0]];
+    let (mut index, mut left) = (0, pattern[0].max(0.0));
+    let mut on = true;
+    for segment in path.windows(2) {
+        let (mut from, to) = (segment[0], segment[1]);
+        let mut length = ((to.0 - from.0).powi(2) + (to.1 - from.1).powi(2)).sqrt();
+        while length > left {
+            let fraction = left / length;
+            let cut = (
+                from.0 + fraction * (to.0 - from.0),
+                from.1 + fraction * (to.1 - from.1),
+            );
+            if on {
+                current.push(cut);
+                pieces.push(std::mem::take(&mut current));
+            } else {
+                current = vec![cut];
+            }
+            length -= left;
+            from = cut;
+            on = !on;
+            index = (index + 1) % pattern.len();
+            left = pattern[index].max(0.0);
+        }
+        left -= length;
+        if on {
+            current.push(to);
+        }
+    }
+    if on && current.len() >= 2 {
+        pieces.push(current);
+    }
+    pieces
+}
+
+/// Reusable buffers, so a redraw allocates nothing once warmed up.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    points: Vec<(f64, f64)>,
+    values: Vec<f64>,
+    pixels: Vec<(f64, f64)>,
+    simplified: Vec<(f64, f64)>,
+    simplify: SimplifyScratch,
+}
+
+/// Where a panel's data went: its plotting area in backend pixels and the
+/// time it spans, so a cursor line or a crosshair can be drawn over it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotArea {
+    pub x: Range<i32>,
+    pub y: Range<i32>,
+    pub t: Range<f64>,
+}
+
+/// How far an overlay's drawn polyline may pass from its decimated points,
+/// CSS px: invisible under a 2 px line (plotters rounds to whole pixels anyway).
+const SIMPLIFY_TOLERANCE_PX: f64 = 0.5;
+/// V spans decades; deeper than this would squash its interesting part.
+const LYAPUNOV_MAX_DECADES: i32 = 7;
+/// At least this many decades on V's axis, so it has three labelled ticks.
+const LYAPUNOV_MIN_DECADES: i32 = 2;
+/// Tick labels asked of plotters per axis.
+const X_TICKS: usize = 8;
+const Y_TICKS: usize = 6;
+
+type LinearChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+fn failed(error: impl std::fmt::Display) -> String {
+    error.to_string()
+}
+
+/// Draws `panel` of `frame` on `root`, which it fills; returns where the
+/// data went. The error says what failed.
+pub fn draw_panel<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    panel: Panel,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Result<PlotArea, String> {
+    root.fill(&look.theme.background).map_err(failed)?;
+    let drawn = match panel {
+        Panel::Position => draw_position(root, look, frame, scratch, dasher),
+        Panel::Stiffness => draw_stiffness(root, look, frame, scratch, dasher),
+        Panel::Force => draw_force(root, look, frame, scratch, dasher),
+        Panel::Actuator => draw_actuator(root, look, frame, scratch, dasher),
+        Panel::Energy => draw_energy(root, look, frame, scratch, dasher),
+    };
+    let (x, y) = drawn.map_err(|e| format!("{} panel: {e}", panel.name()))?;
+    Ok(PlotArea {
+        x,
+        y,
+        t: 0.0..frame.t_end,
+    })
+}
+
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, Copy)]
+enum Swatch {
+    Line(ShapeStyle),
+    Dashed(ShapeStyle),
+    /// A shaded band (a mark of where the proof's assumptions fail).
+    Band(RGBColor),
+}
+
+/// One legend entry: a label with `_` subscripts (see `text`) and its swatch.
+#[derive(Debug, Clone)]
+struct Key {
+    label: Cow<'static, str>,
+    swatch: Swatch,
+}
+
+fn key(label: &'static str, style: ShapeStyle) -> Key {
+    Key {
+        label: Cow::Borrowed(label),
+        swatch: Swatch::Line(style),
+    }
+}
+
+fn dashed_key(label: &'static str, style: ShapeStyle) -> Key {
+    Key {
+        label: Cow::Borrowed(label),
+        swatch: Swatch::Dashed(style),
+    }
+}
+
+fn band_key(label: impl Into<Cow<'static, str>>, colour: RGBColor) -> Key {
+    Key {
+        label: label.into(),
+        swatch: Swatch::Band(colour),
+    }
+}
+
+/// Draws the caption and the legend above the data (never over a curve),
+/// the legend's entries flowing into as many rows as the width needs, and
+/// returns the area left for the chart.
+fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    caption: &str,
+    keys: &[Key],
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let (caption_font, label_font) = (look.caption_font(), look.label_font());
+    let margin = look.ipx(8.0);
+    let swatch = look.ipx(22.0);
+    let gap = look.ipx(5.0);
+    let spacing = look.ipx(14.0);
+    let row = look.ipx(look.theme.label_size * 1.45).max(1);
+    let caption_row = look.ipx(look.theme.caption_size * 1.5);
+    let width = root.dim_in_pixel().0 as i32;
+    let caption_width = text::width(root, caption, &caption_font)?;
+
+    // Entries after the caption on its row while they fit, then in rows below.
+    let mut places = Vec::with_capacity(keys.len());
+    let (mut x, mut y) = (margin + caption_width + 2 * spacing, caption_row / 2);
+    let mut bottom = caption_row;
+    for key in keys {
+        let entry = swatch + gap + text::width(root, &key.label, &label_font)?;
+        if x + entry > width - margin && x > margin {
+            x = margin;
+            y = if y == caption_row / 2 {
+                caption_row + row / 2
+            } else {
+                y + row
+            };
+        }
+        places.push((x, y));
+        bottom = bottom.max(y + row / 2 + look.ipx(2.0));
+        x += entry + spacing;
+    }
+    text::draw(
+        root,
+        caption,
+        (margin, caption_row / 2),
+        &caption_font,
+        look.hand_marks,
+    )?;
+    for (key, &(x, y)) in keys.iter().zip(&places) {
+        draw_swatch(root, look, key.swatch, (x, y), swatch)?;
+        text::draw(
+            root,
+            &key.label,
+            (x + swatch + gap, y),
+            &label_font,
+            look.hand_marks,
+        )?;
+    }
+    Ok(root.split_vertically(bottom).1)
+}
+
+fn draw_swatch<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    swatch: Swatch,
+    (x, y): (i32, i32),
+    width: i32,
+) -> Result<(), String> {
+    match swatch {
+        Swatch::Line(style) => root
+            .draw(&PathElement::new(vec![(x, y), (x + width, y)], style))
+            .map_err(failed),
+        Swatch::Dashed(style) => {
+            let dash = width / 3;
+            for (from, to) in [(x, x + dash), (x + 2 * dash, x + width)] {
+                root.draw(&PathElement::new(vec![(from, y), (to, y)], style))
+                    .map_err(failed)?;
+            }
+            Ok(())
+        }
+        Swatch::Band(colour) => {
+            let half = look.ipx(5.0);
+            root.draw(&Rectangle::new(
+                [(x, y - half), (x + width, y + half)],
+                colour.mix(look.theme.band_alpha * 1.6).filled(),
+            ))
+            .map_err(failed)
+        }
+    }
+}
+
+/// Tick and title sizes scale with the theme's text.
+fn label_areas(look: Look) -> (u32, u32) {
+    let grow = look.theme.label_size / 12.0;
+    (look.px(40.0 * grow), look.px(66.0 * grow))
+}
+
+/// One panel's chart on `body`: axes with titles and the grid.
+fn linear_chart<'a, DB: DrawingBackend>(
+    body: &'a DrawingArea<DB, Shift>,
+    look: Look,
+    y_desc: &str,
+    t_end: f64,
+    y_range: Range<f64>,
+) -> Result<LinearChart<'a, DB>, String> {
+    let y_decimals = tick_decimals(&y_range, Y_TICKS);
+    let (x_area, y_area) = label_areas(look);
+    let mut chart = ChartBuilder::on(body)
+        .margin(look.px(8.0))
+        .margin_top(look.px(2.0))
+        .margin_right(look.px(16.0))
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(0.0..t_end, y_range)
+        .map_err(failed)?;
+    chart
+        .configure_mesh()
+        .x_desc("time t (s)")
+        .y_desc(y_desc)
+        .label_style(look.label_font())
+        .axis_desc_style(look.axis_font())
+        .axis_style(look.theme.ink.mix(0.8))
+        .light_line_style(look.theme.grid)
+        .bold_line_style(look.theme.grid_bold)
+        .max_light_lines(1)
+        .x_labels(X_TICKS)
+        .y_labels(Y_TICKS)
+        .y_label_formatter(&|v| tick_label(*v, y_decimals))
+        .draw()
+        .map_err(failed)?;
+    Ok(chart)
+}
+
+/// Columns available for data, in backend pixels (for decimation).
+fn plot_columns<DB: DrawingBackend, CT: CoordTranslate>(plot: &DrawingArea<DB, CT>) -> usize {
+    plot.dim_in_pixel().0.max(1) as usize
+}
+
+fn draw_line<DB: DrawingBackend>(
+    chart: &mut LinearChart<'_, DB>,
+    points: &[(f64, f64)],
+    style: ShapeStyle,
+) -> Result<(), String> {
+    chart
+        .draw_series(LineSeries::new(points.iter().copied(), style))
+        .map(drop)
+        .map_err(failed)
+}
+
+/// Decimates one trace column to the plot's pixel columns and draws it.
+fn draw_trace<DB: DrawingBackend>(
+    chart: &mut LinearChart<'_, DB>,
+    (t, y): (&[f64], &[f64]),
+    points: &mut Vec<(f64, f64)>,
+    style: ShapeStyle,
+) -> Result<(), String> {
+    let columns = plot_columns(chart.plotting_area());
+    decimate_into(t, y, columns, points);
+    draw_line(chart, points, style)
+}
+
+fn draw_dashed<DB: DrawingBackend>(
+    chart: &mut LinearChart<'_, DB>,
+    look: Look,
+    points: &[(f64, f64)],
+    style: ShapeStyle,
+) -> Result<(), String> {
+    chart
+        .draw_series(DashedLineSeries::new(
+            points.iter().copied(),
+            look.px(6.0),
+            look.px(4.0),
+            style,
+        ))
+        .map(drop)
+        .map_err(failed)
+}
+
+/// Shades `intervals` of time over the whole height of the plot, each at
+/// least one pixel wide.
+fn draw_bands<DB: DrawingBackend>(
+    chart: &mut LinearChart<'_, DB>,
+    look: Look,
+    intervals: &[Range<f64>],
+    colour: RGBColor,
+) -> Result<(), String> {
+    let area = chart.plotting_area();
+    let (t, y) = (area.get_x_range(), area.get_y_range());
+    let pixel = (t.end - t.start) / plot_columns(area) as f64;
+    let fill = colour.mix(look.theme.band_alpha).filled();
+    chart
+        .draw_series(intervals.iter().map(|band| {
+            let end = band.end.max(band.start + pixel);
+            Rectangle::new([(band.start, y.start), (end, y.end)], fill)
+        }))
+        .map(drop)
+        .map_err(failed)
+}
+
+/// Which of an overlay's columns a panel draws.
+type OverlayColumn = fn(&Overlay) -> &[f64];
+
+/// Draws `column` of every shown overlay over the current run, each in its
+/// colour and dash, its values passed through `value` (the log axis' map).
+fn draw_overlays<DB, CT, D>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, CT>,
+    look: Look,
+    frame: Frame<'_>,
+    (column, value): (OverlayColumn, &dyn Fn(f64) -> f64),
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    CT: CoordTranslate<From = (f64, f64)>,
+    D: Dasher,
+{
+    let columns = plot_columns(area);
+    let width = look.px(look.theme.medium.max(2.0));
+    for (overlay, style) in frame.shown_overlays() {
+        scratch.values.clear();
+        scratch
+            .values
+            .extend(column(overlay).iter().map(|&v| value(v)));
+        decimate_into(&overlay.t, &scratch.values, columns, &mut scratch.points);
+        scratch.pixels.clear();
+        scratch.pixels.extend(scratch.points.iter().map(|point| {
+            let (x, y) = area.map_coordinate(point);
+            (f64::from(x), f64::from(y))
+        }));
+        // Up to six overlays of five panels: fewer vertices keep the
+        // redraw and the rasterising of the dashes cheap.
+        simplify_into(
+            &scratch.pixels,
+            SIMPLIFY_TOLERANCE_PX * look.scale,
+            &mut scratch.simplify,
+            &mut scratch.simplified,
+        );
+        let pattern: Vec<f64> = style.dash.iter().map(|l| l * look.scale).collect();
+        dasher.stroke(
+            root,
+            &scratch.simplified,
+            parse_hex(style.colour_for(look.theme)),
+            width,
+            &pattern,
+        )?;
+    }
+    Ok(())
+}
+
+fn same(value: f64) -> f64 {
+    value
+}
+
+type Drawn = Result<(Range<i32>, Range<i32>), String>;
+
+/// Panel 1: robot position, the online and ideal references, the boundary.
+/// Each curve drawn over the one before is thinner, so where they coincide
+/// (x on x_r once settled, both on x*_r) every one stays visible.
+fn draw_position<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let theme = look.theme;
+    let trace = &frame.result.trace;
+    let x_e = frame.params.x_e;
+    let (robot, online, ideal) = (
+        look.thick(theme.blue),
+        look.medium(theme.orange),
+        look.thin(theme.green),
+    );
+    let boundary = look.thin(theme.ink);
+    let keys = [
+        key("x  robot", robot),
+        key("x_r  online reference (28)", online),
+        key("x*_r  ideal reference (27)", ideal),
+        dashed_key("x_e  tissue boundary", boundary),
+    ];
+    let body = header(root, look, "Position", &keys)?;
+    let y_range = padded_range(
+        [
+            &trace.x[..],
+            &trace.x_r[..],
+            &trace.x_r_star[..],
+            &[x_e][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.x)),
+    );
+    let mut chart = linear_chart(&body, look, "position (m)", frame.t_end, y_range)?;
+    draw_dashed(
+        &mut chart,
+        look,
+        &[(0.0, x_e), (frame.t_end, x_e)],
+        boundary,
+    )?;
+    for (values, style) in [
+        (&trace.x, robot),
+        (&trace.x_r, online),
+        (&trace.x_r_star, ideal),
+    ] {
+        draw_trace(&mut chart, (&trace.t, values), &mut scratch.points, style)?;
+    }
+    draw_overlays(
+        root,
+        chart.plotting_area(),
+        look,
+        frame,
+        (|o| &o.x, &same),
+        scratch,
+        dasher,
+    )?;
+    Ok(chart.plotting_area().get_pixel_range())
+}
+
+/// Panel 2: the stiffness estimate converging to the truth, and where the
+/// projection of law (22) holds it at a bound.
+fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let theme = look.theme;
+    let trace = &frame.result.trace;
+    let k_e = frame.params.k_e;
+    let (k_min, k_max) = frame.params.k_hat_bounds();
+    let mut held = held_intervals(&trace.t, &trace.k_hat, k_min);
+    let at_floor = !held.is_empty();
+    let at_ceiling = held_intervals(&trace.t, &trace.k_hat, k_max);
+    let at_ceiling_any = !at_ceiling.is_empty();
+    held.extend(at_ceiling);
+    let (estimate, truth) = (look.thick(theme.vermilion), look.thin(theme.ink));
+    let mut keys = vec![
+        key("k̂_e  estimate, law (22)", estimate),
+        dashed_key("k_e  true stiffness", truth),
+    ];
+    if at_floor || at_ceiling_any {
+        let bound = match (at_floor, at_ceiling_any) {
+            (true, false) => format!("k̂_e held at its floor {}", short(k_min)),
+            (false, true) => format!("k̂_e held at its ceiling {}", short(k_max)),
+            _ => "k̂_e held at a bound of its projection".to_owned(),
+        };
+        keys.push(band_key(bound, theme.warning));
+    }
+    let body = header(root, look, "Stiffness estimate", &keys)?;
+    let y_range = padded_range(
+        [&trace.k_hat[..], &[k_e][..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.k_hat)),
+    );
+    let mut chart = linear_chart(&body, look, "stiffness (N/mⁿ)", frame.t_end, y_range)?;
+    draw_bands(&mut chart, look, &held, theme.warning)?;
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.k_hat),
+        &mut scratch.points,
+        estimate,
+    )?;
+    draw_dashed(&mut chart, look, &[(0.0, k_e), (frame.t_end, k_e)], truth)?;
+    draw_overlays(
+        root,
+        chart.plotting_area(),
+        look,
+        frame,
+        (|o| &o.k_hat, &same),
+        scratch,
+        dasher,
+    )?;
+    Ok(chart.plotting_area().get_pixel_range())
+}
+
+/// Panel 3: tissue force, its estimate and the set-point; F̂_e and F_d are
+/// drawn over F_e, thinner, since they coincide with it once settled.
+fn draw_force<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let theme = look.theme;
+    let trace = &frame.result.trace;
+    let (force, estimate, desired) = (
+        look.thick(theme.blue),
+        look.medium(theme.green),
+        look.thin(theme.ink),
+    );
+    let keys = [
+        key("F_e  tissue force", force),
+        key("F̂_e  estimated force", estimate),
+        dashed_key("F_d  desired force", desired),
+    ];
+    let body = header(root, look, "Contact force", &keys)?;
+    let y_range = padded_range(
+        [
+            &trace.f_e[..],
+            &trace.f_e_hat[..],
+            &trace.f_d[..],
+            &[0.0][..],
+        ]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.f_e)),
+    );
+    let mut chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
+    for (values, style) in [(&trace.f_e, force), (&trace.f_e_hat, estimate)] {
+        draw_trace(&mut chart, (&trace.t, values), &mut scratch.points, style)?;
+    }
+    let columns = plot_columns(chart.plotting_area());
+    decimate_into(&trace.t, &trace.f_d, columns, &mut scratch.points);
+    draw_dashed(&mut chart, look, &scratch.points, desired)?;
+    draw_overlays(
+        root,
+        chart.plotting_area(),
+        look,
+        frame,
+        (|o| &o.f_e, &same),
+        scratch,
+        dasher,
+    )?;
+    Ok(chart.plotting_area().get_pixel_range())
+}
+
+/// Panel 4: the actuator force F_in, eq. (6), and the saturation limits
+/// ±f_max when set (on the axis when they are within 3× of what F_in
+/// reaches; otherwise the legend gives the limit, off scale).
+fn draw_actuator<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let theme = look.theme;
+    let trace = &frame.result.trace;
+    let (actuator, limit) = (look.thick(theme.blue), look.thin(theme.warning));
+    let reach = trace
+        .f_in
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let f_max = frame.params.implementation.f_max;
+    let limit_on_axis = f_max.filter(|&f_max| f_max <= 3.0 * reach.max(f64::MIN_POSITIVE));
+    let mut keys = vec![key("F_{in}  actuator force (6)", actuator)];
+    match (f_max, limit_on_axis) {
+        (Some(_), Some(_)) => keys.push(Key {
+            label: Cow::Borrowed("±f_{max}  saturation"),
+            swatch: Swatch::Dashed(limit),
+        }),
+        (Some(f_max), None) => keys.push(band_key(
+            format!("±f_{{max}} = {} N, off scale", short(f_max)),
+            theme.grid_bold,
+        )),
+        _ => {}
+    }
+    let body = header(root, look, "Actuator force", &keys)?;
+    let bounds = limit_on_axis.map_or([0.0, 0.0], |f_max| [f_max, -f_max]);
+    let y_range = padded_range(
+        [&trace.f_in[..], &bounds[..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.f_in)),
+    );
+    let mut chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
+    if let Some(f_max) = limit_on_axis {
+        for level in [f_max, -f_max] {
+            draw_dashed(
+                &mut chart,
+                look,
+                &[(0.0, level), (frame.t_end, level)],
+                limit,
+            )?;
+        }
+    }
+    draw_trace(
+        &mut chart,
+        (&trace.t, &trace.f_in),
+        &mut scratch.points,
+        actuator,
+    )?;
+    draw_overlays(
+        root,
+        chart.plotting_area(),
+        look,
+        frame,
+        (|o| &o.f_in, &same),
+        scratch,
+        dasher,
+    )?;
+    Ok(chart.plotting_area().get_pixel_range())
+}
+
+/// Panel 5: V on a log axis (left), σ on a linear one (right), and where V
+/// rises (outside what eq. (17) proves).
+fn draw_energy<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    frame: Frame<'_>,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let theme = look.theme;
+    let trace = &frame.result.trace;
+    let rises = rising_intervals(&trace.t, &trace.lyapunov, LYAPUNOV_RISE_TOLERANCE);
+    let (v_style, sigma_style) = (look.thick(theme.blue), look.medium(theme.orange));
+    let mut keys = vec![
+        key("V  Lyapunov (13), left axis", v_style),
+        key("σ = M_t ẋ + B_t e, right axis", sigma_style),
+    ];
+    if !rises.is_empty() {
+        keys.push(band_key(
+            "V rising: outside what (17) proves",
+            theme.warning,
+        ));
+    }
+    let body = header(root, look, "Lyapunov function and sliding variable", &keys)?;
+
+    // The log axis as a linear axis of log₁₀ V with integer decades, so its
+    // ticks are whole decades and there are always at least three.
+    let decades = decade_range(
+        [&trace.lyapunov[..]]
+            .into_iter()
+            .chain(frame.overlay_columns(|o| &o.lyapunov)),
+        LYAPUNOV_MAX_DECADES,
+    );
+    let top = decades.end.log10().round();
+    let bottom = decades
+        .start
+        .log10()
+        .round()
+        .min(top - f64::from(LYAPUNOV_MIN_DECADES));
+    let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
+    let sigma_decimals = tick_decimals(&sigma_range, Y_TICKS);
+    let (x_area, y_area) = label_areas(look);
+    let mut chart = ChartBuilder::on(&body)
+        .margin(look.px(8.0))
+        .margin_top(look.px(2.0))
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .right_y_label_area_size(look.px(58.0 * look.theme.label_size / 12.0))
+        .build_cartesian_2d(0.0..frame.t_end, bottom..top)
+        .map_err(failed)?
+        .set_secondary_coord(0.0..frame.t_end, sigma_range);
+    chart
+        .configure_mesh()
+        .x_desc("time t (s)")
+        .y_desc("V (N²·s²), log scale")
+        .y_labels((top - bottom) as usize + 1)
+        .y_label_formatter(&|v| decade_label(*v))
+        .label_style(look.label_font())
+        .axis_desc_style(look.axis_font())
+        .axis_style(look.theme.ink.mix(0.8))
+        .light_line_style(look.theme.grid)
+        .bold_line_style(look.theme.grid_bold)
+        .max_light_lines(0)
+        .x_labels(X_TICKS)
+        .draw()
+        .map_err(failed)?;
+    chart
+        .configure_secondary_axes()
+        .y_desc("σ (N·s)")
+        .label_style(look.label_font())
+        .axis_desc_style(look.axis_font())
+        .axis_style(look.theme.ink.mix(0.8))
+        .y_labels(Y_TICKS)
+        .y_label_formatter(&|v| tick_label(*v, sigma_decimals))
+        .draw()
+        .map_err(failed)?;
+
+    let area = chart.plotting_area();
+    let columns = plot_columns(area);
+    let pixel = frame.t_end / columns as f64;
+    let band = theme.warning.mix(theme.band_alpha).filled();
+    chart
+        .draw_series(rises.iter().map(|rise| {
+            Rectangle::new(
+                [
+                    (rise.start, bottom),
+                    (rise.end.max(rise.start + pixel), top),
+                ],
+                band,
+            )
+        }))
+        .map_err(failed)?;
+    // V can reach 0 exactly (or below the shown decades): pin it to the floor.
+    let floor = 10f64.powf(bottom);
+    scratch.values.clear();
+    scratch
+        .values
+        .extend(trace.lyapunov.iter().map(|&v| v.max(floor).log10()));
+    decimate_into(&trace.t, &scratch.values, columns, &mut scratch.points);
+    chart
+        .draw_series(LineSeries::new(scratch.points.iter().copied(), v_style))
+        .map_err(failed)?;
+    decimate_into(&trace.t, &trace.sigma, columns, &mut scratch.points);
+    chart
+        .draw_secondary_series(LineSeries::new(scratch.points.iter().copied(), sigma_style))
+        .map_err(failed)?;
+    let area = chart.plotting_area();
+    draw_overlays(
+        root,
+        area,
+        look,
+        frame,
+        (|o| &o.lyapunov, &|v| v.max(floor).log10()),
+        scratch,
+        dasher,
+    )?;
+    Ok(area.get_pixel_range())
+}
+
+/// A number for a legend: four significant digits, no trailing zeros.
+fn short(value: f64) -> String {
+    let text = format!("{value:.4}");
+    if value.abs() >= 1e5 || (value != 0.0 && value.abs() < 1e-3) {
+        format!("{value:.3e}")
+    } else {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dashes_follow_the_pattern_along_the_path_and_across_its_corners() {
+        // 30 px along, then 30 down: an 8-on 4-off pattern.
+        let path = [(0.0, 0.0), (30.0, 0.0), (30.0, 30.0)];
+        let pieces = dashes(&path, &[8.0, 4.0]);
+        let lengths: Vec<f64> = pieces
+            .iter()
+            .map(|piece| {
+                piece
+                    .windows(2)
+                    .map(|w| ((w[1].0 - w[0].0).powi(2) + (w[1].1 - w[0].1).powi(2)).sqrt())
+                    .sum()
+            })
+            .collect();
+        // 0–8, 12–20, 24–32 (the corner inside it), 36–44, 48–56.
+        assert_eq!(pieces.len(), 5, "{pieces:?}");
+        for length in &lengths {
+            assert!((length - 8.0).abs() < 1e-9, "{lengths:?}");
+        }
+        assert_eq!(pieces[2], vec![(24.0, 0.0), (30.0, 0.0), (30.0, 2.0)]);
+        assert_eq!(dashes(&path, &[0.0, 0.0]), vec![path.to_vec()]);
+        assert!(dashes(&path[..1], &[1.0, 1.0]).is_empty());
+    }
+
+    #[test]
+    fn panels_are_found_by_name() {
+        for panel in Panel::ALL {
+            assert_eq!(Panel::named(panel.name()).unwrap(), panel);
+        }
+        let error = Panel::named("velocity").unwrap_err();
+        assert!(
+            error.contains("\"velocity\"") && error.contains("actuator"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn legend_numbers_are_short() {
+        assert_eq!(short(0.25), "0.25");
+        assert_eq!(short(100.0), "100");
+        assert_eq!(short(2.5e6), "2.500e6");
+        assert_eq!(short(1.0e-4), "1.000e-4");
+    }
+}

@@ -1,0 +1,151 @@
+// Over every panel, on a layer of its own (a canvas stacked on the panel's
+// canvas): the time cursor's vertical line, the same t in every panel, and
+// the hover crosshair with the panel's values at the nearest sample. Neither
+// simulates nor redraws a panel: the layers are cleared and stroked alone.
+// Where the data sits comes from `Figure.plot_areas()` after each draw.
+
+import { formatNumber } from "./map-draw.js";
+
+/** The columns each panel's hover readout lists (names of `Run.columns()`). */
+const PANEL_COLUMNS = {
+  position: ["x", "x_r", "x_r_star"],
+  stiffness: ["k_hat"],
+  force: ["f_e", "f_e_hat", "f_d"],
+  actuator: ["f_in"],
+  energy: ["lyapunov", "sigma"],
+};
+
+export class PanelCursors {
+  /**
+   * `figure`: the page's Figure; `columns`: `Run.columns()`. Binds to every
+   * `.panel` of the page (its `.plot` canvas, `.panel-layer` and `.panel-tip`).
+   */
+  constructor(figure, columns) {
+    this.figure = figure;
+    this.columns = columns;
+    this.index = Object.fromEntries(columns.map((column, i) => [column.name, i]));
+    this.panels = [...document.querySelectorAll(".plots .panel")].map((element) => ({
+      name: element.dataset.panel,
+      plot: element.querySelector(".plot"),
+      layer: element.querySelector(".panel-layer"),
+      tip: element.querySelector(".panel-tip"),
+      area: null,
+      hover: null,
+    }));
+    this.run = null;
+    this.time = null;
+    this.colour = "#d00000";
+    for (const panel of this.panels) {
+      panel.plot.addEventListener("pointermove", (event) => this.hover(panel, event));
+      panel.plot.addEventListener("pointerleave", () => this.leave(panel));
+    }
+  }
+
+  /** After each Figure.draw: the run drawn and where its data went. */
+  drawn(run, colour) {
+    this.run = run;
+    if (colour) this.colour = colour;
+    const areas = new Map(Array.from(this.figure.plot_areas(), (area) => [area.panel, area]));
+    for (const panel of this.panels) {
+      panel.area = areas.get(panel.name) ?? null;
+      this.fit(panel);
+      if (panel.hover) this.showHover(panel, panel.hover.x, panel.hover.y);
+      else this.paint(panel);
+    }
+  }
+
+  /** The time cursor moved (null hides it). */
+  setTime(t) {
+    this.time = Number.isFinite(t) ? t : null;
+    for (const panel of this.panels) {
+      if (panel.hover) this.showHover(panel, panel.hover.x, panel.hover.y);
+      else this.paint(panel);
+    }
+  }
+
+  fit(panel) {
+    const ratio = window.devicePixelRatio || 1;
+    const width = Math.max(1, Math.round(panel.plot.clientWidth * ratio));
+    const height = Math.max(1, Math.round(panel.plot.clientHeight * ratio));
+    if (panel.layer.width !== width) panel.layer.width = width;
+    if (panel.layer.height !== height) panel.layer.height = height;
+  }
+
+  /** x in CSS px of time t in `panel`, or null outside its time span. */
+  xOf(panel, t) {
+    const area = panel.area;
+    if (!area || !(area.t1 > area.t0) || !(t >= area.t0 && t <= area.t1)) return null;
+    return area.left + ((t - area.t0) / (area.t1 - area.t0)) * area.width;
+  }
+
+  /** Clears the layer and strokes the cursor line and, if given, a crosshair. */
+  paint(panel, crosshair = null) {
+    const context = panel.layer.getContext("2d");
+    const ratio = panel.layer.width / Math.max(1, panel.plot.clientWidth);
+    context.setTransform(1, 0, 0, 1, 0, 0);
+    context.clearRect(0, 0, panel.layer.width, panel.layer.height);
+    const area = panel.area;
+    if (!area) return;
+    context.setTransform(ratio, 0, 0, ratio, 0, 0);
+    const line = (x0, y0, x1, y1) => {
+      context.beginPath();
+      context.moveTo(x0, y0);
+      context.lineTo(x1, y1);
+      context.stroke();
+    };
+    const cursorX = this.time === null ? null : this.xOf(panel, this.time);
+    if (cursorX !== null) {
+      context.strokeStyle = this.colour;
+      context.lineWidth = 1.5;
+      line(cursorX, area.top, cursorX, area.top + area.height);
+    }
+    if (crosshair) {
+      context.strokeStyle = getComputedStyle(panel.plot).color || "#444";
+      context.lineWidth = 1;
+      context.setLineDash([4, 3]);
+      line(crosshair.x, area.top, crosshair.x, area.top + area.height);
+      line(area.left, crosshair.y, area.left + area.width, crosshair.y);
+      context.setLineDash([]);
+    }
+  }
+
+  hover(panel, event) {
+    const box = panel.plot.getBoundingClientRect();
+    this.showHover(panel, event.clientX - box.left, event.clientY - box.top);
+  }
+
+  /** Crosshair at (x, y) CSS px, and the panel's values at the nearest sample. */
+  showHover(panel, x, y) {
+    const area = panel.area;
+    const inside = area && this.run && !this.run.is_empty() &&
+      x >= area.left && x <= area.left + area.width && y >= area.top && y <= area.top + area.height;
+    if (!inside) {
+      this.leave(panel);
+      return;
+    }
+    panel.hover = { x, y };
+    const t = area.t0 + ((x - area.left) / area.width) * (area.t1 - area.t0);
+    const row = this.run.row(this.run.row_at(t));
+    const sampleX = this.xOf(panel, row[this.index.t]) ?? x;
+    this.paint(panel, { x: sampleX, y });
+    const lines = [`t = ${formatNumber(row[this.index.t])} s`];
+    for (const name of PANEL_COLUMNS[panel.name] ?? []) {
+      const column = this.columns[this.index[name]];
+      lines.push(`${column.symbol} = ${formatNumber(row[this.index[name]])} ${column.unit}`);
+    }
+    panel.tip.textContent = lines.join("\n");
+    panel.tip.dataset.t = String(row[this.index.t]);
+    panel.tip.hidden = false;
+    // Beside the pointer, on the side with room.
+    const left = x > area.left + area.width / 2;
+    panel.tip.style.left = left ? "" : `${Math.round(x + 12)}px`;
+    panel.tip.style.right = left ? `${Math.round(panel.plot.clientWidth - x + 12)}px` : "";
+    panel.tip.style.top = `${Math.round(Math.max(area.top, y - 10))}px`;
+  }
+
+  leave(panel) {
+    panel.hover = null;
+    panel.tip.hidden = true;
+    this.paint(panel);
+  }
+}
