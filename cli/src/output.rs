@@ -1,7 +1,9 @@
 //! Where a command's output goes: stdout (streamed; a reader that closes
 //! early ends the command quietly) or a file written atomically (a
 //! temporary file beside it, renamed into place only when the command
-//! succeeded, removed otherwise).
+//! succeeded, removed otherwise). A path that exists and is not a regular
+//! file (`/dev/stdout`, a FIFO, `/dev/null`) is written to directly: a
+//! rename would replace the device or pipe with a file.
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
@@ -28,6 +30,11 @@ impl OutputError {
 pub enum Output {
     /// Standard output.
     Stdout(BufWriter<io::Stdout>),
+    /// Something that is not a regular file, written to as it is.
+    Device {
+        writer: BufWriter<File>,
+        target: PathBuf,
+    },
     /// A temporary file that becomes `target` on [`Output::commit`].
     File {
         /// The temporary file being written.
@@ -49,6 +56,17 @@ impl Output {
                 io::stdout(),
             )));
         };
+        let special = fs::metadata(target).is_ok_and(|meta| !meta.is_file() && !meta.is_dir());
+        if special {
+            let file = fs::OpenOptions::new()
+                .write(true)
+                .open(target)
+                .map_err(|e| format!("--output {}: cannot write there: {e}", target.display()))?;
+            return Ok(Output::Device {
+                writer: BufWriter::with_capacity(1 << 16, file),
+                target: target.to_path_buf(),
+            });
+        }
         let name = target
             .file_name()
             .ok_or_else(|| format!("--output {}: not a file name", target.display()))?;
@@ -73,7 +91,9 @@ impl Output {
     pub fn name(&self) -> String {
         match self {
             Output::Stdout(_) => "stdout".to_string(),
-            Output::File { target, .. } => target.display().to_string(),
+            Output::File { target, .. } | Output::Device { target, .. } => {
+                target.display().to_string()
+            }
         }
     }
 
@@ -82,6 +102,9 @@ impl Output {
         let name = self.name();
         match self {
             Output::Stdout(mut writer) => {
+                writer.flush().map_err(|e| OutputError::from_io(&e, &name))
+            }
+            Output::Device { mut writer, .. } => {
                 writer.flush().map_err(|e| OutputError::from_io(&e, &name))
             }
             Output::File {
@@ -119,14 +142,14 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
             Output::Stdout(writer) => writer.write(buf),
-            Output::File { writer, .. } => writer.write(buf),
+            Output::File { writer, .. } | Output::Device { writer, .. } => writer.write(buf),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
             Output::Stdout(writer) => writer.flush(),
-            Output::File { writer, .. } => writer.flush(),
+            Output::File { writer, .. } | Output::Device { writer, .. } => writer.flush(),
         }
     }
 }
