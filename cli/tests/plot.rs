@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{forcetrack, stderr};
+use common::{forcetrack, stderr, stdout};
 
 /// A fresh directory for one test's files.
 fn scratch_dir(name: &str) -> PathBuf {
@@ -234,7 +234,7 @@ fn bad_input_is_one_line_naming_the_value_and_leaves_no_file() {
 fn an_output_that_is_not_a_regular_file_is_written_to_not_replaced() {
     let output = forcetrack(&["simulate", "--dt", "1", "--output", "/dev/stdout"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let text = String::from_utf8(output.stdout).expect("utf-8");
+    let text = stdout(&output);
     assert!(text.starts_with("t,x,v,"), "{text}");
     assert_eq!(text.lines().count(), 1 + 6, "header and t = 0…5 s");
     let output = forcetrack(&["simulate", "--dt", "1", "--output", "/dev/null"]);
