@@ -11,7 +11,7 @@ const url = pageUrl();
 const artifacts = process.env.FORCETRACK_ARTIFACTS ?? join(import.meta.dirname, "..", "e2e-artifacts");
 mkdirSync(artifacts, { recursive: true });
 
-const PANELS = ["plot-position", "plot-stiffness", "plot-force", "plot-energy"];
+const PANELS = ["plot-position", "plot-stiffness", "plot-force", "plot-actuator", "plot-energy"];
 const results = [];
 
 async function check(name, body) {
@@ -58,12 +58,15 @@ async function staleMarkerSays(page, inputs) {
   await page.waitForSelector("#stale:not([hidden])", { timeout: 5_000 });
   const text = await page.textContent("#stale");
   assert(text.includes(`last good run, made with ${inputs}`), `marker over the plots: ${text}`);
+  const teach = await page.textContent("#teach-stale");
+  assert(teach.includes(`last good run, made with ${inputs}`), `marker over the run step by step: ${teach}`);
   const marked = await page.evaluate(() => document.querySelector(".plots").classList.contains("stale"));
   assert(marked, "plots not marked stale");
 }
 
 async function staleMarkerGone(page) {
   await page.waitForSelector("#stale", { state: "hidden", timeout: 5_000 });
+  await page.waitForSelector("#teach-stale", { state: "hidden", timeout: 5_000 });
   const marked = await page.evaluate(() => document.querySelector(".plots").classList.contains("stale"));
   assert(!marked, "plots still marked stale");
 }
@@ -109,18 +112,35 @@ async function clickAndRedraw(page, selector) {
   await waitForFrameAfter(page, before);
 }
 
-/** Pixels of a panel within 2 of a `#rrggbb` colour in each channel. */
-async function pixelsOf(page, id, colour) {
-  return page.evaluate(([id, colour]) => {
+/** Pixels of a canvas (by id, or a selector) within `tolerance` of a `#rrggbb` colour in each channel. */
+async function pixelsOf(page, id, colour, tolerance = 2) {
+  return page.evaluate(([id, colour, tolerance]) => {
     const wanted = [1, 3, 5].map((at) => Number.parseInt(colour.slice(at, at + 2), 16));
-    const canvas = document.getElementById(id);
+    const canvas = document.getElementById(id) ?? document.querySelector(id);
     const { data } = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height);
     let count = 0;
     for (let i = 0; i < data.length; i += 4) {
-      if (wanted.every((value, c) => Math.abs(data[i + c] - value) <= 2)) count += 1;
+      if (wanted.every((value, c) => Math.abs(data[i + c] - value) <= tolerance)) count += 1;
     }
     return count;
-  }, [id, colour]);
+  }, [id, colour, tolerance]);
+}
+
+/** The columns (CSS px) of a panel's layer where the time cursor's line is drawn. */
+async function cursorColumns(page, panel) {
+  return page.evaluate((panel) => {
+    const layer = document.querySelector(`.panel[data-panel="${panel}"] .panel-layer`);
+    const ratio = layer.width / layer.clientWidth;
+    const { data } = layer.getContext("2d").getImageData(0, 0, layer.width, layer.height);
+    const columns = new Set();
+    for (let i = 0; i < data.length; i += 4) {
+      // The cursor's red (#d00000), opaque.
+      if (data[i + 3] > 200 && data[i] > 150 && data[i + 1] < 60 && data[i + 2] < 60) {
+        columns.add(Math.round(((i / 4) % layer.width) / ratio));
+      }
+    }
+    return [...columns];
+  }, panel);
 }
 
 const { page, problems, close } = await openPage(url);
@@ -134,7 +154,7 @@ try {
     assert(title.includes("forcetrack"), `title: ${title}`);
   });
 
-  await check("all four panels are drawn (canvas pixels not blank)", async () => {
+  await check("all five panels are drawn (canvas pixels not blank)", async () => {
     assert(loaded, "page did not load");
     const coverage = await page.evaluate((ids) => ids.map((id) => {
       const canvas = document.getElementById(id);
@@ -399,7 +419,7 @@ try {
       return [...document.querySelectorAll("#pinned li")].map((li) => styles[Number(li.dataset.slot)].colour);
     });
     // The current run's main curve: blue, and vermilion for k̂_e.
-    const current = { "plot-position": "#0072b2", "plot-stiffness": "#d55e00", "plot-force": "#0072b2", "plot-energy": "#0072b2" };
+    const current = { "plot-position": "#0072b2", "plot-stiffness": "#d55e00", "plot-force": "#0072b2", "plot-actuator": "#0072b2", "plot-energy": "#0072b2" };
     for (const id of PANELS) {
       for (const colour of [...colours, current[id]]) {
         const count = await pixelsOf(page, id, colour);
@@ -934,6 +954,130 @@ try {
     await page.focus("#beta-range");
     const beta = await page.evaluate(() => document.getElementById("meaning-beta")?.textContent ?? "");
     assert(beta.includes("how slowly b̂_e adapts"), beta);
+  });
+
+  await check("the time cursor's line crosses every panel at the same t, on a layer: no panel redrawn", async () => {
+    await page.click("#reset");
+    await settle(page);
+    const hashes = await panelHashes(page);
+    const before = await simulations(page);
+    await page.locator("#cursor-time").evaluate((el) => { el.value = "2"; el.dispatchEvent(new Event("input")); });
+    await settle(page);
+    const areas = await page.evaluate(() => Array.from(window.forcetrack.figure.plot_areas()));
+    assert(areas.length === 5, `${areas.length} plot areas`);
+    for (const area of areas) {
+      const expected = area.left + ((2 - area.t0) / (area.t1 - area.t0)) * area.width;
+      const columns = await cursorColumns(page, area.panel);
+      assert(columns.length > 0, `${area.panel}: no cursor line`);
+      assert(columns.every((x) => Math.abs(x - expected) <= 2), `${area.panel}: cursor at ${columns}, t = 2 s is at ${expected.toFixed(1)}`);
+    }
+    assert(JSON.stringify(await panelHashes(page)) === JSON.stringify(hashes), "moving the cursor redrew a panel");
+    assert(await simulations(page) === before, "moving the cursor re-simulated");
+  });
+
+  await check("hovering a panel shows a crosshair and its values at the nearest sample, without redrawing it", async () => {
+    const hashes = await panelHashes(page);
+    const box = await page.locator("#plot-force").boundingBox();
+    const area = await page.evaluate(() => Array.from(window.forcetrack.figure.plot_areas()).find((a) => a.panel === "force"));
+    const t = 1.2345;
+    const x = box.x + area.left + (t / area.t1) * area.width;
+    await page.mouse.move(x, box.y + area.top + area.height / 2);
+    await page.waitForSelector('.panel[data-panel="force"] .panel-tip:not([hidden])', { timeout: 2_000 });
+    const shown = await page.evaluate(() => {
+      const tip = document.querySelector('.panel[data-panel="force"] .panel-tip');
+      const run = window.forcetrack.shown();
+      const row = run.row(run.row_at(Number(tip.dataset.t)));
+      return { text: tip.textContent, t: Number(tip.dataset.t), f_e: row[7], f_d: row[12] };
+    });
+    // The nearest output row to the pointer (1 ms rows; a pixel is ~8 ms here).
+    assert(Math.abs(shown.t - t) < 0.02, `tip at t = ${shown.t}, pointer at ${t}`);
+    // Symbols as the page writes them: F<sub>e</sub> reads "Fe".
+    assert(shown.text.includes("Fe = ") && shown.text.includes("Fd = 1 N") && !shown.text.includes("_"), shown.text);
+    const f_e = Number.parseFloat(shown.text.split("Fe = ")[1]);
+    assert(Math.abs(f_e - shown.f_e) <= 1e-3 * Math.abs(shown.f_e), `tip F_e ${f_e} vs the row's ${shown.f_e}`);
+    const crosshair = await pixelsOf(page, '.panel[data-panel="force"] .panel-layer', "#222222", 40);
+    assert(crosshair > 50, `only ${crosshair} crosshair pixels`);
+    assert(JSON.stringify(await panelHashes(page)) === JSON.stringify(hashes), "hovering redrew a panel");
+    await page.mouse.move(box.x - 20, box.y - 20);
+    await page.waitForSelector('.panel[data-panel="force"] .panel-tip', { state: "hidden", timeout: 2_000 });
+  });
+
+  await check("F_in's panel draws ±f_max when set; V's panel marks where V rises (sampled), and neither otherwise", async () => {
+    // The limit lines and V's band are the warning colour, Okabe–Ito
+    // vermilion (213, 94, 0): the dashed 1 px lines anti-aliased, so any
+    // pixel of its hue; the band at 16 % over white.
+    const limits = () => page.evaluate(() => {
+      const canvas = document.getElementById("plot-actuator");
+      const { data } = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height);
+      let count = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
+        if (r - b > 80 && r - g > 40) count += 1;
+      }
+      return count;
+    });
+    const band = () => pixelsOf(page, "plot-energy", "#f8e5d6", 3);
+    assert(await limits() === 0 && await band() === 0, "limit or band drawn for the continuous, unbounded controller");
+    await loadAndWaitForFirstPlot(page, `${url}?ts=0.004&f_max=3`);
+    assert(await limits() > 200, `±f_max lines: ${await limits()} pixels`);
+    assert(await band() > 2_000, `V-rise band: ${await band()} pixels`);
+    const keys = await page.evaluate(() => window.forcetrack.figure.svg(window.forcetrack.shown(), "energy", 800, 300));
+    assert(keys.includes("V rising"), "V's legend does not name the band");
+    await loadAndWaitForFirstPlot(page, url);
+  });
+
+  await check("dark and projector views render (panels, page colours, text ≥ 16 px)", async () => {
+    const light = await panelHashes(page);
+    let before = await frames(page);
+    await page.selectOption("#view", "dark");
+    await waitForFrameAfter(page, before);
+    assert(await page.evaluate(() => document.documentElement.dataset.view) === "dark", "data-view not dark");
+    for (const id of PANELS) {
+      const dark = await pixelsOf(page, id, "#181a1e", 2);
+      const total = await page.evaluate((id) => document.getElementById(id).width * document.getElementById(id).height, id);
+      assert(dark > 0.5 * total, `${id}: ${dark} of ${total} pixels on the dark background`);
+    }
+    const background = await page.evaluate(() => getComputedStyle(document.documentElement).backgroundColor);
+    assert(background === "rgb(18, 19, 22)", `page background ${background}`);
+    before = await frames(page);
+    await page.selectOption("#view", "projector");
+    await waitForFrameAfter(page, before);
+    const projector = await panelHashes(page);
+    assert(projector.every((hash, i) => hash !== light[i]), "the projector view drew a panel as the light one");
+    const smallest = await page.evaluate(() => Math.min(...[...document.querySelectorAll(
+      "body .note, body label, body dt, body dd, body button, body .frame-stats, body .explainer")]
+      .filter((el) => el.offsetParent !== null)
+      .map((el) => Number.parseFloat(getComputedStyle(el).fontSize))));
+    assert(smallest >= 16, `projector text at ${smallest} px`);
+    before = await frames(page);
+    await page.selectOption("#view", "light");
+    await waitForFrameAfter(page, before);
+    assert(JSON.stringify(await panelHashes(page)) === JSON.stringify(light), "back to light did not draw the light panels");
+    await page.selectOption("#view", "auto");
+  });
+
+  await check("Download SVG and PNG: the figure drawn by the panels' code, the PNG at 2×", async () => {
+    const downloaded = async (button) => {
+      const [download] = await Promise.all([page.waitForEvent("download"), page.click(button)]);
+      const path = await download.path();
+      const { readFileSync } = await import("node:fs");
+      return { name: download.suggestedFilename(), bytes: readFileSync(path) };
+    };
+    await page.selectOption("#export-panel", "all");
+    const svg = await downloaded("#export-svg");
+    assert(svg.name === "forcetrack-trial-b.svg", `SVG named ${svg.name}`);
+    const text = svg.bytes.toString("utf8");
+    assert(text.startsWith("<svg"), text.slice(0, 80));
+    for (const caption of ["Position", "Stiffness estimate", "Contact force", "Actuator force", "Lyapunov function"]) {
+      assert(text.includes(caption), `${caption} missing from the SVG`);
+    }
+    await page.selectOption("#export-panel", "force");
+    const png = await downloaded("#export-png");
+    assert(png.name === "forcetrack-trial-b-force.png", `PNG named ${png.name}`);
+    assert(png.bytes.subarray(1, 4).toString() === "PNG", "not a PNG");
+    const [width, height] = [png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)];
+    const css = await page.evaluate(() => [document.getElementById("plot-force").clientWidth, document.getElementById("plot-force").clientHeight]);
+    assert(width === 2 * Math.max(320, css[0]) && height === 2 * Math.max(200, css[1]), `PNG ${width}×${height} for a ${css} panel`);
   });
 
   await check("phone width: one column, plots full width", async () => {

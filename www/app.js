@@ -15,6 +15,7 @@ import { wireFigureExport, wireView } from "./view.js";
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
 const staleBox = document.getElementById("stale");
+const teachStale = document.getElementById("teach-stale");
 const plotsBox = document.querySelector(".plots");
 const frameStats = document.getElementById("frame-stats");
 const ktMoved = document.getElementById("kt-moved");
@@ -229,6 +230,9 @@ async function start() {
       ? ""
       : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`;
     plotsBox.classList.toggle("stale", parts.length > 0);
+    // The schematic, the readout and the poles show the same run: said there too.
+    teachStale.hidden = staleBox.hidden;
+    teachStale.textContent = parts.length === 0 ? "" : `This shows the last good run, made with ${parts.join(", ")}.`;
   }
 
   function showErrors() {

@@ -15,6 +15,22 @@ const PANEL_COLUMNS = {
   energy: ["lyapunov", "sigma"],
 };
 
+/**
+ * A column's symbol as the page writes it: `F_e` → F<sub>e</sub>, as DOM
+ * nodes (never markup: the symbols come from wasm, but text nodes need no
+ * trust).
+ */
+export function symbolNodes(symbol) {
+  const [base, ...subscripts] = symbol.split("_");
+  const nodes = [document.createTextNode(base)];
+  for (const subscript of subscripts) {
+    const sub = document.createElement("sub");
+    sub.textContent = subscript;
+    nodes.push(sub);
+  }
+  return nodes;
+}
+
 export class PanelCursors {
   /**
    * `figure`: the page's Figure; `columns`: `Run.columns()`. Binds to every
@@ -128,12 +144,18 @@ export class PanelCursors {
     const row = this.run.row(this.run.row_at(t));
     const sampleX = this.xOf(panel, row[this.index.t]) ?? x;
     this.paint(panel, { x: sampleX, y });
-    const lines = [`t = ${formatNumber(row[this.index.t])} s`];
-    for (const name of PANEL_COLUMNS[panel.name] ?? []) {
-      const column = this.columns[this.index[name]];
-      lines.push(`${column.symbol} = ${formatNumber(row[this.index[name]])} ${column.unit}`);
-    }
-    panel.tip.textContent = lines.join("\n");
+    const line = (symbol, value, unit) => {
+      const div = document.createElement("div");
+      div.append(...symbolNodes(symbol), ` = ${formatNumber(value)} ${unit}`);
+      return div;
+    };
+    panel.tip.replaceChildren(
+      line("t", row[this.index.t], "s"),
+      ...(PANEL_COLUMNS[panel.name] ?? []).map((name) => {
+        const column = this.columns[this.index[name]];
+        return line(column.symbol, row[this.index[name]], column.unit);
+      }),
+    );
     panel.tip.dataset.t = String(row[this.index.t]);
     panel.tip.hidden = false;
     // Beside the pointer, on the side with room.

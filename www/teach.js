@@ -6,6 +6,7 @@
 // caller hands in the column list.
 
 import { formatNumber } from "./map-draw.js";
+import { symbolNodes } from "./cursor.js";
 
 const SPEEDS = [0.1, 0.25, 1];
 
@@ -64,7 +65,7 @@ export class Teach {
       const row = document.createElement("div");
       const term = document.createElement("dt");
       const value = document.createElement("dd");
-      term.textContent = column.symbol;
+      term.append(...symbolNodes(column.symbol));
       row.append(term, value);
       this.readout.append(row);
       return value;

@@ -2,18 +2,25 @@
 // the system" follows prefers-color-scheme) and the figure's export as SVG
 // or PNG. Both draw through the Figure, with the code the canvases use.
 
-/** Sets the page's and the Figure's view; `onChange` redraws. */
+/**
+ * Sets the page's and the Figure's view now (before the first draw) and
+ * whenever the choice or the system's preference changes; `onChange`
+ * redraws after a change.
+ */
 export function wireView({ select, figure, onChange }) {
   const dark = window.matchMedia("(prefers-color-scheme: dark)");
   const apply = () => {
     const view = select.value === "auto" ? (dark.matches ? "dark" : "light") : select.value;
     figure.set_theme(view);
     document.documentElement.dataset.view = view;
-    onChange(view);
   };
-  select.addEventListener("change", apply);
+  const change = () => {
+    apply();
+    onChange();
+  };
+  select.addEventListener("change", change);
   dark.addEventListener("change", () => {
-    if (select.value === "auto") apply();
+    if (select.value === "auto") change();
   });
   apply();
 }
