@@ -23,6 +23,9 @@ export function overlaySwatch(style) {
   const line = document.createElementNS(SVG, "line");
   for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]]) line.setAttribute(name, String(value));
   line.setAttribute("stroke", style.colour);
+  // The dark view draws overlays lighter (Figure.overlay_styles' colour_on_dark): style.css picks.
+  line.style.setProperty("--on-light", style.colour);
+  line.style.setProperty("--on-dark", style.colour_on_dark ?? style.colour);
   line.setAttribute("stroke-width", "2");
   line.setAttribute("stroke-dasharray", style.dash.join(" "));
   svg.append(line);
