@@ -355,21 +355,22 @@ mod tests {
 
     #[test]
     fn every_curve_colour_stands_out_from_its_background() {
-        // WCAG's 3:1 for graphics; text ink at 4.5:1.
+        // WCAG asks 4.5:1 for text and 3:1 for graphics. The dark and
+        // projector themes meet 3:1 with the run's own series; the light one
+        // keeps Okabe–Ito's orange (x_r, σ) at 2.25:1 for its colour-vision
+        // safety, and Paul Tol's muted teal overlay is 2.82:1 on white.
         for theme in Theme::ALL {
-            assert!(
-                contrast(theme.ink, theme.background) >= 4.5,
-                "{}",
-                theme.name
-            );
+            let ink = contrast(theme.ink, theme.background);
+            assert!(ink >= 4.5, "{}: ink at {ink:.2}", theme.name);
+            let series = if theme == Theme::LIGHT { 2.2 } else { 3.0 };
             for colour in [theme.blue, theme.orange, theme.green, theme.vermilion] {
                 let ratio = contrast(colour, theme.background);
-                assert!(ratio >= 2.0, "{}: {colour:?} at {ratio:.2}", theme.name);
+                assert!(ratio >= series, "{}: {colour:?} at {ratio:.2}", theme.name);
             }
             for style in OVERLAY_STYLES {
                 let ratio = contrast(parse_hex(style.colour_for(theme)), theme.background);
                 assert!(
-                    ratio >= 2.0,
+                    ratio >= 2.8,
                     "{}: {} at {ratio:.2}",
                     theme.name,
                     style.colour
