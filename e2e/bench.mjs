@@ -87,6 +87,20 @@ try {
     return { before, after: memoryBytes(), perRedrawMs: elapsed / count };
   }, REDRAWS);
 
+  // The time cursor: schematic, readout and the five panels' layers, per
+  // move of the scrub slider (its input handler runs synchronously).
+  const cursor = await page.evaluate(() => {
+    const slider = document.getElementById("cursor-time");
+    const times = [];
+    for (let i = 0; i < 400; i += 1) {
+      slider.value = String((i % 100) * 0.05);
+      const start = performance.now();
+      slider.dispatchEvent(new Event("input"));
+      times.push(performance.now() - start);
+    }
+    return times;
+  });
+
   const wasmBytes = statSync(wasmPath).size;
   const wasmGzipBytes = gzipSync(readFileSync(wasmPath)).length;
   const work = inputs.sim.map((s, i) => s + inputs.draw[i]);
@@ -101,6 +115,8 @@ try {
     draw_median_ms: quantile(inputs.draw, 0.5),
     work_median_ms: quantile(work, 0.5),
     redraw_mean_ms: memory.perRedrawMs,
+    cursor_median_ms: quantile(cursor, 0.5),
+    cursor_p95_ms: quantile(cursor, 0.95),
     memory_before_bytes: memory.before,
     memory_after_bytes: memory.after,
     wasm_bytes: wasmBytes,
@@ -113,6 +129,7 @@ try {
   console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
   console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
+  console.log(`time cursor moved (schematic, readout, five layers; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
   console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);
   console.log(`wasm size: ${(wasmBytes / 1024).toFixed(1)} KB (${(wasmGzipBytes / 1024).toFixed(1)} KB gzipped)`);
   if (problems.length > 0) console.log(`page problems:\n  ${problems.join("\n  ")}`);

@@ -47,6 +47,7 @@ export class PanelCursors {
       tip: element.querySelector(".panel-tip"),
       area: null,
       hover: null,
+      painted: null, // what the layer shows: {cursorX, crosshair, ratio}
     }));
     this.run = null;
     this.time = null;
@@ -83,8 +84,11 @@ export class PanelCursors {
     const ratio = window.devicePixelRatio || 1;
     const width = Math.max(1, Math.round(panel.plot.clientWidth * ratio));
     const height = Math.max(1, Math.round(panel.plot.clientHeight * ratio));
-    if (panel.layer.width !== width) panel.layer.width = width;
-    if (panel.layer.height !== height) panel.layer.height = height;
+    if (panel.layer.width !== width || panel.layer.height !== height) {
+      panel.layer.width = width;
+      panel.layer.height = height;
+      panel.painted = null; // a resized canvas is blank
+    }
   }
 
   /** x in CSS px of time t in `panel`, or null outside its time span. */
@@ -94,13 +98,25 @@ export class PanelCursors {
     return area.left + ((t - area.t0) / (area.t1 - area.t0)) * area.width;
   }
 
-  /** Clears the layer and strokes the cursor line and, if given, a crosshair. */
+  /**
+   * Clears what the layer showed and strokes the cursor line and, if given,
+   * a crosshair. A lone cursor line is cleared as a strip around it, not the
+   * whole layer: at 2× a full clear of five layers was most of a frame's cost.
+   */
   paint(panel, crosshair = null) {
     const context = panel.layer.getContext("2d");
     const ratio = panel.layer.width / Math.max(1, panel.plot.clientWidth);
     context.setTransform(1, 0, 0, 1, 0, 0);
-    context.clearRect(0, 0, panel.layer.width, panel.layer.height);
+    const last = panel.painted;
+    if (last?.crosshair || last?.ratio !== ratio || !last) {
+      context.clearRect(0, 0, panel.layer.width, panel.layer.height);
+    } else if (last.cursorX !== null) {
+      const x = Math.floor((last.cursorX - 3) * ratio);
+      context.clearRect(x, 0, Math.ceil(6 * ratio) + 2, panel.layer.height);
+    }
     const area = panel.area;
+    const cursorX = !area || this.time === null ? null : this.xOf(panel, this.time);
+    panel.painted = { cursorX, crosshair: Boolean(crosshair && area), ratio };
     if (!area) return;
     context.setTransform(ratio, 0, 0, ratio, 0, 0);
     const line = (x0, y0, x1, y1) => {
@@ -109,7 +125,6 @@ export class PanelCursors {
       context.lineTo(x1, y1);
       context.stroke();
     };
-    const cursorX = this.time === null ? null : this.xOf(panel, this.time);
     if (cursorX !== null) {
       context.strokeStyle = this.colour;
       context.lineWidth = 1.5;
