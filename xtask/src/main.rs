@@ -206,12 +206,14 @@ fn test_all() -> TaskResult {
             "-p",
             "forcetrack-core",
             "-p",
+            "forcetrack-plot",
+            "-p",
             "forcetrack-web",
         ],
     );
     doc.env("RUSTDOCFLAGS", "-Dwarnings");
     step(
-        "docs of forcetrack-core and forcetrack-web (warnings are errors)",
+        "docs of forcetrack-core, forcetrack-plot and forcetrack-web (warnings are errors)",
         doc,
     )?;
 
