@@ -1,7 +1,8 @@
 // A seeded monkey test of the page in headless Chromium (`cargo xtask test`
 // runs it after test.mjs): MONKEY_ACTIONS random actions (10,000 by default)
-// on sliders, number boxes (random text), selects, presets, pins, the gain map,
-// the time cursor and the viewport, plus a hostile URL now and then. Fails
+// on sliders, number boxes (random text), selects (the view among them),
+// presets, pins, the gain map, the time cursor, hovering the panels and the
+// viewport, plus a hostile URL now and then. Fails
 // on any console error, uncaught exception or CSP violation, on "NaN" in any
 // number the page shows, on wasm memory growth after warm-up, and if after
 // the storm a slider no longer redraws within a frame. Prints one line per
@@ -90,6 +91,11 @@ try {
       } else if (kind < 0.88) {
         const box = await page.locator("#gain-map").boundingBox();
         if (box) await page.mouse.click(box.x + random() * box.width, box.y + random() * box.height);
+      } else if (kind < 0.92) {
+        // Hover a panel: the crosshair and its tip of values.
+        const panel = pick(["position", "stiffness", "force", "actuator", "energy"]);
+        const box = await page.locator(`#plot-${panel}`).boundingBox();
+        if (box) await page.mouse.move(box.x + random() * box.width, box.y + random() * box.height);
       } else if (kind < 0.95) {
         await page.evaluate((position) => {
           const el = document.getElementById("cursor-time");
@@ -111,7 +117,8 @@ try {
       const view = await page.evaluate(() => ({
         memory: window.forcetrack.memoryBytes(),
         shownText: [document.getElementById("metrics").textContent, document.getElementById("cursor-readout").textContent,
-          document.getElementById("frame-stats").textContent, document.getElementById("map-stats")?.textContent ?? ""].join(" "),
+          document.getElementById("frame-stats").textContent, document.getElementById("map-stats")?.textContent ?? "",
+          ...[...document.querySelectorAll(".panel-tip")].map((tip) => tip.textContent)].join(" "),
       }));
       if (/\bNaN\b/.test(view.shownText)) failure = `action ${i}: NaN shown: ${view.shownText.slice(0, 300)}`;
       largestMemory = Math.max(largestMemory, view.memory);

@@ -193,7 +193,10 @@ async function start() {
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
     if (simulated) {
-      teach.setRun(shown);
+      // The first frame shows the plots before the step-by-step section
+      // (below the fold) draws its schematic and poles: ~25 ms sooner.
+      if (framesDrawn === 0) setTimeout(() => teach.setRun(shown), 0);
+      else teach.setRun(shown);
       cliCommand.textContent = shown.cli_command();
     }
     const stats = shown.stats();
