@@ -163,7 +163,7 @@ impl Figure {
             .ok_or_else(|| JsError::new("the canvas has no 2D context to measure text"))?;
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(1.0, self.theme);
-        plot::draw_stacked(backend, &panels, look, frame, &mut Scratch::default())
+        plot::draw_stacked(backend, &panels, look, frame, &mut self.scratch)
             .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
         Ok(document)
     }
