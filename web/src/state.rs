@@ -19,6 +19,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::js::js_error;
 use crate::model::{controller_name, integrator_name, Model};
+use crate::run::Run;
 
 /// The parameters of `params` that differ from `preset`'s, in schema
 /// order: a derived one only when set explicitly.
@@ -149,14 +150,75 @@ pub(crate) fn parse(
         let (key, value) = part
             .split_once('=')
             .ok_or_else(|| bad(format!("state '{part}': expected NAME=VALUE")))?;
-        if pairs.iter().any(|(seen, _)| *seen == key) {
-            return Err(bad(format!("state: '{key}' is given twice")));
-        }
         pairs.push((key, value));
+    }
+    parse_pairs(&pairs, None, settings)
+}
+
+/// A pinned run's code (see [`pin_code`]) read back over `page_preset`.
+pub(crate) fn parse_pin(
+    code: &str,
+    page_preset: Preset,
+    settings: SimConfig,
+) -> Result<(Params, SimConfig, Preset), ParamError> {
+    let mut pairs: Vec<(&str, &str)> = Vec::new();
+    for item in code.split(',').filter(|p| !p.is_empty()) {
+        let (key, value) = item
+            .split_once(':')
+            .ok_or_else(|| ParamError::Inconsistent {
+                what: format!("'{}': expected NAME:VALUE", clip(item)),
+            })?;
+        pairs.push((key, value));
+    }
+    parse_pairs(&pairs, Some(page_preset), settings)
+}
+
+/// At most 40 characters of what was read, for a message.
+fn clip(text: &str) -> String {
+    let mut clipped: String = text.chars().take(40).collect();
+    if clipped.len() < text.len() {
+        clipped.push('…');
+    }
+    clipped
+}
+
+/// A pinned run in the link: its state as [`query`] writes it, with `,`
+/// between the pairs and `:` in each (`k:40,bt:3`), and without its preset
+/// when that is `page_preset` (the link's own). [`parse_pin`] gives back the
+/// same state bit for bit; an empty code is the page's preset unchanged.
+pub(crate) fn pin_code(
+    params: &Params,
+    settings: &SimConfig,
+    preset: Preset,
+    page_preset: Preset,
+) -> String {
+    query(params, settings, preset)
+        .split('&')
+        .filter(|pair| preset != page_preset || !pair.starts_with("preset="))
+        .map(|pair| pair.replacen('=', ":", 1))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The state of `pairs` over `preset` (or their own `preset` key, else
+/// trial B), as [`parse`] describes.
+fn parse_pairs(
+    pairs: &[(&str, &str)],
+    preset: Option<Preset>,
+    settings: SimConfig,
+) -> Result<(Params, SimConfig, Preset), ParamError> {
+    let bad = |what: String| ParamError::Inconsistent { what };
+    for (i, (key, _)) in pairs.iter().enumerate() {
+        if key.chars().count() > 40 {
+            return Err(bad(format!("state: unknown key '{}'", clip(key))));
+        }
+        if pairs[..i].iter().any(|(seen, _)| seen == key) {
+            return Err(bad(format!("state: '{}' is given twice", clip(key))));
+        }
     }
     let preset = match pairs.iter().find(|(key, _)| *key == "preset") {
         Some((_, name)) => Preset::from_name(name)?,
-        None => Preset::TrialB,
+        None => preset.unwrap_or(Preset::TrialB),
     };
     let mut params = Params::preset(preset);
     let mut settings = SimConfig {
@@ -200,8 +262,9 @@ pub(crate) fn parse(
                 })?
             }
             name => {
-                let number = parse_number(value)
-                    .ok_or_else(|| bad(format!("state: {name} = '{value}' is not a number")))?;
+                let number = parse_number(value).ok_or_else(|| {
+                    bad(format!("state: {name} = '{}' is not a number", clip(value)))
+                })?;
                 params.set(name, number)?;
             }
         }
@@ -214,7 +277,7 @@ pub(crate) fn parse(
 /// `str::parse` is, so the same `f64`, and Rust's parser (19 KB of wasm) is
 /// not linked; the text is checked to be decimal first (`Number` would also
 /// take `0x10`, `Infinity` and blanks).
-fn parse_number(text: &str) -> Option<f64> {
+pub(crate) fn parse_number(text: &str) -> Option<f64> {
     let decimal = !text.is_empty()
         && text
             .bytes()
@@ -261,6 +324,45 @@ impl Model {
         self.settings = settings;
         self.preset = preset;
         Ok(())
+    }
+
+    /// Replaces the whole state by a pinned run's, from its code in the
+    /// link (`k:40,bt:3`, over `page_preset` unless it names its own; see
+    /// [`Run::pin_code`]). On error nothing changes and the message names
+    /// the key, the value and the allowed range.
+    pub fn apply_pin_code(&mut self, code: &str, page_preset: &str) -> Result<(), JsError> {
+        let page_preset = Preset::from_name(page_preset).map_err(js_error)?;
+        let (params, settings, preset) =
+            parse_pin(code, page_preset, self.settings).map_err(js_error)?;
+        self.params = params;
+        self.settings = settings;
+        self.preset = preset;
+        Ok(())
+    }
+
+    /// Makes a parameter that can follow others (or be unbounded) do so
+    /// again: `f_max` unbounded, `k_hat0` following `k_e`, … A plain
+    /// parameter is refused by name.
+    pub fn unset_param(&mut self, name: &str) -> Result<(), JsError> {
+        self.params.unset(name).map_err(js_error)
+    }
+}
+
+#[wasm_bindgen]
+impl Run {
+    /// This run's inputs for the link, relative to `page_preset` (the
+    /// link's own preset): the parameters that differ from its preset and
+    /// its settings, `name:value` pairs joined by `,` (`k:40,bt:3`; its
+    /// preset only when it is another). Lossless: [`Model::apply_pin_code`]
+    /// of it gives back these inputs bit for bit.
+    pub fn pin_code(&self, page_preset: &str) -> Result<String, JsError> {
+        let page_preset = Preset::from_name(page_preset).map_err(js_error)?;
+        Ok(pin_code(
+            &self.params,
+            &self.config,
+            self.preset,
+            page_preset,
+        ))
     }
 }
 
@@ -353,6 +455,59 @@ mod tests {
         ] {
             let error = parse(text, SimConfig::default()).unwrap_err().to_string();
             assert!(error.contains(needle), "{text}: {error}");
+        }
+    }
+
+    #[test]
+    fn a_pin_code_round_trips_over_the_page_preset() {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("k", 40.0).unwrap();
+        params.set("bt", 0.1 + 0.2).unwrap();
+        params.set("f_max", 2.5).unwrap();
+        params.setpoint.shape = Shape::Sine;
+        let settings = SimConfig {
+            tolerance: Tolerance::Ode45,
+            ..SimConfig::default()
+        };
+        let code = pin_code(&params, &settings, Preset::TrialB, Preset::TrialB);
+        assert_eq!(
+            code,
+            "bt:0.30000000000000004,k:40,f_max:2.5,integrator:ode45,setpoint:sine"
+        );
+        let (back, back_settings, preset) =
+            parse_pin(&code, Preset::TrialB, SimConfig::default()).unwrap();
+        assert_eq!(back, params);
+        assert_eq!(back_settings.tolerance, Tolerance::Ode45);
+        assert_eq!(preset, Preset::TrialB);
+        // Over another page preset the pin names its own.
+        let code = pin_code(&params, &settings, Preset::TrialB, Preset::TrialA);
+        assert!(code.starts_with("preset:trial-b,"), "{code}");
+        let (back, _, preset) = parse_pin(&code, Preset::TrialA, SimConfig::default()).unwrap();
+        assert_eq!((back, preset), (params, Preset::TrialB));
+        // An empty code is the page's preset as it is.
+        let (back, _, preset) = parse_pin("", Preset::TrialA, SimConfig::default()).unwrap();
+        assert_eq!(
+            (back, preset),
+            (Params::preset(Preset::TrialA), Preset::TrialA)
+        );
+    }
+
+    #[test]
+    fn bad_pin_codes_name_what_is_wrong() {
+        let long = "k".repeat(10_000);
+        for (code, needle) in [
+            ("k:abc", "k = 'abc' is not a number"),
+            ("k:1e9", "out of range"),
+            ("k=40", "expected NAME:VALUE"),
+            ("k:1,k:2", "'k' is given twice"),
+            ("preset:trial-z", "trial-z"),
+            (long.as_str(), "expected NAME:VALUE"),
+        ] {
+            let error = parse_pin(code, Preset::TrialB, SimConfig::default())
+                .unwrap_err()
+                .to_string();
+            assert!(error.contains(needle), "{code}: {error}");
+            assert!(error.len() < 400, "{code}: a long message {}", error.len());
         }
     }
 
