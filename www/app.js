@@ -64,6 +64,8 @@ async function start() {
     return;
   }
   const { Model, Run, Figure, GainMap, init_panic_reporting, memory_bytes } = wasm;
+  /** True until the first plot: nothing is scheduled while the link is read. */
+  let starting = true;
   init_panic_reporting("crash");
   const schema = Model.schema();
   const model = new Model();
@@ -71,7 +73,11 @@ async function start() {
   const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
-  const urlWriter = new UrlWriter(model);
+  // The link: the Model's state, the map's axes and the pinned runs (url-state.js).
+  const urlWriter = new UrlWriter(model, {
+    extras: () => map.linkState(),
+    pinCodes: () => pins.runs().map((run) => run.pin_code(model.settings().preset)),
+  });
   document.getElementById("export-csv").addEventListener("click", () => {
     if (shown.is_empty()) return;
     const name = `${shown.file_stem()}.csv`;
@@ -114,6 +120,7 @@ async function start() {
         onParamInput(name, value);
       }
     },
+    onStateChange: () => urlWriter.changed(),
   });
 
 
@@ -145,9 +152,46 @@ async function start() {
       ?.previousElementSibling?.childNodes ?? [])].map((node) => node.cloneNode(true)),
     shown: () => shown,
     onChange: () => {
+      if (starting) return; // the link's pins: the first plot draws them
       layoutChanged = true; // a redraw without simulating, as after a resize
+      urlWriter.changed();
       schedule();
     },
+    onDownload: (run) => {
+      const name = `${run.file_stem()}.csv`;
+      download(name, run.csv(), "text/csv");
+      exportStatus.textContent = `saved ${name}`;
+    },
+  });
+
+  // The actuator limit: a checkbox chooses between an ideal actuator
+  // (f_max unbounded, the Model's default) and the number box's limit.
+  const limitBox = document.getElementById("f_max-limit");
+  const limitNumber = document.querySelector('input[type="number"][data-param="f_max"]');
+  /** The checkbox and the box as the Model has f_max (after a preset, Reset, the link). */
+  function showLimit() {
+    limitBox.checked = Number.isFinite(model.get_param("f_max"));
+    limitNumber.disabled = !limitBox.checked;
+  }
+  limitBox.addEventListener("change", () => {
+    if (limitBox.checked) {
+      limitNumber.disabled = false;
+      // What the box holds, else half the shown run's peak |F_in| (so the limit binds).
+      let value = Number(limitNumber.value);
+      if (limitNumber.value.trim() === "" || !Number.isFinite(value)) {
+        const peak = shown.is_empty() ? null : shown.metrics().peak_abs_f_in;
+        value = peak > 0 ? Math.max(0.001, Number((peak / 2).toPrecision(2))) : 1;
+      }
+      controls.show("f_max", value);
+      onParamInput("f_max", value);
+    } else {
+      pendingParams.delete("f_max");
+      errors.delete("f_max");
+      model.unset_param("f_max");
+      limitNumber.disabled = true;
+      settingsChanged = true;
+      schedule();
+    }
   });
 
   /** Simulates the Model's inputs; true when `shown` changed. */
@@ -326,6 +370,7 @@ async function start() {
     controls.syncWith(model);
     for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
     ktMoved.hidden = true;
+    showLimit();
   }
 
   for (const button of document.querySelectorAll("button[data-preset]")) {
@@ -378,6 +423,18 @@ async function start() {
     schedule();
   }).observe(plotsBox);
 
+  // Beside the controls (above 900 px) the plots share what the screen has
+  // below the header, the metrics and the overlays' row (style.css reads
+  // --plots-top), so the force plot and its axes stay in view by any slider.
+  const results = plotsBox.parentElement;
+  const main = results.parentElement;
+  const plotsTop = new ResizeObserver(() => {
+    const top = main.offsetTop + plotsBox.getBoundingClientRect().top - results.getBoundingClientRect().top;
+    document.documentElement.style.setProperty("--plots-top", `${Math.round(top)}px`);
+  });
+  for (const element of [document.querySelector("body > header"), document.getElementById("metrics"), staleBox,
+    document.querySelector(".overlays")]) plotsTop.observe(element);
+
   /** Simulates and draws at once (for the page benchmark); null if the run failed. */
   function redrawNow() {
     if (!simulateNow()) {
@@ -396,21 +453,38 @@ async function start() {
   };
 
   // The link's state first (hostile input made harmless: url-state.js).
-  const urlNotes = readUrlState(location.search, {
-    model, schema,
+  const { notes: urlNotes, pinCodes } = readUrlState(location.search, {
+    model, schema, map,
     selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
     refuse: (name, message) => errors.set(name, message),
     label: (name) => controls.label(name),
   });
-  urlNote.textContent = urlNotes.length > 0 ? `From the link: ${urlNotes.join("; ")}.` : "";
-  urlNote.hidden = urlNotes.length === 0;
   model.set_integrator(integrator.value);
   model.set_controller(controller.value);
   model.set_setpoint(setpointShape.value);
   model.set_velocity(velocitySource.value);
+  // The link's pinned runs, each made again from its code (over the link's preset).
+  const pinModel = new Model();
+  pinCodes.forEach((code, i) => {
+    let run = null;
+    try {
+      pinModel.apply_pin_code(code, model.settings().preset);
+      run = pinModel.simulate();
+      pins.pin(run);
+    } catch (error) {
+      urlNotes.push(`pinned run ${i + 1} left out: ${messageOf(error)}`);
+    } finally {
+      run?.free();
+    }
+  });
+  pinModel.free();
+  urlNote.textContent = urlNotes.length > 0 ? `From the link: ${urlNotes.join("; ")}.` : "";
+  urlNote.hidden = urlNotes.length === 0;
   controls.syncWith(model);
+  showLimit();
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;
+  starting = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
   map.update();

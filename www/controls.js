@@ -31,8 +31,9 @@ export class Controls {
 
   /** The label text of a parameter, for messages ("F_d desired force (N)"). */
   label(name) {
-    const range = this.byName.get(name)?.range;
-    const label = range ? range.ownerDocument.querySelector(`label[for="${range.id}"]`) : null;
+    const pair = this.byName.get(name);
+    const input = pair?.range ?? pair?.number;
+    const label = input?.id ? input.ownerDocument.querySelector(`label[for="${input.id}"]`) : null;
     return label ? label.textContent.replace(/\s+/g, " ").trim() : name;
   }
 

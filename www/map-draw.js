@@ -135,18 +135,23 @@ export class MapPainter {
   constructor(canvas, points) {
     this.canvas = canvas;
     this.context = canvas.getContext("2d");
-    this.points = points;
     this.cells = document.createElement("canvas");
-    this.cells.width = points;
-    this.cells.height = points;
     this.cellsContext = this.cells.getContext("2d");
-    this.image = this.cellsContext.createImageData(points, points);
+    this.setPoints(points);
     this.base = document.createElement("canvas");
     this.baseContext = this.base.getContext("2d");
     this.ratio = 1;
     this.width = 0;
     this.height = 0;
     this.makePatterns();
+  }
+
+  /** Cells per axis (the image of the cells is that many pixels square). */
+  setPoints(points) {
+    this.points = points;
+    this.cells.width = points;
+    this.cells.height = points;
+    this.image = this.cellsContext.createImageData(points, points);
   }
 
   makePatterns() {

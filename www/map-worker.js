@@ -6,6 +6,7 @@
 //
 // In:  {wasmModule} first, then jobs
 //      {generation, query, x, y, points, cells: Int32Array, levelEnds: number[]}
+//      (`x`, `y`: the axes, `NAME` or `NAME:LO:HI:lin|log`, see GainMap.axis)
 //      (`query`: Model.state_query() of the page; `levelEnds`: positions in
 //      `cells` where a refinement level ends, so each level's last batch is
 //      posted at once)

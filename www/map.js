@@ -12,8 +12,18 @@
 // read a cell out; a click or Enter loads it into the sliders (`onLoad`).
 import { ColourScale, FAILED_RGB, MapAxis, MapPainter, NO_VALUE_RGB, PENDING_RGB, formatNumber } from "./map-draw.js";
 
-const POINTS = 64;
-const LEVELS = [8, 16, 32, 64];
+/** Cells per axis the map offers (a power of two: its levels nest); 64 by default. */
+export const MAP_POINTS = [16, 32, 64, 128];
+const DEFAULT_POINTS = 64;
+/** What the link leaves out: the map as it first appears. */
+const DEFAULTS = { x: "k", y: "bt", metric: "settling_time", colour: "linear" };
+
+/** The levels of a map of `points` cells per axis: 8, 16, … up to `points`. */
+function levelsOf(points) {
+  const levels = [];
+  for (let size = 8; size <= points; size *= 2) levels.push(size);
+  return levels;
+}
 const METRICS_PER_CELL = 8;
 
 /** Cell states. */
@@ -41,14 +51,14 @@ const NO_VALUE = {
 };
 
 /** The cell indices of each level, coarse first, each cell once. */
-function levelOrder() {
-  const levelOf = new Int8Array(POINTS * POINTS).fill(-1);
-  const cellsOf = LEVELS.map((size, level) => {
-    const step = POINTS / size;
+function levelOrder(points) {
+  const levelOf = new Int8Array(points * points).fill(-1);
+  const cellsOf = levelsOf(points).map((size, level) => {
+    const step = points / size;
     const cells = [];
-    for (let iy = 0; iy < POINTS; iy += step) {
-      for (let ix = 0; ix < POINTS; ix += step) {
-        const cell = iy * POINTS + ix;
+    for (let iy = 0; iy < points; iy += step) {
+      for (let ix = 0; ix < points; ix += step) {
+        const cell = iy * points + ix;
         if (levelOf[cell] < 0) {
           levelOf[cell] = level;
           cells.push(cell);
@@ -75,12 +85,15 @@ export class GainMapPanel {
    * axes); `wasmModule`: the compiled WebAssembly.Module the workers
    * instantiate; `model`: the page's Model;
    * `schema`: Model.schema(); `metricSpecs`: Run.metric_specs();
-   * `onLoad(pairs)`: sets `[[name, value], …]` as a slider would.
+   * `onLoad(pairs)`: sets `[[name, value], …]` as a slider would;
+   * `onStateChange()`: the map's part of the link changed (axes, ranges,
+   * points, metric, colour scale).
    */
-  constructor(root, { workers, GainMap, wasmModule, model, schema, metricSpecs, onLoad }) {
+  constructor(root, { workers, GainMap, wasmModule, model, schema, metricSpecs, onLoad, onStateChange = () => {} }) {
     this.GainMap = GainMap;
     this.model = model;
     this.onLoad = onLoad;
+    this.onStateChange = onStateChange;
     this.specs = new Map(schema.map((spec) => [spec.name, spec]));
     this.metricSpecs = metricSpecs;
     this.canvas = root.getElementById("gain-map");
@@ -91,15 +104,20 @@ export class GainMapPanel {
     this.stats = root.getElementById("map-stats");
     this.progress = root.getElementById("map-progress");
     this.readout = root.getElementById("map-readout");
-    this.painter = new MapPainter(this.canvas, POINTS);
-    this.order = levelOrder();
+    this.axisError = root.getElementById("map-axis-error");
+    this.pointsSelect = root.getElementById("map-points");
+    this.rangeInputs = Object.fromEntries(["x", "y"].map((which) => [which, {
+      lo: root.getElementById(`map-${which}-lo`),
+      hi: root.getElementById(`map-${which}-hi`),
+      spacing: root.getElementById(`map-${which}-spacing`),
+    }]));
+    /** Per axis: null (the slider's range and spacing) or `{lo, hi, log}` chosen in the range boxes or the link. */
+    this.ranges = { x: null, y: null };
+    this.setPoints(DEFAULT_POINTS);
 
     this.fillSelects(schema);
     this.generation = 0;
     this.key = null;
-    this.metrics = new Float64Array(POINTS * POINTS * METRICS_PER_CELL);
-    this.state = new Uint8Array(POINTS * POINTS);
-    this.reported = new Float64Array(POINTS * POINTS * 2); // the workers' x, y of each cell
     this.failures = new Map();
     this.cursor = null; // {ix, iy}: hovered or moved to by the keys
     this.paintedLevel = -1;
@@ -136,15 +154,141 @@ export class GainMapPanel {
       option.title = spec.meaning;
       this.metricSelect.add(option);
     }
-    this.metricSelect.value = "settling_time";
+    this.metricSelect.value = DEFAULTS.metric;
+    for (const points of MAP_POINTS) this.pointsSelect.add(new Option(`${points} × ${points}`, String(points)));
+    this.pointsSelect.value = String(DEFAULT_POINTS);
+    this.showRanges();
+  }
+
+  /** Cells per axis: the buffers, levels and image follow. */
+  setPoints(points) {
+    this.points = points;
+    this.levels = levelsOf(points);
+    this.order = levelOrder(points);
+    if (this.painter) this.painter.setPoints(points);
+    else this.painter = new MapPainter(this.canvas, points);
+    this.metrics = new Float64Array(points * points * METRICS_PER_CELL);
+    this.state = new Uint8Array(points * points);
+    this.reported = new Float64Array(points * points * 2); // the workers' x, y of each cell
+    this.cursor = null;
+    if (this.pointsSelect.options.length > 0) this.pointsSelect.value = String(points);
+  }
+
+  /** An axis as the workers and the link get it: `NAME`, or `NAME:LO:HI:lin|log` for a chosen range. */
+  axisText(which) {
+    const name = which === "x" ? this.x : this.y;
+    const range = this.ranges[which];
+    // The shorter of two spellings that both read back to the same double (1e-6, not 0.000001).
+    const shortest = (value) => [String(value), value.toExponential().replace("e+", "e")].reduce((a, b) => (b.length < a.length ? b : a));
+    return range ? `${name}:${shortest(range.lo)}:${shortest(range.hi)}:${range.log ? "log" : "lin"}` : name;
+  }
+
+  /** The range boxes show each axis's range and spacing (the slider's unless one was chosen). */
+  showRanges() {
+    for (const which of ["x", "y"]) {
+      const axis = this.GainMap.axis(this.axisText(which), 2);
+      const inputs = this.rangeInputs[which];
+      inputs.lo.value = String(axis.lo);
+      inputs.hi.value = String(axis.hi);
+      inputs.spacing.value = axis.log ? "log" : "lin";
+    }
+  }
+
+  /**
+   * Sets an axis's range from `text` (`NAME` or `NAME:LO:HI:lin|log`);
+   * returns null, or what is wrong (the value and the allowed range), and
+   * then changes nothing.
+   */
+  setAxis(which, text) {
+    let axis;
+    try {
+      axis = this.GainMap.axis(text, this.points);
+    } catch (error) {
+      return error instanceof Error ? error.message : String(error);
+    }
+    const select = which === "x" ? this.xSelect : this.ySelect;
+    const other = which === "x" ? this.ySelect : this.xSelect;
+    if (![...select.options].some((option) => option.value === axis.name)) return `map axis: ${axis.name} is not offered`;
+    if (other.value === axis.name) return `map axis: ${axis.name} is already the other axis`;
+    select.value = axis.name;
+    this.ranges[which] = text.includes(":") ? { lo: axis.lo, hi: axis.hi, log: axis.log } : null;
+    return null;
+  }
+
+  /** The map's part of the link: only what differs from the map as it first appears. */
+  linkState() {
+    const state = [];
+    for (const which of ["x", "y"]) {
+      const text = this.axisText(which);
+      if (text !== DEFAULTS[which]) state.push([`map_${which}`, text]);
+    }
+    if (this.points !== DEFAULT_POINTS) state.push(["map_points", String(this.points)]);
+    if (this.metricSelect.value !== DEFAULTS.metric) state.push(["map_metric", this.metricSelect.value]);
+    if (this.scaleSelect.value !== DEFAULTS.colour) state.push(["map_colour", this.scaleSelect.value]);
+    return state;
+  }
+
+  /**
+   * Applies the link's map keys (`map_x`, `map_y`, `map_points`,
+   * `map_metric`, `map_colour`; a Map of key → text); returns a message for
+   * each refused value (the rest apply).
+   */
+  applyLinkState(keys) {
+    const refused = [];
+    const clip = (text) => (text.length > 40 ? `${text.slice(0, 40)}…` : text);
+    if (keys.has("map_points")) {
+      const text = keys.get("map_points");
+      if (MAP_POINTS.map(String).includes(text)) this.setPoints(Number(text));
+      else refused.push(`map_points: '${clip(text)}' is not one of ${MAP_POINTS.join(", ")}`);
+    }
+    // y first when x would take y's parameter (a swap).
+    const order = keys.get("map_x")?.split(":")[0] === this.y ? ["y", "x"] : ["x", "y"];
+    for (const which of order) {
+      if (!keys.has(`map_${which}`)) continue;
+      const why = this.setAxis(which, keys.get(`map_${which}`));
+      if (why) refused.push(`map_${which}: ${why}`);
+    }
+    for (const [key, select] of [["map_metric", this.metricSelect], ["map_colour", this.scaleSelect]]) {
+      if (!keys.has(key)) continue;
+      const text = keys.get(key);
+      if ([...select.options].some((option) => option.value === text)) select.value = text;
+      else refused.push(`${key}: '${clip(text)}' is not one of ${[...select.options].map((o) => o.value).join(", ")}`);
+    }
+    this.showRanges();
+    return refused;
   }
 
   listen() {
     const axisChanged = (changed, other, previous) => {
-      // The same parameter on both axes: swap them.
+      // The same parameter on both axes: swap them. A new parameter is
+      // mapped over its slider's range.
       if (changed.value === other.value) other.value = previous;
+      this.ranges = { x: null, y: null };
+      this.showRanges();
+      this.showAxisError(null);
       this.update();
+      this.onStateChange();
     };
+    for (const which of ["x", "y"]) {
+      const inputs = this.rangeInputs[which];
+      const apply = () => {
+        const name = which === "x" ? this.x : this.y;
+        const text = `${name}:${inputs.lo.value.trim()}:${inputs.hi.value.trim()}:${inputs.spacing.value}`;
+        const why = this.setAxis(which, text);
+        this.showAxisError(why);
+        if (why) return;
+        this.update();
+        this.onStateChange();
+      };
+      inputs.lo.addEventListener("change", apply);
+      inputs.hi.addEventListener("change", apply);
+      inputs.spacing.addEventListener("change", apply);
+    }
+    this.pointsSelect.addEventListener("change", () => {
+      this.setPoints(Number(this.pointsSelect.value));
+      this.update();
+      this.onStateChange();
+    });
     let previousX = this.xSelect.value;
     let previousY = this.ySelect.value;
     this.xSelect.addEventListener("change", () => {
@@ -155,8 +299,14 @@ export class GainMapPanel {
       axisChanged(this.ySelect, this.xSelect, previousY);
       [previousX, previousY] = [this.xSelect.value, this.ySelect.value];
     });
-    this.metricSelect.addEventListener("change", () => this.paint());
-    this.scaleSelect.addEventListener("change", () => this.paint());
+    this.metricSelect.addEventListener("change", () => {
+      this.paint();
+      this.onStateChange();
+    });
+    this.scaleSelect.addEventListener("change", () => {
+      this.paint();
+      this.onStateChange();
+    });
 
     const cellOfEvent = (event) => {
       const box = this.canvas.getBoundingClientRect();
@@ -175,7 +325,7 @@ export class GainMapPanel {
         const [dx, dy] = moves[event.key];
         const step = event.shiftKey ? 8 : 1;
         const from = this.cursor ?? this.markerCell();
-        const clamp = (i) => Math.min(POINTS - 1, Math.max(0, i));
+        const clamp = (i) => Math.min(this.points - 1, Math.max(0, i));
         this.moveCursor({ ix: clamp(from.ix + dx * step), iy: clamp(from.iy + dy * step) });
       } else if ((event.key === "Enter" || event.key === " ") && this.cursor) {
         event.preventDefault();
@@ -200,7 +350,7 @@ export class GainMapPanel {
     const base = new URLSearchParams(this.model.state_query());
     base.delete(this.x);
     base.delete(this.y);
-    const key = `${this.x}|${this.y}|${base}`;
+    const key = `${this.axisText("x")}|${this.axisText("y")}|${this.points}|${base}`;
     if (key !== this.key) this.request(key);
     else this.redraw();
   }
@@ -223,11 +373,11 @@ export class GainMapPanel {
     this.metrics.fill(Number.NaN);
     this.failures.clear();
     this.done = 0;
-    this.doneByLevel = LEVELS.map(() => 0);
+    this.doneByLevel = this.levels.map(() => 0);
     this.paintedLevel = -1;
     this.axes = {
-      x: this.axis(this.x),
-      y: this.axis(this.y),
+      x: this.axis(this.axisText("x")),
+      y: this.axis(this.axisText("y")),
     };
     const query = this.model.state_query();
     const count = this.workers.length;
@@ -239,12 +389,12 @@ export class GainMapPanel {
         levelEnds.push(cells.length);
       }
       worker.postMessage({
-        generation: this.generation, query, x: this.x, y: this.y, points: POINTS,
+        generation: this.generation, query, x: this.axisText("x"), y: this.axisText("y"), points: this.points,
         cells: Int32Array.from(cells), levelEnds: levelEnds.slice(0, -1),
       });
     });
     // Nothing of the previous map stays on screen.
-    this.painter.setCells(new Uint8ClampedArray(POINTS * POINTS * 4).fill(PENDING_RGB[0]));
+    this.painter.setCells(new Uint8ClampedArray(this.points * this.points * 4).fill(PENDING_RGB[0]));
     this.stats.dataset.mapMs = "";
     this.stats.dataset.mapFirstMs = "";
     this.stats.dataset.mapLevel = "0";
@@ -260,9 +410,9 @@ export class GainMapPanel {
    * or null while it is not complete.
    */
   csv() {
-    if (!this.axes || this.done < POINTS * POINTS) return null;
+    if (!this.axes || this.done < this.points * this.points) return null;
     const lines = [[this.xSelect.value, this.ySelect.value, "status", ...this.metricSpecs.map((m) => m.name)].join(",")];
-    for (let cell = 0; cell < POINTS * POINTS; cell += 1) {
+    for (let cell = 0; cell < this.points * this.points; cell += 1) {
       const values = [String(this.reported[2 * cell]), String(this.reported[2 * cell + 1])];
       if (this.state[cell] === FAILED) {
         values.push(`"${String(this.failures.get(cell)).replaceAll('"', '""')}"`, ...this.metricSpecs.map(() => ""));
@@ -278,11 +428,16 @@ export class GainMapPanel {
     return `${lines.join("\n")}\n`;
   }
 
-  axis(name) {
-    const spec = this.specs.get(name);
-    const values = this.GainMap.axis_values(name, POINTS);
+  axis(text) {
+    const axis = this.GainMap.axis(text, this.points);
+    const spec = this.specs.get(axis.name);
     const label = spec.unit ? `${spec.symbol} (${spec.unit})` : spec.symbol;
-    return new MapAxis(values, spec.slider.scale === "log", label);
+    return new MapAxis([...axis.values], axis.log, label);
+  }
+
+  showAxisError(why) {
+    this.axisError.textContent = why ?? "";
+    this.axisError.hidden = !why;
   }
 
   receive(message) {
@@ -317,20 +472,20 @@ export class GainMapPanel {
     });
     this.done += message.cells.length;
     let level = this.paintedLevel;
-    while (level + 1 < LEVELS.length && this.doneByLevel[level + 1] === this.order.cellsOf[level + 1].length) level += 1;
+    while (level + 1 < this.levels.length && this.doneByLevel[level + 1] === this.order.cellsOf[level + 1].length) level += 1;
     if (level > this.paintedLevel) {
       this.paintedLevel = level;
       const elapsed = performance.now() - this.requestedAt;
       if (this.firstMs === null) this.firstMs = elapsed;
-      if (level === LEVELS.length - 1) this.mapMs = elapsed;
-      this.stats.dataset.mapLevel = String(LEVELS[level]);
+      if (level === this.levels.length - 1) this.mapMs = elapsed;
+      this.stats.dataset.mapLevel = String(this.levels[level]);
       this.paint();
     }
     this.showProgress();
   }
 
   showProgress() {
-    const total = POINTS * POINTS;
+    const total = this.points * this.points;
     this.progress.max = total;
     this.progress.value = this.done;
     const failed = this.failures.size;
@@ -338,7 +493,7 @@ export class GainMapPanel {
     this.stats.dataset.mapFailed = String(failed);
     if (this.firstMs !== null) this.stats.dataset.mapFirstMs = this.firstMs.toFixed(1);
     if (this.mapMs !== null) this.stats.dataset.mapMs = this.mapMs.toFixed(1);
-    const level = this.paintedLevel >= 0 ? `${LEVELS[this.paintedLevel]} × ${LEVELS[this.paintedLevel]}` : "nothing yet";
+    const level = this.paintedLevel >= 0 ? `${this.levels[this.paintedLevel]} × ${this.levels[this.paintedLevel]}` : "nothing yet";
     const timing = this.mapMs !== null
       ? `done in ${this.mapMs.toFixed(0)} ms (first coarse map ${this.firstMs.toFixed(0)} ms)`
       : `computing… showing ${level}`;
@@ -359,7 +514,7 @@ export class GainMapPanel {
 
   /** The block of cells painted with the value of `cell` at the level shown: its lower-left cell and size. */
   blockOf({ ix, iy }) {
-    const size = this.paintedLevel >= 0 ? POINTS / LEVELS[this.paintedLevel] : 1;
+    const size = this.paintedLevel >= 0 ? this.points / this.levels[this.paintedLevel] : 1;
     return { ix: ix - (ix % size), iy: iy - (iy % size), size };
   }
 
@@ -375,13 +530,13 @@ export class GainMapPanel {
       this.drawBase();
       return;
     }
-    const size = POINTS / LEVELS[this.paintedLevel];
+    const size = this.points / this.levels[this.paintedLevel];
     const { name, index, unit } = this.metric();
     let lo = Infinity;
     let hi = -Infinity;
-    for (let iy = 0; iy < POINTS; iy += size) {
-      for (let ix = 0; ix < POINTS; ix += size) {
-        const value = this.valueOf(iy * POINTS + ix, index);
+    for (let iy = 0; iy < this.points; iy += size) {
+      for (let ix = 0; ix < this.points; ix += size) {
+        const value = this.valueOf(iy * this.points + ix, index);
         if (value !== null) {
           lo = Math.min(lo, value);
           hi = Math.max(hi, value);
@@ -390,12 +545,12 @@ export class GainMapPanel {
     }
     const label = `${METRIC_LABELS[name] ?? name} (${unit})`;
     const colour = lo <= hi ? new ColourScale(lo, hi, this.scaleSelect.value === "log", label) : null;
-    const rgba = new Uint8ClampedArray(POINTS * POINTS * 4);
+    const rgba = new Uint8ClampedArray(this.points * this.points * 4);
     this.failedBlocks = [];
     this.noValueBlocks = [];
-    for (let iy = 0; iy < POINTS; iy += size) {
-      for (let ix = 0; ix < POINTS; ix += size) {
-        const cell = iy * POINTS + ix;
+    for (let iy = 0; iy < this.points; iy += size) {
+      for (let ix = 0; ix < this.points; ix += size) {
+        const cell = iy * this.points + ix;
         const value = this.valueOf(cell, index);
         let rgb = PENDING_RGB;
         if (this.state[cell] === FAILED) {
@@ -408,9 +563,9 @@ export class GainMapPanel {
           rgb = colour.rgb(value);
         }
         for (let dy = 0; dy < size; dy += 1) {
-          const row = POINTS - 1 - (iy + dy);
+          const row = this.points - 1 - (iy + dy);
           for (let dx = 0; dx < size; dx += 1) {
-            const p = 4 * (row * POINTS + ix + dx);
+            const p = 4 * (row * this.points + ix + dx);
             rgba[p] = rgb[0];
             rgba[p + 1] = rgb[1];
             rgba[p + 2] = rgb[2];
@@ -476,7 +631,7 @@ export class GainMapPanel {
       return;
     }
     const block = this.blockOf(this.cursor);
-    const cell = block.iy * POINTS + block.ix;
+    const cell = block.iy * this.points + block.ix;
     const { name, index, unit } = this.metric();
     const describe = (param, value) => {
       const spec = this.specs.get(param);
@@ -508,7 +663,7 @@ export class GainMapPanel {
 
   /** For the tests: what is known of cell (ix, iy). */
   cell(ix, iy) {
-    const cell = iy * POINTS + ix;
+    const cell = iy * this.points + ix;
     const metrics = {};
     this.metricSpecs.forEach((spec, i) => {
       metrics[spec.name] = this.valueOf(cell, i);

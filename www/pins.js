@@ -36,9 +36,10 @@ export class PinnedRuns {
    * `labelOf(name)`: the nodes naming a metric (cloned from the metrics
    * strip). `shown()`: the Run on screen, the one "Pin this run" copies.
    * `onChange()`: the figure needs a redraw (nothing to simulate).
+   * `onDownload(run)`: offers a pinned run's CSV (its button in the legend).
    */
-  constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange }) {
-    Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange });
+  constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange, onDownload }) {
+    Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange, onDownload });
     /** Oldest first: `{ run, slot, metrics, label, title, nodes }`. */
     this.pins = [];
     /** The Run the pins are drawn over and named against (the one on screen). */
@@ -114,10 +115,11 @@ export class PinnedRuns {
         ? `pinned run, made with ${description}`
         : "pinned run, made with the same inputs as the current run";
       if (!pin.nodes) continue;
-      const { item, name, unpin, heading, headingName } = pin.nodes;
+      const { item, name, unpin, csv, heading, headingName } = pin.nodes;
       name.textContent = label;
       item.title = pin.title;
       unpin.setAttribute("aria-label", `unpin the run with ${label}`);
+      csv.setAttribute("aria-label", `download the CSV of the run with ${label}`);
       headingName.textContent = label;
       heading.title = pin.title;
     }
@@ -161,13 +163,19 @@ export class PinnedRuns {
     unpin.type = "button";
     unpin.className = "unpin";
     unpin.addEventListener("click", () => this.unpin(pin));
-    item.append(overlaySwatch(this.styles[pin.slot]), name, unpin);
+    // The pinned run's trace as `forcetrack simulate` writes it.
+    const csv = this.cell("button", "CSV");
+    csv.type = "button";
+    csv.className = "pin-csv";
+    csv.title = "Download this pinned run as CSV (the CLI's columns)";
+    csv.addEventListener("click", () => this.onDownload(pin.run));
+    item.append(overlaySwatch(this.styles[pin.slot]), name, csv, unpin);
     const heading = this.cell("th", "");
     const headingName = this.cell("span", pin.label);
     heading.append(overlaySwatch(this.styles[pin.slot]), headingName);
     // Named afresh by `relabel`.
     pin.label = null;
-    return { item, name, unpin, heading, headingName };
+    return { item, name, unpin, csv, heading, headingName };
   }
 
   cell(tag, text) {
