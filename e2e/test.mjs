@@ -876,6 +876,127 @@ try {
     await loadAndWaitForFirstPlot(page, url);
   });
 
+  await check("URL state: pinned runs, the map's axes and F_max from a link, written back and restored bit for bit", async () => {
+    await page.waitForLoadState("networkidle");
+    const link = "?k=30&f_max=3&pins=k:40,bt:3;;preset:trial-a,integrator:ode45"
+      + "&map_x=alpha:1e-8:1e-6:log&map_y=k&map_points=32&map_metric=iae&map_colour=log";
+    await loadAndWaitForFirstPlot(page, new URL(link, url).href);
+    const read = () => page.evaluate(() => ({
+      pins: window.forcetrack.pins().map((run) => run.pin_code("trial-b")),
+      pinMetrics: window.forcetrack.pins().map((run) => JSON.stringify(run.metrics())),
+      pinK: window.forcetrack.pins().map((run) => run.param("k")),
+      fmax: window.forcetrack.shown().param("f_max"),
+      limit: document.getElementById("f_max-limit").checked,
+      map: window.forcetrack.map.linkState(),
+      mapAxes: [document.getElementById("map-x").value, document.getElementById("map-y").value],
+      note: document.getElementById("url-note").textContent,
+    }));
+    const state = await read();
+    assert(state.pins.join(";") === "bt:3,k:40;;preset:trial-a,integrator:ode45", `pins ${JSON.stringify(state.pins)}`);
+    assert(state.pinK.join() === "40,25,25", `pins' K ${state.pinK}`);
+    assert(state.fmax === 3 && state.limit, `F_max ${state.fmax}, checkbox ${state.limit}`);
+    assert(JSON.stringify(state.map) === JSON.stringify([["map_x", "alpha:1e-8:1e-6:log"], ["map_y", "k"], ["map_points", "32"],
+      ["map_metric", "iae"], ["map_colour", "log"]]), `map ${JSON.stringify(state.map)}`);
+    assert(state.note === "", `note: ${state.note}`);
+    await page.waitForFunction(() => document.getElementById("map-stats").dataset.mapCells === "1024", null, { timeout: 30_000 });
+    const cell = await page.evaluate(() => window.forcetrack.map.cell(31, 31));
+    assert(cell.x === 1e-6 && cell.y === 100 && cell.state !== "pending", `last cell ${JSON.stringify(cell)}`);
+    // Moving writes the whole state back; that link restores it.
+    const before = await frames(page);
+    await page.focus("#k-range");
+    await page.keyboard.press("ArrowRight");
+    await waitForFrameAfter(page, before);
+    await page.waitForFunction(() => location.search.includes("k=31") && location.search.includes("pins="), null, { timeout: 3_000 });
+    const written = await page.evaluate(() => location.search);
+    assert(written.length <= 2000, `link of ${written.length} characters`);
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, new URL(written, url).href);
+    const again = await read();
+    for (const key of ["pins", "pinMetrics", "fmax", "limit", "map"]) {
+      assert(JSON.stringify(again[key]) === JSON.stringify(state[key]), `${key}: ${JSON.stringify(again[key])} after ${written}`);
+    }
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, url);
+  });
+
+  await check("URL state: bad pins and map keys are refused by name, value and range in the note; the rest apply", async () => {
+    await page.waitForLoadState("networkidle");
+    const link = "?k=30&pins=k:abc;k:1e9;bt:3;q:1;k:1,k:2;a;b;c&map_x=k:5:1&map_y=b:0:2:log&map_points=100&map_metric=<b>x</b>&f_max=0";
+    await loadAndWaitForFirstPlot(page, new URL(link, url).href);
+    const view = await page.evaluate(() => ({
+      note: document.getElementById("url-note").textContent,
+      error: document.getElementById("param-error").textContent,
+      pins: window.forcetrack.pins().map((run) => run.pin_code("trial-b")),
+      k: window.forcetrack.shown().param("k"),
+      fmax: window.forcetrack.shown().param("f_max"),
+      map: window.forcetrack.map.linkState(),
+      bold: document.querySelectorAll("b").length,
+    }));
+    for (const needle of ["pins: 8 given, only the first 5 are kept", "pinned run 1 left out: state: k = 'abc' is not a number",
+      "pinned run 2 left out: k = 1e9 1/s is out of range: allowed 0.001 to 10000 1/s", "pinned run 4 left out: unknown parameter 'q'",
+      "pinned run 5 left out: state: 'k' is given twice", "map_points: '100' is not one of 16, 32, 64, 128",
+      "map_x: axis k: LO = 5 must be below HI = 1", "map_y: axis b: a log axis needs LO > 0, got 0", "map_metric: '<b>x</b>' is not one of"]) {
+      assert(view.note.includes(needle), `note lacks "${needle}": ${view.note}`);
+    }
+    assert(view.error.includes("f_max = 0 N is out of range: allowed 0.001 to 1e6 N"), `error: ${view.error}`);
+    assert(view.pins.join(";") === "bt:3" && view.k === 30 && view.fmax === Infinity, JSON.stringify(view));
+    assert(view.map.length === 0 && view.bold === 0, JSON.stringify(view));
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, url);
+  });
+
+  await check("a pinned run's CSV button downloads forcetrack-trial-b-k40.csv: the CLI's header, the pin's rows", async () => {
+    await setNumber(page, "k", 40);
+    await clickAndRedraw(page, "#pin");
+    await setNumber(page, "k", 25);
+    const downloaded = page.waitForEvent("download");
+    await page.click("#pinned li button.pin-csv");
+    const download = await downloaded;
+    assert(download.suggestedFilename() === "forcetrack-trial-b-k40.csv", `file ${download.suggestedFilename()}`);
+    const { readFileSync } = await import("node:fs");
+    const text = readFileSync(await download.path(), "utf8");
+    const expected = await page.evaluate(() => window.forcetrack.pins()[0].csv());
+    assert(text === expected, "the file is not the pinned run's CSV");
+    const lines = text.trim().split("\n");
+    assert(lines[0] === "t,x,v,x_r,x_r_star,k_hat,b_hat,f_e,f_e_hat,f_in,sigma,lyapunov,f_d", `header ${lines[0]}`);
+    assert(lines.length === 5002, `${lines.length - 1} rows`);
+    const label = await page.getAttribute("#pinned li button.pin-csv", "aria-label");
+    assert(label === "download the CSV of the run with K = 40", `aria-label ${label}`);
+    await clickAndRedraw(page, "#unpin-all");
+  });
+
+  await check("actuator limit: checked, F_max = half the peak |F_in| binds; a bad box value is refused; unchecked, unbounded again", async () => {
+    const peak = await page.evaluate(() => window.forcetrack.shown().metrics().peak_abs_f_in);
+    let before = await frames(page);
+    await page.check("#f_max-limit");
+    await waitForFrameAfter(page, before);
+    const limited = await page.evaluate(() => ({
+      fmax: window.forcetrack.shown().param("f_max"),
+      peak: window.forcetrack.shown().metrics().peak_abs_f_in,
+      box: document.querySelector('input[type="number"][data-param="f_max"]').value,
+      disabled: document.querySelector('input[type="number"][data-param="f_max"]').disabled,
+    }));
+    const half = Number((peak / 2).toPrecision(2));
+    assert(limited.fmax === half && Number(limited.box) === half && !limited.disabled, `${JSON.stringify(limited)} (peak was ${peak})`);
+    assert(limited.peak <= half * (1 + 1e-12) && limited.peak > 0.99 * half, `peak |F_in| ${limited.peak} against F_max ${half}`);
+    await page.waitForFunction((value) => location.search.includes(`f_max=${value}`), half, { timeout: 3_000 });
+    await page.fill('input[type="number"][data-param="f_max"]', "-2");
+    await page.keyboard.press("Enter");
+    await page.waitForSelector("#param-error:not([hidden])");
+    const error = await page.textContent("#param-error");
+    assert(error.includes("f_max = -2 N is out of range: allowed 0.001 to 1e6 N"), `error: ${error}`);
+    before = await frames(page);
+    await page.uncheck("#f_max-limit");
+    await waitForFrameAfter(page, before);
+    const free = await page.evaluate(() => ({
+      fmax: window.forcetrack.shown().param("f_max"),
+      peak: window.forcetrack.shown().metrics().peak_abs_f_in,
+      error: document.getElementById("param-error").hidden,
+    }));
+    assert(free.fmax === Infinity && free.peak === peak && free.error, JSON.stringify(free));
+    await page.waitForFunction(() => !location.search.includes("f_max"), null, { timeout: 3_000 });
+  });
+
   await check("the page's CSV equals its 'Run this in the CLI' command's output (1e-9 of each column's largest magnitude)", async () => {
     const cli = process.env.FORCETRACK_CLI;
     assert(cli, "FORCETRACK_CLI (the forcetrack binary) is not set: cargo xtask test sets it");
@@ -936,18 +1057,152 @@ try {
     assert(beta.includes("how slowly b̂_e adapts"), beta);
   });
 
-  await check("phone width: one column, plots full width", async () => {
-    const before = await frames(page);
-    await page.setViewportSize({ width: 390, height: 844 });
-    await waitForFrameAfter(page, before); // the resize redraw
-    const layout = await page.evaluate(() => {
-      const boxes = ["plot-position", "plot-force"].map((id) => document.getElementById(id).getBoundingClientRect());
-      return { lefts: boxes.map((b) => b.left), widths: boxes.map((b) => b.width), scroll: document.documentElement.scrollWidth };
+  /** The metrics strip at this width: columns, and every label and value on one line, nothing cut. */
+  async function metricsStripReads() {
+    return page.evaluate(() => {
+      const strip = document.getElementById("metrics");
+      const cells = [...strip.querySelectorAll(":scope > div")];
+      const lefts = new Set(cells.map((cell) => Math.round(cell.getBoundingClientRect().left)));
+      const tracks = getComputedStyle(strip).gridTemplateColumns.split(" ").length;
+      const bad = [];
+      for (const element of strip.querySelectorAll("dt, dd")) {
+        const lineHeight = Number.parseFloat(getComputedStyle(element).lineHeight) || 18;
+        if (element.scrollWidth > element.clientWidth + 0.5) bad.push(`cut: ${element.textContent}`);
+        if (element.getBoundingClientRect().height > 1.5 * lineHeight) bad.push(`wrapped: ${element.textContent}`);
+      }
+      return { items: cells.length, columns: lefts.size, tracks, bad };
     });
-    assert(layout.lefts[0] === layout.lefts[1], `plots side by side at phone width: ${JSON.stringify(layout)}`);
-    assert(layout.widths[0] > 300, `plot too narrow: ${layout.widths[0]}`);
+  }
+
+  /** Resizes and waits for the resize redraw. */
+  async function resizeTo(width, height) {
+    const before = await frames(page);
+    await page.setViewportSize({ width, height });
+    await waitForFrameAfter(page, before);
+  }
+
+  await check("the metrics strip reads at 1920, 1366, 1280, 1024 and 390 px: 10, 5 or 2 full columns, no label or unit wrapped or cut", async () => {
+    for (const [width, height, columns] of [[1920, 1080, 10], [1366, 768, 5], [1280, 720, 5], [1024, 768, 5], [390, 844, 2]]) {
+      await resizeTo(width, height);
+      const strip = await metricsStripReads();
+      assert(strip.columns === columns && strip.tracks === columns, `${width} px: ${JSON.stringify(strip)}, expected ${columns} columns`);
+      assert(strip.items % columns === 0, `${width} px: ${strip.items} items in ${columns} columns leave a row short`);
+      assert(strip.bad.length === 0, `${width} px: ${strip.bad.join("; ")}`);
+      await page.screenshot({ path: join(artifacts, `metrics-${width}.png`), clip: { x: 0, y: 0, width, height: Math.min(height, 500) } });
+    }
+    await resizeTo(1366, 768);
+  });
+
+  /**
+   * Focuses each slider by keyboard focus, presses ArrowRight and checks that
+   * the run was redrawn and that the force plot (all of its canvas: no axis
+   * cut off) and the slider are both inside the viewport, apart.
+   */
+  async function forcePlotInViewWith(sliders) {
+    const problems = [];
+    for (const param of sliders) {
+      await page.focus(`#${param}-range`);
+      const before = await frames(page);
+      await page.keyboard.press("ArrowRight");
+      await waitForFrameAfter(page, before);
+      await settle(page);
+      const view = await page.evaluate((param) => {
+        const box = (element) => {
+          const r = element.getBoundingClientRect();
+          return { top: r.top, bottom: r.bottom, left: r.left, right: r.right };
+        };
+        return {
+          force: box(document.getElementById("plot-force")),
+          slider: box(document.getElementById(`${param}-range`)),
+          width: document.documentElement.clientWidth,
+          height: window.innerHeight,
+        };
+      }, param);
+      const inside = (b) => b.top >= -0.5 && b.left >= -0.5 && b.bottom <= view.height + 0.5 && b.right <= view.width + 0.5;
+      const apart = view.slider.bottom <= view.force.top || view.slider.top >= view.force.bottom
+        || view.slider.right <= view.force.left || view.slider.left >= view.force.right;
+      if (!inside(view.force)) problems.push(`${param}: force plot at ${JSON.stringify(view.force)} not inside ${view.width}×${view.height}`);
+      if (!inside(view.slider)) problems.push(`${param}: slider at ${JSON.stringify(view.slider)} not inside`);
+      if (!apart) problems.push(`${param}: the slider lies under the force plot`);
+      await page.keyboard.press("ArrowLeft");
+    }
+    return problems;
+  }
+
+  const SLIDERS_TOP_TO_BOTTOM = ["fd", "ke", "k", "alpha", "m", "fd_frequency", "ts", "noise_v"];
+
+  for (const [width, height] of [[1024, 768], [1280, 720], [1366, 768]]) {
+    await check(`${width}×${height}: the force plot, whole, stays in view beside every slider moved (top to bottom of the controls)`, async () => {
+      await resizeTo(width, height);
+      const problems = await forcePlotInViewWith(SLIDERS_TOP_TO_BOTTOM);
+      await page.screenshot({ path: join(artifacts, `slider-ts-${width}x${height}.png`) });
+      assert(problems.length === 0, problems.join("\n"));
+    });
+  }
+
+  await check("phone (390×844): one column, the plots a sticky strip with the force plot first; it stays in view beside every slider moved", async () => {
+    await resizeTo(390, 844);
+    const layout = await page.evaluate(() => {
+      const boxes = ["plot-force", "plot-position"].map((id) => document.getElementById(id).getBoundingClientRect());
+      const strip = document.querySelector(".plots");
+      return { lefts: boxes.map((b) => b.left), widths: boxes.map((b) => b.width), scroll: document.documentElement.scrollWidth,
+        position: getComputedStyle(strip).position, overflow: getComputedStyle(strip).overflowX };
+    });
+    assert(layout.position === "sticky" && layout.overflow === "auto", `strip ${JSON.stringify(layout)}`);
+    assert(layout.lefts[0] < layout.lefts[1] && layout.widths.every((w) => w > 300), `force plot not first, or plots narrow: ${JSON.stringify(layout)}`);
     assert(layout.scroll <= 390, `page scrolls sideways: ${layout.scroll}px`);
+    const problems = await forcePlotInViewWith(SLIDERS_TOP_TO_BOTTOM);
+    await page.screenshot({ path: join(artifacts, "phone-390-slider.png") });
+    await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: join(artifacts, "phone-390.png"), fullPage: true });
+    assert(problems.length === 0, problems.join("\n"));
+    await resizeTo(1366, 768);
+  });
+
+  await check("keyboard only: Tab reaches a slider, arrows change the run, Enter applies a number box, Space plays and pauses", async () => {
+    // A fresh page, then Tab from its top until a parameter's slider has focus.
+    await page.waitForLoadState("networkidle");
+    await loadAndWaitForFirstPlot(page, url);
+    let focused = null;
+    for (let i = 0; i < 40 && !(focused?.type === "range" && focused.param); i += 1) {
+      await page.keyboard.press("Tab");
+      focused = await page.evaluate(() => ({ type: document.activeElement?.type, param: document.activeElement?.dataset.param }));
+    }
+    assert(focused?.type === "range", `no slider reached by Tab: ${JSON.stringify(focused)}`);
+    const param = focused.param;
+    const value = await page.evaluate((name) => window.forcetrack.shown().param(name), param);
+    let before = await frames(page);
+    await page.keyboard.press("ArrowRight");
+    await page.keyboard.press("ArrowRight");
+    await waitForFrameAfter(page, before);
+    await settle(page);
+    const moved = await page.evaluate((name) => window.forcetrack.shown().param(name), param);
+    assert(moved > value, `${param}: ${value} → ${moved} after two ArrowRight`);
+    // The next Tab is the slider's number box: type, Enter.
+    await page.keyboard.press("Tab");
+    const box = await page.evaluate(() => ({ type: document.activeElement?.type, param: document.activeElement?.dataset.param }));
+    assert(box.type === "number" && box.param === param, `after the slider, Tab went to ${JSON.stringify(box)}`);
+    await page.keyboard.press("Control+A");
+    await page.keyboard.type("2");
+    before = await frames(page);
+    await page.keyboard.press("Enter");
+    await waitForFrameAfter(page, before);
+    const typed = await page.evaluate((name) => window.forcetrack.shown().param(name), param);
+    assert(typed === 2, `${param} = ${typed} after typing 2 and Enter`);
+    // Tab on to the play button; Space plays, Space pauses.
+    let onPlay = false;
+    for (let i = 0; i < 400 && !onPlay; i += 1) {
+      await page.keyboard.press("Tab");
+      onPlay = await page.evaluate(() => document.activeElement?.id === "play");
+    }
+    assert(onPlay, "Tab never reached #play");
+    const t0 = Number(await page.inputValue("#cursor-time"));
+    await page.keyboard.press("Space");
+    await page.waitForFunction((t) => Number(document.getElementById("cursor-time").value) > t + 0.05, t0, { timeout: 5_000 });
+    assert(await page.getAttribute("#play", "aria-pressed") === "true", "Space did not press Play");
+    await page.keyboard.press("Space");
+    assert(await page.getAttribute("#play", "aria-pressed") === "false", "Space did not pause");
+    await page.click("#reset");
   });
 
   await check("a Content-Security-Policy is in force (an inline script is refused)", async () => {

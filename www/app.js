@@ -426,13 +426,13 @@ async function start() {
   // Beside the controls (above 900 px) the plots share what the screen has
   // below the header, the metrics and the overlays' row (style.css reads
   // --plots-top), so the force plot and its axes stay in view by any slider.
-  const results = plotsBox.parentElement;
-  const main = results.parentElement;
+  // (The stale banner is left out: the plots do not change size while it shows.)
+  const main = document.querySelector("main");
   const plotsTop = new ResizeObserver(() => {
-    const top = main.offsetTop + plotsBox.getBoundingClientRect().top - results.getBoundingClientRect().top;
-    document.documentElement.style.setProperty("--plots-top", `${Math.round(top)}px`);
+    // offsetTop: of the plots in the results pane (sticky, so their offset parent), unscrolled.
+    document.documentElement.style.setProperty("--plots-top", `${main.offsetTop + plotsBox.offsetTop}px`);
   });
-  for (const element of [document.querySelector("body > header"), document.getElementById("metrics"), staleBox,
+  for (const element of [document.querySelector("body > header"), document.getElementById("metrics"),
     document.querySelector(".overlays")]) plotsTop.observe(element);
 
   /** Simulates and draws at once (for the page benchmark); null if the run failed. */
