@@ -452,39 +452,69 @@ async function start() {
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
   };
 
-  // The link's state first (hostile input made harmless: url-state.js).
-  const { notes: urlNotes, pinCodes } = readUrlState(location.search, {
-    model, schema, map,
-    selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
-    refuse: (name, message) => errors.set(name, message),
-    label: (name) => controls.label(name),
-  });
-  model.set_integrator(integrator.value);
-  model.set_controller(controller.value);
-  model.set_setpoint(setpointShape.value);
-  model.set_velocity(velocitySource.value);
-  // The link's pinned runs, each made again from its code (over the link's preset).
-  const pinModel = new Model();
-  pinCodes.forEach((code, i) => {
-    let run = null;
-    try {
-      pinModel.apply_pin_code(code, model.settings().preset);
-      run = pinModel.simulate();
-      pins.pin(run);
-    } catch (error) {
-      urlNotes.push(`pinned run ${i + 1} left out: ${messageOf(error)}`);
-    } finally {
-      run?.free();
-    }
-  });
-  pinModel.free();
-  urlNote.textContent = urlNotes.length > 0 ? `From the link: ${urlNotes.join("; ")}.` : "";
-  urlNote.hidden = urlNotes.length === 0;
-  controls.syncWith(model);
-  showLimit();
+  /**
+   * Puts the page in the state a link's query describes, from the state a
+   * fresh page has (trial B, default selects, no pin, the default map):
+   * hostile input made harmless (url-state.js). At load with the page's
+   * own query; `window.forcetrack.loadLink(query)` does it again without a
+   * reload (the hostile-URL test, e2e/url-storm.mjs).
+   */
+  function applyLink(query) {
+    starting = true;
+    pins.clear();
+    map.resetLinkState();
+    model.load_preset("trial-b");
+    model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
+    integrator.value = "accurate";
+    controller.value = "adaptive";
+    setpointShape.value = "constant";
+    velocitySource.value = "measured";
+    pendingParams.clear();
+    for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
+    const { notes, pinCodes } = readUrlState(query, {
+      model, schema, map,
+      selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
+      refuse: (name, message) => errors.set(name, message),
+      label: (name) => controls.label(name),
+    });
+    model.set_integrator(integrator.value);
+    model.set_controller(controller.value);
+    model.set_setpoint(setpointShape.value);
+    model.set_velocity(velocitySource.value);
+    // The link's pinned runs, each made again from its code (over the link's preset).
+    const pinModel = new Model();
+    pinCodes.forEach((code, i) => {
+      let run = null;
+      try {
+        pinModel.apply_pin_code(code, model.settings().preset);
+        run = pinModel.simulate();
+        pins.pin(run);
+      } catch (error) {
+        notes.push(`pinned run ${i + 1} left out: ${messageOf(error)}`);
+      } finally {
+        run?.free();
+      }
+    });
+    pinModel.free();
+    urlNote.textContent = notes.length > 0 ? `From the link: ${notes.join("; ")}.` : "";
+    urlNote.hidden = notes.length === 0;
+    presetNote.hidden = model.settings().preset !== "trial-a";
+    ktMoved.hidden = true;
+    controls.syncWith(model);
+    showLimit();
+    starting = false;
+  }
+
+  window.forcetrack.loadLink = (query) => {
+    applyLink(query);
+    layoutChanged = true; // the pins' overlays
+    settingsChanged = true;
+    schedule();
+  };
+
+  applyLink(location.search);
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;
-  starting = false;
   redrawNow();
   performance.mark("forcetrack:first-plot");
   map.update();

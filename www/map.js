@@ -113,6 +113,8 @@ export class GainMapPanel {
     }]));
     /** Per axis: null (the slider's range and spacing) or `{lo, hi, log}` chosen in the range boxes or the link. */
     this.ranges = { x: null, y: null };
+    /** The axes' parameters of the map last requested (a select's value before it changed). */
+    this.requestedAxes = { x: DEFAULTS.x, y: DEFAULTS.y };
     this.setPoints(DEFAULT_POINTS);
 
     this.fillSelects(schema);
@@ -162,6 +164,11 @@ export class GainMapPanel {
 
   /** Cells per axis: the buffers, levels and image follow. */
   setPoints(points) {
+    // Every result on its way is of the old grid: dropped (a newer generation), and nothing painted.
+    this.generation = (this.generation ?? 0) + 1;
+    this.key = null;
+    this.paintedLevel = -1;
+    this.done = 0;
     this.points = points;
     this.levels = levelsOf(points);
     this.order = levelOrder(points);
@@ -228,6 +235,18 @@ export class GainMapPanel {
     return state;
   }
 
+  /** The map as it first appears: K × B_t over the sliders' ranges, 64 × 64, settling time, linear colours. */
+  resetLinkState() {
+    this.xSelect.value = DEFAULTS.x;
+    this.ySelect.value = DEFAULTS.y;
+    this.ranges = { x: null, y: null };
+    if (this.points !== DEFAULT_POINTS) this.setPoints(DEFAULT_POINTS);
+    this.metricSelect.value = DEFAULTS.metric;
+    this.scaleSelect.value = DEFAULTS.colour;
+    this.showAxisError(null);
+    this.showRanges();
+  }
+
   /**
    * Applies the link's map keys (`map_x`, `map_y`, `map_points`,
    * `map_metric`, `map_colour`; a Map of key → text); returns a message for
@@ -289,16 +308,9 @@ export class GainMapPanel {
       this.update();
       this.onStateChange();
     });
-    let previousX = this.xSelect.value;
-    let previousY = this.ySelect.value;
-    this.xSelect.addEventListener("change", () => {
-      axisChanged(this.xSelect, this.ySelect, previousX);
-      [previousX, previousY] = [this.xSelect.value, this.ySelect.value];
-    });
-    this.ySelect.addEventListener("change", () => {
-      axisChanged(this.ySelect, this.xSelect, previousY);
-      [previousX, previousY] = [this.xSelect.value, this.ySelect.value];
-    });
+    // The axes before a select changed: those of the map last requested.
+    this.xSelect.addEventListener("change", () => axisChanged(this.xSelect, this.ySelect, this.requestedAxes.x));
+    this.ySelect.addEventListener("change", () => axisChanged(this.ySelect, this.xSelect, this.requestedAxes.y));
     this.metricSelect.addEventListener("change", () => {
       this.paint();
       this.onStateChange();
@@ -362,9 +374,11 @@ export class GainMapPanel {
   }
 
   request(key) {
-    if (this.generation === 0) performance.mark("forcetrack:map-first-request");
+    if (!this.requestedOnce) performance.mark("forcetrack:map-first-request");
+    this.requestedOnce = true;
     this.stats.classList.remove("failed");
     this.key = key;
+    this.requestedAxes = { x: this.x, y: this.y };
     this.generation += 1;
     this.requestedAt = performance.now();
     this.firstMs = null;

@@ -78,9 +78,14 @@ export class PinnedRuns {
   }
 
   unpinAll() {
+    this.clear();
+    this.pinButton.focus();
+  }
+
+  /** Unpins every run (focus stays where it is). */
+  clear() {
     for (const pin of [...this.pins]) this.remove(pin);
     this.changed();
-    this.pinButton.focus();
   }
 
   /**

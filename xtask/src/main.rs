@@ -245,6 +245,9 @@ fn test_all() -> TaskResult {
     // presets, pins, map clicks, the cursor, resizes, hostile URLs).
     let monkey = run_page_script(&browser, "monkey.mjs")?;
     require_all_passed(&monkey, "monkey test")?;
+    // 1,000 seeded hostile or random links (970 applied in the page, 30 loaded).
+    let storm = run_page_script(&browser, "url-storm.mjs")?;
+    require_all_passed(&storm, "hostile-link test")?;
     println!("\nAll checks passed (wasm {} KB).", wasm_bytes / 1024);
     Ok(())
 }
