@@ -124,6 +124,7 @@ export class Controls {
       let applied = box.value;
       const apply = () => {
         clearTimeout(pause);
+        if (box.disabled) return; // (f_max's box while its limit is off)
         const text = box.value.trim();
         if (text === applied) return;
         applied = text;

@@ -554,7 +554,9 @@ pub const PARAMS: &[ParamSpec] = &[
         meaning: "actuator saturation: |F_in| is clipped to it",
         min: 1e-3,
         max: 1e6,
-        // No slider yet: the page needs an "unbounded" position first.
+        // No slider: the page has a checkbox (unchecked: unbounded) and a
+        // box; a slider would also make it a gain-map axis and a dimension
+        // of the property tests' slider space.
         slider: None,
         default: Default::Derived("unbounded"),
         group: Group::Implementation,
