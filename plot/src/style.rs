@@ -235,7 +235,7 @@ impl Look {
     }
 
     pub fn font(self, css: f64) -> TextStyle<'static> {
-        ("sans-serif", css * self.scale)
+        (FontFamily::SansSerif, css * self.scale)
             .into_font()
             .color(&self.theme.ink)
     }
