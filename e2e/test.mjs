@@ -1166,6 +1166,10 @@ try {
     }
     const background = await page.evaluate(() => getComputedStyle(document.documentElement).backgroundColor);
     assert(background === "rgb(18, 19, 22)", `page background ${background}`);
+    // The overlays' legend swatches follow the lighter colours the dark panels draw them in.
+    const swatch = await page.evaluate(() => document.querySelector("#baseline-key .overlay-swatch line").getAttribute("stroke"));
+    const baselineDark = await page.evaluate(() => window.forcetrack.figure.constructor.overlay_styles().at(-1).colour_on_dark);
+    assert(swatch === baselineDark, `baseline swatch ${swatch} in the dark view, drawn ${baselineDark}`);
     before = await frames(page);
     await page.selectOption("#view", "projector");
     await waitForFrameAfter(page, before);

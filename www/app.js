@@ -5,7 +5,7 @@
 // ./pkg/forcetrack_web.js, built by `cargo xtask serve`.
 import { Controls } from "./controls.js";
 import { MetricsStrip } from "./metrics.js";
-import { PinnedRuns, overlaySwatch } from "./pins.js";
+import { PinnedRuns, overlaySwatch, recolourSwatches } from "./pins.js";
 import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
 import { readUrlState, UrlWriter } from "./url-state.js";
@@ -441,6 +441,7 @@ async function start() {
     figure,
     onChange: () => {
       figure.invalidate_layout(); // the projector's text changes the layout
+      recolourSwatches();
       layoutChanged = true;
       schedule();
       teach.redraw();

@@ -12,6 +12,16 @@ const SVG = "http://www.w3.org/2000/svg";
  * A short line drawn as an overlay slot's curves are (colour and dash), for
  * a legend: one whole period of its dash.
  */
+function recolour(line) {
+  const dark = document.documentElement.dataset.view === "dark";
+  line.setAttribute("stroke", dark ? line.dataset.onDark : line.dataset.onLight);
+}
+
+/** After a change of view: every swatch in the colour its overlay is drawn in. */
+export function recolourSwatches() {
+  for (const line of document.querySelectorAll(".overlay-swatch line")) recolour(line);
+}
+
 export function overlaySwatch(style) {
   const period = style.dash.reduce((sum, length) => sum + length, 0);
   const width = String(Math.ceil(period));
@@ -22,10 +32,10 @@ export function overlaySwatch(style) {
   svg.setAttribute("aria-hidden", "true");
   const line = document.createElementNS(SVG, "line");
   for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]]) line.setAttribute(name, String(value));
-  line.setAttribute("stroke", style.colour);
-  // The dark view draws overlays lighter (Figure.overlay_styles' colour_on_dark): style.css picks.
-  line.style.setProperty("--on-light", style.colour);
-  line.style.setProperty("--on-dark", style.colour_on_dark ?? style.colour);
+  // The dark view draws overlays lighter (Figure.overlay_styles' colour_on_dark).
+  line.dataset.onLight = style.colour;
+  line.dataset.onDark = style.colour_on_dark ?? style.colour;
+  recolour(line);
   line.setAttribute("stroke-width", "2");
   line.setAttribute("stroke-dasharray", style.dash.join(" "));
   svg.append(line);
