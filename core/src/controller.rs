@@ -352,11 +352,20 @@ impl AdaptiveImpedance {
         deformation: &Deformation,
         estimates: &Estimates,
     ) -> ControlOutput {
-        self.control_with_reference(measurement, deformation, estimates, &self.power_inv_n)
+        let setpoint = self.setpoint.value_and_relative_rate(measurement.t);
+        self.control_with_reference(
+            measurement,
+            deformation,
+            estimates,
+            setpoint,
+            &self.power_inv_n,
+        )
     }
 
-    /// [`Self::control_with`] with `(F_d/k̂_e)^(1/n)` of eq. (28) computed by
-    /// `reference_pow` (the rows of a trace pass an
+    /// [`Self::control_with`] with the set-point's `(F_d, Ḟ_d/F_d)` at the
+    /// measurement's time given ([`Setpoint::value_and_relative_rate`], or
+    /// `(F_d, 0)` from a caller that knows it constant) and `(F_d/k̂_e)^(1/n)`
+    /// of eq. (28) computed by `reference_pow` (the rows of a trace pass an
     /// [`AnchoredPower`](crate::power::AnchoredPower) of
     /// [`Self::reference_power`]).
     // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
@@ -368,6 +377,7 @@ impl AdaptiveImpedance {
         measurement: &Measurement,
         deformation: &Deformation,
         estimates: &Estimates,
+        (f_d, relative_f_d_rate): (f64, f64),
         mut reference_pow: impl Raise,
     ) -> ControlOutput {
         let ImpedanceGains { m_t, b_t, k_t, k } = self.gains;
@@ -375,9 +385,8 @@ impl AdaptiveImpedance {
         let depth_pow_n = deformation.depth_pow_n;
         let f_e_hat = depth_pow_n * (k_hat + estimates.b_hat * deformation.rate);
 
-        // Ḟ_d/F_d and 1/k̂_e depend only on t and the estimate: computed
-        // beside the power below, so that no division waits for it.
-        let (f_d, relative_f_d_rate) = self.setpoint.value_and_relative_rate(measurement.t);
+        // Ḟ_d/F_d (given) and 1/k̂_e depend only on t and the estimate:
+        // computed beside the power below, so that no division waits for it.
         let inv_k_hat = 1.0 / k_hat;
         let force_ratio = f_d / k_hat;
         let penetration_ref = reference_pow.raise(force_ratio);

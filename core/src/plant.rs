@@ -9,6 +9,7 @@ use crate::error::SimError;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
 use crate::power::{AnchoredPower, Raise};
+use crate::setpoint::Setpoint;
 use crate::tissue::{Deformation, Tissue, TissueKind};
 
 /// The simulated state: robot position and velocity, controller estimates.
@@ -190,7 +191,17 @@ impl ClosedLoop {
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn rates(&self, t: f64, state: &State) -> (State, Evaluation) {
+        self.rates_in(AnyCase, t, state)
+    }
+
+    /// [`Self::rates`] for a case known to hold ([`Case`]).
+    // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
+    // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
+    fn rates_in(&self, case: impl Case, t: f64, state: &State) -> (State, Evaluation) {
         self.rates_with(
+            case,
             t,
             state,
             self.controller.depth_power(),
@@ -199,15 +210,33 @@ impl ClosedLoop {
         )
     }
 
+    /// The paper's case, when it holds now: a continuous controller (no
+    /// force held), an ideal actuator (`f_max = ∞`) and a constant `F_d`.
+    /// Its evaluations ([`PaperLoop`]) skip the actuator and the set-point's
+    /// shape, with the same results.
+    #[inline]
+    pub fn paper_case(&self) -> Option<PaperCase> {
+        match (
+            self.actuator.held,
+            self.actuator.f_max == f64::INFINITY,
+            self.controller.setpoint().constant_value(),
+        ) {
+            (None, true, Some(f_d)) => Some(PaperCase { f_d }),
+            _ => None,
+        }
+    }
+
     /// [`Self::rates`] with its three powers taken by `model_depth` (the
     /// controller's `δⁿ`), `tissue_depth` (the tissue's, used when its `x_e`
-    /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28).
+    /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28), in a
+    /// `case` known to hold.
     // Forced natively (measured: the bare solve 56 → 48 µs); a hint in wasm,
     // where forcing cost 39 KB (393 → 354 KB) and no measurable speed.
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     #[cfg_attr(target_arch = "wasm32", inline)]
     fn rates_with(
         &self,
+        case: impl Case,
         t: f64,
         state: &State,
         model_depth: impl Raise,
@@ -229,34 +258,17 @@ impl ClosedLoop {
         };
         let f_e_unclamped = self.plant.tissue.unclamped_force(&deformation);
         let f_e = f_e_unclamped.max(0.0);
-        let control = controller.control_with_reference(
+        let mut control = controller.control_with_reference(
             &measurement,
             &measured,
             &Estimates {
                 k_hat: state.k_hat,
                 b_hat: state.b_hat,
             },
+            case.setpoint(controller.setpoint(), t),
             reference,
         );
-        let mut control = control;
-        let (k_hat_rate, b_hat_rate) = match self.actuator.held {
-            // Sampled: the law's outputs above are what it would compute
-            // from the true state now (σ, x_r, F̂_e for the traces and V);
-            // the robot gets the held force and the estimates stay.
-            Some(held) => {
-                control.f_in = held;
-                (0.0, 0.0)
-            }
-            None => {
-                // Only a saturating actuator pays for the bound (f64::clamp
-                // checks its own bounds on every call).
-                let f_max = self.actuator.f_max;
-                if control.f_in.abs() > f_max {
-                    control.f_in = f_max.copysign(control.f_in);
-                }
-                (control.k_hat_rate, control.b_hat_rate)
-            }
-        };
+        let (k_hat_rate, b_hat_rate) = case.actuate(&self.actuator, &mut control);
         let rate = State {
             x: state.v,
             v: (control.f_in - (f_e + self.plant.b * state.v)) * self.inv_m,
@@ -317,6 +329,7 @@ impl ClosedLoop {
     #[inline]
     pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
         let (rate, eval) = self.rates_with(
+            AnyCase,
             t,
             state,
             &mut powers.model_depth,
@@ -366,6 +379,110 @@ impl OdeSystem<4> for ClosedLoop {
     #[cfg_attr(target_arch = "wasm32", inline)]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
         self.rates(t, &State::from_array(y)).0.to_array()
+    }
+}
+
+/// What the evaluations of a solve may take as settled, so that the
+/// integrator's stages are compiled once per case (monomorphised) and the
+/// paper's case pays nothing per evaluation for the features it does not
+/// use: [`AnyCase`] reads the set-point's shape and the actuator at every
+/// evaluation, [`PaperCase`] knows them.
+pub trait Case: Copy {
+    /// `(F_d(t), Ḟ_d(t)/F_d(t))`, N and 1/s, for eqs. (28), (29).
+    fn setpoint(self, setpoint: &Setpoint, t: f64) -> (f64, f64);
+
+    /// What the actuator does to the law's output: `control.f_in` becomes
+    /// the force the robot gets in eq. (3); returns the estimates' rates
+    /// `(k̂̇_e, b̂̇_e)` of eqs. (22), (23) that the state integrates.
+    fn actuate(self, actuator: &Actuator, control: &mut ControlOutput) -> (f64, f64);
+}
+
+/// Every case: the set-point's shape and the actuator read at each
+/// evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AnyCase;
+
+impl Case for AnyCase {
+    #[inline(always)]
+    fn setpoint(self, setpoint: &Setpoint, t: f64) -> (f64, f64) {
+        setpoint.value_and_relative_rate(t)
+    }
+
+    #[inline(always)]
+    fn actuate(self, actuator: &Actuator, control: &mut ControlOutput) -> (f64, f64) {
+        match actuator.held {
+            // Sampled: the law's outputs are what it would compute from the
+            // true state now (σ, x_r, F̂_e for the traces and V); the robot
+            // gets the held force and the estimates stay.
+            Some(held) => {
+                control.f_in = held;
+                (0.0, 0.0)
+            }
+            None => {
+                // Only a saturating actuator pays for the bound (f64::clamp
+                // checks its own bounds on every call).
+                let f_max = actuator.f_max;
+                if control.f_in.abs() > f_max {
+                    control.f_in = f_max.copysign(control.f_in);
+                }
+                (control.k_hat_rate, control.b_hat_rate)
+            }
+        }
+    }
+}
+
+/// The paper's case ([`ClosedLoop::paper_case`]): the continuous
+/// controller's force reaches the robot unchanged (`|F_in| > ∞` never
+/// holds, so [`AnyCase`] would not change it either) and `F_d` is the
+/// constant `f_d` (`Ḟ_d/F_d = 0`, as [`Setpoint::value_and_relative_rate`]
+/// gives): the same numbers with no branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperCase {
+    /// The constant set-point `F_d`, N.
+    f_d: f64,
+}
+
+impl Case for PaperCase {
+    #[inline(always)]
+    fn setpoint(self, _: &Setpoint, _: f64) -> (f64, f64) {
+        (self.f_d, 0.0)
+    }
+
+    #[inline(always)]
+    fn actuate(self, _: &Actuator, control: &mut ControlOutput) -> (f64, f64) {
+        (control.k_hat_rate, control.b_hat_rate)
+    }
+}
+
+/// The closed loop as an [`OdeSystem`] in the paper's case, which the
+/// driver integrates with while [`ClosedLoop::paper_case`] holds: the same
+/// right-hand side as [`ClosedLoop`]'s, bit for bit, without the branches
+/// of the features not in use.
+#[derive(Debug, Clone, Copy)]
+pub struct PaperLoop<'a> {
+    /// The closed loop.
+    pub system: &'a ClosedLoop,
+    /// What holds for it.
+    pub case: PaperCase,
+}
+
+impl OdeSystem<4> for PaperLoop<'_> {
+    type Aux = Evaluation;
+
+    #[inline]
+    fn rhs_aux(&self, t: f64, y: &[f64; 4]) -> ([f64; 4], Evaluation) {
+        let (rate, eval) = self.system.rates_in(self.case, t, &State::from_array(y));
+        (rate.to_array(), eval)
+    }
+
+    // Forced natively as ClosedLoop's; a hint in wasm.
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
+        self.system
+            .rates_in(self.case, t, &State::from_array(y))
+            .0
+            .to_array()
     }
 }
 
