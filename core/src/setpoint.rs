@@ -82,7 +82,7 @@ pub struct Setpoint {
     /// Sine frequency, Hz (`fd_frequency`).
     pub frequency: f64,
     /// The piece whose `Ḟ_d` [`Setpoint::rate`] gives for a ramp (see
-    /// [`Piece`]); set by [`Setpoint::lock`].
+    /// [`Piece`]); set by [`Setpoint::lock`] (for a ramp only).
     pub piece: Piece,
 }
 
@@ -102,11 +102,16 @@ impl Setpoint {
         }
     }
 
-    /// Locks the piece of a step or ramp that starts at time `t`, s: the
-    /// ramp's rate is that piece's until the next lock, also at the end of
-    /// an integrator step that lands on the next breakpoint.
+    /// Locks the piece of a ramp that starts at time `t`, s: the ramp's
+    /// rate is that piece's until the next lock, also at the end of an
+    /// integrator step that lands on the next breakpoint. No other shape
+    /// reads the piece (a step's rate is continuous), so for them this does
+    /// nothing (the driver locks at every step).
     #[inline]
     pub fn lock(&mut self, t: f64) {
+        if self.shape != Shape::Ramp {
+            return;
+        }
         self.piece = if t < self.t1 {
             Piece::Before
         } else if t < self.t1 + self.rise {
