@@ -22,7 +22,7 @@ use forcetrack_core::linear::linearise;
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
     push_csv_line, run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink,
-    Sample, Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
+    Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
 use output::{Output, OutputError};
@@ -288,9 +288,9 @@ struct CsvRows<'a> {
 }
 
 impl RowSink for CsvRows<'_> {
-    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
+    fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
         self.line.clear();
-        push_csv_line(&sample.csv_values(), &mut self.line);
+        push_csv_line(values, &mut self.line);
         match self.out.write_all(self.line.as_bytes()) {
             Ok(()) => ControlFlow::Continue(()),
             Err(error) => {

@@ -19,7 +19,7 @@ use crate::integrator::{Dopri5, SolverOptions, SolverStats, StepOutcome};
 use crate::metrics::{Metrics, MetricsRecorder};
 use crate::observer::{Observer, Point, StepView};
 use crate::params::Params;
-use crate::plant::{check_state, ClosedLoop, Evaluation, PaperCase, PaperLoop, State};
+use crate::plant::{check_state, ClosedLoop, Evaluation, PaperLoop, State};
 use crate::sampling::Sampler;
 use crate::schema::{self, check_range};
 use crate::tissue::TissueKind;
@@ -296,7 +296,7 @@ fn run_validated(
         // the piece it starts on is its piece up to its last stage.
         system.controller.lock_setpoint(solver.t());
         let t_stop = time_events.peek().unwrap_or(t_end);
-        let outcome = match paper_case_compiled(&system) {
+        let outcome = match system.compiled_paper_case() {
             Some(case) => solver.step(
                 &PaperLoop {
                     system: &system,
@@ -390,21 +390,6 @@ fn run_validated(
     let last = &points[start_slot];
     notify(observers, last.t, |o| o.finish(&system, last))?;
     Ok(solver.stats())
-}
-
-/// The paper's case ([`ClosedLoop::paper_case`]) natively has its own
-/// compiled step, whose evaluations have no branch for the actuator or the
-/// set-point's shape (the same results; 119.2M → 109.1M instructions for 300
-/// trial-B ode45 solves by callgrind). In wasm that second copy of the step
-/// cost 11 KB of the page's 400 KB budget (380 → 391 KB), so there every
-/// case takes [`ClosedLoop`]'s own step.
-#[inline]
-fn paper_case_compiled(system: &ClosedLoop) -> Option<PaperCase> {
-    if cfg!(target_arch = "wasm32") {
-        None
-    } else {
-        system.paper_case()
-    }
 }
 
 fn current_point(solver: &Dopri5<4, Evaluation>) -> Point {

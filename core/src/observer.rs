@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 
 use crate::events::Event;
 use crate::integrator::DenseStep;
-use crate::plant::{ClosedLoop, Evaluation, RowPowers, Sample, State};
+use crate::plant::{Case, ClosedLoop, Evaluation, RowPowers, Sample, State};
 
 /// The state, its rate and what the evaluation there computed, at one time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +53,10 @@ impl StepView<'_> {
     /// The state at `t` in the step: the end point itself at its time, else
     /// the interpolant, with `k̂_e` projected (the interpolant between two
     /// projected ends can dip outside the interval).
-    #[inline]
+    // Forced natively: the rows of both cases call it, and LLVM then kept it
+    // out of line (+10 instructions a row).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn state_at(&self, t: f64) -> State {
         let mut y = self.interpolated(t);
         y[2] = self.system.controller.project(y[2]);
@@ -78,9 +81,10 @@ impl StepView<'_> {
 
     /// [`Self::sample_at`] with the powers anchored at the previous row's
     /// ([`ClosedLoop::sample_near`]).
+    /// `case` is one known to hold for the step's system.
     #[inline]
-    pub fn sample_near(&self, t: f64, powers: &mut RowPowers) -> Sample {
-        self.system.sample_near(t, &self.state_at(t), powers)
+    pub fn sample_near(&self, case: impl Case, t: f64, powers: &mut RowPowers) -> Sample {
+        self.system.sample_near(case, t, &self.state_at(t), powers)
     }
 
     /// The contact force `F_e` at `t` in the step (only the tissue's law on

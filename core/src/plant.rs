@@ -226,6 +226,22 @@ impl ClosedLoop {
         }
     }
 
+    /// [`Self::paper_case`] where the paper's case has its own compiled
+    /// code: natively, a step of the integrator ([`PaperLoop`]) and the rows
+    /// of an output grid, whose evaluations have no branch for the actuator
+    /// or the set-point's shape (the same results; 119.2M → 109.1M
+    /// instructions for 300 trial-B ode45 solves by callgrind). In wasm
+    /// that second copy of the step cost 11 KB of the page's 400 KB budget
+    /// (380 → 391 KB), so there every case takes the general code.
+    #[inline]
+    pub(crate) fn compiled_paper_case(&self) -> Option<PaperCase> {
+        if cfg!(target_arch = "wasm32") {
+            None
+        } else {
+            self.paper_case()
+        }
+    }
+
     /// [`Self::rates`] with its three powers taken by `model_depth` (the
     /// controller's `δⁿ`), `tissue_depth` (the tissue's, used when its `x_e`
     /// or `n` differ) and `reference` (`(F_d/k̂_e)^(1/n)`, eq. 28), in a
@@ -326,10 +342,17 @@ impl ClosedLoop {
     /// anchored at the previous row's bases ([`RowPowers`]): what the rows of
     /// an output grid use, each power within 1.7 ulp of the exact value (as
     /// [`Self::sample`]'s are within 0.52).
+    /// `case` is one known to hold ([`AnyCase`] always does).
     #[inline]
-    pub fn sample_near(&self, t: f64, state: &State, powers: &mut RowPowers) -> Sample {
+    pub fn sample_near(
+        &self,
+        case: impl Case,
+        t: f64,
+        state: &State,
+        powers: &mut RowPowers,
+    ) -> Sample {
         let (rate, eval) = self.rates_with(
-            AnyCase,
+            case,
             t,
             state,
             &mut powers.model_depth,

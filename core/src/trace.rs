@@ -4,9 +4,8 @@
 
 use std::ops::ControlFlow;
 
-use crate::controller::ControlOutput;
 use crate::observer::{Observer, Point, StepView};
-use crate::plant::{ClosedLoop, RowPowers, Sample, State};
+use crate::plant::{AnyCase, Case, ClosedLoop, RowPowers, Sample, State};
 
 /// The output times `t = i·dt` for `i·dt ≤ t_end`, plus `t_end` itself when
 /// it is not on that grid.
@@ -104,77 +103,105 @@ impl Sample {
     }
 }
 
-/// Takes the rows of an output grid, one [`Sample`] at a time, or the rows
-/// of one step together.
+/// Takes the rows of an output grid, one at a time or the rows of one step
+/// together; a row is its values in the order of [`CSV_COLUMNS`]
+/// ([`Sample::csv_values`]).
 pub trait RowSink {
     /// One row; `Break` stops the run (an output that failed).
-    fn row(&mut self, sample: &Sample) -> ControlFlow<()>;
+    fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()>;
 
     /// Consecutive rows, in order (by default one [`Self::row`] each).
-    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
-        for sample in samples {
-            self.row(sample)?;
+    fn rows(&mut self, batch: &RowBatch) -> ControlFlow<()> {
+        for i in 0..batch.len() {
+            self.row(&batch.row(i))?;
         }
         ControlFlow::Continue(())
     }
 }
 
 impl RowSink for Trace {
-    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
-        self.push(sample);
+    fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
+        for (column, &value) in self.csv_columns_mut().into_iter().zip(values) {
+            column.push(value);
+        }
         ControlFlow::Continue(())
     }
 
-    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
-        self.extend(samples);
+    fn rows(&mut self, batch: &RowBatch) -> ControlFlow<()> {
+        for (j, column) in self.csv_columns_mut().into_iter().enumerate() {
+            column.extend_from_slice(batch.column(j));
+        }
         ControlFlow::Continue(())
     }
 }
 
 impl<S: RowSink + ?Sized> RowSink for &mut S {
-    fn row(&mut self, sample: &Sample) -> ControlFlow<()> {
-        (**self).row(sample)
+    fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
+        (**self).row(values)
     }
 
-    fn rows(&mut self, samples: &[Sample]) -> ControlFlow<()> {
-        (**self).rows(samples)
+    fn rows(&mut self, batch: &RowBatch) -> ControlFlow<()> {
+        (**self).rows(batch)
     }
 }
 
-/// Rows a [`GridSampler`] gathers before handing them over together.
+/// Rows a [`RowBatch`] holds before a [`GridSampler`] hands them over.
 const ROW_BATCH: usize = 32;
 
-/// A placeholder row for the batch buffer (never handed over).
-const EMPTY_SAMPLE: Sample = {
-    let state = State {
-        x: 0.0,
-        v: 0.0,
-        k_hat: 0.0,
-        b_hat: 0.0,
-    };
-    Sample {
-        t: 0.0,
-        state,
-        rate: state,
-        f_e: 0.0,
-        control: ControlOutput {
-            f_in: 0.0,
-            k_hat_rate: 0.0,
-            k_hat_law: 0.0,
-            b_hat_rate: 0.0,
-            x_r: 0.0,
-            sigma: 0.0,
-            f_e_hat: 0.0,
-            f_d: 0.0,
-        },
-        x_r_star: 0.0,
-        lyapunov: 0.0,
-    }
-};
+/// Consecutive rows of an output grid gathered column by column, in the
+/// order of [`CSV_COLUMNS`]: a row is written straight into the columns (no
+/// [`Sample`] kept), and a [`Trace`] appends each column at once.
+#[derive(Debug, Clone)]
+pub struct RowBatch {
+    columns: [[f64; ROW_BATCH]; 13],
+    len: usize,
+}
 
-/// Hands a sink the [`Sample`] at every output time, as the run passes it:
-/// rows are produced while integrating, so memory does not depend on their
-/// number.
+impl RowBatch {
+    const fn new() -> Self {
+        RowBatch {
+            columns: [[0.0; ROW_BATCH]; 13],
+            len: 0,
+        }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when there is no row.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Column `j` of [`CSV_COLUMNS`] over the rows held.
+    pub fn column(&self, j: usize) -> &[f64] {
+        &self.columns[j][..self.len]
+    }
+
+    /// Row `i`, in the order of [`CSV_COLUMNS`].
+    pub fn row(&self, i: usize) -> [f64; 13] {
+        self.columns.map(|column| column[i])
+    }
+
+    fn is_full(&self) -> bool {
+        self.len == ROW_BATCH
+    }
+
+    #[inline]
+    fn push(&mut self, values: [f64; 13]) {
+        let i = self.len;
+        for (column, value) in self.columns.iter_mut().zip(values) {
+            column[i] = value;
+        }
+        self.len += 1;
+    }
+}
+
+/// Hands a sink the values of the [`Sample`] at every output time, as the
+/// run passes it: rows are produced while integrating, so memory does not
+/// depend on their number.
 #[derive(Debug)]
 pub struct GridSampler<S> {
     grid: OutputGrid,
@@ -184,7 +211,7 @@ pub struct GridSampler<S> {
     powers: Option<RowPowers>,
     /// The rows of the current step not yet handed over (a column appends
     /// many values at once faster than one at a time).
-    batch: [Sample; ROW_BATCH],
+    batch: RowBatch,
 }
 
 impl<S: RowSink> GridSampler<S> {
@@ -195,7 +222,7 @@ impl<S: RowSink> GridSampler<S> {
             next_row: 0,
             sink,
             powers: None,
-            batch: [EMPTY_SAMPLE; ROW_BATCH],
+            batch: RowBatch::new(),
         }
     }
 
@@ -218,7 +245,7 @@ impl<S: RowSink> Observer for GridSampler<S> {
             let mut y = first.y;
             y[2] = system.controller.project(y[2]);
             self.sink
-                .row(&system.sample(first.t, &State::from_array(&y)))?;
+                .row(&system.sample(first.t, &State::from_array(&y)).csv_values())?;
             self.next_row = 1;
         }
         ControlFlow::Continue(())
@@ -229,27 +256,40 @@ impl<S: RowSink> Observer for GridSampler<S> {
         if self.next_row >= self.grid.rows || self.grid.time(self.next_row) > step.end.t {
             return ControlFlow::Continue(());
         }
+        // The paper's case has its own compiled rows (natively).
+        match step.system.compiled_paper_case() {
+            Some(case) => self.gather_rows(step, case),
+            None => self.gather_rows(step, AnyCase),
+        }
+    }
+}
+
+impl<S: RowSink> GridSampler<S> {
+    /// The rows in `step` (there is at least one), handed to the sink in
+    /// batches, evaluated in `case` (one that holds for the step's system).
+    #[inline]
+    fn gather_rows(&mut self, step: &StepView, case: impl Case) -> ControlFlow<()> {
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
-        let mut gathered = 0;
+        self.batch.len = 0;
         while self.next_row < self.grid.rows {
             let t = self.grid.time(self.next_row);
             if t > step.end.t {
                 break;
             }
-            self.batch[gathered] = step.sample_near(t, powers);
-            gathered += 1;
+            self.batch
+                .push(step.sample_near(case, t, powers).csv_values());
             self.next_row += 1;
-            if gathered == ROW_BATCH {
+            if self.batch.is_full() {
                 self.sink.rows(&self.batch)?;
-                gathered = 0;
+                self.batch.len = 0;
             }
         }
-        if gathered == 0 {
+        if self.batch.is_empty() {
             return ControlFlow::Continue(());
         }
-        self.sink.rows(&self.batch[..gathered])
+        self.sink.rows(&self.batch)
     }
 }
 
@@ -344,24 +384,6 @@ impl Trace {
             column.clear();
             column.reserve(rows);
         }
-    }
-
-    /// Appends consecutive rows, column by column.
-    pub fn extend(&mut self, samples: &[Sample]) {
-        self.t.extend(samples.iter().map(|s| s.t));
-        self.x.extend(samples.iter().map(|s| s.state.x));
-        self.v.extend(samples.iter().map(|s| s.state.v));
-        self.x_r.extend(samples.iter().map(|s| s.control.x_r));
-        self.x_r_star.extend(samples.iter().map(|s| s.x_r_star));
-        self.k_hat.extend(samples.iter().map(|s| s.state.k_hat));
-        self.b_hat.extend(samples.iter().map(|s| s.state.b_hat));
-        self.f_e.extend(samples.iter().map(|s| s.f_e));
-        self.f_e_hat
-            .extend(samples.iter().map(|s| s.control.f_e_hat));
-        self.f_in.extend(samples.iter().map(|s| s.control.f_in));
-        self.sigma.extend(samples.iter().map(|s| s.control.sigma));
-        self.lyapunov.extend(samples.iter().map(|s| s.lyapunov));
-        self.f_d.extend(samples.iter().map(|s| s.control.f_d));
     }
 
     /// Appends one row.
