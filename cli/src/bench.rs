@@ -6,6 +6,8 @@ use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
+use forcetrack_core::integrator::OdeSystem;
+use forcetrack_core::plant::PaperLoop;
 use forcetrack_core::timing::{median, time_solves};
 use forcetrack_core::{ClosedLoop, Params, SimConfig, State};
 
@@ -55,14 +57,16 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
     // (`rhs_v_chain_ns`, kept for comparison), which let the powers of
     // x, k̂_e (constant inputs) overlap across evaluations and so understated
     // the latency.
-    let time_chain = |all_four: bool| {
+    // Generic, not `&dyn Fn`: an indirect call per evaluation would be
+    // timed with it (measured: 46 → 61 ns).
+    fn time_chain_of(state: State, rates: impl Fn(f64, &State) -> State, all_four: bool) -> f64 {
         let evals = 1_000_000;
         let mut batches = Vec::with_capacity(9);
         for _ in 0..9 {
             let start = Instant::now();
             let mut input = state;
             for i in 0..evals {
-                let (rate, _) = system.rates(black_box(i as f64 * 1e-9), black_box(&input));
+                let rate = rates(black_box(i as f64 * 1e-9), black_box(&input));
                 input.v = state.v + 1e-30 * rate.v;
                 if all_four {
                     input.x = state.x + 1e-30 * rate.x;
@@ -74,12 +78,24 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
             batches.push(start.elapsed().as_secs_f64() * 1e9 / evals as f64);
         }
         median(&mut batches)
-    };
-    let rhs_ns = time_chain(true);
-    let rhs_v_chain_ns = time_chain(false);
+    }
+    let rates = |t: f64, input: &State| system.rates(t, input).0;
+    let rhs_ns = time_chain_of(state, rates, true);
+    let rhs_v_chain_ns = time_chain_of(state, rates, false);
+    // The same chain through the paper's case's own evaluation (what the
+    // solve uses natively when it holds: no branch for the actuator or the
+    // set-point's shape), for comparison; `overhead` stays by `rhs_ns`.
+    let rhs_paper_ns = system.paper_case().map_or(f64::NAN, |case| {
+        let paper = PaperLoop {
+            system: &system,
+            case,
+        };
+        let rates = |t: f64, input: &State| State::from_array(&paper.rhs(t, &input.to_array()));
+        time_chain_of(state, rates, true)
+    });
     let stats = result.stats;
     let line = format!(
-        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
+        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rhs_paper_ns={rhs_paper_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
         stats.steps,
         stats.rejected_steps,
         stats.rhs_evals,
