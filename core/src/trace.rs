@@ -185,10 +185,6 @@ impl RowBatch {
         self.columns.map(|column| column[i])
     }
 
-    fn is_full(&self) -> bool {
-        self.len == ROW_BATCH
-    }
-
     #[inline]
     fn push(&mut self, values: [f64; 13]) {
         let i = self.len;
@@ -272,24 +268,37 @@ impl<S: RowSink> GridSampler<S> {
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
-        self.batch.len = 0;
-        while self.next_row < self.grid.rows {
-            let t = self.grid.time(self.next_row);
-            if t > step.end.t {
-                break;
+        loop {
+            // First the times and interpolated states of up to a batch of
+            // rows (independent of each other, so the processor overlaps
+            // them), then the closed loop at each: a row's chain of
+            // dependent operations no longer starts with its interpolation.
+            let mut times = [0.0; ROW_BATCH];
+            let mut states = [State::from_array(&[0.0; 4]); ROW_BATCH];
+            let mut count = 0;
+            while count < ROW_BATCH && self.next_row < self.grid.rows {
+                let t = self.grid.time(self.next_row);
+                if t > step.end.t {
+                    break;
+                }
+                times[count] = t;
+                states[count] = step.state_at(t);
+                count += 1;
+                self.next_row += 1;
             }
-            self.batch
-                .push(step.sample_near(case, t, powers).csv_values());
-            self.next_row += 1;
-            if self.batch.is_full() {
-                self.sink.rows(&self.batch)?;
-                self.batch.len = 0;
+            if count == 0 {
+                return ControlFlow::Continue(());
+            }
+            self.batch.len = 0;
+            for (&t, state) in times[..count].iter().zip(&states[..count]) {
+                self.batch
+                    .push(step.system.sample_near(case, t, state, powers).csv_values());
+            }
+            self.sink.rows(&self.batch)?;
+            if count < ROW_BATCH {
+                return ControlFlow::Continue(());
             }
         }
-        if self.batch.is_empty() {
-            return ControlFlow::Continue(());
-        }
-        self.sink.rows(&self.batch)
     }
 }
 
