@@ -118,6 +118,7 @@ struct ForceTerms {
 }
 
 impl ForceTerms {
+    #[inline]
     fn of(system: &ClosedLoop, point: &Point) -> Self {
         ForceTerms {
             t: point.t,
@@ -205,7 +206,7 @@ impl Observer for MetricsRecorder {
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
         let system = step.system;
-        let setpoint = *system.controller.setpoint();
+        let setpoint = system.controller.setpoint();
         let (a, b) = (
             ForceTerms::of(system, step.start),
             ForceTerms::of(system, step.end),
