@@ -34,11 +34,15 @@ impl OutputGrid {
     }
 
     /// The `i`-th output time.
+    #[inline]
     pub fn time(&self, i: u64) -> f64 {
         if i + 1 == self.rows {
             self.t_end
         } else {
-            i as f64 * self.dt
+            // Through i64: the same value for every row count allowed (at
+            // most 10⁸, far below 2^53), and one instruction on x86-64
+            // where a u64's conversion takes a branch and several.
+            i as i64 as f64 * self.dt
         }
     }
 }
@@ -208,6 +212,11 @@ pub struct GridSampler<S> {
     /// The rows of the current step not yet handed over (a column appends
     /// many values at once faster than one at a time).
     batch: RowBatch,
+    /// The times and interpolated states of the rows being gathered (kept
+    /// here so that a batch does not zero them again).
+    row_times: [f64; ROW_BATCH],
+    /// See `row_times`.
+    row_states: [State; ROW_BATCH],
 }
 
 impl<S: RowSink> GridSampler<S> {
@@ -219,6 +228,8 @@ impl<S: RowSink> GridSampler<S> {
             sink,
             powers: None,
             batch: RowBatch::new(),
+            row_times: [0.0; ROW_BATCH],
+            row_states: [State::from_array(&[0.0; 4]); ROW_BATCH],
         }
     }
 
@@ -273,8 +284,7 @@ impl<S: RowSink> GridSampler<S> {
             // rows (independent of each other, so the processor overlaps
             // them), then the closed loop at each: a row's chain of
             // dependent operations no longer starts with its interpolation.
-            let mut times = [0.0; ROW_BATCH];
-            let mut states = [State::from_array(&[0.0; 4]); ROW_BATCH];
+            let (times, states) = (&mut self.row_times, &mut self.row_states);
             let mut count = 0;
             while count < ROW_BATCH && self.next_row < self.grid.rows {
                 let t = self.grid.time(self.next_row);
