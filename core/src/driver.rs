@@ -19,7 +19,7 @@ use crate::integrator::{Dopri5, SolverOptions, SolverStats, StepOutcome};
 use crate::metrics::{Metrics, MetricsRecorder};
 use crate::observer::{Observer, Point, StepView};
 use crate::params::Params;
-use crate::plant::{check_state, ClosedLoop, Evaluation, State};
+use crate::plant::{check_state, ClosedLoop, Evaluation, PaperLoop, State};
 use crate::sampling::Sampler;
 use crate::schema::{self, check_range};
 use crate::tissue::TissueKind;
@@ -296,9 +296,17 @@ fn run_validated(
         // the piece it starts on is its piece up to its last stage.
         system.controller.lock_setpoint(solver.t());
         let t_stop = time_events.peek().unwrap_or(t_end);
-        let outcome = solver
-            .step(&system, t_stop)
-            .map_err(|error| diagnose(error, &system, &solver, rtol, params))?;
+        let outcome = match system.compiled_paper_case() {
+            Some(case) => solver.step(
+                &PaperLoop {
+                    system: &system,
+                    case,
+                },
+                t_stop,
+            ),
+            None => solver.step(&system, t_stop),
+        }
+        .map_err(|error| diagnose(error, &system, &solver, rtol, params))?;
         check_state(solver.t(), solver.y())?;
         let Some(dense) = solver.dense_step() else {
             unreachable!("an accepted step always leaves its dense output")
