@@ -8,6 +8,22 @@ import { delimiter, join } from "node:path";
 import { chromium } from "playwright-core";
 
 /** Flags that keep Chromium quiet and offline apart from the page itself. */
+/**
+ * mulberry32, a small seeded generator of numbers in [0, 1): the random
+ * tests (monkey.mjs, url-storm.mjs) name their seed, so a failure is a
+ * reproducible run.
+ */
+export function seededRandom(seed) {
+  let state = seed >>> 0;
+  return () => {
+    state = (state + 0x6d2b79f5) >>> 0;
+    let t = state;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
 export const CHROMIUM_ARGS = [
   "--no-sandbox",
   "--disable-gpu",

@@ -7,24 +7,13 @@
 // number the page shows, on wasm memory growth after warm-up, and if after
 // the storm a slider no longer redraws within a frame. Prints one line per
 // phase and `N passed, M failed` as test.mjs does.
-import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
+import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom } from "./browser.mjs";
 
 const url = pageUrl();
 const ACTIONS = Number(process.env.MONKEY_ACTIONS ?? 10_000);
 const SEED = Number(process.env.MONKEY_SEED ?? 20261215);
 
-/** mulberry32: a small seeded generator, so a failure names a reproducible run. */
-function generator(seed) {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-const random = generator(SEED);
+const random = seededRandom(SEED);
 const pick = (list) => list[Math.floor(random() * list.length)];
 
 const TEXTS = ["", "-", "1e", "1e400", "-1e400", "NaN", "0", "-0", "1e-400", "abc", "0x10", "  7 ", "9".repeat(300),

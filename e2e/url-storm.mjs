@@ -10,7 +10,7 @@
 // or a style from the link, on wasm memory growth after warm-up, and if
 // after the storm a slider no longer redraws within a frame. Prints one
 // line per phase and `N passed, M failed` as test.mjs does.
-import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
+import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom } from "./browser.mjs";
 
 const url = pageUrl();
 const IN_PAGE = Number(process.env.STORM_IN_PAGE ?? 970);
@@ -18,18 +18,7 @@ const LOADS = Number(process.env.STORM_LOADS ?? 30);
 const SEED = Number(process.env.STORM_SEED ?? 20261216);
 const WARM_UP = 200;
 
-/** mulberry32, as monkey.mjs: a failure names a reproducible link. */
-function generator(seed) {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-const random = generator(SEED);
+const random = seededRandom(SEED);
 const pick = (list) => list[Math.floor(random() * list.length)];
 const chance = (p) => random() < p;
 

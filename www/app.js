@@ -413,13 +413,18 @@ async function start() {
   velocitySource.addEventListener("change", applySettings);
   baselineBox.addEventListener("change", applySettings);
 
-  document.getElementById("reset").addEventListener("click", () => {
+  /** Trial B, its horizon and the default selects, in the Model and the controls' selects. */
+  function loadDefaults() {
     model.load_preset("trial-b");
     model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
     integrator.value = "accurate";
     controller.value = "adaptive";
     setpointShape.value = "constant";
     velocitySource.value = "measured";
+  }
+
+  document.getElementById("reset").addEventListener("click", () => {
+    loadDefaults();
     baselineBox.checked = true;
     presetNote.hidden = true;
     syncControls();
@@ -488,12 +493,7 @@ async function start() {
     starting = true;
     pins.clear();
     map.resetLinkState();
-    model.load_preset("trial-b");
-    model.set_param("t_end", schema.find((spec) => spec.name === "t_end").default);
-    integrator.value = "accurate";
-    controller.value = "adaptive";
-    setpointShape.value = "constant";
-    velocitySource.value = "measured";
+    loadDefaults();
     pendingParams.clear();
     for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
     const { notes, pinCodes } = readUrlState(query, {

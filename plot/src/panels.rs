@@ -584,6 +584,22 @@ fn same(value: f64) -> f64 {
     value
 }
 
+/// The end of a linear panel: the overlays' `column` over the current run,
+/// and where the data went.
+fn finish_linear<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LinearChart<'_, DB>,
+    look: Look,
+    frame: Frame<'_>,
+    column: OverlayColumn,
+    scratch: &mut Scratch,
+    dasher: &mut D,
+) -> Drawn {
+    let area = chart.plotting_area();
+    draw_overlays(root, area, look, frame, (column, &same), scratch, dasher)?;
+    Ok(area.get_pixel_range())
+}
+
 type Drawn = Result<(Range<i32>, Range<i32>), String>;
 
 /// Panel 1: robot position, the online and ideal references, the boundary.
@@ -636,16 +652,7 @@ fn draw_position<DB: DrawingBackend, D: Dasher>(
     ] {
         draw_trace(&mut chart, (&trace.t, values), &mut scratch.points, style)?;
     }
-    draw_overlays(
-        root,
-        chart.plotting_area(),
-        look,
-        frame,
-        (|o| &o.x, &same),
-        scratch,
-        dasher,
-    )?;
-    Ok(chart.plotting_area().get_pixel_range())
+    finish_linear(root, &chart, look, frame, |o| &o.x, scratch, dasher)
 }
 
 /// Panel 2: the stiffness estimate converging to the truth, and where the
@@ -694,16 +701,7 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
         estimate,
     )?;
     draw_dashed(&mut chart, look, &[(0.0, k_e), (frame.t_end, k_e)], truth)?;
-    draw_overlays(
-        root,
-        chart.plotting_area(),
-        look,
-        frame,
-        (|o| &o.k_hat, &same),
-        scratch,
-        dasher,
-    )?;
-    Ok(chart.plotting_area().get_pixel_range())
+    finish_linear(root, &chart, look, frame, |o| &o.k_hat, scratch, dasher)
 }
 
 /// Panel 3: tissue force, its estimate and the set-point; F̂_e and F_d are
@@ -745,16 +743,7 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
     let columns = plot_columns(chart.plotting_area());
     decimate_into(&trace.t, &trace.f_d, columns, &mut scratch.points);
     draw_dashed(&mut chart, look, &scratch.points, desired)?;
-    draw_overlays(
-        root,
-        chart.plotting_area(),
-        look,
-        frame,
-        (|o| &o.f_e, &same),
-        scratch,
-        dasher,
-    )?;
-    Ok(chart.plotting_area().get_pixel_range())
+    finish_linear(root, &chart, look, frame, |o| &o.f_e, scratch, dasher)
 }
 
 /// Panel 4: the actuator force F_in, eq. (6), and the saturation limits
@@ -813,16 +802,7 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
         &mut scratch.points,
         actuator,
     )?;
-    draw_overlays(
-        root,
-        chart.plotting_area(),
-        look,
-        frame,
-        (|o| &o.f_in, &same),
-        scratch,
-        dasher,
-    )?;
-    Ok(chart.plotting_area().get_pixel_range())
+    finish_linear(root, &chart, look, frame, |o| &o.f_in, scratch, dasher)
 }
 
 /// Panel 5: V on a log axis (left), σ on a linear one (right), and where V
