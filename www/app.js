@@ -231,7 +231,7 @@ async function start() {
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
     const drawMs = figure.draw(shown);
-    cursors.drawn(shown, getComputedStyle(document.documentElement).getPropertyValue("--cursor").trim());
+    cursors.drawn(shown);
     baselineKey.hidden = !baselineShown;
     pins.update(shown);
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
@@ -437,6 +437,7 @@ async function start() {
   // devicePixelRatio, which resizes the box.
   new ResizeObserver(() => {
     figure.invalidate_layout();
+    cursors.invalidateLayout();
     layoutChanged = true;
     schedule();
   }).observe(plotsBox);
@@ -446,6 +447,7 @@ async function start() {
     figure,
     onChange: () => {
       figure.invalidate_layout(); // the projector's text changes the layout
+      cursors.invalidateLayout(); // and the cursor's colour
       recolourSwatches();
       layoutChanged = true;
       schedule();

@@ -52,20 +52,32 @@ export class PanelCursors {
     this.run = null;
     this.time = null;
     this.colour = "#d00000";
+    // Layers are sized and the cursor's colour read only after a layout or
+    // view change: reading them on every frame forced a style and layout pass.
+    this.layoutDirty = true;
     for (const panel of this.panels) {
       panel.plot.addEventListener("pointermove", (event) => this.hover(panel, event));
       panel.plot.addEventListener("pointerleave", () => this.leave(panel));
     }
   }
 
+  /** The page's layout or view changed: re-read sizes and colours at the next draw. */
+  invalidateLayout() {
+    this.layoutDirty = true;
+  }
+
   /** After each Figure.draw: the run drawn and where its data went. */
-  drawn(run, colour) {
+  drawn(run) {
     this.run = run;
-    if (colour) this.colour = colour;
+    const fit = this.layoutDirty;
+    if (fit) {
+      this.colour = getComputedStyle(document.documentElement).getPropertyValue("--cursor").trim() || this.colour;
+      this.layoutDirty = false;
+    }
     const areas = new Map(Array.from(this.figure.plot_areas(), (area) => [area.panel, area]));
     for (const panel of this.panels) {
       panel.area = areas.get(panel.name) ?? null;
-      this.fit(panel);
+      if (fit) this.fit(panel);
       if (panel.hover) this.showHover(panel, panel.hover.x, panel.hover.y);
       else this.paint(panel);
     }
@@ -82,7 +94,8 @@ export class PanelCursors {
 
   fit(panel) {
     const ratio = window.devicePixelRatio || 1;
-    const width = Math.max(1, Math.round(panel.plot.clientWidth * ratio));
+    panel.cssWidth = Math.max(1, panel.plot.clientWidth);
+    const width = Math.max(1, Math.round(panel.cssWidth * ratio));
     const height = Math.max(1, Math.round(panel.plot.clientHeight * ratio));
     if (panel.layer.width !== width || panel.layer.height !== height) {
       panel.layer.width = width;
@@ -105,7 +118,7 @@ export class PanelCursors {
    */
   paint(panel, crosshair = null) {
     const context = panel.layer.getContext("2d");
-    const ratio = panel.layer.width / Math.max(1, panel.plot.clientWidth);
+    const ratio = panel.layer.width / (panel.cssWidth ?? Math.max(1, panel.plot.clientWidth));
     context.setTransform(1, 0, 0, 1, 0, 0);
     const last = panel.painted;
     if (last?.crosshair || last?.ratio !== ratio || !last) {
