@@ -12,6 +12,10 @@ use crate::style::Look;
 #[cfg(feature = "svg")]
 use crate::style::Theme;
 
+/// The most device pixels a figure may have (150 MB as an RGB bitmap; a
+/// 4K slide is 8.3 million).
+pub const MAX_PIXELS: u64 = 50_000_000;
+
 /// A figure's size: CSS px per panel, and device pixels per CSS px (2 for
 /// slides).
 #[derive(Debug, Clone, Copy)]
@@ -48,8 +52,18 @@ impl Size {
             return Err(format!("scale {} is out of range: 0.5 to 4", self.scale));
         }
         let width = (f64::from(self.width) * self.scale).round() as u32;
-        let height = (f64::from(self.panel_height) * self.scale).round() as u32;
-        Ok((width, height * panels.max(1) as u32))
+        let height =
+            (f64::from(self.panel_height) * self.scale).round() as u64 * panels.max(1) as u64;
+        // An RGB bitmap of this size is allocated at once: bounded, so an
+        // absurd size is refused instead of exhausting memory.
+        let pixels = u64::from(width) * height;
+        if pixels > MAX_PIXELS || height > u64::from(u32::MAX) {
+            return Err(format!(
+                "a figure of {width} × {height} px is too large: at most {} million pixels (lower the width, the panel height or the scale)",
+                MAX_PIXELS / 1_000_000
+            ));
+        }
+        Ok((width, height as u32))
     }
 }
 
