@@ -115,8 +115,8 @@ struct Rounds {
     wasm_solve_us: Vec<f64>,
 }
 
-pub fn bench_core(rounds: usize) -> TaskResult {
-    let tools = Tools::new()?;
+/// Builds the CLI in release (what the benchmarks time) and returns its path.
+pub fn release_cli(tools: &Tools) -> TaskResult<PathBuf> {
     step(
         "release build of the CLI",
         cargo_cmd(
@@ -124,7 +124,12 @@ pub fn bench_core(rounds: usize) -> TaskResult {
             &["build", "--release", "-p", "forcetrack-cli"],
         ),
     )?;
-    let forcetrack = tools.target_dir().join("release").join("forcetrack");
+    Ok(tools.target_dir().join("release").join("forcetrack"))
+}
+
+pub fn bench_core(rounds: usize) -> TaskResult {
+    let tools = Tools::new()?;
+    let forcetrack = release_cli(&tools)?;
     let python = python_with_scipy(&tools)?;
     let script = repo_root().join("bench").join("scipy_trial_b.py");
     build_web(&tools)?;

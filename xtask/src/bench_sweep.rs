@@ -11,9 +11,9 @@
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
-use crate::bench_core::spread;
+use crate::bench_core::{release_cli, spread};
 use crate::tools::Tools;
-use crate::{cargo_cmd, step, TaskResult};
+use crate::TaskResult;
 
 /// The sweep: K × B_t over their slider ranges, 64 × 64.
 const PLANE: [&str; 4] = ["--x", "k=5:100:64", "--y", "bt=0.5:10:64"];
@@ -63,14 +63,7 @@ fn single_run_us(forcetrack: &std::path::Path) -> TaskResult<f64> {
 
 pub fn bench_sweep(rounds: usize) -> TaskResult {
     let tools = Tools::new()?;
-    step(
-        "release build of the CLI",
-        cargo_cmd(
-            &tools.cargo(),
-            &["build", "--release", "-p", "forcetrack-cli"],
-        ),
-    )?;
-    let forcetrack = tools.target_dir().join("release").join("forcetrack");
+    let forcetrack = release_cli(&tools)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (mut single, mut plane_1, mut plane_2, mut at_b) = (vec![], vec![], vec![], vec![]);
     for round in 1..=rounds {
