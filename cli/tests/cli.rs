@@ -7,7 +7,7 @@ use forcetrack_tests::{Table, COLUMNS};
 
 mod common;
 
-use common::{forcetrack, stderr, stdout};
+use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 #[test]
 fn simulate_writes_the_header_and_one_row_per_output_time() {
@@ -335,14 +335,7 @@ fn a_closed_stdout_ends_quietly_for_every_command() {
         &["sweep", "--x", "k=5:100:3", "--y", "bt=1:2:2"],
         &["--help"],
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take());
-        let output = child.wait_with_output().unwrap();
+        let output = with_closed_stdout(args);
         assert!(output.status.success(), "{args:?}: {}", stderr(&output));
         assert!(!stderr(&output).contains("panicked"), "{args:?}");
     }
@@ -351,9 +344,6 @@ fn a_closed_stdout_ends_quietly_for_every_command() {
 /// A full disk is an error of one line and exit 1, never a panic.
 #[test]
 fn a_full_stdout_is_an_error_of_one_line() {
-    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
-        panic!("/dev/full is needed for this test (Linux)");
-    };
     for args in [
         &["simulate", "--dt", "0.01"][..],
         &["metrics"],
@@ -362,11 +352,7 @@ fn a_full_stdout_is_an_error_of_one_line() {
         &["poles"],
         &["sweep", "--x", "k=5:100:3", "--y", "bt=1:2:2"],
     ] {
-        let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-            .args(args)
-            .stdout(full.try_clone().unwrap())
-            .output()
-            .unwrap();
+        let output = with_full_stdout(args);
         let message = stderr(&output);
         assert_eq!(output.status.code(), Some(1), "{args:?}: {message}");
         assert_eq!(message.lines().count(), 1, "{args:?}: {message}");

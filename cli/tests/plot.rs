@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{forcetrack, stderr, stdout};
+use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 /// A fresh directory for one test's files.
 fn scratch_dir(name: &str) -> PathBuf {
@@ -245,4 +245,25 @@ fn an_output_that_is_not_a_regular_file_is_written_to_not_replaced() {
         null.file_type().is_char_device(),
         "/dev/null must stay a device"
     );
+}
+
+/// `plot` writes nothing to stdout: a closed or a full one changes nothing.
+#[test]
+fn a_closed_or_full_stdout_still_draws_the_figure() {
+    let dir = scratch_dir("streams");
+    let path = dir.join("fig.svg");
+    let args = [
+        "plot",
+        "--output",
+        path.to_str().unwrap(),
+        "--panel",
+        "force",
+    ];
+    for run in [with_closed_stdout, with_full_stdout] {
+        let output = run(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let svg = std::fs::read_to_string(&path).expect("the SVG");
+        assert!(svg.contains("Contact force"));
+        std::fs::remove_file(&path).expect("remove the SVG");
+    }
 }

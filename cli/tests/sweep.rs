@@ -2,11 +2,9 @@
 //! and shards change no byte, bad axes are one line and exit 2, closed and
 //! full outputs are handled.
 
-use std::process::{Command, Stdio};
-
 mod common;
 
-use common::{forcetrack, stderr, stdout};
+use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 /// A small grid with a failed row: with α = 1e-12 (a very fast stiffness
 /// adaptation) no K finishes 2 s within the step budget.
@@ -149,33 +147,18 @@ fn bad_axes_threads_and_shards_exit_2_with_one_line() {
 
 #[test]
 fn a_closed_or_full_stdout_is_handled() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-        .args([
-            "sweep",
-            "--x",
-            "k=5:100:64",
-            "--y",
-            "bt=0.5:10:64",
-            "--ode45",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(child.stdout.take());
-    let output = child.wait_with_output().unwrap();
+    let output = with_closed_stdout(&[
+        "sweep",
+        "--x",
+        "k=5:100:64",
+        "--y",
+        "bt=0.5:10:64",
+        "--ode45",
+    ]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(stderr(&output).is_empty(), "{}", stderr(&output));
 
-    let full = std::fs::OpenOptions::new()
-        .write(true)
-        .open("/dev/full")
-        .unwrap();
-    let output = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
-        .args(GRID)
-        .stdout(full)
-        .output()
-        .unwrap();
+    let output = with_full_stdout(&GRID);
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(stderr(&output).lines().count(), 1, "{}", stderr(&output));
 }
