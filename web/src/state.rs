@@ -42,6 +42,17 @@ fn differing(params: &Params, preset: Preset) -> Vec<(&'static str, f64)> {
     out
 }
 
+/// The set-point shape and the velocity source where they are not the
+/// defaults, as `(key, name)`: the same words in the CLI (`--setpoint step`)
+/// and in the link (`setpoint=step`).
+fn chosen_shapes(params: &Params) -> impl Iterator<Item = (&'static str, &'static str)> {
+    let setpoint = (params.setpoint.shape != Shape::Constant)
+        .then(|| ("setpoint", params.setpoint.shape.name()));
+    let velocity = (params.implementation.velocity != Velocity::Measured)
+        .then(|| ("velocity", params.implementation.velocity.name()));
+    setpoint.into_iter().chain(velocity)
+}
+
 /// The `forcetrack simulate` command that writes the CSV of a run made by
 /// the page with these inputs (its output grid `dt` included).
 pub(crate) fn cli_command(params: &Params, config: &SimConfig, preset: Preset) -> String {
@@ -67,14 +78,8 @@ pub(crate) fn cli_command(params: &Params, config: &SimConfig, preset: Preset) -
     if config.tissue != forcetrack_core::TissueKind::HuntCrossley {
         words.push(format!("--tissue {}", config.tissue.name()));
     }
-    if params.setpoint.shape != Shape::Constant {
-        words.push(format!("--setpoint {}", params.setpoint.shape.name()));
-    }
-    if params.implementation.velocity != Velocity::Measured {
-        words.push(format!(
-            "--velocity {}",
-            params.implementation.velocity.name()
-        ));
+    for (key, value) in chosen_shapes(params) {
+        words.push(format!("--{key} {value}"));
     }
     words.push(format!("--dt {}", shortest(config.dt)));
     words.join(" ")
@@ -118,14 +123,8 @@ pub(crate) fn query(params: &Params, settings: &SimConfig, preset: Preset) -> St
             controller_name(settings.controller)
         ));
     }
-    if params.setpoint.shape != Shape::Constant {
-        parts.push(format!("setpoint={}", params.setpoint.shape.name()));
-    }
-    if params.implementation.velocity != Velocity::Measured {
-        parts.push(format!(
-            "velocity={}",
-            params.implementation.velocity.name()
-        ));
+    for (key, value) in chosen_shapes(params) {
+        parts.push(format!("{key}={value}"));
     }
     parts.join("&")
 }
