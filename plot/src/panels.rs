@@ -759,19 +759,13 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
     let theme = look.theme;
     let trace = &frame.result.trace;
     let (actuator, limit) = (look.thick(theme.blue), look.thin(theme.warning));
-    let reach = trace
-        .f_in
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    // What F_in reaches: the run's metric (at the integrator's resolution).
+    let reach = frame.result.metrics.peak_abs_f_in;
     let f_max = frame.params.implementation.f_max;
     let limit_on_axis = f_max.filter(|&f_max| f_max <= 3.0 * reach.max(f64::MIN_POSITIVE));
     let mut keys = vec![key("F_{in}  actuator force (6)", actuator)];
     match (f_max, limit_on_axis) {
-        (Some(_), Some(_)) => keys.push(Key {
-            label: Cow::Borrowed("±f_{max}  saturation"),
-            swatch: Swatch::Dashed(limit),
-        }),
+        (Some(_), Some(_)) => keys.push(dashed_key("±f_{max}  saturation", limit)),
         (Some(f_max), None) => keys.push(band_key(
             format!("±f_{{max}} = {} N, off scale", short(f_max)),
             theme.grid_bold,
