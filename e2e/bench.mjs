@@ -13,6 +13,7 @@ const wasmPath = process.env.FORCETRACK_WASM ?? join(import.meta.dirname, "..", 
 const INPUTS = Number(process.env.BENCH_INPUTS ?? 100);
 const REDRAWS = Number(process.env.BENCH_REDRAWS ?? 1000);
 const PINS = Number(process.env.BENCH_PINS ?? 0);
+const WARM_LOADS = Number(process.env.BENCH_WARM_LOADS ?? 7);
 
 const quantile = (values, q) => {
   const sorted = [...values].sort((a, b) => a - b);
@@ -20,11 +21,25 @@ const quantile = (values, q) => {
 };
 const ms = (value) => `${value.toFixed(2)} ms`;
 
-const { page, problems, close } = await openPage(url);
+const { page: firstPage, problems, close } = await openPage(url);
 let report;
 try {
-  await loadAndWaitForFirstPlot(page, url);
-  const firstPlotMs = await page.evaluate(() => window.forcetrack.firstPlotMs);
+  // The first load of a just-launched browser (its renderer process is
+  // started by this navigation), then warm loads: each in a new tab of the
+  // same browser (no HTTP cache: the server sends `no-store`), the one before
+  // closed.
+  await loadAndWaitForFirstPlot(firstPage, url);
+  const coldFirstPlotMs = await firstPage.evaluate(() => window.forcetrack.firstPlotMs);
+  let page = firstPage;
+  const warmFirstPlots = [];
+  for (let i = 0; i < WARM_LOADS; i += 1) {
+    const next = await page.context().newPage();
+    await page.close();
+    page = next;
+    await loadAndWaitForFirstPlot(page, url);
+    warmFirstPlots.push(await page.evaluate(() => window.forcetrack.firstPlotMs));
+  }
+  const firstPlotMs = WARM_LOADS > 0 ? quantile(warmFirstPlots, 0.5) : coldFirstPlotMs;
   // Where start-up time goes: app.js sets these marks (ms after navigation start).
   const startup = await page.evaluate(() => {
     const phases = { dom_content_loaded: performance.getEntriesByType("navigation")[0]?.domContentLoadedEventEnd };
@@ -48,7 +63,7 @@ try {
 
   // Inputs arrive at random moments relative to the display's frames, as a
   // user's do; each waits for the redraw it caused.
-  const inputs = await page.evaluate(async (count) => {
+  const measureInputs = (count) => page.evaluate(async (count) => {
     const slider = document.getElementById("fd-range");
     const latency = [];
     const painted = [];
@@ -72,7 +87,15 @@ try {
       draw.push(frame.draw_ms);
     }
     return { latency, painted, sim, draw };
-  }, INPUTS);
+  }, count);
+  const inputs = await measureInputs(INPUTS);
+  // The step-by-step section (schematic, poles) is drawn only while in view:
+  // the same inputs with it scrolled into view, and the cursor measured so.
+  await page.evaluate(async () => {
+    document.getElementById("schematic").scrollIntoView({ block: "center" });
+    await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+  });
+  const inputsTeachInView = await measureInputs(INPUTS);
 
   const memory = await page.evaluate((count) => {
     const { model, redrawNow, memoryBytes } = window.forcetrack;
@@ -87,8 +110,9 @@ try {
     return { before, after: memoryBytes(), perRedrawMs: elapsed / count };
   }, REDRAWS);
 
-  // The time cursor: schematic, readout and the five panels' layers, per
-  // move of the scrub slider (its input handler runs synchronously).
+  // The time cursor: schematic (in view, as scrolled above), readout and the
+  // five panels' layers, per move of the scrub slider (its input handler
+  // runs synchronously).
   const cursor = await page.evaluate(() => {
     const slider = document.getElementById("cursor-time");
     const times = [];
@@ -107,10 +131,15 @@ try {
   report = {
     pins: pinned,
     first_plot_ms: firstPlotMs,
+    first_plot_cold_ms: coldFirstPlotMs,
+    first_plot_warm_ms: warmFirstPlots,
     startup_ms: startup,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
     input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
+    input_to_frame_p95_ms: quantile(inputs.latency, 0.95),
     input_to_paint_median_ms: quantile(inputs.painted, 0.5),
+    teach_in_view_input_to_frame_median_ms: quantile(inputsTeachInView.latency, 0.5),
+    teach_in_view_input_to_frame_p95_ms: quantile(inputsTeachInView.latency, 0.95),
     sim_median_ms: quantile(inputs.sim, 0.5),
     draw_median_ms: quantile(inputs.draw, 0.5),
     work_median_ms: quantile(work, 0.5),
@@ -122,12 +151,14 @@ try {
     wasm_bytes: wasmBytes,
     wasm_gzip_bytes: wasmGzipBytes,
   };
-  console.log(`first plot after navigation start:  ${ms(firstPlotMs)}`);
-  console.log(`  start-up phases (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
+  console.log(`first plot after navigation start, warm (median of ${WARM_LOADS} loads in new tabs): ${ms(firstPlotMs)} (${warmFirstPlots.map((v) => Math.round(v)).join(", ")})`);
+  console.log(`  the browser's first load (its renderer started by it): ${ms(coldFirstPlotMs)}`);
+  console.log(`  start-up phases of the last load (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
   console.log(`pinned runs drawn over each redraw: ${pinned}`);
-  console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}`);
+  console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}, p95 ${ms(report.input_to_frame_p95_ms)}`);
   console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
-  console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is waiting for the next animation frame`);
+  console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is the page's other updates and, for an input coalesced into the next animation frame, the wait for it`);
+  console.log(`  the same with the step-by-step section (schematic, poles) in view: median ${ms(report.teach_in_view_input_to_frame_median_ms)}, p95 ${ms(report.teach_in_view_input_to_frame_p95_ms)}`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
   console.log(`time cursor moved (schematic, readout, five layers; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
   console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);

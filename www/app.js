@@ -47,16 +47,32 @@ function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
 }
 
+/**
+ * Shapes the panels' characters once while the wasm compiles, so that the
+ * first plot is not the page's first canvas text: that loads the fonts and
+ * finds fallbacks for k̂, δ̇, ⁿ (about 10 ms in the first draw before).
+ */
+function warmCanvasText() {
+  const context = document.createElement("canvas").getContext("2d");
+  if (!context) return;
+  context.font = "normal 13px sans-serif";
+  context.measureText("Position stiffness k̂ δ̇ ⁿ ² ⁻ ¹ ³ σ V ± − · × 0123456789.,:()/ N m s");
+}
+
 async function start() {
   // Imported here, not at the top, so that a missing or broken build shows a
   // readable message instead of a page stuck on "Loading…".
   let wasm;
   let wasmModule;
   try {
+    // Compiled once here (beside the glue's loading) and handed to the gain
+    // map's workers too.
+    const compiling = WebAssembly.compileStreaming(fetch(new URL("./pkg/forcetrack_web_bg.wasm", import.meta.url)));
+    compiling.catch(() => {}); // awaited below, where a failure is reported
     wasm = await import("./pkg/forcetrack_web.js");
     performance.mark("forcetrack:glue-loaded");
-    // Compiled once here and handed to the gain map's workers too.
-    wasmModule = await WebAssembly.compileStreaming(fetch(new URL("./pkg/forcetrack_web_bg.wasm", import.meta.url)));
+    warmCanvasText();
+    wasmModule = await compiling;
     await wasm.default({ module_or_path: wasmModule });
     performance.mark("forcetrack:wasm-ready");
   } catch (error) {
@@ -328,19 +344,29 @@ async function start() {
     return simulated;
   }
 
-  // At most one redraw per display frame. The first change in a frame is
-  // drawn at once (no wait for the next frame: that wait would be most of
-  // the latency); later ones in the same frame are coalesced into one redraw
-  // at the next animation frame.
+  // A change is drawn at once (no wait for the next display frame: that
+  // wait would be most of the latency) while this frame's redraws have
+  // taken less than FRAME_BUDGET_MS with the next one's expected cost (the
+  // last one's); past that, changes are coalesced into one redraw at the
+  // next animation frame. A 4 ms redraw is drawn at once up to twice a
+  // frame, a 60 s horizon's 20 ms one at most once.
+  const FRAME_BUDGET_MS = 8;
   let frameRequested = false;
-  let drawnThisFrame = false;
+  let frameWorkMs = 0;
+  let lastWorkMs = 0;
+
+  function applyTimed() {
+    const started = performance.now();
+    applyChanges();
+    lastWorkMs = performance.now() - started;
+    frameWorkMs += lastWorkMs;
+  }
 
   function onAnimationFrame() {
     frameRequested = false;
-    drawnThisFrame = false;
+    frameWorkMs = 0;
     if (pendingParams.size > 0 || settingsChanged || layoutChanged) {
-      drawnThisFrame = true;
-      applyChanges();
+      applyTimed();
       requestFrame();
     }
   }
@@ -353,12 +379,11 @@ async function start() {
   }
 
   function schedule() {
-    if (drawnThisFrame) {
+    if (frameWorkMs > 0 && frameWorkMs + lastWorkMs > FRAME_BUDGET_MS) {
       requestFrame();
       return;
     }
-    drawnThisFrame = true;
-    applyChanges();
+    applyTimed();
     requestFrame();
   }
 
@@ -542,6 +567,7 @@ async function start() {
   applyLink(location.search);
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;
+  document.documentElement.classList.add("started"); // lays the controls and plots out
   redrawNow();
   performance.mark("forcetrack:first-plot");
   map.update();

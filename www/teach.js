@@ -10,18 +10,32 @@ import { symbolNodes } from "./cursor.js";
 
 const SPEEDS = [0.1, 0.25, 1];
 
-/** A canvas's 2D context sized to its CSS box × devicePixelRatio. */
+/**
+ * CSS box and text colour of each canvas, read when it is observed or
+ * resized, or the view changes (`Teach.redraw`), not at every draw: reading
+ * them after the page changed forces a layout (1.4 ms of each redraw).
+ */
+const boxes = new WeakMap();
+
+function measure(canvas) {
+  const box = { width: canvas.clientWidth, height: canvas.clientHeight, ink: getComputedStyle(canvas).color || "#222" };
+  boxes.set(canvas, box);
+  return box;
+}
+
+/** A canvas's 2D context sized to its CSS box × devicePixelRatio, and its ink. */
 function fitted(canvas) {
   const ratio = window.devicePixelRatio || 1;
-  const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
-  const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
+  const box = boxes.get(canvas) ?? measure(canvas);
+  const width = Math.max(1, Math.round(box.width * ratio));
+  const height = Math.max(1, Math.round(box.height * ratio));
   if (canvas.width !== width || canvas.height !== height) {
     canvas.width = width;
     canvas.height = height;
   }
   const context = canvas.getContext("2d");
   context.setTransform(ratio, 0, 0, ratio, 0, 0);
-  return { context, width: width / ratio, height: height / ratio };
+  return { context, width: width / ratio, height: height / ratio, ink: box.ink };
 }
 
 function arrow(context, x0, y, x1, colour, label) {
@@ -75,8 +89,34 @@ export class Teach {
     this.cursor.addEventListener("keydown", (event) => this.key(event));
     this.playButton.addEventListener("click", () => this.toggle());
     this.playButton.addEventListener("keydown", (event) => this.key(event));
-    new ResizeObserver(() => this.redraw()).observe(this.schematic);
-    new ResizeObserver(() => this.drawPoles()).observe(this.polePlot);
+    // A canvas off screen is not drawn (the schematic costs about 2 ms, and
+    // is below the plots while a slider moves them); it is drawn when it
+    // comes into view. Its numbers (readout, poles' data and note) are
+    // always kept current.
+    this.inView = new Set();
+    this.unpainted = new Set();
+    const visibility = new IntersectionObserver((entries) => {
+      for (const entry of entries) {
+        if (!entry.isIntersecting) {
+          this.inView.delete(entry.target);
+          continue;
+        }
+        this.inView.add(entry.target);
+        if (!this.unpainted.delete(entry.target)) continue;
+        if (entry.target === this.schematic) this.redraw();
+        else this.drawPoles();
+      }
+    });
+    visibility.observe(this.schematic);
+    visibility.observe(this.polePlot);
+    new ResizeObserver(() => {
+      measure(this.schematic);
+      this.redraw();
+    }).observe(this.schematic);
+    new ResizeObserver(() => {
+      measure(this.polePlot);
+      this.drawPoles();
+    }).observe(this.polePlot);
   }
 
   /** The run on screen changed: re-read its extent and poles, keep the cursor's time. */
@@ -158,17 +198,26 @@ export class Teach {
     this.drawSchematic(row);
   }
 
+  /** Whether `canvas` is on screen; if not, it is drawn when it comes into view. */
+  paints(canvas) {
+    if (this.inView.has(canvas)) return true;
+    this.unpainted.add(canvas);
+    return false;
+  }
+
+  /** The layout or the view changed: re-read the canvases' boxes and colours and draw. */
   redraw() {
+    measure(this.schematic);
+    measure(this.polePlot);
     const row = this.currentRow();
     if (row) this.drawSchematic(row);
+    this.drawPoles();
   }
 
   /** Fig. 1 of the paper at one row: mass, tissue spring–damper, x_e, x_r, x*_r, F_in, F_e. */
   drawSchematic(row) {
-    if (!this.extent) return;
-    const { context, width, height } = fitted(this.schematic);
-    const style = getComputedStyle(this.schematic);
-    const ink = style.color || "#222";
+    if (!this.extent || !this.paints(this.schematic)) return;
+    const { context, width, height, ink } = fitted(this.schematic);
     context.clearRect(0, 0, width, height);
     context.font = "13px system-ui, sans-serif";
     const { low, high, force, geometry } = this.extent;
@@ -263,17 +312,28 @@ export class Teach {
   drawPoles() {
     if (!this.poles) return;
     const measured = this.poles.measured;
-    const { context, width, height } = fitted(this.polePlot);
-    const style = getComputedStyle(this.polePlot);
-    const ink = style.color || "#222";
-    context.clearRect(0, 0, width, height);
-    context.font = "12px system-ui, sans-serif";
     const poles = this.poles.poles;
     if (this.poles.error) {
       this.poleNote.textContent = this.poles.error;
       this.polePlot.dataset.poles = "0";
+      if (this.paints(this.polePlot)) {
+        const { context, width, height } = fitted(this.polePlot);
+        context.clearRect(0, 0, width, height);
+      }
       return;
     }
+    this.polePlot.dataset.poles = String(poles.length);
+    this.polePlot.dataset.values = JSON.stringify(poles);
+    const predicted = this.poles.predicted_settling_time;
+    const list = poles.map(([re, im]) => (im === 0 ? formatNumber(re) : `${formatNumber(re)} ${im > 0 ? "+" : "−"} ${formatNumber(Math.abs(im))}i`));
+    this.poleNote.textContent =
+      `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
+      `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
+      "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped.";
+    if (!this.paints(this.polePlot)) return;
+    const { context, width, height, ink } = fitted(this.polePlot);
+    context.clearRect(0, 0, width, height);
+    context.font = "12px system-ui, sans-serif";
     // Each axis to its own extent (the ringing's imaginary part is 5× its
     // real part): both labelled at their ends.
     const reachRe = Math.max(1, ...poles.map(([re]) => Math.abs(re)));
@@ -309,13 +369,5 @@ export class Teach {
       context.lineTo(px + 5, py - 5);
       context.stroke();
     }
-    this.polePlot.dataset.poles = String(poles.length);
-    this.polePlot.dataset.values = JSON.stringify(poles);
-    const predicted = this.poles.predicted_settling_time;
-    const list = poles.map(([re, im]) => (im === 0 ? formatNumber(re) : `${formatNumber(re)} ${im > 0 ? "+" : "−"} ${formatNumber(Math.abs(im))}i`));
-    this.poleNote.textContent =
-      `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
-      `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
-      "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped.";
   }
 }

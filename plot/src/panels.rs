@@ -154,6 +154,13 @@ pub trait Dasher {
         width: u32,
         pattern: &[f64],
     ) -> Result<(), String>;
+
+    /// Whether `stroke` joins segments round. Only then are curves thinned
+    /// to a few vertices: at the kinks thinning leaves, a mitred join (what
+    /// plotters' SVG and bitmap paths draw) reaches far past the values.
+    fn joins_round(&self) -> bool {
+        false
+    }
 }
 
 /// Dashes cut into plotters paths: one path per dash.
@@ -239,6 +246,12 @@ pub fn dashes(path: &[(f64, f64)], pattern: &[f64]) -> Vec<Vec<(f64, f64)>> {
 pub struct Scratch {
     points: Vec<(f64, f64)>,
     values: Vec<f64>,
+    stroke: StrokeScratch,
+}
+
+/// Buffers of [`stroke_curve`].
+#[derive(Debug, Default)]
+struct StrokeScratch {
     pixels: Vec<(f64, f64)>,
     simplified: Vec<(f64, f64)>,
     simplify: SimplifyScratch,
@@ -253,9 +266,10 @@ pub struct PlotArea {
     pub t: Range<f64>,
 }
 
-/// How far an overlay's drawn polyline may pass from its decimated points,
-/// CSS px: invisible under a 2 px line (plotters rounds to whole pixels anyway).
-const SIMPLIFY_TOLERANCE_PX: f64 = 0.5;
+/// How far a thinned curve may pass from its decimated points, device px.
+/// Small enough that its vertices turn by a few degrees at most on the
+/// panels' curves: at 1 px a thick line showed facets (seen at 2×).
+const SIMPLIFY_TOLERANCE_PX: f64 = 0.1;
 /// V spans decades; deeper than this would squash its interesting part.
 const LYAPUNOV_MAX_DECADES: i32 = 7;
 /// At least this many decades on V's axis, so it has three labelled ticks.
@@ -467,44 +481,122 @@ fn plot_columns<DB: DrawingBackend, CT: CoordTranslate>(plot: &DrawingArea<DB, C
     plot.dim_in_pixel().0.max(1) as usize
 }
 
-fn draw_line<DB: DrawingBackend>(
-    chart: &mut LinearChart<'_, DB>,
-    points: &[(f64, f64)],
-    style: ShapeStyle,
-) -> Result<(), String> {
-    chart
-        .draw_series(LineSeries::new(points.iter().copied(), style))
-        .map(drop)
-        .map_err(failed)
-}
-
-/// Decimates one trace column to the plot's pixel columns and draws it.
-fn draw_trace<DB: DrawingBackend>(
-    chart: &mut LinearChart<'_, DB>,
-    (t, y): (&[f64], &[f64]),
-    points: &mut Vec<(f64, f64)>,
-    style: ShapeStyle,
-) -> Result<(), String> {
-    let columns = plot_columns(chart.plotting_area());
-    decimate_into(t, y, columns, points);
-    draw_line(chart, points, style)
-}
-
-fn draw_dashed<DB: DrawingBackend>(
-    chart: &mut LinearChart<'_, DB>,
+/// Strokes the polyline of data `points` (in `area`'s coordinates) in
+/// `style`, dashed by `dash` (CSS px; empty: solid), through `dasher`. Where
+/// it joins round (the page's canvas) the curve is first thinned within half
+/// a pixel: about a thousand vertices a frame instead of two per pixel column
+/// and curve (9,241 before), every kink and peak kept. Elsewhere (the SVG and
+/// PNG exports) every decimated point is kept.
+#[allow(clippy::too_many_arguments)]
+fn stroke_curve<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    dasher: &mut D,
     look: Look,
     points: &[(f64, f64)],
     style: ShapeStyle,
+    dash: &[f64],
+    scratch: &mut StrokeScratch,
 ) -> Result<(), String> {
-    chart
-        .draw_series(DashedLineSeries::new(
-            points.iter().copied(),
-            look.px(6.0),
-            look.px(4.0),
-            style,
-        ))
-        .map(drop)
-        .map_err(failed)
+    scratch.pixels.clear();
+    let path = if dasher.joins_round() {
+        // Sub-pixel positions: thinned curves with whole-pixel vertices
+        // show facets. plotters' own mapping is linear and floors to whole
+        // pixels, so its ends give the exact line.
+        let (t, y) = (area.get_x_range(), area.get_y_range());
+        let (low, high) = (
+            area.map_coordinate(&(t.start, y.start)),
+            area.map_coordinate(&(t.end, y.end)),
+        );
+        let along = |value: f64, range: &Range<f64>, from: i32, to: i32| {
+            let span = range.end - range.start;
+            let fraction = if span != 0.0 {
+                (value - range.start) / span
+            } else {
+                0.5
+            };
+            f64::from(from) + fraction * f64::from(to - from)
+        };
+        scratch.pixels.extend(points.iter().map(|&(time, value)| {
+            (
+                along(time, &t, low.0, high.0),
+                along(value, &y, low.1, high.1),
+            )
+        }));
+        simplify_into(
+            &scratch.pixels,
+            SIMPLIFY_TOLERANCE_PX,
+            &mut scratch.simplify,
+            &mut scratch.simplified,
+        );
+        &scratch.simplified
+    } else {
+        scratch.pixels.extend(points.iter().map(|point| {
+            let (x, y) = area.map_coordinate(point);
+            (f64::from(x), f64::from(y))
+        }));
+        &scratch.pixels
+    };
+    let RGBAColor(red, green, blue, _) = style.color;
+    let pattern: Vec<f64> = dash.iter().map(|l| l * look.scale).collect();
+    dasher.stroke(
+        root,
+        path,
+        RGBColor(red, green, blue),
+        style.stroke_width,
+        &pattern,
+    )
+}
+
+/// The on/off lengths of the main curves' dashes (F_d, k_e, x_e, ±f_max), CSS px.
+const CURVE_DASH: [f64; 2] = [6.0, 4.0];
+
+/// Decimates one trace column to the plot's pixel columns and strokes it.
+#[allow(clippy::too_many_arguments)]
+fn draw_trace<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LinearChart<'_, DB>,
+    dasher: &mut D,
+    look: Look,
+    (t, y): (&[f64], &[f64]),
+    style: ShapeStyle,
+    dash: &[f64],
+    scratch: &mut Scratch,
+) -> Result<(), String> {
+    let area = chart.plotting_area();
+    decimate_into(t, y, plot_columns(area), &mut scratch.points);
+    stroke_curve(
+        root,
+        area,
+        dasher,
+        look,
+        &scratch.points,
+        style,
+        dash,
+        &mut scratch.stroke,
+    )
+}
+
+/// A dashed horizontal line at `level` across the whole horizon.
+fn draw_level<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LinearChart<'_, DB>,
+    dasher: &mut D,
+    look: Look,
+    (level, t_end): (f64, f64),
+    style: ShapeStyle,
+    scratch: &mut Scratch,
+) -> Result<(), String> {
+    stroke_curve(
+        root,
+        chart.plotting_area(),
+        dasher,
+        look,
+        &[(0.0, level), (t_end, level)],
+        style,
+        &CURVE_DASH,
+        &mut scratch.stroke,
+    )
 }
 
 /// Shades `intervals` of time over the whole height of the plot, each at
@@ -533,20 +625,15 @@ type OverlayColumn = fn(&Overlay) -> &[f64];
 
 /// Draws `column` of every shown overlay over the current run, each in its
 /// colour and dash, its values passed through `value` (the log axis' map).
-fn draw_overlays<DB, CT, D>(
+fn draw_overlays<DB: DrawingBackend, D: Dasher>(
     root: &DrawingArea<DB, Shift>,
-    area: &DrawingArea<DB, CT>,
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     look: Look,
     frame: Frame<'_>,
     (column, value): (OverlayColumn, &dyn Fn(f64) -> f64),
     scratch: &mut Scratch,
     dasher: &mut D,
-) -> Result<(), String>
-where
-    DB: DrawingBackend,
-    CT: CoordTranslate<From = (f64, f64)>,
-    D: Dasher,
-{
+) -> Result<(), String> {
     let columns = plot_columns(area);
     let width = look.px(look.theme.medium.max(2.0));
     for (overlay, style) in frame.shown_overlays() {
@@ -555,26 +642,15 @@ where
             .values
             .extend(column(overlay).iter().map(|&v| value(v)));
         decimate_into(&overlay.t, &scratch.values, columns, &mut scratch.points);
-        scratch.pixels.clear();
-        scratch.pixels.extend(scratch.points.iter().map(|point| {
-            let (x, y) = area.map_coordinate(point);
-            (f64::from(x), f64::from(y))
-        }));
-        // Up to six overlays of five panels: fewer vertices keep the
-        // redraw and the rasterising of the dashes cheap.
-        simplify_into(
-            &scratch.pixels,
-            SIMPLIFY_TOLERANCE_PX * look.scale,
-            &mut scratch.simplify,
-            &mut scratch.simplified,
-        );
-        let pattern: Vec<f64> = style.dash.iter().map(|l| l * look.scale).collect();
-        dasher.stroke(
+        stroke_curve(
             root,
-            &scratch.simplified,
-            parse_hex(style.colour_for(look.theme)),
-            width,
-            &pattern,
+            area,
+            dasher,
+            look,
+            &scratch.points,
+            parse_hex(style.colour_for(look.theme)).stroke_width(width),
+            style.dash,
+            &mut scratch.stroke,
         )?;
     }
     Ok(())
@@ -638,19 +714,23 @@ fn draw_position<DB: DrawingBackend, D: Dasher>(
         .into_iter()
         .chain(frame.overlay_columns(|o| &o.x)),
     );
-    let mut chart = linear_chart(&body, look, "position (m)", frame.t_end, y_range)?;
-    draw_dashed(
-        &mut chart,
+    let chart = linear_chart(&body, look, "position (m)", frame.t_end, y_range)?;
+    draw_level(
+        root,
+        &chart,
+        dasher,
         look,
-        &[(0.0, x_e), (frame.t_end, x_e)],
+        (x_e, frame.t_end),
         boundary,
+        scratch,
     )?;
     for (values, style) in [
         (&trace.x, robot),
         (&trace.x_r, online),
         (&trace.x_r_star, ideal),
     ] {
-        draw_trace(&mut chart, (&trace.t, values), &mut scratch.points, style)?;
+        let column = (&trace.t[..], &values[..]);
+        draw_trace(root, &chart, dasher, look, column, style, &[], scratch)?;
     }
     finish_linear(root, &chart, look, frame, |o| &o.x, scratch, dasher)
 }
@@ -694,13 +774,17 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
     );
     let mut chart = linear_chart(&body, look, "stiffness (N/mⁿ)", frame.t_end, y_range)?;
     draw_bands(&mut chart, look, &held, theme.warning)?;
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.k_hat),
-        &mut scratch.points,
-        estimate,
+    let column = (&trace.t[..], &trace.k_hat[..]);
+    draw_trace(root, &chart, dasher, look, column, estimate, &[], scratch)?;
+    draw_level(
+        root,
+        &chart,
+        dasher,
+        look,
+        (k_e, frame.t_end),
+        truth,
+        scratch,
     )?;
-    draw_dashed(&mut chart, look, &[(0.0, k_e), (frame.t_end, k_e)], truth)?;
     finish_linear(root, &chart, look, frame, |o| &o.k_hat, scratch, dasher)
 }
 
@@ -736,13 +820,15 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
         .into_iter()
         .chain(frame.overlay_columns(|o| &o.f_e)),
     );
-    let mut chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
-    for (values, style) in [(&trace.f_e, force), (&trace.f_e_hat, estimate)] {
-        draw_trace(&mut chart, (&trace.t, values), &mut scratch.points, style)?;
+    let chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
+    for (values, style, dash) in [
+        (&trace.f_e, force, &[][..]),
+        (&trace.f_e_hat, estimate, &[][..]),
+        (&trace.f_d, desired, &CURVE_DASH[..]),
+    ] {
+        let column = (&trace.t[..], &values[..]);
+        draw_trace(root, &chart, dasher, look, column, style, dash, scratch)?;
     }
-    let columns = plot_columns(chart.plotting_area());
-    decimate_into(&trace.t, &trace.f_d, columns, &mut scratch.points);
-    draw_dashed(&mut chart, look, &scratch.points, desired)?;
     finish_linear(root, &chart, look, frame, |o| &o.f_e, scratch, dasher)
 }
 
@@ -779,23 +865,22 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
             .into_iter()
             .chain(frame.overlay_columns(|o| &o.f_in)),
     );
-    let mut chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
+    let chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
     if let Some(f_max) = limit_on_axis {
         for level in [f_max, -f_max] {
-            draw_dashed(
-                &mut chart,
+            draw_level(
+                root,
+                &chart,
+                dasher,
                 look,
-                &[(0.0, level), (frame.t_end, level)],
+                (level, frame.t_end),
                 limit,
+                scratch,
             )?;
         }
     }
-    draw_trace(
-        &mut chart,
-        (&trace.t, &trace.f_in),
-        &mut scratch.points,
-        actuator,
-    )?;
+    let column = (&trace.t[..], &trace.f_in[..]);
+    draw_trace(root, &chart, dasher, look, column, actuator, &[], scratch)?;
     finish_linear(root, &chart, look, frame, |o| &o.f_in, scratch, dasher)
 }
 
@@ -876,8 +961,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         .draw()
         .map_err(failed)?;
 
-    let area = chart.plotting_area();
-    let columns = plot_columns(area);
+    let columns = plot_columns(chart.plotting_area());
     let pixel = frame.t_end / columns as f64;
     let band = theme.warning.mix(theme.band_alpha).filled();
     chart
@@ -898,13 +982,30 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         .values
         .extend(trace.lyapunov.iter().map(|&v| v.max(floor).log10()));
     decimate_into(&trace.t, &scratch.values, columns, &mut scratch.points);
-    chart
-        .draw_series(LineSeries::new(scratch.points.iter().copied(), v_style))
-        .map_err(failed)?;
+    let (area, points) = (chart.plotting_area(), &scratch.points);
+    stroke_curve(
+        root,
+        area,
+        dasher,
+        look,
+        points,
+        v_style,
+        &[],
+        &mut scratch.stroke,
+    )?;
     decimate_into(&trace.t, &trace.sigma, columns, &mut scratch.points);
-    chart
-        .draw_secondary_series(LineSeries::new(scratch.points.iter().copied(), sigma_style))
-        .map_err(failed)?;
+    let sigma_area = chart.secondary_plotting_area();
+    let points = &scratch.points;
+    stroke_curve(
+        root,
+        sigma_area,
+        dasher,
+        look,
+        points,
+        sigma_style,
+        &[],
+        &mut scratch.stroke,
+    )?;
     let area = chart.plotting_area();
     draw_overlays(
         root,

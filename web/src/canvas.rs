@@ -1,22 +1,35 @@
-//! The page's plotters backend: a canvas (plotters-canvas's `CanvasBackend`)
-//! or an SVG document (plotters' `SVGBackend`, for the page's export), both
+//! The page's plotters backend: a canvas (drawn through [`CanvasPen`]) or
+//! an SVG document (plotters' `SVGBackend`, for the page's export), both
 //! measuring text with a canvas's own `measureText`.
 //!
 //! - plotters measures text on wasm32 by appending a `<span>` to the document
 //!   and reading its `offsetWidth`, a forced page layout per label (tens per
-//!   frame); `measureText` needs no layout.
+//!   frame); `measureText` needs no layout, and its widths are kept
+//!   ([`TextWidths`]): the legends and most tick labels are the same from one
+//!   frame to the next.
+//! - The canvas is drawn by [`CanvasPen`], not plotters-canvas's
+//!   `CanvasBackend`, which sets the stroke style, line width, font, fill and
+//!   alignment from a freshly formatted CSS string before every path and
+//!   label: each is a string copied out of wasm and parsed by the browser,
+//!   about 40 % of a frame's drawing (profiled, 15 Dec 2026). The pen sets a
+//!   value only when it changes, and joins lines round, so that curves
+//!   thinned to a few vertices ([`forcetrack_plot::Dasher::joins_round`])
+//!   draw no miter spikes past their values.
 //! - One backend type for both targets: the panels' drawing code (generic
 //!   over the backend) is compiled once for it, not once per target (a
 //!   second copy cost about 90 KB of wasm).
 
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::fmt;
+use std::rc::Rc;
 
 use plotters::prelude::{DrawingBackend, SVGBackend};
+use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
-    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
 };
-use plotters_canvas::CanvasBackend;
-use wasm_bindgen::JsCast;
+use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 /// A drawing failure of either target, as text.
@@ -43,15 +56,156 @@ fn failure<E: std::error::Error + Send + Sync>(error: DrawingErrorKind<E>) -> Fa
 }
 
 enum Target<'a> {
-    Canvas(CanvasBackend),
+    Canvas(HtmlCanvasElement),
     Svg(SVGBackend<'a>),
 }
 
+/// Widths of the labels measured so far, by font and text, kept from one
+/// frame to the next (a [`crate::figure::Figure`] owns one): a frame's
+/// legends and most of its tick labels were measured the frame before.
+/// Emptied when it holds [`TEXT_WIDTHS_KEPT`] entries, as tick labels change
+/// while a slider moves the axes.
+#[derive(Debug, Default)]
+pub struct TextWidths(RefCell<HashMap<String, u32>>);
+
+/// At most this many widths are kept (a frame measures about 80 labels).
+const TEXT_WIDTHS_KEPT: usize = 2048;
+
+/// A colour as the pen last set it: red, green, blue and the alpha's bits.
+type Rgba = (u8, u8, u8, u64);
+
+fn rgba(colour: BackendColor) -> Rgba {
+    let (red, green, blue) = colour.rgb;
+    (red, green, blue, colour.alpha.to_bits())
+}
+
+/// What the pen last set on its context (`None`, empty: not known).
+#[derive(Debug, Default)]
+struct PenState {
+    stroke: Option<Rgba>,
+    fill: Option<Rgba>,
+    line_width: Option<f64>,
+    font: String,
+    anchor: Option<(&'static str, &'static str)>,
+}
+
+/// A canvas's 2D context and what was last set on it through this pen:
+/// styles, widths and fonts are set only when they change (each is a CSS
+/// string the browser parses). Clones share the state, so everything that
+/// draws on the context goes through one pen (the backend and its dasher).
+#[derive(Debug, Clone)]
+pub struct CanvasPen {
+    context: CanvasRenderingContext2d,
+    state: Rc<RefCell<PenState>>,
+}
+
+impl CanvasPen {
+    fn new(context: CanvasRenderingContext2d) -> Self {
+        // Round joins: a curve thinned to few vertices turns sharply at a
+        // kink, where a miter would reach far past the value.
+        context.set_line_join("round");
+        CanvasPen {
+            context,
+            state: Rc::default(),
+        }
+    }
+
+    /// The context, for what the pen does not set (a line dash, a path).
+    pub fn context(&self) -> &CanvasRenderingContext2d {
+        &self.context
+    }
+
+    /// Sets the stroke colour and the line width (px) if they changed.
+    pub fn stroke(&self, colour: BackendColor, width: f64) {
+        let mut state = self.state.borrow_mut();
+        let key = rgba(colour);
+        if state.stroke != Some(key) {
+            self.context.set_stroke_style_str(&css_colour(colour));
+            state.stroke = Some(key);
+        }
+        if state.line_width != Some(width) {
+            self.context.set_line_width(width);
+            state.line_width = Some(width);
+        }
+    }
+
+    fn fill(&self, colour: BackendColor) {
+        let mut state = self.state.borrow_mut();
+        let key = rgba(colour);
+        if state.fill != Some(key) {
+            self.context.set_fill_style_str(&css_colour(colour));
+            state.fill = Some(key);
+        }
+    }
+
+    fn font(&self, font: &str) {
+        let mut state = self.state.borrow_mut();
+        if state.font != font {
+            self.context.set_font(font);
+            state.font.clear();
+            state.font.push_str(font);
+        }
+    }
+
+    fn anchor(&self, align: &'static str, baseline: &'static str) {
+        let mut state = self.state.borrow_mut();
+        if state.anchor != Some((align, baseline)) {
+            self.context.set_text_align(align);
+            self.context.set_text_baseline(baseline);
+            state.anchor = Some((align, baseline));
+        }
+    }
+
+    /// After a `restore()`, nothing set since the `save()` is known.
+    fn forget(&self) {
+        *self.state.borrow_mut() = PenState::default();
+    }
+}
+
+fn css_colour(colour: BackendColor) -> String {
+    let (red, green, blue) = colour.rgb;
+    format!("rgba({red},{green},{blue},{})", colour.alpha)
+}
+
+/// The CSS font of a plotters text style (as plotters-canvas writes it).
+fn font_of<S: BackendTextStyle>(style: &S) -> String {
+    format!(
+        "{} {}px {}",
+        style.style().as_str(),
+        style.size(),
+        style.family().as_str(),
+    )
+}
+
+fn js_failure(error: JsValue) -> Failure {
+    DrawingErrorKind::DrawingError(BackendError(format!("the canvas refused: {error:?}")))
+}
+
+/// Moves a horizontal or vertical line onto the pixel centres so that a
+/// 1 px line is not blurred over two (as plotters-canvas does).
+fn on_pixel_centres(from: BackendCoord, to: BackendCoord) -> ((f64, f64), (f64, f64)) {
+    let (mut from, mut to) = (
+        (f64::from(from.0), f64::from(from.1)),
+        (f64::from(to.0), f64::from(to.1)),
+    );
+    if from.0 == to.0 {
+        from.0 -= 0.5;
+        to.0 -= 0.5;
+    }
+    if from.1 == to.1 {
+        from.1 -= 0.5;
+        to.1 -= 0.5;
+    }
+    (from, to)
+}
+
 /// A canvas or an SVG document whose `estimate_text_size` uses a canvas's
-/// `measureText`. (No `Debug`: `CanvasBackend` has none.)
+/// `measureText`.
 pub struct PageBackend<'a> {
     target: Target<'a>,
-    context: CanvasRenderingContext2d,
+    /// Draws on the canvas target, measures text for both.
+    pen: CanvasPen,
+    widths: &'a TextWidths,
 }
 
 fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
@@ -62,50 +216,65 @@ fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
         .ok()
 }
 
-impl PageBackend<'static> {
-    /// Draws on `canvas`; `None` if it has no 2D context.
-    pub fn canvas(canvas: &HtmlCanvasElement) -> Option<Self> {
-        let context = context_of(canvas)?;
-        let inner = CanvasBackend::with_canvas_object(canvas.clone())?;
+impl<'a> PageBackend<'a> {
+    /// Draws on `canvas`, keeping label widths in `widths`; `None` if it has
+    /// no 2D context.
+    pub fn canvas(canvas: &HtmlCanvasElement, widths: &'a TextWidths) -> Option<Self> {
         Some(PageBackend {
-            target: Target::Canvas(inner),
-            context,
+            target: Target::Canvas(canvas.clone()),
+            pen: CanvasPen::new(context_of(canvas)?),
+            widths,
         })
     }
-}
 
-impl<'a> PageBackend<'a> {
     /// Writes an SVG document of `size` px into `document`, measuring text
     /// with `measure`'s context (a canvas need not be on the page for that).
     pub fn svg(
         document: &'a mut String,
         size: (u32, u32),
         measure: &HtmlCanvasElement,
+        widths: &'a TextWidths,
     ) -> Option<Self> {
         Some(PageBackend {
             target: Target::Svg(SVGBackend::with_string(document, size)),
-            context: context_of(measure)?,
+            pen: CanvasPen::new(context_of(measure)?),
+            widths,
         })
     }
 
-    /// The canvas's 2D context (the one plotters draws with on a canvas),
-    /// for state plotters does not set, like a line dash.
-    pub fn context(&self) -> &CanvasRenderingContext2d {
-        &self.context
+    /// The pen of the canvas target, for what plotters does not draw (a
+    /// dashed curve); `None` for SVG.
+    pub fn pen(&self) -> Option<CanvasPen> {
+        match self.target {
+            Target::Canvas(_) => Some(self.pen.clone()),
+            Target::Svg(_) => None,
+        }
     }
 
-    /// Whether this draws on a canvas (its context strokes the dashes).
-    pub fn is_canvas(&self) -> bool {
-        matches!(self.target, Target::Canvas(_))
+    /// A path through `points` (at least one), not yet stroked or filled.
+    fn trace<I: IntoIterator<Item = BackendCoord>>(&self, points: I) -> bool {
+        let context = &self.pen.context;
+        let mut points = points.into_iter();
+        context.begin_path();
+        let Some(start) = points.next() else {
+            return false;
+        };
+        context.move_to(f64::from(start.0), f64::from(start.1));
+        for next in points {
+            context.line_to(f64::from(next.0), f64::from(next.1));
+        }
+        true
     }
 }
 
-/// Forwards a call to the target, its error turned into a [`BackendError`].
-macro_rules! forward {
-    ($self:ident, $backend:ident => $call:expr) => {
+/// Calls `$canvas` on the canvas target (`$canvas_element` bound to it) or
+/// forwards the call to the SVG backend, its error turned into a
+/// [`BackendError`].
+macro_rules! per_target {
+    ($self:ident, $element:ident => $canvas:expr, $svg:ident => $call:expr) => {
         match &mut $self.target {
-            Target::Canvas($backend) => $call.map_err(failure),
-            Target::Svg($backend) => $call.map_err(failure),
+            Target::Canvas($element) => $canvas,
+            Target::Svg($svg) => $call.map_err(failure),
         }
     };
 }
@@ -115,21 +284,27 @@ impl DrawingBackend for PageBackend<'_> {
 
     fn get_size(&self) -> (u32, u32) {
         match &self.target {
-            Target::Canvas(backend) => backend.get_size(),
+            Target::Canvas(canvas) => (canvas.width(), canvas.height()),
             Target::Svg(backend) => backend.get_size(),
         }
     }
 
     fn ensure_prepared(&mut self) -> Result<(), Failure> {
-        forward!(self, backend => backend.ensure_prepared())
+        per_target!(self, _canvas => Ok(()), backend => backend.ensure_prepared())
     }
 
     fn present(&mut self) -> Result<(), Failure> {
-        forward!(self, backend => backend.present())
+        per_target!(self, _canvas => Ok(()), backend => backend.present())
     }
 
     fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_pixel(point, color))
+        per_target!(self, _canvas => {
+            if color.alpha > 0.0 {
+                self.pen.fill(color);
+                self.pen.context.fill_rect(f64::from(point.0), f64::from(point.1), 1.0, 1.0);
+            }
+            Ok(())
+        }, backend => backend.draw_pixel(point, color))
     }
 
     fn draw_line<S: BackendStyle>(
@@ -138,7 +313,18 @@ impl DrawingBackend for PageBackend<'_> {
         to: BackendCoord,
         style: &S,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_line(from, to, style))
+        per_target!(self, _canvas => {
+            if style.color().alpha > 0.0 {
+                let (from, to) = on_pixel_centres(from, to);
+                self.pen.stroke(style.color(), f64::from(style.stroke_width()));
+                let context = &self.pen.context;
+                context.begin_path();
+                context.move_to(from.0, from.1);
+                context.line_to(to.0, to.1);
+                context.stroke();
+            }
+            Ok(())
+        }, backend => backend.draw_line(from, to, style))
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -148,7 +334,21 @@ impl DrawingBackend for PageBackend<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_rect(upper_left, bottom_right, style, fill))
+        per_target!(self, _canvas => {
+            if style.color().alpha > 0.0 {
+                let (x, y) = (f64::from(upper_left.0), f64::from(upper_left.1));
+                let width = f64::from(bottom_right.0 - upper_left.0);
+                let height = f64::from(bottom_right.1 - upper_left.1);
+                if fill {
+                    self.pen.fill(style.color());
+                    self.pen.context.fill_rect(x, y, width, height);
+                } else {
+                    self.pen.stroke(style.color(), f64::from(style.stroke_width()));
+                    self.pen.context.stroke_rect(x, y, width, height);
+                }
+            }
+            Ok(())
+        }, backend => backend.draw_rect(upper_left, bottom_right, style, fill))
     }
 
     fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -156,7 +356,15 @@ impl DrawingBackend for PageBackend<'_> {
         path: I,
         style: &S,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_path(path, style))
+        per_target!(self, _canvas => {
+            if style.color().alpha > 0.0 {
+                self.pen.stroke(style.color(), f64::from(style.stroke_width()));
+                if self.trace(path) {
+                    self.pen.context.stroke();
+                }
+            }
+            Ok(())
+        }, backend => backend.draw_path(path, style))
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -166,7 +374,32 @@ impl DrawingBackend for PageBackend<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_circle(center, radius, style, fill))
+        per_target!(self, _canvas => {
+            if style.color().alpha > 0.0 {
+                if fill {
+                    self.pen.fill(style.color());
+                } else {
+                    self.pen.stroke(style.color(), f64::from(style.stroke_width()));
+                }
+                let context = &self.pen.context;
+                context.begin_path();
+                context
+                    .arc(
+                        f64::from(center.0),
+                        f64::from(center.1),
+                        f64::from(radius),
+                        0.0,
+                        std::f64::consts::TAU,
+                    )
+                    .map_err(js_failure)?;
+                if fill {
+                    context.fill();
+                } else {
+                    context.stroke();
+                }
+            }
+            Ok(())
+        }, backend => backend.draw_circle(center, radius, style, fill))
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
@@ -174,7 +407,16 @@ impl DrawingBackend for PageBackend<'_> {
         vertices: I,
         style: &S,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.fill_polygon(vertices, style))
+        per_target!(self, _canvas => {
+            if style.color().alpha > 0.0 {
+                self.pen.fill(style.color());
+                if self.trace(vertices) {
+                    self.pen.context.close_path();
+                    self.pen.context.fill();
+                }
+            }
+            Ok(())
+        }, backend => backend.fill_polygon(vertices, style))
     }
 
     fn draw_text<S: BackendTextStyle>(
@@ -183,7 +425,46 @@ impl DrawingBackend for PageBackend<'_> {
         style: &S,
         pos: BackendCoord,
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.draw_text(text, style, pos))
+        per_target!(self, _canvas => {
+            let colour = style.color();
+            if colour.alpha == 0.0 {
+                return Ok(());
+            }
+            let turn = match style.transform() {
+                FontTransform::None => 0.0,
+                FontTransform::Rotate90 => 0.25,
+                FontTransform::Rotate180 => 0.5,
+                FontTransform::Rotate270 => 0.75,
+            };
+            let context = &self.pen.context;
+            let (mut x, mut y) = (f64::from(pos.0), f64::from(pos.1));
+            if turn != 0.0 {
+                context.save();
+                context.translate(x, y).map_err(js_failure)?;
+                context.rotate(turn * std::f64::consts::TAU).map_err(js_failure)?;
+                (x, y) = (0.0, 0.0);
+            }
+            let anchor = style.anchor();
+            let align = match anchor.h_pos {
+                HPos::Left => "start",
+                HPos::Right => "end",
+                HPos::Center => "center",
+            };
+            let baseline = match anchor.v_pos {
+                VPos::Top => "top",
+                VPos::Center => "middle",
+                VPos::Bottom => "bottom",
+            };
+            self.pen.anchor(align, baseline);
+            self.pen.fill(colour);
+            self.pen.font(&font_of(style));
+            let drawn = context.fill_text(text, x, y).map_err(js_failure);
+            if turn != 0.0 {
+                context.restore();
+                self.pen.forget();
+            }
+            drawn
+        }, backend => backend.draw_text(text, style, pos))
     }
 
     fn estimate_text_size<S: BackendTextStyle>(
@@ -191,21 +472,34 @@ impl DrawingBackend for PageBackend<'_> {
         text: &str,
         style: &S,
     ) -> Result<(u32, u32), Failure> {
-        // The same font string CanvasBackend::draw_text sets before drawing.
-        self.context.set_font(&format!(
-            "{} {}px {}",
-            style.style().as_str(),
-            style.size(),
-            style.family().as_str(),
-        ));
-        let width = self
-            .context
-            .measure_text(text)
-            .map(|metrics| metrics.width())
-            .unwrap_or(0.0);
+        let font = font_of(style);
+        let mut key = String::with_capacity(font.len() + 1 + text.len());
+        key.push_str(&font);
+        key.push('\n');
+        key.push_str(text);
+        let known = self.widths.0.borrow().get(&key).copied();
+        let width = match known {
+            Some(width) => width,
+            None => {
+                self.pen.font(&font);
+                let width = self
+                    .pen
+                    .context
+                    .measure_text(text)
+                    .map(|metrics| metrics.width())
+                    .unwrap_or(0.0)
+                    .ceil() as u32;
+                let mut widths = self.widths.0.borrow_mut();
+                if widths.len() >= TEXT_WIDTHS_KEPT {
+                    widths.clear();
+                }
+                widths.insert(key, width);
+                width
+            }
+        };
         // Line height of the usual sans-serif fonts, as the span would report.
         let height = style.size() * 1.15;
-        Ok((width.ceil() as u32, height.ceil() as u32))
+        Ok((width, height.ceil() as u32))
     }
 
     fn blit_bitmap(
@@ -214,6 +508,22 @@ impl DrawingBackend for PageBackend<'_> {
         size: (u32, u32),
         src: &[u8],
     ) -> Result<(), Failure> {
-        forward!(self, backend => backend.blit_bitmap(pos, size, src))
+        per_target!(self, _canvas => {
+            // plotters' own fallback: a pixel at a time (nothing of the
+            // panels draws a bitmap).
+            let (width, height) = self.get_size();
+            for dx in 0..size.0 {
+                for dy in 0..size.1 {
+                    let (x, y) = (pos.0 + dx as i32, pos.1 + dy as i32);
+                    let at = (dx + dy * size.0) as usize * 3;
+                    if x >= width as i32 || y >= height as i32 || at + 2 >= src.len() {
+                        continue;
+                    }
+                    let rgb = (src[at], src[at + 1], src[at + 2]);
+                    self.draw_pixel((x, y), BackendColor { alpha: 1.0, rgb })?;
+                }
+            }
+            Ok(())
+        }, backend => backend.blit_bitmap(pos, size, src))
     }
 }

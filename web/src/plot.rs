@@ -7,15 +7,16 @@ use forcetrack_plot::{draw_panel, Dasher, Frame, Look, Panel, PlotArea, Scratch,
 use js_sys::Array;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters_backend::BackendColor;
 use wasm_bindgen::JsValue;
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+use web_sys::HtmlCanvasElement;
 
-use crate::canvas::PageBackend;
+use crate::canvas::{CanvasPen, PageBackend, TextWidths};
 
 /// Strokes dashed polylines on a canvas's 2D context, or cuts them into
 /// paths on an SVG document.
 enum PageDasher {
-    Context(CanvasRenderingContext2d),
+    Context(CanvasPen),
     Segments,
 }
 
@@ -28,31 +29,46 @@ impl Dasher for PageDasher {
         width: u32,
         pattern: &[f64],
     ) -> Result<(), String> {
-        let context = match self {
+        let pen = match self {
             PageDasher::Segments => {
                 return SegmentDasher.stroke(root, path, colour, width, pattern)
             }
-            PageDasher::Context(context) => context,
+            PageDasher::Context(pen) => pen,
         };
         let Some((&(x, y), rest)) = path.split_first() else {
             return Ok(());
         };
         let RGBColor(red, green, blue) = colour;
-        context.set_stroke_style_str(&format!("rgb({red},{green},{blue})"));
-        context.set_line_width(f64::from(width));
-        let segments: Array = pattern.iter().map(|&l| JsValue::from_f64(l)).collect();
-        context
-            .set_line_dash(&segments)
-            .map_err(|_| "the canvas refused a line dash")?;
+        pen.stroke(
+            BackendColor {
+                alpha: 1.0,
+                rgb: (red, green, blue),
+            },
+            f64::from(width),
+        );
+        let context = pen.context();
+        let dashed = !pattern.is_empty();
+        if dashed {
+            let segments: Array = pattern.iter().map(|&l| JsValue::from_f64(l)).collect();
+            context
+                .set_line_dash(&segments)
+                .map_err(|_| "the canvas refused a line dash")?;
+        }
         context.begin_path();
         context.move_to(x, y);
         for &(x, y) in rest {
             context.line_to(x, y);
         }
         context.stroke();
-        // Back to solid: plotters' own lines must not inherit the dash.
-        let _ = context.set_line_dash(&Array::new());
+        if dashed {
+            // Back to solid: plotters' own lines must not inherit the dash.
+            let _ = context.set_line_dash(&Array::new());
+        }
         Ok(())
+    }
+
+    fn joins_round(&self) -> bool {
+        matches!(self, PageDasher::Context(_))
     }
 }
 
@@ -65,10 +81,9 @@ pub fn draw_stacked(
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<Vec<PlotArea>, String> {
-    let mut dasher = if backend.is_canvas() {
-        PageDasher::Context(backend.context().clone())
-    } else {
-        PageDasher::Segments
+    let mut dasher = match backend.pen() {
+        Some(pen) => PageDasher::Context(pen),
+        None => PageDasher::Segments,
     };
     let root = backend.into_drawing_area();
     let mut areas = Vec::with_capacity(panels.len());
@@ -83,14 +98,15 @@ pub fn draw_stacked(
     Ok(areas)
 }
 
-/// [`draw_stacked`] on a canvas.
+/// [`draw_stacked`] on a canvas, its labels' widths kept in `widths`.
 pub fn draw_on_canvas(
     canvas: &HtmlCanvasElement,
+    widths: &TextWidths,
     panels: &[Panel],
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<Vec<PlotArea>, String> {
-    let backend = PageBackend::canvas(canvas).ok_or("the canvas has no 2D context")?;
+    let backend = PageBackend::canvas(canvas, widths).ok_or("the canvas has no 2D context")?;
     draw_stacked(backend, panels, look, frame, scratch)
 }
