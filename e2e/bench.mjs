@@ -14,6 +14,9 @@ const INPUTS = Number(process.env.BENCH_INPUTS ?? 100);
 const REDRAWS = Number(process.env.BENCH_REDRAWS ?? 1000);
 const PINS = Number(process.env.BENCH_PINS ?? 0);
 const WARM_LOADS = Number(process.env.BENCH_WARM_LOADS ?? 7);
+// The window: BENCH_SIZE=1920x1080 BENCH_DPR=2 for issue 9's second size.
+const [WIDTH, HEIGHT] = (process.env.BENCH_SIZE ?? "1366x768").split("x").map(Number);
+const DPR = Number(process.env.BENCH_DPR ?? 1);
 
 const quantile = (values, q) => {
   const sorted = [...values].sort((a, b) => a - b);
@@ -21,7 +24,10 @@ const quantile = (values, q) => {
 };
 const ms = (value) => `${value.toFixed(2)} ms`;
 
-const { page: firstPage, problems, close } = await openPage(url);
+const { page: firstPage, problems, close } = await openPage(url, {
+  viewport: { width: WIDTH, height: HEIGHT },
+  deviceScaleFactor: DPR,
+});
 let report;
 try {
   // The first load of a just-launched browser (its renderer process is
@@ -125,6 +131,22 @@ try {
     return times;
   });
 
+  // A 60 s horizon at α = 1e-9 (about 22,000 steps): simulation and drawing
+  // per update (the controls' k_e moved between 50 and 51).
+  const long = await page.evaluate(() => {
+    const { model, redrawNow } = window.forcetrack;
+    model.set_param("t_end", 60);
+    model.set_param("alpha", 1e-9);
+    const updates = [];
+    for (let i = 0; i < 16; i += 1) {
+      model.set_param("ke", i % 2 === 0 ? 51 : 50);
+      const frame = redrawNow();
+      if (frame === null) throw new Error("the 60 s run failed");
+      updates.push({ sim: frame.sim_ms, draw: frame.draw_ms, steps: frame.steps });
+    }
+    return updates;
+  });
+
   const wasmBytes = statSync(wasmPath).size;
   const wasmGzipBytes = gzipSync(readFileSync(wasmPath)).length;
   const work = inputs.sim.map((s, i) => s + inputs.draw[i]);
@@ -144,6 +166,11 @@ try {
     draw_median_ms: quantile(inputs.draw, 0.5),
     work_median_ms: quantile(work, 0.5),
     redraw_mean_ms: memory.perRedrawMs,
+    long_horizon_steps: long[0].steps,
+    long_horizon_sim_median_ms: quantile(long.map((u) => u.sim), 0.5),
+    long_horizon_draw_median_ms: quantile(long.map((u) => u.draw), 0.5),
+    long_horizon_update_median_ms: quantile(long.map((u) => u.sim + u.draw), 0.5),
+    long_horizon_update_p90_ms: quantile(long.map((u) => u.sim + u.draw), 0.9),
     cursor_median_ms: quantile(cursor, 0.5),
     cursor_p95_ms: quantile(cursor, 0.95),
     memory_before_bytes: memory.before,
@@ -151,6 +178,7 @@ try {
     wasm_bytes: wasmBytes,
     wasm_gzip_bytes: wasmGzipBytes,
   };
+  console.log(`window ${WIDTH}×${HEIGHT} at ${DPR}×`);
   console.log(`first plot after navigation start, warm (median of ${WARM_LOADS} loads in new tabs): ${ms(firstPlotMs)} (${warmFirstPlots.map((v) => Math.round(v)).join(", ")})`);
   console.log(`  the browser's first load (its renderer started by it): ${ms(coldFirstPlotMs)}`);
   console.log(`  start-up phases of the last load (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
@@ -161,6 +189,7 @@ try {
   console.log(`  the same with the step-by-step section (schematic, poles) in view: median ${ms(report.teach_in_view_input_to_frame_median_ms)}, p95 ${ms(report.teach_in_view_input_to_frame_p95_ms)}`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
   console.log(`time cursor moved (schematic, readout, five layers; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
+  console.log(`60 s horizon at α = 1e-9 (${report.long_horizon_steps} steps), per update: simulation ${ms(report.long_horizon_sim_median_ms)} + drawing ${ms(report.long_horizon_draw_median_ms)}; the sum's median ${ms(report.long_horizon_update_median_ms)}, p90 ${ms(report.long_horizon_update_p90_ms)} (16 updates)`);
   console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);
   console.log(`wasm size: ${(wasmBytes / 1024).toFixed(1)} KB (${(wasmGzipBytes / 1024).toFixed(1)} KB gzipped)`);
   if (problems.length > 0) console.log(`page problems:\n  ${problems.join("\n  ")}`);

@@ -297,8 +297,12 @@ impl Observer for MetricsRecorder {
                         best
                     }
                 });
-        if peak_sampled > a.f_e.max(b.f_e) && peak_sampled > self.metrics.peak_force * (1.0 - 1e-9)
-        {
+        // Refined only where the samples beat the peak so far. (A slack of
+        // 1e-9 below it made every step of a settled run refine: there F_e
+        // wanders by ~1e-11 around a peak set by that wandering, and each
+        // refinement is ~45 evaluations of the interpolant, 70 % of a 60 s
+        // run's time at α = 1e-9. The peaks it changed moved by 3e-13 N.)
+        if peak_sampled > a.f_e.max(b.f_e) && peak_sampled > self.metrics.peak_force {
             let (t_peak, f_peak) =
                 maximise(|t| step.force_at(t), times[peak_k - 1], times[peak_k + 1]);
             self.note_force(f_peak, setpoint.value(t_peak));
