@@ -570,6 +570,7 @@ async function start() {
   document.documentElement.classList.add("started"); // lays the controls and plots out
   redrawNow();
   performance.mark("forcetrack:first-plot");
+  document.documentElement.classList.add("settled"); // the map and the step-by-step section
   map.update();
   statusBox.hidden = true;
 }
