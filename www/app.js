@@ -246,12 +246,18 @@ async function start() {
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
-    const drawMs = figure.draw(shown);
-    cursors.drawn(shown);
-    baselineKey.hidden = !baselineShown;
-    pins.update(shown);
+    // The metrics and the overlays' key first: their heights place the plots.
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
     metrics.show(values);
+    baselineKey.hidden = !baselineShown;
+    if (framesDrawn === 0) {
+      // The first plot at its final size, not at the default and again.
+      placePlots();
+      plotsSize = plotsSizeNow();
+    }
+    const drawMs = figure.draw(shown);
+    cursors.drawn(shown);
+    pins.update(shown);
     if (simulated) {
       // The first frame shows the plots before the step-by-step section
       // (below the fold) draws its schematic and poles: ~25 ms sooner.
@@ -460,7 +466,14 @@ async function start() {
   // resize, zoom, phone rotation), the Figure re-reads the sizes and redraws
   // the Run on screen; nothing is re-simulated. Zoom also changes
   // devicePixelRatio, which resizes the box.
+  // The size the canvases were last fitted to: an observation of the same
+  // size (the first one always comes) redraws nothing.
+  let plotsSize = "";
+  const plotsSizeNow = () => `${plotsBox.clientWidth}×${plotsBox.clientHeight}@${window.devicePixelRatio}`;
   new ResizeObserver(() => {
+    const size = plotsSizeNow();
+    if (size === plotsSize) return;
+    plotsSize = size;
     figure.invalidate_layout();
     cursors.invalidateLayout();
     layoutChanged = true;
@@ -485,10 +498,11 @@ async function start() {
   // --plots-top), so the force plot and its axes stay in view by any slider.
   // (The stale banner is left out: the plots do not change size while it shows.)
   const main = document.querySelector("main");
-  const plotsTop = new ResizeObserver(() => {
+  const placePlots = () => {
     // offsetTop: of the plots in the results pane (sticky, so their offset parent), unscrolled.
     document.documentElement.style.setProperty("--plots-top", `${main.offsetTop + plotsBox.offsetTop}px`);
-  });
+  };
+  const plotsTop = new ResizeObserver(placePlots);
   for (const element of [document.querySelector("body > header"), document.getElementById("metrics"),
     document.querySelector(".overlays")]) plotsTop.observe(element);
 
@@ -567,12 +581,14 @@ async function start() {
   applyLink(location.search);
   performance.mark("forcetrack:app-ready");
   settingsChanged = false;
-  document.documentElement.classList.add("started"); // lays the controls and plots out
+  // The controls and plots laid out, the loading line gone: the first plot
+  // is drawn at its final size.
+  document.documentElement.classList.add("started");
+  statusBox.hidden = true;
   redrawNow();
   performance.mark("forcetrack:first-plot");
   document.documentElement.classList.add("settled"); // the map and the step-by-step section
   map.update();
-  statusBox.hidden = true;
 }
 
 start().catch((error) => {
