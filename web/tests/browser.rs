@@ -416,12 +416,66 @@ fn overlays_are_drawn_in_every_panel_in_their_own_styles_until_cleared() {
     assert!(figure.clear_overlay(9).is_err());
 }
 
+/// Runs `cycle(warm)` (every buffer reaches its working size), then checks
+/// that `cycle(cycles)` leaves wasm memory as it was, to the byte.
+fn assert_memory_flat(warm: usize, cycles: usize, mut cycle: impl FnMut(usize)) {
+    cycle(warm);
+    let before = memory_bytes();
+    cycle(cycles);
+    let after = memory_bytes();
+    assert_eq!(after, before, "grew from {before} to {after} bytes");
+}
+
+/// Every panel's pixels, as PNG data URLs.
+fn panel_pictures() -> Vec<String> {
+    ensure_canvases()
+        .iter()
+        .map(|canvas| canvas.to_data_url().expect("a data URL"))
+        .collect()
+}
+
+#[wasm_bindgen_test]
+fn a_figure_draws_the_same_pixels_after_another_view_and_overlays() {
+    // The canvas pen sets a style only when it changes: whatever was drawn
+    // before, the same run in the same view gives the same pixels.
+    let mut model = Model::new();
+    let mut figure = new_figure();
+    let shown = simulate_model(&mut model);
+    figure
+        .draw(&shown)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    let first = panel_pictures();
+    model
+        .set_param("k", 60.0)
+        .unwrap_or_else(|e| panic!("{}", message(e)));
+    let other = simulate_model(&mut model);
+    for view in ["dark", "projector", "light"] {
+        figure
+            .set_theme(view)
+            .unwrap_or_else(|e| panic!("{}", message(e)));
+        figure
+            .set_overlay(0, &other)
+            .unwrap_or_else(|e| panic!("{}", message(e)));
+        figure
+            .draw(&other)
+            .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    }
+    figure.clear_overlays();
+    figure
+        .draw(&shown)
+        .unwrap_or_else(|e| panic!("draw: {}", message(e)));
+    let again = panel_pictures();
+    for (i, (a, b)) in first.iter().zip(&again).enumerate() {
+        assert!(a == b, "panel {} differs after other views", PANEL_IDS[i]);
+    }
+}
+
 #[wasm_bindgen_test]
 fn pinning_and_unpinning_overlays_does_not_grow_wasm_memory() {
     let mut model = Model::new();
     let mut figure = new_figure();
     let shown = simulate_model(&mut model);
-    let mut cycle = |count: usize| {
+    assert_memory_flat(20, 200, |count| {
         for i in 0..count {
             let pinned = shown.copy();
             figure
@@ -435,12 +489,7 @@ fn pinning_and_unpinning_overlays_does_not_grow_wasm_memory() {
                 .draw(&shown)
                 .unwrap_or_else(|e| panic!("draw: {}", message(e)));
         }
-    };
-    cycle(20);
-    let before = memory_bytes();
-    cycle(200);
-    let after = memory_bytes();
-    assert_eq!(after, before, "grew from {before} to {after} bytes");
+    });
 }
 
 #[wasm_bindgen_test]
@@ -476,7 +525,7 @@ fn simulating_and_drawing_into_reused_runs_does_not_grow_wasm_memory() {
     let mut model = Model::new();
     let mut figure = new_figure();
     let (mut shown, mut next, mut baseline) = (Run::new(), Run::new(), Run::new());
-    let mut redraw_alternating = |count: usize| {
+    assert_memory_flat(20, 300, |count| {
         for i in 0..count {
             let k_e = if i % 2 == 0 { 51.0 } else { 50.0 };
             model
@@ -496,13 +545,7 @@ fn simulating_and_drawing_into_reused_runs_does_not_grow_wasm_memory() {
                 .draw(&shown)
                 .unwrap_or_else(|e| panic!("draw: {}", message(e)));
         }
-    };
-    // Warm up: every buffer reaches its working size.
-    redraw_alternating(20);
-    let before = memory_bytes();
-    redraw_alternating(300);
-    let after = memory_bytes();
-    assert_eq!(after, before, "grew from {before} to {after} bytes");
+    });
 }
 
 #[wasm_bindgen_test]
