@@ -111,23 +111,42 @@ pub fn draw<DB: DrawingBackend>(
 ) -> Result<i32, String> {
     let small = subscript_font(font);
     let drop = (font.font.get_size() * SUBSCRIPT_DROP).round() as i32;
-    let mut x = x;
-    for run in runs(label) {
+    let runs = runs(label);
+    let style_of = |run: &Run<'_>| {
         let (style, y) = if run.subscript {
             (&small, y + drop)
         } else {
             (font, y)
         };
-        let style = style.pos(Pos::new(HPos::Left, VPos::Center));
-        if hand_marks {
+        (style.pos(Pos::new(HPos::Left, VPos::Center)), y)
+    };
+    if hand_marks {
+        let mut x = x;
+        for run in &runs {
+            let (style, y) = style_of(run);
             x = draw_marked_by_hand(area, run.text, (x, y), &style)?;
-        } else {
-            area.draw(&Text::new(run.text, (x, y), style.clone()))
-                .map_err(|e| e.to_string())?;
-            x += text_width(area, run.text, &style)?;
+        }
+        return Ok(x);
+    }
+    // Where each run starts, then the text runs and the subscripts each in
+    // one pass: a canvas parses its font at every change, so a label's
+    // runs alternating between two sizes cost a change each.
+    let mut starts = Vec::with_capacity(runs.len());
+    let mut end = x;
+    for run in &runs {
+        starts.push(end);
+        end += text_width(area, run.text, &style_of(run).0)?;
+    }
+    for subscripts in [false, true] {
+        for (run, &x) in runs.iter().zip(&starts) {
+            if run.subscript == subscripts {
+                let (style, y) = style_of(run);
+                area.draw(&Text::new(run.text, (x, y), style))
+                    .map_err(|e| e.to_string())?;
+            }
         }
     }
-    Ok(x)
+    Ok(end)
 }
 
 fn text_width<DB: DrawingBackend>(
