@@ -48,15 +48,24 @@ function messageOf(error) {
 }
 
 /**
- * Shapes the panels' characters once while the wasm compiles, so that the
- * first plot is not the page's first canvas text: that loads the fonts and
- * finds fallbacks for k̂, δ̇, ⁿ (about 10 ms in the first draw before).
+ * Draws the panels' characters once, at the panels' text sizes (caption 15,
+ * axis 13, labels 12 px and their subscripts, × devicePixelRatio), on a
+ * canvas of one pixel while the wasm compiles: the first plot is then not
+ * the page's first canvas text, which loads the fonts, finds fallbacks for
+ * k̂, δ̇, ⁿ and rasterises every glyph at every size.
  */
 function warmCanvasText() {
-  const context = document.createElement("canvas").getContext("2d");
+  const canvas = document.createElement("canvas");
+  canvas.width = canvas.height = 1;
+  const context = canvas.getContext("2d");
   if (!context) return;
-  context.font = "normal 13px sans-serif";
-  context.measureText("Position stiffness k̂ δ̇ ⁿ ² ⁻ ¹ ³ σ V ± − · × 0123456789.,:()/ N m s");
+  const ratio = window.devicePixelRatio || 1;
+  const text = "Position Stiffness estimate Contact force Actuator Lyapunov function and sliding variable " +
+    "k̂ δ̇ ⁿ ² ⁻ ¹ ³ σ V ± − · × ( ) 0123456789 . , : / N m s robot online ideal reference tissue boundary";
+  for (const size of [15, 13, 12, 13 * 0.72, 12 * 0.72]) {
+    context.font = `normal ${size * ratio}px sans-serif`;
+    context.fillText(text, 0, 0);
+  }
 }
 
 async function start() {
