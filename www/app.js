@@ -364,7 +364,7 @@ async function start() {
   // taken less than FRAME_BUDGET_MS with the next one's expected cost (the
   // last one's); past that, changes are coalesced into one redraw at the
   // next animation frame. A 4 ms redraw is drawn at once up to twice a
-  // frame, a 60 s horizon's 20 ms one at most once.
+  // frame, a 60 s horizon's 15 ms one once.
   const FRAME_BUDGET_MS = 8;
   let frameRequested = false;
   let frameWorkMs = 0;
