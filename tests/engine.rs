@@ -6,8 +6,8 @@ use std::ops::ControlFlow;
 
 use forcetrack_core::events::TimeEvents;
 use forcetrack_core::{
-    run, run_metrics, ClosedLoop, ControllerKind, Event, EventKind, Observer, Params, Point,
-    Preset, SimConfig, StepView, TissueKind,
+    run, run_metrics, simulate, ClosedLoop, ControllerKind, Event, EventKind, GridSampler,
+    Observer, Params, Point, Preset, RowSink, SimConfig, StepView, TissueKind, Tolerance,
 };
 use forcetrack_tests::{largest_rise, max_abs, run as simulate_ok};
 
@@ -265,6 +265,57 @@ fn time_events_are_sorted_and_bounded() {
         events.pop();
     }
     assert_eq!(seen, [1.0, 2.5, 3.0]);
+}
+
+/// Rows collected one step at a time, as a streaming sink gets them.
+#[derive(Default)]
+struct StreamedRows(Vec<[f64; 13]>);
+
+impl RowSink for StreamedRows {
+    fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
+        self.0.push(*values);
+        ControlFlow::Continue(())
+    }
+}
+
+/// The in-memory trace (its rows handed over in batches that span steps)
+/// has exactly the rows a streaming sink gets step by step, in the paper's
+/// case and out of it, for grids finer and coarser than the steps.
+#[test]
+fn a_trace_has_the_streamed_rows_bit_for_bit() {
+    let mut ramp = Params::preset(Preset::TrialB);
+    ramp.setpoint.shape = forcetrack_core::Shape::Ramp;
+    (ramp.setpoint.f_d2, ramp.setpoint.t1, ramp.setpoint.rise) = (Some(2.0), 1.0, 0.5);
+    for params in [Params::preset(Preset::TrialB), ramp] {
+        for (dt, tolerance) in [
+            (0.001, Tolerance::Ode45),
+            (0.0007, Tolerance::Accurate),
+            (0.05, Tolerance::Ode45),
+            (5.0, Tolerance::Ode45),
+        ] {
+            let config = SimConfig {
+                dt,
+                tolerance,
+                ..SimConfig::default()
+            };
+            let grid = config.grid(params.t_end, u64::MAX).unwrap();
+            let mut streamed = GridSampler::new(grid, StreamedRows::default());
+            run(&params, &config, &mut [&mut streamed]).unwrap();
+            let streamed = streamed.into_sink().0;
+            let trace = simulate(&params, &config).unwrap().trace;
+            assert_eq!(trace.len(), streamed.len(), "rows at dt = {dt}");
+            let columns = trace.csv_columns();
+            for (i, row) in streamed.iter().enumerate() {
+                for (j, (name, column)) in columns.iter().enumerate() {
+                    assert_eq!(
+                        column[i].to_bits(),
+                        row[j].to_bits(),
+                        "{name} in row {i} at dt = {dt}"
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// A run with no observer integrates exactly what the others do.

@@ -111,6 +111,14 @@ impl Sample {
 /// together; a row is its values in the order of [`CSV_COLUMNS`]
 /// ([`Sample::csv_values`]).
 pub trait RowSink {
+    /// The sink only collects the rows of a run that is kept whole or not
+    /// at all (a [`Trace`]): a [`GridSampler`] may then hand them over in
+    /// larger batches, rows of several steps together, the last of them
+    /// when the run finishes. A sink that streams (the CLI's CSV writer,
+    /// which keeps the rows before a failure) gets each step's rows at the
+    /// end of that step.
+    const COLLECTS_WHOLE_RUNS: bool = false;
+
     /// One row; `Break` stops the run (an output that failed).
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()>;
 
@@ -124,6 +132,8 @@ pub trait RowSink {
 }
 
 impl RowSink for Trace {
+    const COLLECTS_WHOLE_RUNS: bool = true;
+
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
         for (column, &value) in self.csv_columns_mut().into_iter().zip(values) {
             column.push(value);
@@ -140,6 +150,8 @@ impl RowSink for Trace {
 }
 
 impl<S: RowSink + ?Sized> RowSink for &mut S {
+    const COLLECTS_WHOLE_RUNS: bool = S::COLLECTS_WHOLE_RUNS;
+
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
         (**self).row(values)
     }
@@ -149,8 +161,13 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
     }
 }
 
-/// Rows a [`RowBatch`] holds before a [`GridSampler`] hands them over.
-const ROW_BATCH: usize = 32;
+/// Rows a [`RowBatch`] holds: a [`GridSampler`] hands a sink that
+/// collects whole runs ([`RowSink::COLLECTS_WHOLE_RUNS`]) a full batch at a
+/// time (each hand-over appends 13 columns, whatever its length).
+const ROW_BATCH: usize = 128;
+
+/// Rows a [`GridSampler`] interpolates before it evaluates any of them.
+const ROW_CHUNK: usize = 32;
 
 /// Consecutive rows of an output grid gathered column by column, in the
 /// order of [`CSV_COLUMNS`]: a row is written straight into the columns (no
@@ -189,13 +206,45 @@ impl RowBatch {
         self.columns.map(|column| column[i])
     }
 
-    #[inline]
-    fn push(&mut self, values: [f64; 13]) {
-        let i = self.len;
-        for (column, value) in self.columns.iter_mut().zip(values) {
-            column[i] = value;
-        }
-        self.len += 1;
+    /// Writes row `i`'s time and state (the columns `t`, `x`, `v`, `k_hat`,
+    /// `b_hat`), as [`Sample::csv_values`] orders them.
+    #[inline(always)]
+    fn set_time_and_state(&mut self, i: usize, t: f64, state: &State) {
+        let c = &mut self.columns;
+        c[0][i] = t;
+        c[1][i] = state.x;
+        c[2][i] = state.v;
+        c[5][i] = state.k_hat;
+        c[6][i] = state.b_hat;
+    }
+
+    /// Row `i`'s time and state, as [`Self::set_time_and_state`] wrote them.
+    #[inline(always)]
+    fn time_and_state(&self, i: usize) -> (f64, State) {
+        let c = &self.columns;
+        (
+            c[0][i],
+            State {
+                x: c[1][i],
+                v: c[2][i],
+                k_hat: c[5][i],
+                b_hat: c[6][i],
+            },
+        )
+    }
+
+    /// Writes the rest of row `i` from the sample at its time and state.
+    #[inline(always)]
+    fn set_derived(&mut self, i: usize, sample: &Sample) {
+        let c = &mut self.columns;
+        c[3][i] = sample.control.x_r;
+        c[4][i] = sample.x_r_star;
+        c[7][i] = sample.f_e;
+        c[8][i] = sample.control.f_e_hat;
+        c[9][i] = sample.control.f_in;
+        c[10][i] = sample.control.sigma;
+        c[11][i] = sample.lyapunov;
+        c[12][i] = sample.control.f_d;
     }
 }
 
@@ -209,14 +258,10 @@ pub struct GridSampler<S> {
     sink: S,
     /// The rows' powers, anchored at the previous row's bases (set by `start`).
     powers: Option<RowPowers>,
-    /// The rows of the current step not yet handed over (a column appends
-    /// many values at once faster than one at a time).
+    /// The rows not yet handed over (a column appends many values at once
+    /// faster than one at a time): those of the current step, or for a sink
+    /// that collects whole runs, up to a full batch.
     batch: RowBatch,
-    /// The times and interpolated states of the rows being gathered (kept
-    /// here so that a batch does not zero them again).
-    row_times: [f64; ROW_BATCH],
-    /// See `row_times`.
-    row_states: [State; ROW_BATCH],
 }
 
 impl<S: RowSink> GridSampler<S> {
@@ -228,12 +273,11 @@ impl<S: RowSink> GridSampler<S> {
             sink,
             powers: None,
             batch: RowBatch::new(),
-            row_times: [0.0; ROW_BATCH],
-            row_states: [State::from_array(&[0.0; 4]); ROW_BATCH],
         }
     }
 
-    /// Rows handed over so far.
+    /// Rows computed so far (a sink that collects whole runs has them all
+    /// once the run finished).
     pub fn rows_emitted(&self) -> u64 {
         self.next_row
     }
@@ -242,11 +286,21 @@ impl<S: RowSink> GridSampler<S> {
     pub fn into_sink(self) -> S {
         self.sink
     }
+
+    /// Hands the rows held to the sink.
+    fn flush(&mut self) -> ControlFlow<()> {
+        if self.batch.len > 0 {
+            self.sink.rows(&self.batch)?;
+            self.batch.len = 0;
+        }
+        ControlFlow::Continue(())
+    }
 }
 
 impl<S: RowSink> Observer for GridSampler<S> {
     fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
         self.next_row = 0;
+        self.batch.len = 0;
         self.powers = Some(RowPowers::new(system));
         if self.grid.rows > 0 && self.grid.time(0) <= first.t {
             let mut y = first.y;
@@ -269,43 +323,52 @@ impl<S: RowSink> Observer for GridSampler<S> {
             None => self.gather_rows(step, AnyCase),
         }
     }
+
+    fn finish(&mut self, _system: &ClosedLoop, _last: &Point) -> ControlFlow<()> {
+        self.flush()
+    }
 }
 
 impl<S: RowSink> GridSampler<S> {
-    /// The rows in `step` (there is at least one), handed to the sink in
-    /// batches, evaluated in `case` (one that holds for the step's system).
+    /// The rows in `step` (there is at least one), written into the batch
+    /// and handed to the sink when it is full, or for a sink that streams,
+    /// at the end of the step; evaluated in `case` (one that holds for the
+    /// step's system).
     #[inline]
     fn gather_rows(&mut self, step: &StepView, case: impl Case) -> ControlFlow<()> {
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
         loop {
-            // First the times and interpolated states of up to a batch of
+            // First the times and interpolated states of up to a chunk of
             // rows (independent of each other, so the processor overlaps
             // them), then the closed loop at each: a row's chain of
             // dependent operations no longer starts with its interpolation.
-            let (times, states) = (&mut self.row_times, &mut self.row_states);
-            let mut count = 0;
-            while count < ROW_BATCH && self.next_row < self.grid.rows {
+            let first = self.batch.len;
+            let chunk_end = (first + ROW_CHUNK).min(ROW_BATCH);
+            let mut end = first;
+            while end < chunk_end && self.next_row < self.grid.rows {
                 let t = self.grid.time(self.next_row);
                 if t > step.end.t {
                     break;
                 }
-                times[count] = t;
-                states[count] = step.state_at(t);
-                count += 1;
+                self.batch.set_time_and_state(end, t, &step.state_at(t));
+                end += 1;
                 self.next_row += 1;
             }
-            if count == 0 {
-                return ControlFlow::Continue(());
+            for i in first..end {
+                let (t, state) = self.batch.time_and_state(i);
+                let sample = step.system.sample_near(case, t, &state, powers);
+                self.batch.set_derived(i, &sample);
             }
-            self.batch.len = 0;
-            for (&t, state) in times[..count].iter().zip(&states[..count]) {
-                self.batch
-                    .push(step.system.sample_near(case, t, state, powers).csv_values());
+            self.batch.len = end;
+            // Stopped before the chunk was full: no more rows in this step.
+            let step_done = end < chunk_end;
+            if (end == ROW_BATCH || (step_done && !S::COLLECTS_WHOLE_RUNS)) && end > 0 {
+                self.sink.rows(&self.batch)?;
+                self.batch.len = 0;
             }
-            self.sink.rows(&self.batch)?;
-            if count < ROW_BATCH {
+            if step_done {
                 return ControlFlow::Continue(());
             }
         }
