@@ -221,7 +221,10 @@ impl ClosedLoop {
             self.actuator.f_max == f64::INFINITY,
             self.controller.setpoint().constant_value(),
         ) {
-            (None, true, Some(f_d)) => Some(PaperCase { f_d }),
+            (None, true, Some(f_d)) => Some(PaperCase {
+                f_d,
+                targets: self.sample_targets(f_d),
+            }),
             _ => None,
         }
     }
@@ -313,10 +316,34 @@ impl ClosedLoop {
     #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
     #[cfg_attr(target_arch = "wasm32", inline)]
     pub fn sample_from(&self, t: f64, state: &State, rate: State, eval: &Evaluation) -> Sample {
-        let control = eval.control;
-        let (x_r_star, identifiable) = self.targets(control.f_d);
+        let targets = self.sample_targets(eval.control.f_d);
+        self.sample_with_targets(t, state, rate, eval, targets)
+    }
+
+    /// `(x*_r, k_e, b_e)` of [`Self::sample_from`] at the set-point value
+    /// `f_d` (N): the ideal reference (27), m, and the stiffness and damping
+    /// `V` measures the estimates against.
+    #[inline]
+    fn sample_targets(&self, f_d: f64) -> (f64, f64, f64) {
+        let (x_r_star, identifiable) = self.targets(f_d);
         let tissue = &self.plant.tissue;
         let (k_e, b_e) = identifiable.unwrap_or((tissue.k_e, tissue.b_e));
+        (x_r_star, k_e, b_e)
+    }
+
+    /// [`Self::sample_from`] with its targets given
+    /// ([`Self::sample_targets`]).
+    #[cfg_attr(not(target_arch = "wasm32"), inline(always))]
+    #[cfg_attr(target_arch = "wasm32", inline)]
+    fn sample_with_targets(
+        &self,
+        t: f64,
+        state: &State,
+        rate: State,
+        eval: &Evaluation,
+        (x_r_star, k_e, b_e): (f64, f64, f64),
+    ) -> Sample {
+        let control = eval.control;
         let k_error = k_e - state.k_hat;
         let b_error = b_e - state.b_hat;
         Sample {
@@ -359,7 +386,8 @@ impl ClosedLoop {
             &mut powers.tissue_depth,
             &mut powers.reference,
         );
-        self.sample_from(t, state, rate, &eval)
+        let targets = case.sample_targets(self, eval.control.f_d);
+        self.sample_with_targets(t, state, rate, &eval, targets)
     }
 
     /// The stiffness `k̂_e` can converge to at set-point `f_d`, N/mⁿ: `k_e`
@@ -418,6 +446,10 @@ pub trait Case: Copy {
     /// the force the robot gets in eq. (3); returns the estimates' rates
     /// `(k̂̇_e, b̂̇_e)` of eqs. (22), (23) that the state integrates.
     fn actuate(self, actuator: &Actuator, control: &mut ControlOutput) -> (f64, f64);
+
+    /// `(x*_r, k_e, b_e)` of [`ClosedLoop::sample_from`] at the set-point
+    /// value `f_d` (N) of `system`, in this case.
+    fn sample_targets(self, system: &ClosedLoop, f_d: f64) -> (f64, f64, f64);
 }
 
 /// Every case: the set-point's shape and the actuator read at each
@@ -452,6 +484,11 @@ impl Case for AnyCase {
             }
         }
     }
+
+    #[inline(always)]
+    fn sample_targets(self, system: &ClosedLoop, f_d: f64) -> (f64, f64, f64) {
+        system.sample_targets(f_d)
+    }
 }
 
 /// The paper's case ([`ClosedLoop::paper_case`]): the continuous
@@ -463,6 +500,9 @@ impl Case for AnyCase {
 pub struct PaperCase {
     /// The constant set-point `F_d`, N.
     f_d: f64,
+    /// `(x*_r, k_e, b_e)` at `f_d` ([`ClosedLoop::sample_from`]), the same
+    /// for every row.
+    targets: (f64, f64, f64),
 }
 
 impl Case for PaperCase {
@@ -474,6 +514,11 @@ impl Case for PaperCase {
     #[inline(always)]
     fn actuate(self, _: &Actuator, control: &mut ControlOutput) -> (f64, f64) {
         (control.k_hat_rate, control.b_hat_rate)
+    }
+
+    #[inline(always)]
+    fn sample_targets(self, _: &ClosedLoop, _: f64) -> (f64, f64, f64) {
+        self.targets
     }
 }
 
