@@ -208,7 +208,44 @@ pub struct AdaptiveImpedance {
     setpoint: Setpoint,
 }
 
+/// The constants of the adaptive law as [`AdaptiveImpedance::control_with`]
+/// uses them (the paper's case's rows evaluate it a column at a time with
+/// them, [`crate::plant::RowLaw`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LawConstants {
+    /// `x_e`, m.
+    pub x_e: f64,
+    /// The impedance gains of eq. (6).
+    pub gains: ImpedanceGains,
+    /// `M_t/(m α)`, `M_t/(m β)` of eqs. (22), (23).
+    pub adaptation_rates: (f64, f64),
+    /// `m/M_t`.
+    pub mass_ratio: f64,
+    /// `(m/M_t) B_t / n`.
+    pub mass_ratio_b_t_inv_n: f64,
+    /// The assumed robot damping `b`, N·s/m.
+    pub b: f64,
+    /// The projection interval of `k̂_e`, N/mⁿ.
+    pub k_min: f64,
+    /// See `k_min`.
+    pub k_max: f64,
+}
+
 impl AdaptiveImpedance {
+    /// The constants of the law, `None` for the frozen baseline.
+    pub(crate) fn law_constants(&self) -> Option<LawConstants> {
+        self.adaptation.map(|_| LawConstants {
+            x_e: self.x_e,
+            gains: self.gains,
+            adaptation_rates: self.adaptation_rates,
+            mass_ratio: self.mass_ratio,
+            mass_ratio_b_t_inv_n: self.mass_ratio_b_t_inv_n,
+            b: self.b,
+            k_min: self.k_min,
+            k_max: self.k_max,
+        })
+    }
+
     /// The controller described by `config`, adaptive or frozen.
     pub fn new(config: &ControllerConfig) -> Self {
         let adaptation = match config.kind {

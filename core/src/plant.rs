@@ -3,7 +3,8 @@
 //! from one instant of it.
 
 use crate::controller::{
-    AdaptiveImpedance, ControlOutput, ControllerConfig, ControllerKind, Estimates, Measurement,
+    AdaptiveImpedance, ControlOutput, ControllerConfig, ControllerKind, Estimates, ImpedanceGains,
+    LawConstants, Measurement,
 };
 use crate::error::SimError;
 use crate::integrator::OdeSystem;
@@ -572,6 +573,158 @@ impl RowPowers {
             tissue_depth: AnchoredPower::new(*system.plant.tissue.depth_power()),
             reference: AnchoredPower::new(*system.controller.reference_power()),
         }
+    }
+}
+
+/// The closed loop of the paper's case in its commonest form (an adaptive
+/// controller whose model has the tissue's `x_e` and `n`, Hunt–Crossley
+/// tissue), for the rows of an output grid: the same arithmetic as
+/// [`ClosedLoop::sample_near`] (eqs. 2, 6, 9, 13, 22, 28, 29 in the same
+/// order, so the same bits), written without branches so that the rows of
+/// a chunk are evaluated a column at a time, two to a vector register.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RowLaw {
+    law: LawConstants,
+    /// The tissue's `k_e`, `b_e` (eq. 2).
+    k_e: f64,
+    b_e: f64,
+    /// The constant `F_d`, N.
+    f_d: f64,
+    /// `(x*_r, k_e, b_e)` of [`ClosedLoop::sample_from`].
+    targets: (f64, f64, f64),
+    alpha: f64,
+    beta: f64,
+}
+
+/// One row's inputs to [`RowLaw::row`]: the state (`k̂_e` projected) and
+/// the two powers [`RowPowers`] raised for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RowInput {
+    pub x: f64,
+    pub v: f64,
+    pub k_hat: f64,
+    pub b_hat: f64,
+    /// `δⁿ` (0 out of contact), as [`RowLaw::depth_base`]'s power.
+    pub depth_pow_n: f64,
+    /// `(F_d/k̂_e)^(1/n)`, as [`RowLaw::reference_base`]'s power.
+    pub reference: f64,
+}
+
+/// The columns of one row that [`RowLaw::row`] computes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RowOutput {
+    pub x_r: f64,
+    pub f_e: f64,
+    pub f_e_hat: f64,
+    pub f_in: f64,
+    pub sigma: f64,
+    pub lyapunov: f64,
+}
+
+impl RowLaw {
+    /// The row law of `system` in `case`, when it has that form.
+    pub(crate) fn of(system: &ClosedLoop, case: PaperCase) -> Option<RowLaw> {
+        let tissue = &system.plant.tissue;
+        let law = system.controller.law_constants()?;
+        (system.shares_deformation && tissue.kind == TissueKind::HuntCrossley).then_some(RowLaw {
+            law,
+            k_e: tissue.k_e,
+            b_e: tissue.b_e,
+            f_d: case.f_d,
+            targets: case.targets,
+            alpha: system.alpha,
+            beta: system.beta,
+        })
+    }
+
+    /// The base of the row's `δⁿ` (eq. 5), `None` out of contact.
+    #[inline(always)]
+    pub(crate) fn depth_base(&self, x: f64) -> Option<f64> {
+        (x > self.law.x_e).then_some(x - self.law.x_e)
+    }
+
+    /// The base `F_d/k̂_e` of eq. (28), `k̂_e` projected.
+    #[inline(always)]
+    pub(crate) fn reference_base(&self, k_hat: f64) -> f64 {
+        self.f_d / k_hat
+    }
+
+    /// `F_d`, N, and `x*_r`, m, the same in every row.
+    pub(crate) fn constant_columns(&self) -> (f64, f64) {
+        (self.f_d, self.targets.0)
+    }
+
+    /// One row, as [`ClosedLoop::rates_with`] (with [`PaperCase`]),
+    /// [`AdaptiveImpedance::control_with_reference`] and
+    /// [`ClosedLoop::sample_from`] compute it, with selects for branches.
+    #[inline(always)]
+    pub(crate) fn row(&self, input: &RowInput) -> RowOutput {
+        let LawConstants {
+            x_e,
+            gains,
+            adaptation_rates: (k_gain, _),
+            mass_ratio,
+            mass_ratio_b_t_inv_n,
+            b,
+            k_min,
+            k_max,
+        } = self.law;
+        let ImpedanceGains { m_t, b_t, k_t, k } = gains;
+        let RowInput {
+            x,
+            v,
+            k_hat,
+            b_hat,
+            depth_pow_n,
+            reference,
+        } = *input;
+        // Eq. (5): δ̇ = ẋ in contact, else 0 (and δⁿ is 0 there).
+        let rate = if x > x_e { v } else { 0.0 };
+        // Eq. (2); out of contact 0·(k_e + b_e·0) = 0, as the branch gives.
+        let f_e = (depth_pow_n * (self.k_e + self.b_e * rate)).max(0.0);
+        let f_e_hat = depth_pow_n * (k_hat + b_hat * rate);
+        let inv_k_hat = 1.0 / k_hat;
+        let x_r = x_e + reference;
+        let error = x - x_r;
+        let sigma = (m_t * v + b_t * (x - x_e)) - b_t * reference;
+        let raw = (-k_gain * depth_pow_n) * sigma;
+        let pushes_out = (k_hat <= k_min && raw < 0.0) | (k_hat >= k_max && raw > 0.0);
+        let k_hat_rate = if pushes_out { 0.0 } else { raw };
+        let c = mass_ratio_b_t_inv_n * reference;
+        let x_r_rate_term = c * 0.0 - (c * inv_k_hat) * k_hat_rate;
+        let gamma = -k * sigma + k_t * error;
+        let f_in =
+            (mass_ratio * ((-b_t * v - k_t * error) + gamma) + (f_e_hat + b * v)) + x_r_rate_term;
+        let (_, k_e, b_e) = self.targets;
+        let k_error = k_e - k_hat;
+        let b_error = b_e - b_hat;
+        RowOutput {
+            x_r,
+            f_e,
+            f_e_hat,
+            f_in,
+            sigma,
+            lyapunov: 0.5 * sigma * sigma
+                + 0.5 * self.alpha * k_error * k_error
+                + 0.5 * self.beta * b_error * b_error,
+        }
+    }
+}
+
+impl RowPowers {
+    /// The controller's `δⁿ` and `(F_d/k̂_e)^(1/n)` for `row_law`'s rows,
+    /// from `x` and the projected `k̂_e`: the powers
+    /// [`ClosedLoop::sample_near`] raises there, in the same order.
+    #[inline(always)]
+    pub(crate) fn raise_for(&mut self, row_law: &RowLaw, x: f64, k_hat: f64) -> (f64, f64) {
+        let depth_pow_n = match row_law.depth_base(x) {
+            Some(depth) => self.model_depth.pow(depth),
+            None => 0.0,
+        };
+        (
+            depth_pow_n,
+            self.reference.pow(row_law.reference_base(k_hat)),
+        )
     }
 }
 

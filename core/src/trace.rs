@@ -5,7 +5,9 @@
 use std::ops::ControlFlow;
 
 use crate::observer::{Observer, Point, StepView};
-use crate::plant::{AnyCase, Case, ClosedLoop, RowPowers, Sample, State};
+use crate::plant::{
+    AnyCase, Case, ClosedLoop, PaperCase, RowInput, RowLaw, RowPowers, Sample, State,
+};
 
 /// The output times `t = i·dt` for `i·dt ≤ t_end`, plus `t_end` itself when
 /// it is not on that grid.
@@ -335,7 +337,7 @@ impl<S: RowSink> GridSampler<S> {
     /// at the end of the step; evaluated in `case` (one that holds for the
     /// step's system).
     #[inline]
-    fn gather_rows(&mut self, step: &StepView, case: impl Case) -> ControlFlow<()> {
+    fn gather_rows(&mut self, step: &StepView, case: impl RowCase) -> ControlFlow<()> {
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
@@ -356,11 +358,7 @@ impl<S: RowSink> GridSampler<S> {
                 end += 1;
                 self.next_row += 1;
             }
-            for i in first..end {
-                let (t, state) = self.batch.time_and_state(i);
-                let sample = step.system.sample_near(case, t, &state, powers);
-                self.batch.set_derived(i, &sample);
-            }
+            case.evaluate_rows(step.system, &mut self.batch, first..end, powers);
             self.batch.len = end;
             // Stopped before the chunk was full: no more rows in this step.
             let step_done = end < chunk_end;
@@ -371,6 +369,113 @@ impl<S: RowSink> GridSampler<S> {
             if step_done {
                 return ControlFlow::Continue(());
             }
+        }
+    }
+}
+
+/// How the rows of a chunk are evaluated in a [`Case`].
+trait RowCase: Case {
+    /// Fills the rows `rows` of `batch` (their time and state written)
+    /// with the closed loop evaluated there, the powers by `powers`.
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    );
+}
+
+/// Each row by [`ClosedLoop::sample_near`] in `case`.
+#[inline(always)]
+fn evaluate_each(
+    case: impl Case,
+    system: &ClosedLoop,
+    batch: &mut RowBatch,
+    rows: std::ops::Range<usize>,
+    powers: &mut RowPowers,
+) {
+    for i in rows {
+        let (t, state) = batch.time_and_state(i);
+        let sample = system.sample_near(case, t, &state, powers);
+        batch.set_derived(i, &sample);
+    }
+}
+
+impl RowCase for AnyCase {
+    #[inline(always)]
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    ) {
+        evaluate_each(self, system, batch, rows, powers);
+    }
+}
+
+impl RowCase for PaperCase {
+    /// When the paper's case has [`RowLaw`]'s form: first each row's two
+    /// powers (one row after another: an anchored power depends on its
+    /// last anchor), then the rest of the law a column at a time over the
+    /// chunk, with no branch, which the compiler vectorises. The same bits
+    /// as [`evaluate_each`] (`the_row_law_is_the_evaluation_bit_for_bit`).
+    #[inline(always)]
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    ) {
+        let Some(law) = RowLaw::of(system, self) else {
+            return evaluate_each(self, system, batch, rows, powers);
+        };
+        let n = rows.len();
+        let [_, x, v, x_r, x_r_star, k_hat, b_hat, f_e, f_e_hat, f_in, sigma, lyapunov, f_d] =
+            &mut batch.columns;
+        let (x, v, k_hat, b_hat) = (
+            &x[rows.clone()],
+            &v[rows.clone()],
+            &k_hat[rows.clone()],
+            &b_hat[rows.clone()],
+        );
+        let mut depth_pow_n = [0.0; ROW_CHUNK];
+        let mut reference = [0.0; ROW_CHUNK];
+        for j in 0..n {
+            (depth_pow_n[j], reference[j]) = powers.raise_for(&law, x[j], k_hat[j]);
+        }
+        let (constant_f_d, constant_x_r_star) = law.constant_columns();
+        let (x_r, x_r_star, f_e, f_e_hat) = (
+            &mut x_r[rows.clone()],
+            &mut x_r_star[rows.clone()],
+            &mut f_e[rows.clone()],
+            &mut f_e_hat[rows.clone()],
+        );
+        let (f_in, sigma, lyapunov, f_d) = (
+            &mut f_in[rows.clone()],
+            &mut sigma[rows.clone()],
+            &mut lyapunov[rows.clone()],
+            &mut f_d[rows],
+        );
+        for j in 0..n {
+            let out = law.row(&RowInput {
+                x: x[j],
+                v: v[j],
+                k_hat: k_hat[j],
+                b_hat: b_hat[j],
+                depth_pow_n: depth_pow_n[j],
+                reference: reference[j],
+            });
+            x_r[j] = out.x_r;
+            x_r_star[j] = constant_x_r_star;
+            f_e[j] = out.f_e;
+            f_e_hat[j] = out.f_e_hat;
+            f_in[j] = out.f_in;
+            sigma[j] = out.sigma;
+            lyapunov[j] = out.lyapunov;
+            f_d[j] = constant_f_d;
         }
     }
 }
@@ -472,6 +577,121 @@ impl Trace {
     pub fn push(&mut self, sample: &Sample) {
         for (column, value) in self.csv_columns_mut().into_iter().zip(sample.csv_values()) {
             column.push(value);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::driver::{simulate, SimConfig, Tolerance};
+    use crate::params::{Params, Preset};
+
+    /// The paper's case's rows by [`RowLaw`] (powers first, then the law a
+    /// column at a time) against each row by [`ClosedLoop::sample_near`],
+    /// at the states of whole runs (out of contact, in it, at the floor and
+    /// the ceiling of `k̂_e`, losing contact), every column bit for bit.
+    #[test]
+    fn the_row_law_is_the_evaluation_bit_for_bit() {
+        let overrides: [&[(&str, f64)]; 6] = [
+            &[],
+            &[("k_hat_min", 45.0)],
+            &[("k_hat_max", 40.0), ("k_hat0", 30.0)],
+            &[("x0", 0.11), ("v0", -0.1)],
+            &[("n", 1.5)],
+            &[("b_hat0", 0.0), ("be", 0.0)],
+        ];
+        let mut checked = 0;
+        for preset in [Preset::TrialA, Preset::TrialB] {
+            for set in overrides {
+                let mut params = Params::preset(preset);
+                for &(name, value) in set {
+                    params.set(name, value).unwrap();
+                }
+                // (Trial A's k_e is another: not every bound fits it.)
+                if params.validate().is_err() {
+                    continue;
+                }
+                let config = SimConfig {
+                    dt: 0.0007,
+                    tolerance: Tolerance::Ode45,
+                    ..SimConfig::default()
+                };
+                let trace = simulate(&params, &config).unwrap().trace;
+                let system = ClosedLoop::new(&params, config.controller, config.tissue);
+                let case = system.paper_case().unwrap();
+                assert!(RowLaw::of(&system, case).is_some());
+                let (mut by_law, mut by_row) = (RowBatch::new(), RowBatch::new());
+                let (mut law_powers, mut row_powers) =
+                    (RowPowers::new(&system), RowPowers::new(&system));
+                for start in (0..trace.len()).step_by(ROW_CHUNK) {
+                    let rows = 0..ROW_CHUNK.min(trace.len() - start);
+                    for i in rows.clone() {
+                        let state = State {
+                            x: trace.x[start + i],
+                            v: trace.v[start + i],
+                            k_hat: trace.k_hat[start + i],
+                            b_hat: trace.b_hat[start + i],
+                        };
+                        by_law.set_time_and_state(i, trace.t[start + i], &state);
+                        by_row.set_time_and_state(i, trace.t[start + i], &state);
+                    }
+                    case.evaluate_rows(&system, &mut by_law, rows.clone(), &mut law_powers);
+                    evaluate_each(case, &system, &mut by_row, rows.clone(), &mut row_powers);
+                    by_law.len = rows.end;
+                    by_row.len = rows.end;
+                    for (j, name) in CSV_COLUMNS.iter().enumerate() {
+                        for (i, (a, b)) in by_law.column(j).iter().zip(by_row.column(j)).enumerate()
+                        {
+                            assert_eq!(
+                                a.to_bits(),
+                                b.to_bits(),
+                                "{name} at row {} of {preset:?} with {set:?}: {a} vs {b}",
+                                start + i
+                            );
+                        }
+                    }
+                    checked += rows.len();
+                }
+            }
+        }
+        assert!(checked > 50_000, "{checked} rows");
+    }
+
+    /// The frozen controller, Kelvin–Voigt tissue and a controller with its
+    /// own `x_e` or `n` take the general rows.
+    #[test]
+    fn the_row_law_only_where_it_holds() {
+        use crate::controller::ControllerKind;
+        use crate::tissue::TissueKind;
+        let params = Params::preset(Preset::TrialB);
+        let law_of = |params: &Params, controller, tissue| {
+            let system = ClosedLoop::new(params, controller, tissue);
+            RowLaw::of(&system, system.paper_case().unwrap()).is_some()
+        };
+        assert!(law_of(
+            &params,
+            ControllerKind::Adaptive,
+            TissueKind::HuntCrossley
+        ));
+        assert!(!law_of(
+            &params,
+            ControllerKind::Fixed,
+            TissueKind::HuntCrossley
+        ));
+        assert!(!law_of(
+            &params,
+            ControllerKind::Adaptive,
+            TissueKind::KelvinVoigt
+        ));
+        for (name, value) in [("n_model", 1.6), ("xe_model", 0.101)] {
+            let mut other = params.clone();
+            other.set(name, value).unwrap();
+            assert!(!law_of(
+                &other,
+                ControllerKind::Adaptive,
+                TissueKind::HuntCrossley
+            ));
         }
     }
 }
