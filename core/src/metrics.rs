@@ -206,7 +206,6 @@ impl Observer for MetricsRecorder {
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
         let system = step.system;
-        let setpoint = system.controller.setpoint();
         let (a, b) = (
             ForceTerms::of(system, step.start),
             ForceTerms::of(system, step.end),
@@ -216,24 +215,6 @@ impl Observer for MetricsRecorder {
             return ControlFlow::Continue(());
         }
         let constant_target = a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d;
-        // F_e (Hermite) and F_d (exact) at θ = k/SUBSTEPS.
-        let sample = |k: usize| -> (f64, f64, f64) {
-            match k {
-                0 => (a.t, a.f_e, a.f_d),
-                SUBSTEPS => (b.t, b.f_e, b.f_d),
-                _ => {
-                    let theta = k as f64 / SUBSTEPS as f64;
-                    let t = a.t + theta * h;
-                    let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate).max(0.0);
-                    let f_d = if constant_target {
-                        a.f_d
-                    } else {
-                        setpoint.value(t)
-                    };
-                    (t, f_e, f_d)
-                }
-            }
-        };
         // A bound decides whether the step needs the fine look: the cubic
         // stays within D = h/4 · max|slope − chord slope| of its chord, so
         // ends farther than D from zero (on one side), from the band (on one
@@ -266,6 +247,61 @@ impl Observer for MetricsRecorder {
             return ControlFlow::Continue(());
         }
 
+        self.fine_step(step, &a, &b, constant_target)
+    }
+
+    fn event(&mut self, event: &Event) -> ControlFlow<()> {
+        if event.kind == EventKind::ContactOnset && self.metrics.contact_time.is_none() {
+            self.metrics.contact_time = Some(event.t);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
+        let f_d = last.eval.control.f_d;
+        self.metrics.final_force_error = last.eval.f_e - f_d;
+        self.metrics.final_k_hat_error = system
+            .identifiable_stiffness(f_d)
+            .map(|k| system.controller.project(last.y[2]) - k);
+        self.metrics.settling_time = self.settled_since;
+        self.finished = true;
+        ControlFlow::Continue(())
+    }
+}
+
+impl MetricsRecorder {
+    /// The rest of [`Observer::step`] for a step that needs the fine look
+    /// (a sign change, a band crossing or a new peak may lie inside, or
+    /// `F_d` moves): most steps do not, and this is kept out of line so
+    /// that theirs is short.
+    #[inline(never)]
+    fn fine_step(
+        &mut self,
+        step: &StepView,
+        a: &ForceTerms,
+        b: &ForceTerms,
+        constant_target: bool,
+    ) -> ControlFlow<()> {
+        let setpoint = step.system.controller.setpoint();
+        let h = b.t - a.t;
+        // F_e (Hermite) and F_d (exact) at θ = k/SUBSTEPS.
+        let sample = |k: usize| -> (f64, f64, f64) {
+            match k {
+                0 => (a.t, a.f_e, a.f_d),
+                SUBSTEPS => (b.t, b.f_e, b.f_d),
+                _ => {
+                    let theta = k as f64 / SUBSTEPS as f64;
+                    let t = a.t + theta * h;
+                    let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate).max(0.0);
+                    let f_d = if constant_target {
+                        a.f_d
+                    } else {
+                        setpoint.value(t)
+                    };
+                    (t, f_e, f_d)
+                }
+            }
+        };
         let mut times = [0.0; SUBSTEPS + 1];
         let mut forces = [0.0; SUBSTEPS + 1];
         let mut targets = [0.0; SUBSTEPS + 1];
@@ -323,24 +359,6 @@ impl Observer for MetricsRecorder {
         }
 
         self.note_point(step.end);
-        ControlFlow::Continue(())
-    }
-
-    fn event(&mut self, event: &Event) -> ControlFlow<()> {
-        if event.kind == EventKind::ContactOnset && self.metrics.contact_time.is_none() {
-            self.metrics.contact_time = Some(event.t);
-        }
-        ControlFlow::Continue(())
-    }
-
-    fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
-        let f_d = last.eval.control.f_d;
-        self.metrics.final_force_error = last.eval.f_e - f_d;
-        self.metrics.final_k_hat_error = system
-            .identifiable_stiffness(f_d)
-            .map(|k| system.controller.project(last.y[2]) - k);
-        self.metrics.settling_time = self.settled_since;
-        self.finished = true;
         ControlFlow::Continue(())
     }
 }
