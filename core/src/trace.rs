@@ -165,8 +165,10 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
 
 /// Rows a [`RowBatch`] holds: a [`GridSampler`] hands a sink that
 /// collects whole runs ([`RowSink::COLLECTS_WHOLE_RUNS`]) a full batch at a
-/// time (each hand-over appends 13 columns, whatever its length).
-const ROW_BATCH: usize = 128;
+/// time (each hand-over appends 13 columns, whatever its length). 128 gave
+/// the same instructions for a 5,001-row trace, and zeroing its 13 KB cost
+/// every run (10k instructions by callgrind for a 2-row run).
+const ROW_BATCH: usize = 32;
 
 /// Rows a [`GridSampler`] interpolates before it evaluates any of them.
 const ROW_CHUNK: usize = 32;

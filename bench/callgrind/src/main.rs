@@ -21,8 +21,8 @@ fn main() {
             config.dt = 0.001;
             config.tolerance = Tolerance::Accurate;
         }
-        "solve" | "metrics" => {}
-        other => panic!("unknown mode '{other}': solve, metrics, trace or accurate"),
+        "solve" | "metrics" | "per-run" => {}
+        other => panic!("unknown mode '{other}': solve, metrics, per-run, trace or accurate"),
     }
     let mut evaluations = 0;
     let mut result = SimResult::default();
