@@ -116,6 +116,11 @@ pub const MAX_EXPONENT: f64 = 4.0;
 pub struct Power {
     exponent: f64,
     path: Path,
+    /// `path == Path::General`, kept apart: `pow` tests it with one
+    /// comparison, where a `match` on `path` (LLVM merges a test of `path`
+    /// into it) is a jump table, an indirect jump and five instructions a
+    /// call.
+    is_general: bool,
     /// `exponent = y_hi + y_lo`, each with at most 26 significant bits.
     y_hi: f64,
     y_lo: f64,
@@ -185,6 +190,7 @@ impl Power {
         Some(Power {
             exponent,
             path,
+            is_general: path == Path::General,
             y_hi,
             y_lo,
             binomial,
@@ -204,6 +210,9 @@ impl Power {
     /// the domain and the special values.
     #[inline(always)]
     pub fn pow(&self, x: f64) -> f64 {
+        if self.is_general {
+            return self.general(x);
+        }
         match self.path {
             Path::General => self.general(x),
             Path::Identity => x,
