@@ -210,19 +210,30 @@ impl Power {
     /// the domain and the special values.
     #[inline(always)]
     pub fn pow(&self, x: f64) -> f64 {
-        if self.is_general {
-            return self.general(x);
+        if !self.is_general {
+            if let Some(y) = self.shortcut(x) {
+                return y;
+            }
         }
+        // One copy of the general path where `pow` is inlined (the page's
+        // wasm inlines it into every evaluation: a second copy cost 5 KB).
+        self.general(x)
+    }
+
+    /// `x^y` by the shortcut of exponents 1, 2, ½ and 3/2, `None` where the
+    /// general path is to be taken.
+    #[inline(always)]
+    fn shortcut(&self, x: f64) -> Option<f64> {
         match self.path {
-            Path::General => self.general(x),
-            Path::Identity => x,
-            Path::Square => x * x,
+            Path::General => None,
+            Path::Identity => Some(x),
+            Path::Square => Some(x * x),
             // `+ 0.0` turns -0 into +0, as pow(-0, 0.5) = +0.
-            Path::Sqrt if x != f64::NEG_INFINITY => (x + 0.0).sqrt(),
-            Path::Sqrt => f64::INFINITY,
+            Path::Sqrt if x != f64::NEG_INFINITY => Some((x + 0.0).sqrt()),
+            Path::Sqrt => Some(f64::INFINITY),
             // NaN and -∞ fail the comparison and take the general path.
-            Path::SqrtCube if x.abs() < TWO_POW_600 => x * x.sqrt(),
-            Path::SqrtCube => self.general(x),
+            Path::SqrtCube if x.abs() < TWO_POW_600 => Some(x * x.sqrt()),
+            Path::SqrtCube => None,
         }
     }
 
