@@ -116,6 +116,11 @@ pub const MAX_EXPONENT: f64 = 4.0;
 pub struct Power {
     exponent: f64,
     path: Path,
+    /// `path == Path::General`, kept apart: `pow` tests it with one
+    /// comparison, where a `match` on `path` (LLVM merges a test of `path`
+    /// into it) is a jump table, an indirect jump and five instructions a
+    /// call.
+    is_general: bool,
     /// `exponent = y_hi + y_lo`, each with at most 26 significant bits.
     y_hi: f64,
     y_lo: f64,
@@ -185,6 +190,7 @@ impl Power {
         Some(Power {
             exponent,
             path,
+            is_general: path == Path::General,
             y_hi,
             y_lo,
             binomial,
@@ -204,16 +210,30 @@ impl Power {
     /// the domain and the special values.
     #[inline(always)]
     pub fn pow(&self, x: f64) -> f64 {
+        if !self.is_general {
+            if let Some(y) = self.shortcut(x) {
+                return y;
+            }
+        }
+        // One copy of the general path where `pow` is inlined (the page's
+        // wasm inlines it into every evaluation: a second copy cost 5 KB).
+        self.general(x)
+    }
+
+    /// `x^y` by the shortcut of exponents 1, 2, ½ and 3/2, `None` where the
+    /// general path is to be taken.
+    #[inline(always)]
+    fn shortcut(&self, x: f64) -> Option<f64> {
         match self.path {
-            Path::General => self.general(x),
-            Path::Identity => x,
-            Path::Square => x * x,
+            Path::General => None,
+            Path::Identity => Some(x),
+            Path::Square => Some(x * x),
             // `+ 0.0` turns -0 into +0, as pow(-0, 0.5) = +0.
-            Path::Sqrt if x != f64::NEG_INFINITY => (x + 0.0).sqrt(),
-            Path::Sqrt => f64::INFINITY,
+            Path::Sqrt if x != f64::NEG_INFINITY => Some((x + 0.0).sqrt()),
+            Path::Sqrt => Some(f64::INFINITY),
             // NaN and -∞ fail the comparison and take the general path.
-            Path::SqrtCube if x.abs() < TWO_POW_600 => x * x.sqrt(),
-            Path::SqrtCube => self.general(x),
+            Path::SqrtCube if x.abs() < TWO_POW_600 => Some(x * x.sqrt()),
+            Path::SqrtCube => None,
         }
     }
 

@@ -5,7 +5,9 @@
 use std::ops::ControlFlow;
 
 use crate::observer::{Observer, Point, StepView};
-use crate::plant::{AnyCase, Case, ClosedLoop, RowPowers, Sample, State};
+use crate::plant::{
+    AnyCase, Case, ClosedLoop, PaperCase, RowInput, RowLaw, RowPowers, Sample, State,
+};
 
 /// The output times `t = i·dt` for `i·dt ≤ t_end`, plus `t_end` itself when
 /// it is not on that grid.
@@ -111,6 +113,14 @@ impl Sample {
 /// together; a row is its values in the order of [`CSV_COLUMNS`]
 /// ([`Sample::csv_values`]).
 pub trait RowSink {
+    /// The sink only collects the rows of a run that is kept whole or not
+    /// at all (a [`Trace`]): a [`GridSampler`] may then hand them over in
+    /// larger batches, rows of several steps together, the last of them
+    /// when the run finishes. A sink that streams (the CLI's CSV writer,
+    /// which keeps the rows before a failure) gets each step's rows at the
+    /// end of that step.
+    const COLLECTS_WHOLE_RUNS: bool = false;
+
     /// One row; `Break` stops the run (an output that failed).
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()>;
 
@@ -124,6 +134,8 @@ pub trait RowSink {
 }
 
 impl RowSink for Trace {
+    const COLLECTS_WHOLE_RUNS: bool = true;
+
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
         for (column, &value) in self.csv_columns_mut().into_iter().zip(values) {
             column.push(value);
@@ -140,6 +152,8 @@ impl RowSink for Trace {
 }
 
 impl<S: RowSink + ?Sized> RowSink for &mut S {
+    const COLLECTS_WHOLE_RUNS: bool = S::COLLECTS_WHOLE_RUNS;
+
     fn row(&mut self, values: &[f64; 13]) -> ControlFlow<()> {
         (**self).row(values)
     }
@@ -149,8 +163,15 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
     }
 }
 
-/// Rows a [`RowBatch`] holds before a [`GridSampler`] hands them over.
+/// Rows a [`RowBatch`] holds: a [`GridSampler`] hands a sink that
+/// collects whole runs ([`RowSink::COLLECTS_WHOLE_RUNS`]) a full batch at a
+/// time (each hand-over appends 13 columns, whatever its length). 128 gave
+/// the same instructions for a 5,001-row trace, and zeroing its 13 KB cost
+/// every run (10k instructions by callgrind for a 2-row run).
 const ROW_BATCH: usize = 32;
+
+/// Rows a [`GridSampler`] interpolates before it evaluates any of them.
+const ROW_CHUNK: usize = 32;
 
 /// Consecutive rows of an output grid gathered column by column, in the
 /// order of [`CSV_COLUMNS`]: a row is written straight into the columns (no
@@ -189,13 +210,45 @@ impl RowBatch {
         self.columns.map(|column| column[i])
     }
 
-    #[inline]
-    fn push(&mut self, values: [f64; 13]) {
-        let i = self.len;
-        for (column, value) in self.columns.iter_mut().zip(values) {
-            column[i] = value;
-        }
-        self.len += 1;
+    /// Writes row `i`'s time and state (the columns `t`, `x`, `v`, `k_hat`,
+    /// `b_hat`), as [`Sample::csv_values`] orders them.
+    #[inline(always)]
+    fn set_time_and_state(&mut self, i: usize, t: f64, state: &State) {
+        let c = &mut self.columns;
+        c[0][i] = t;
+        c[1][i] = state.x;
+        c[2][i] = state.v;
+        c[5][i] = state.k_hat;
+        c[6][i] = state.b_hat;
+    }
+
+    /// Row `i`'s time and state, as [`Self::set_time_and_state`] wrote them.
+    #[inline(always)]
+    fn time_and_state(&self, i: usize) -> (f64, State) {
+        let c = &self.columns;
+        (
+            c[0][i],
+            State {
+                x: c[1][i],
+                v: c[2][i],
+                k_hat: c[5][i],
+                b_hat: c[6][i],
+            },
+        )
+    }
+
+    /// Writes the rest of row `i` from the sample at its time and state.
+    #[inline(always)]
+    fn set_derived(&mut self, i: usize, sample: &Sample) {
+        let c = &mut self.columns;
+        c[3][i] = sample.control.x_r;
+        c[4][i] = sample.x_r_star;
+        c[7][i] = sample.f_e;
+        c[8][i] = sample.control.f_e_hat;
+        c[9][i] = sample.control.f_in;
+        c[10][i] = sample.control.sigma;
+        c[11][i] = sample.lyapunov;
+        c[12][i] = sample.control.f_d;
     }
 }
 
@@ -209,14 +262,10 @@ pub struct GridSampler<S> {
     sink: S,
     /// The rows' powers, anchored at the previous row's bases (set by `start`).
     powers: Option<RowPowers>,
-    /// The rows of the current step not yet handed over (a column appends
-    /// many values at once faster than one at a time).
+    /// The rows not yet handed over (a column appends many values at once
+    /// faster than one at a time): those of the current step, or for a sink
+    /// that collects whole runs, up to a full batch.
     batch: RowBatch,
-    /// The times and interpolated states of the rows being gathered (kept
-    /// here so that a batch does not zero them again).
-    row_times: [f64; ROW_BATCH],
-    /// See `row_times`.
-    row_states: [State; ROW_BATCH],
 }
 
 impl<S: RowSink> GridSampler<S> {
@@ -228,12 +277,11 @@ impl<S: RowSink> GridSampler<S> {
             sink,
             powers: None,
             batch: RowBatch::new(),
-            row_times: [0.0; ROW_BATCH],
-            row_states: [State::from_array(&[0.0; 4]); ROW_BATCH],
         }
     }
 
-    /// Rows handed over so far.
+    /// Rows computed so far (a sink that collects whole runs has them all
+    /// once the run finished).
     pub fn rows_emitted(&self) -> u64 {
         self.next_row
     }
@@ -242,11 +290,21 @@ impl<S: RowSink> GridSampler<S> {
     pub fn into_sink(self) -> S {
         self.sink
     }
+
+    /// Hands the rows held to the sink.
+    fn flush(&mut self) -> ControlFlow<()> {
+        if self.batch.len > 0 {
+            self.sink.rows(&self.batch)?;
+            self.batch.len = 0;
+        }
+        ControlFlow::Continue(())
+    }
 }
 
 impl<S: RowSink> Observer for GridSampler<S> {
     fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
         self.next_row = 0;
+        self.batch.len = 0;
         self.powers = Some(RowPowers::new(system));
         if self.grid.rows > 0 && self.grid.time(0) <= first.t {
             let mut y = first.y;
@@ -269,45 +327,157 @@ impl<S: RowSink> Observer for GridSampler<S> {
             None => self.gather_rows(step, AnyCase),
         }
     }
+
+    fn finish(&mut self, _system: &ClosedLoop, _last: &Point) -> ControlFlow<()> {
+        self.flush()
+    }
 }
 
 impl<S: RowSink> GridSampler<S> {
-    /// The rows in `step` (there is at least one), handed to the sink in
-    /// batches, evaluated in `case` (one that holds for the step's system).
+    /// The rows in `step` (there is at least one), written into the batch
+    /// and handed to the sink when it is full, or for a sink that streams,
+    /// at the end of the step; evaluated in `case` (one that holds for the
+    /// step's system).
     #[inline]
-    fn gather_rows(&mut self, step: &StepView, case: impl Case) -> ControlFlow<()> {
+    fn gather_rows(&mut self, step: &StepView, case: impl RowCase) -> ControlFlow<()> {
         let powers = self
             .powers
             .get_or_insert_with(|| RowPowers::new(step.system));
         loop {
-            // First the times and interpolated states of up to a batch of
+            // First the times and interpolated states of up to a chunk of
             // rows (independent of each other, so the processor overlaps
             // them), then the closed loop at each: a row's chain of
             // dependent operations no longer starts with its interpolation.
-            let (times, states) = (&mut self.row_times, &mut self.row_states);
-            let mut count = 0;
-            while count < ROW_BATCH && self.next_row < self.grid.rows {
+            let first = self.batch.len;
+            let chunk_end = (first + ROW_CHUNK).min(ROW_BATCH);
+            let mut end = first;
+            while end < chunk_end && self.next_row < self.grid.rows {
                 let t = self.grid.time(self.next_row);
                 if t > step.end.t {
                     break;
                 }
-                times[count] = t;
-                states[count] = step.state_at(t);
-                count += 1;
+                self.batch.set_time_and_state(end, t, &step.state_at(t));
+                end += 1;
                 self.next_row += 1;
             }
-            if count == 0 {
+            case.evaluate_rows(step.system, &mut self.batch, first..end, powers);
+            self.batch.len = end;
+            // Stopped before the chunk was full: no more rows in this step.
+            let step_done = end < chunk_end;
+            if (end == ROW_BATCH || (step_done && !S::COLLECTS_WHOLE_RUNS)) && end > 0 {
+                self.sink.rows(&self.batch)?;
+                self.batch.len = 0;
+            }
+            if step_done {
                 return ControlFlow::Continue(());
             }
-            self.batch.len = 0;
-            for (&t, state) in times[..count].iter().zip(&states[..count]) {
-                self.batch
-                    .push(step.system.sample_near(case, t, state, powers).csv_values());
-            }
-            self.sink.rows(&self.batch)?;
-            if count < ROW_BATCH {
-                return ControlFlow::Continue(());
-            }
+        }
+    }
+}
+
+/// How the rows of a chunk are evaluated in a [`Case`].
+trait RowCase: Case {
+    /// Fills the rows `rows` of `batch` (their time and state written)
+    /// with the closed loop evaluated there, the powers by `powers`.
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    );
+}
+
+/// Each row by [`ClosedLoop::sample_near`] in `case`.
+#[inline(always)]
+fn evaluate_each(
+    case: impl Case,
+    system: &ClosedLoop,
+    batch: &mut RowBatch,
+    rows: std::ops::Range<usize>,
+    powers: &mut RowPowers,
+) {
+    for i in rows {
+        let (t, state) = batch.time_and_state(i);
+        let sample = system.sample_near(case, t, &state, powers);
+        batch.set_derived(i, &sample);
+    }
+}
+
+impl RowCase for AnyCase {
+    #[inline(always)]
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    ) {
+        evaluate_each(self, system, batch, rows, powers);
+    }
+}
+
+impl RowCase for PaperCase {
+    /// When the paper's case has [`RowLaw`]'s form: first each row's two
+    /// powers (one row after another: an anchored power depends on its
+    /// last anchor), then the rest of the law a column at a time over the
+    /// chunk, with no branch, which the compiler vectorises. The same bits
+    /// as [`evaluate_each`] (`the_row_law_is_the_evaluation_bit_for_bit`).
+    #[inline(always)]
+    fn evaluate_rows(
+        self,
+        system: &ClosedLoop,
+        batch: &mut RowBatch,
+        rows: std::ops::Range<usize>,
+        powers: &mut RowPowers,
+    ) {
+        let Some(law) = RowLaw::of(system, self) else {
+            return evaluate_each(self, system, batch, rows, powers);
+        };
+        let n = rows.len();
+        let [_, x, v, x_r, x_r_star, k_hat, b_hat, f_e, f_e_hat, f_in, sigma, lyapunov, f_d] =
+            &mut batch.columns;
+        let (x, v, k_hat, b_hat) = (
+            &x[rows.clone()],
+            &v[rows.clone()],
+            &k_hat[rows.clone()],
+            &b_hat[rows.clone()],
+        );
+        let mut depth_pow_n = [0.0; ROW_CHUNK];
+        let mut reference = [0.0; ROW_CHUNK];
+        for j in 0..n {
+            (depth_pow_n[j], reference[j]) = powers.raise_for(&law, x[j], k_hat[j]);
+        }
+        let (constant_f_d, constant_x_r_star) = law.constant_columns();
+        let (x_r, x_r_star, f_e, f_e_hat) = (
+            &mut x_r[rows.clone()],
+            &mut x_r_star[rows.clone()],
+            &mut f_e[rows.clone()],
+            &mut f_e_hat[rows.clone()],
+        );
+        let (f_in, sigma, lyapunov, f_d) = (
+            &mut f_in[rows.clone()],
+            &mut sigma[rows.clone()],
+            &mut lyapunov[rows.clone()],
+            &mut f_d[rows],
+        );
+        for j in 0..n {
+            let out = law.row(&RowInput {
+                x: x[j],
+                v: v[j],
+                k_hat: k_hat[j],
+                b_hat: b_hat[j],
+                depth_pow_n: depth_pow_n[j],
+                reference: reference[j],
+            });
+            x_r[j] = out.x_r;
+            x_r_star[j] = constant_x_r_star;
+            f_e[j] = out.f_e;
+            f_e_hat[j] = out.f_e_hat;
+            f_in[j] = out.f_in;
+            sigma[j] = out.sigma;
+            lyapunov[j] = out.lyapunov;
+            f_d[j] = constant_f_d;
         }
     }
 }
@@ -409,6 +579,121 @@ impl Trace {
     pub fn push(&mut self, sample: &Sample) {
         for (column, value) in self.csv_columns_mut().into_iter().zip(sample.csv_values()) {
             column.push(value);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::driver::{simulate, SimConfig, Tolerance};
+    use crate::params::{Params, Preset};
+
+    /// The paper's case's rows by [`RowLaw`] (powers first, then the law a
+    /// column at a time) against each row by [`ClosedLoop::sample_near`],
+    /// at the states of whole runs (out of contact, in it, at the floor and
+    /// the ceiling of `k̂_e`, losing contact), every column bit for bit.
+    #[test]
+    fn the_row_law_is_the_evaluation_bit_for_bit() {
+        let overrides: [&[(&str, f64)]; 6] = [
+            &[],
+            &[("k_hat_min", 45.0)],
+            &[("k_hat_max", 40.0), ("k_hat0", 30.0)],
+            &[("x0", 0.11), ("v0", -0.1)],
+            &[("n", 1.5)],
+            &[("b_hat0", 0.0), ("be", 0.0)],
+        ];
+        let mut checked = 0;
+        for preset in [Preset::TrialA, Preset::TrialB] {
+            for set in overrides {
+                let mut params = Params::preset(preset);
+                for &(name, value) in set {
+                    params.set(name, value).unwrap();
+                }
+                // (Trial A's k_e is another: not every bound fits it.)
+                if params.validate().is_err() {
+                    continue;
+                }
+                let config = SimConfig {
+                    dt: 0.0007,
+                    tolerance: Tolerance::Ode45,
+                    ..SimConfig::default()
+                };
+                let trace = simulate(&params, &config).unwrap().trace;
+                let system = ClosedLoop::new(&params, config.controller, config.tissue);
+                let case = system.paper_case().unwrap();
+                assert!(RowLaw::of(&system, case).is_some());
+                let (mut by_law, mut by_row) = (RowBatch::new(), RowBatch::new());
+                let (mut law_powers, mut row_powers) =
+                    (RowPowers::new(&system), RowPowers::new(&system));
+                for start in (0..trace.len()).step_by(ROW_CHUNK) {
+                    let rows = 0..ROW_CHUNK.min(trace.len() - start);
+                    for i in rows.clone() {
+                        let state = State {
+                            x: trace.x[start + i],
+                            v: trace.v[start + i],
+                            k_hat: trace.k_hat[start + i],
+                            b_hat: trace.b_hat[start + i],
+                        };
+                        by_law.set_time_and_state(i, trace.t[start + i], &state);
+                        by_row.set_time_and_state(i, trace.t[start + i], &state);
+                    }
+                    case.evaluate_rows(&system, &mut by_law, rows.clone(), &mut law_powers);
+                    evaluate_each(case, &system, &mut by_row, rows.clone(), &mut row_powers);
+                    by_law.len = rows.end;
+                    by_row.len = rows.end;
+                    for (j, name) in CSV_COLUMNS.iter().enumerate() {
+                        for (i, (a, b)) in by_law.column(j).iter().zip(by_row.column(j)).enumerate()
+                        {
+                            assert_eq!(
+                                a.to_bits(),
+                                b.to_bits(),
+                                "{name} at row {} of {preset:?} with {set:?}: {a} vs {b}",
+                                start + i
+                            );
+                        }
+                    }
+                    checked += rows.len();
+                }
+            }
+        }
+        assert!(checked > 50_000, "{checked} rows");
+    }
+
+    /// The frozen controller, Kelvin–Voigt tissue and a controller with its
+    /// own `x_e` or `n` take the general rows.
+    #[test]
+    fn the_row_law_only_where_it_holds() {
+        use crate::controller::ControllerKind;
+        use crate::tissue::TissueKind;
+        let params = Params::preset(Preset::TrialB);
+        let law_of = |params: &Params, controller, tissue| {
+            let system = ClosedLoop::new(params, controller, tissue);
+            RowLaw::of(&system, system.paper_case().unwrap()).is_some()
+        };
+        assert!(law_of(
+            &params,
+            ControllerKind::Adaptive,
+            TissueKind::HuntCrossley
+        ));
+        assert!(!law_of(
+            &params,
+            ControllerKind::Fixed,
+            TissueKind::HuntCrossley
+        ));
+        assert!(!law_of(
+            &params,
+            ControllerKind::Adaptive,
+            TissueKind::KelvinVoigt
+        ));
+        for (name, value) in [("n_model", 1.6), ("xe_model", 0.101)] {
+            let mut other = params.clone();
+            other.set(name, value).unwrap();
+            assert!(!law_of(
+                &other,
+                ControllerKind::Adaptive,
+                TissueKind::HuntCrossley
+            ));
         }
     }
 }
