@@ -119,17 +119,21 @@ export class PanelCursors {
   paint(panel, crosshair = null) {
     const context = panel.layer.getContext("2d");
     const ratio = panel.layer.width / (panel.cssWidth ?? Math.max(1, panel.plot.clientWidth));
-    context.setTransform(1, 0, 0, 1, 0, 0);
     const last = panel.painted;
+    const area = panel.area;
+    const cursorX = !area || this.time === null ? null : this.xOf(panel, this.time);
+    const areaKey = area ? `${area.top} ${area.height}` : null;
+    // The same lone line where it is (a new run over the same axes' box):
+    // the layer is left as it is, not cleared and stroked again.
+    if (!crosshair && last && !last.crosshair && last.ratio === ratio && last.cursorX === cursorX && last.areaKey === areaKey && last.colour === this.colour) return;
+    context.setTransform(1, 0, 0, 1, 0, 0);
     if (last?.crosshair || last?.ratio !== ratio || !last) {
       context.clearRect(0, 0, panel.layer.width, panel.layer.height);
     } else if (last.cursorX !== null) {
       const x = Math.floor((last.cursorX - 3) * ratio);
       context.clearRect(x, 0, Math.ceil(6 * ratio) + 2, panel.layer.height);
     }
-    const area = panel.area;
-    const cursorX = !area || this.time === null ? null : this.xOf(panel, this.time);
-    panel.painted = { cursorX, crosshair: Boolean(crosshair && area), ratio };
+    panel.painted = { cursorX, crosshair: Boolean(crosshair && area), ratio, areaKey, colour: this.colour };
     if (!area) return;
     context.setTransform(ratio, 0, 0, ratio, 0, 0);
     const line = (x0, y0, x1, y1) => {

@@ -71,6 +71,7 @@ export class Teach {
     this.run = null;
     /** Called with the cursor's time whenever it moves (the panels' cursor line). */
     this.onTime = null;
+    this.notifiedTime = null;
     this.extent = null;
     this.poles = null;
     this.playing = false;
@@ -190,7 +191,11 @@ export class Teach {
     this.cursorLabel.textContent = `t = ${formatNumber(t)} s`;
     this.cursor.setAttribute("aria-valuetext", `t = ${formatNumber(t)} s`);
     this.readout.dataset.t = String(t);
-    this.onTime?.(t);
+    // Only a moved cursor: a new run's layers are painted by its draw.
+    if (t !== this.notifiedTime) {
+      this.notifiedTime = t;
+      this.onTime?.(t);
+    }
     this.columns.forEach((column, i) => {
       this.readoutCells[i].textContent = `${formatNumber(row[i])} ${column.unit}`;
       this.readoutCells[i].dataset.value = String(row[i]);
