@@ -47,27 +47,6 @@ function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
 }
 
-/**
- * Draws the panels' characters once, at the panels' text sizes (caption 15,
- * axis 13, labels 12 px and their subscripts, × devicePixelRatio), on a
- * canvas of one pixel while the wasm compiles: the first plot is then not
- * the page's first canvas text, which loads the fonts, finds fallbacks for
- * k̂, δ̇, ⁿ and rasterises every glyph at every size.
- */
-function warmCanvasText() {
-  const canvas = document.createElement("canvas");
-  canvas.width = canvas.height = 1;
-  const context = canvas.getContext("2d");
-  if (!context) return;
-  const ratio = window.devicePixelRatio || 1;
-  const text = "Position Stiffness estimate Contact force Actuator Lyapunov function and sliding variable " +
-    "k̂ δ̇ ⁿ ² ⁻ ¹ ³ σ V ± − · × ( ) 0123456789 . , : / N m s robot online ideal reference tissue boundary";
-  for (const size of [15, 13, 12, 13 * 0.72, 12 * 0.72]) {
-    context.font = `normal ${size * ratio}px sans-serif`;
-    context.fillText(text, 0, 0);
-  }
-}
-
 async function start() {
   // Imported here, not at the top, so that a missing or broken build shows a
   // readable message instead of a page stuck on "Loading…".
@@ -80,7 +59,6 @@ async function start() {
     compiling.catch(() => {}); // awaited below, where a failure is reported
     wasm = await import("./pkg/forcetrack_web.js");
     performance.mark("forcetrack:glue-loaded");
-    warmCanvasText();
     wasmModule = await compiling;
     await wasm.default({ module_or_path: wasmModule });
     performance.mark("forcetrack:wasm-ready");

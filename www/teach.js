@@ -110,10 +110,7 @@ export class Teach {
     });
     visibility.observe(this.schematic);
     visibility.observe(this.polePlot);
-    new ResizeObserver(() => {
-      measure(this.schematic);
-      this.redraw();
-    }).observe(this.schematic);
+    new ResizeObserver(() => this.redraw()).observe(this.schematic); // re-measures
     new ResizeObserver(() => {
       measure(this.polePlot);
       this.drawPoles();

@@ -244,7 +244,6 @@ pub fn dashes(path: &[(f64, f64)], pattern: &[f64]) -> Vec<Vec<(f64, f64)>> {
 /// Reusable buffers, so a redraw allocates nothing once warmed up.
 #[derive(Debug, Default)]
 pub struct Scratch {
-    points: Vec<(f64, f64)>,
     values: Vec<f64>,
     stroke: StrokeScratch,
 }
@@ -252,6 +251,7 @@ pub struct Scratch {
 /// Buffers of [`stroke_curve`].
 #[derive(Debug, Default)]
 struct StrokeScratch {
+    points: Vec<(f64, f64)>,
     pixels: Vec<(f64, f64)>,
     simplified: Vec<(f64, f64)>,
     simplify: SimplifyScratch,
@@ -481,23 +481,26 @@ fn plot_columns<DB: DrawingBackend, CT: CoordTranslate>(plot: &DrawingArea<DB, C
     plot.dim_in_pixel().0.max(1) as usize
 }
 
-/// Strokes the polyline of data `points` (in `area`'s coordinates) in
-/// `style`, dashed by `dash` (CSS px; empty: solid), through `dasher`. Where
-/// it joins round (the page's canvas) the curve is first thinned within half
-/// a pixel: about a thousand vertices a frame instead of two per pixel column
-/// and curve (9,241 before), every kink and peak kept. Elsewhere (the SVG and
-/// PNG exports) every decimated point is kept.
+/// Decimates the column `(t, y)` to `area`'s pixel columns (min/max, time
+/// order kept) and strokes it in `style`, dashed by `dash` (CSS px; empty:
+/// solid), through `dasher`. Where it joins round (the page's canvas) the
+/// curve is placed at sub-pixel positions and thinned within 0.1 px: about
+/// a thousand vertices a frame instead of two per pixel column and curve
+/// (9,241 before), every kink and peak kept. Elsewhere (the SVG and PNG
+/// exports) every decimated point is kept.
 #[allow(clippy::too_many_arguments)]
 fn stroke_curve<DB: DrawingBackend, D: Dasher>(
     root: &DrawingArea<DB, Shift>,
     area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     dasher: &mut D,
     look: Look,
-    points: &[(f64, f64)],
+    (t, y): (&[f64], &[f64]),
     style: ShapeStyle,
     dash: &[f64],
     scratch: &mut StrokeScratch,
 ) -> Result<(), String> {
+    decimate_into(t, y, plot_columns(area), &mut scratch.points);
+    let points = &scratch.points;
     scratch.pixels.clear();
     let path = if dasher.joins_round() {
         // Sub-pixel positions: thinned curves with whole-pixel vertices
@@ -551,32 +554,6 @@ fn stroke_curve<DB: DrawingBackend, D: Dasher>(
 /// The on/off lengths of the main curves' dashes (F_d, k_e, x_e, ±f_max), CSS px.
 const CURVE_DASH: [f64; 2] = [6.0, 4.0];
 
-/// Decimates one trace column to the plot's pixel columns and strokes it.
-#[allow(clippy::too_many_arguments)]
-fn draw_trace<DB: DrawingBackend, D: Dasher>(
-    root: &DrawingArea<DB, Shift>,
-    chart: &LinearChart<'_, DB>,
-    dasher: &mut D,
-    look: Look,
-    (t, y): (&[f64], &[f64]),
-    style: ShapeStyle,
-    dash: &[f64],
-    scratch: &mut Scratch,
-) -> Result<(), String> {
-    let area = chart.plotting_area();
-    decimate_into(t, y, plot_columns(area), &mut scratch.points);
-    stroke_curve(
-        root,
-        area,
-        dasher,
-        look,
-        &scratch.points,
-        style,
-        dash,
-        &mut scratch.stroke,
-    )
-}
-
 /// A dashed horizontal line at `level` across the whole horizon.
 fn draw_level<DB: DrawingBackend, D: Dasher>(
     root: &DrawingArea<DB, Shift>,
@@ -592,7 +569,7 @@ fn draw_level<DB: DrawingBackend, D: Dasher>(
         chart.plotting_area(),
         dasher,
         look,
-        &[(0.0, level), (t_end, level)],
+        (&[0.0, t_end], &[level, level]),
         style,
         &CURVE_DASH,
         &mut scratch.stroke,
@@ -634,20 +611,18 @@ fn draw_overlays<DB: DrawingBackend, D: Dasher>(
     scratch: &mut Scratch,
     dasher: &mut D,
 ) -> Result<(), String> {
-    let columns = plot_columns(area);
     let width = look.px(look.theme.medium.max(2.0));
     for (overlay, style) in frame.shown_overlays() {
         scratch.values.clear();
         scratch
             .values
             .extend(column(overlay).iter().map(|&v| value(v)));
-        decimate_into(&overlay.t, &scratch.values, columns, &mut scratch.points);
         stroke_curve(
             root,
             area,
             dasher,
             look,
-            &scratch.points,
+            (&overlay.t, &scratch.values),
             parse_hex(style.colour_for(look.theme)).stroke_width(width),
             style.dash,
             &mut scratch.stroke,
@@ -730,7 +705,16 @@ fn draw_position<DB: DrawingBackend, D: Dasher>(
         (&trace.x_r_star, ideal),
     ] {
         let column = (&trace.t[..], &values[..]);
-        draw_trace(root, &chart, dasher, look, column, style, &[], scratch)?;
+        stroke_curve(
+            root,
+            chart.plotting_area(),
+            dasher,
+            look,
+            column,
+            style,
+            &[],
+            &mut scratch.stroke,
+        )?;
     }
     finish_linear(root, &chart, look, frame, |o| &o.x, scratch, dasher)
 }
@@ -775,7 +759,16 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
     let mut chart = linear_chart(&body, look, "stiffness (N/mⁿ)", frame.t_end, y_range)?;
     draw_bands(&mut chart, look, &held, theme.warning)?;
     let column = (&trace.t[..], &trace.k_hat[..]);
-    draw_trace(root, &chart, dasher, look, column, estimate, &[], scratch)?;
+    stroke_curve(
+        root,
+        chart.plotting_area(),
+        dasher,
+        look,
+        column,
+        estimate,
+        &[],
+        &mut scratch.stroke,
+    )?;
     draw_level(
         root,
         &chart,
@@ -827,7 +820,16 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
         (&trace.f_d, desired, &CURVE_DASH[..]),
     ] {
         let column = (&trace.t[..], &values[..]);
-        draw_trace(root, &chart, dasher, look, column, style, dash, scratch)?;
+        stroke_curve(
+            root,
+            chart.plotting_area(),
+            dasher,
+            look,
+            column,
+            style,
+            dash,
+            &mut scratch.stroke,
+        )?;
     }
     finish_linear(root, &chart, look, frame, |o| &o.f_e, scratch, dasher)
 }
@@ -880,7 +882,16 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
         }
     }
     let column = (&trace.t[..], &trace.f_in[..]);
-    draw_trace(root, &chart, dasher, look, column, actuator, &[], scratch)?;
+    stroke_curve(
+        root,
+        chart.plotting_area(),
+        dasher,
+        look,
+        column,
+        actuator,
+        &[],
+        &mut scratch.stroke,
+    )?;
     finish_linear(root, &chart, look, frame, |o| &o.f_in, scratch, dasher)
 }
 
@@ -981,27 +992,22 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
     scratch
         .values
         .extend(trace.lyapunov.iter().map(|&v| v.max(floor).log10()));
-    decimate_into(&trace.t, &scratch.values, columns, &mut scratch.points);
-    let (area, points) = (chart.plotting_area(), &scratch.points);
     stroke_curve(
         root,
-        area,
+        chart.plotting_area(),
         dasher,
         look,
-        points,
+        (&trace.t, &scratch.values),
         v_style,
         &[],
         &mut scratch.stroke,
     )?;
-    decimate_into(&trace.t, &trace.sigma, columns, &mut scratch.points);
-    let sigma_area = chart.secondary_plotting_area();
-    let points = &scratch.points;
     stroke_curve(
         root,
-        sigma_area,
+        chart.secondary_plotting_area(),
         dasher,
         look,
-        points,
+        (&trace.t, &trace.sigma),
         sigma_style,
         &[],
         &mut scratch.stroke,
