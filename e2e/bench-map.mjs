@@ -3,8 +3,10 @@
 // (8 × 8) map and to the final 64 × 64 one (`#map-stats` data-map-first-ms,
 // data-map-ms) at trial B's settings, accurate and ode45 integrators; and
 // slider input → redrawn frame while a map computes, for a slider of an axis
-// (K: the map goes on) and of another parameter (F_d: every input cancels
-// the map and starts a new one). Prints a readable report and one JSON line.
+// (K: the map goes on) and of another parameter (F_d: the first input of
+// the drag cancels the map and starts a new one, the next ones hold it until
+// the slider rests, www/map.js REST_MS). Prints a readable report and one
+// JSON line.
 import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
 
 const url = pageUrl();
@@ -103,7 +105,7 @@ try {
     `first 8 × 8 after ${ms(atLoad.firstMs)}, 64 × 64 after ${ms(atLoad.ms)}`);
   console.log(`slider input -> redrawn frame while a map computes (${INPUTS} inputs each, target < 16 ms median):`);
   console.log(`  K (an axis: the map goes on):  median ${ms(report.input_to_frame_axis_slider_median_ms)}, p90 ${ms(report.input_to_frame_axis_slider_p90_ms)}`);
-  console.log(`  F_d (each input restarts it):  median ${ms(report.input_to_frame_other_slider_median_ms)}, p90 ${ms(report.input_to_frame_other_slider_p90_ms)}`);
+  console.log(`  F_d (the drag holds the map):  median ${ms(report.input_to_frame_other_slider_median_ms)}, p90 ${ms(report.input_to_frame_other_slider_p90_ms)}`);
   if (problems.length > 0) console.log(`page problems:\n  ${problems.join("\n  ")}`);
   console.log(JSON.stringify(report));
 } finally {

@@ -522,6 +522,16 @@ try {
     return page.evaluate(() => ({ ...document.getElementById("map-stats").dataset }));
   }
   const mapGeneration = () => page.evaluate(() => window.forcetrack.map.generation);
+  /**
+   * The map's generation once it has followed the last change: the page
+   * hands changes to the map at the next display frame, and a change soon
+   * after another one (a drag) is held until the controls rest.
+   */
+  const mapFollowed = () => page.evaluate(async () => {
+    await new Promise((done) => requestAnimationFrame(() => done()));
+    while (window.forcetrack.map.held) await new Promise((done) => setTimeout(done, 10));
+    return window.forcetrack.map.generation;
+  });
   const mapCell = (ix, iy) => page.evaluate(([ix, iy]) => window.forcetrack.map.cell(ix, iy), [ix, iy]);
   /** A cell's centre in viewport coordinates, the map scrolled into view first. */
   const mapPoint = async (ix, iy) => {
@@ -605,7 +615,7 @@ try {
     for (const name of ["settling_time", "iae", "peak_force", "peak_abs_f_in"]) {
       assert(loaded.metrics[name] === cell.metrics[name], `${name}: the page's run ${loaded.metrics[name]}, the worker's cell ${cell.metrics[name]}`);
     }
-    assert((await mapGeneration()) === generation, "loading a cell of the map recomputed the map");
+    assert((await mapFollowed()) === generation, "loading a cell of the map recomputed the map");
     await staleMarkerGone(page);
   });
 
@@ -635,7 +645,7 @@ try {
     await page.selectOption("#map-scale", "log");
     assert((await mapHash()) !== iaeHash, "the map did not change with the log scale");
     assert((await page.getAttribute("#gain-map", "data-scale")) === "log", "IAE is positive: the log scale should be used");
-    assert((await mapGeneration()) === generation, "a metric change recomputed the map");
+    assert((await mapFollowed()) === generation, "a metric change recomputed the map");
     await page.selectOption("#map-scale", "linear");
     await page.selectOption("#map-metric", "settling_time");
     assert((await mapHash()) === hash, "back to settling time, linear: not the same picture");
@@ -652,7 +662,7 @@ try {
     const mid = await page.evaluate(() => ({ ...document.getElementById("map-stats").dataset }));
     assert(mid.mapCells !== "4096", `the map was already complete (${mid.mapCells} cells): no cancellation tested`);
     await page.keyboard.press("ArrowRight"); // 1.05 → 1.1, mid-map
-    const latest = await mapGeneration();
+    const latest = await mapFollowed();
     const stats = await finalMap(latest - 1);
     assert(Number(stats.mapGeneration) === latest, `final generation ${stats.mapGeneration}, latest request ${latest}`);
     const fd = await page.evaluate(() => window.forcetrack.model.get_param("fd"));
@@ -666,6 +676,33 @@ try {
         assert(fresh.metrics[name] === cell.metrics[name], `cell (${ix}, ${iy}) ${name}: map ${cell.metrics[name]}, fresh run at F_d = 1.1: ${fresh.metrics[name]}`);
       }
     }
+  });
+
+  await check("gain map: while a slider is dragged the map is held (no cell computed, nothing of the last map shown) and it follows once the slider rests", async () => {
+    const during = await page.evaluate(async () => {
+      const { map } = window.forcetrack;
+      const slider = document.getElementById("fd-range");
+      const seen = [];
+      for (let i = 0; i < 12; i += 1) {
+        slider.value = i % 2 === 0 ? "1.05" : "1.1";
+        slider.dispatchEvent(new Event("input", { bubbles: true }));
+        await new Promise((done) => setTimeout(done, 25));
+        const stats = document.getElementById("map-stats");
+        seen.push({ held: map.held, cells: stats.dataset.mapCells, level: stats.dataset.mapLevel, text: stats.textContent });
+      }
+      return seen;
+    });
+    // The first input of the drag starts a map; from the second on it is held.
+    const held = during.slice(2);
+    assert(held.every((s) => s.held && s.cells === "0" && s.level === "0"), `during the drag: ${JSON.stringify(held)}`);
+    assert(held.every((s) => s.text.includes("waiting for the controls to rest")), `the map's line during the drag: ${held[0].text}`);
+    const generation = await mapFollowed();
+    const stats = await finalMap(generation - 1);
+    assert(Number(stats.mapGeneration) === generation, `final generation ${stats.mapGeneration}, request ${generation}`);
+    const cell = await mapCell(24, 16);
+    const fresh = await freshMetrics([["k", cell.x], ["bt", cell.y]]);
+    assert(fresh.metrics.settling_time === cell.metrics.settling_time && fresh.metrics.iae === cell.metrics.iae,
+      `cell (24, 16) after the drag: map ${JSON.stringify(cell.metrics)}, a fresh run at the slider's F_d ${JSON.stringify(fresh.metrics)}`);
   });
 
   await check("gain map: failed cells are marked (not a colour of the scale) and counted in data-map-failed", async () => {
@@ -709,7 +746,7 @@ try {
     await page.selectOption("#map-x", "k");
     await page.selectOption("#map-y", "bt");
     await page.mouse.move(0, 0);
-    const restored = await mapGeneration();
+    const restored = await mapFollowed();
     await finalMap(restored - 1);
   });
 

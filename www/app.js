@@ -12,6 +12,15 @@ import { readUrlState, UrlWriter } from "./url-state.js";
 import { PanelCursors } from "./cursor.js";
 import { wireFigureExport, wireView } from "./view.js";
 
+/**
+ * Shows `text` in `element`, hidden when empty; touches the DOM only for a
+ * change (a write of the same value still makes Chromium recompute styles).
+ */
+function setText(element, text) {
+  if (element.textContent !== text) element.textContent = text;
+  if (element.hidden !== (text === "")) element.hidden = text === "";
+}
+
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
 const staleBox = document.getElementById("stale");
@@ -233,16 +242,20 @@ async function start() {
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
-    // The metrics and the overlays' key first: their heights place the plots.
+    // The overlays' key first: its height places the plots.
+    if (baselineKey.hidden === baselineShown) baselineKey.hidden = !baselineShown;
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
-    metrics.show(values);
-    baselineKey.hidden = !baselineShown;
     if (framesDrawn === 0) {
-      // The first plot at its final size, not at the default and again.
+      // The first plot at its final size (below the strip), not at the
+      // default and again.
+      metrics.show(values);
       placePlots();
       plotsSize = plotsSizeNow();
     }
     const drawMs = figure.draw(shown);
+    // The strip's new text after the canvases: changed text makes Chromium
+    // recompute styles at the first font a canvas is given.
+    metrics.show(values);
     cursors.drawn(shown);
     pins.update(shown);
     if (simulated) {
@@ -281,20 +294,16 @@ async function start() {
         }
       }
     }
-    staleBox.hidden = parts.length === 0;
-    staleBox.textContent = parts.length === 0
+    setText(staleBox, parts.length === 0
       ? ""
-      : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`;
+      : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`);
     plotsBox.classList.toggle("stale", parts.length > 0);
     // The schematic, the readout and the poles show the same run: said there too.
-    teachStale.hidden = staleBox.hidden;
-    teachStale.textContent = parts.length === 0 ? "" : `This shows the last good run, made with ${parts.join(", ")}.`;
+    setText(teachStale, parts.length === 0 ? "" : `This shows the last good run, made with ${parts.join(", ")}.`);
   }
 
   function showErrors() {
-    const messages = [...errors.values()];
-    paramErrorBox.textContent = messages.join("\n");
-    paramErrorBox.hidden = messages.length === 0;
+    setText(paramErrorBox, [...errors.values()].join("\n"));
     controls.markInvalid(errors);
     showStale();
   }
@@ -333,7 +342,7 @@ async function start() {
       }
     }
     showErrors();
-    map.update();
+    mapDue = true;
     return simulated;
   }
 
@@ -347,6 +356,11 @@ async function start() {
   let frameRequested = false;
   let frameWorkMs = 0;
   let lastWorkMs = 0;
+  // The gain map follows the Model once a display frame, before that frame
+  // is rendered (so it never shows a map of other inputs), not at each
+  // input: its restart (the state, a message to each worker, its axes
+  // drawn) is about 1 ms, twice per frame while a slider is dragged.
+  let mapDue = false;
 
   function applyTimed() {
     const started = performance.now();
@@ -361,6 +375,12 @@ async function start() {
     if (pendingParams.size > 0 || settingsChanged || layoutChanged) {
       applyTimed();
       requestFrame();
+    }
+    if (mapDue) {
+      mapDue = false;
+      const started = performance.now();
+      map.update();
+      frameWorkMs += performance.now() - started;
     }
   }
 

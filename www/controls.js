@@ -71,7 +71,10 @@ export class Controls {
 
   /** Marks the number boxes of the names in `bad` invalid, the others valid. */
   markInvalid(bad) {
-    for (const [name, pair] of this.byName) pair.number?.setAttribute("aria-invalid", String(bad.has(name)));
+    for (const [name, pair] of this.byName) {
+      const invalid = String(bad.has(name));
+      if (pair.number && pair.number.getAttribute("aria-invalid") !== invalid) pair.number.setAttribute("aria-invalid", invalid);
+    }
   }
 
   /**
@@ -109,11 +112,13 @@ export class Controls {
     for (const [name, pair] of this.byName) {
       pair.range?.addEventListener("input", () => {
         const value = this.valueAt(name, Number(pair.range.value));
+        onValue(name, value);
+        // The box after the redraw onValue may make: a box's new value,
+        // before it, makes Chromium recompute styles within the draw.
         if (pair.number) {
           pair.number.value = this.format(name, value);
           pair.number.dispatchEvent(new Event("forcetrack:shown"));
         }
-        onValue(name, value);
       });
       // A box applies what was typed only once it is complete: on Enter or
       // leaving the box ("change"), or after a pause in typing; never a

@@ -9,7 +9,8 @@
 //      (`x`, `y`: the axes, `NAME` or `NAME:LO:HI:lin|log`, see GainMap.axis)
 //      (`query`: Model.state_query() of the page; `levelEnds`: positions in
 //      `cells` where a refinement level ends, so each level's last batch is
-//      posted at once)
+//      posted at once), or {generation, cancel: true}: stop the job running
+//      and forget any queued
 // Out: {ready: true} once, then per batch
 //      {generation, cells: Int32Array, x: Float64Array, y: Float64Array,
 //       metrics: Float64Array (8 per cell, NaN = none), failures: [[cell, reason]]}
@@ -120,6 +121,10 @@ onmessage = (event) => {
   }
   const job = event.data;
   newest = job.generation;
+  if (job.cancel) {
+    queued = null; // the running job, if any, stops at its next batch
+    return;
+  }
   queued = job;
   ready.then((ok) => ok && drain());
 };

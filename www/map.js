@@ -25,6 +25,15 @@ function levelsOf(points) {
   return levels;
 }
 const METRICS_PER_CELL = 8;
+/**
+ * A change of the map's inputs within this long of the one before (a slider
+ * being dragged) holds the map until they have rested this long, ms: a map
+ * restarted at every input of a drag never gets past its first cells, and
+ * its worker takes the core the drawing needs (on two cores, the redraws'
+ * 95th percentile went from about 7.5 to 12–15 ms). A lone change starts
+ * the map at once.
+ */
+const REST_MS = 150;
 
 /** Cell states. */
 const PENDING = 0;
@@ -124,6 +133,9 @@ export class GainMapPanel {
     this.cursor = null; // {ix, iy}: hovered or moved to by the keys
     this.paintedLevel = -1;
     this.dropped = 0; // results of stale generations, dropped
+    this.lastChangeAt = -Infinity; // when the map's inputs last changed
+    this.restTimer = 0;
+    this.held = false; // a map is held until the controls rest
 
     this.workers = workers;
     for (const worker of workers) {
@@ -363,36 +375,46 @@ export class GainMapPanel {
     base.delete(this.x);
     base.delete(this.y);
     const key = `${this.axisText("x")}|${this.axisText("y")}|${this.points}|${base}`;
-    if (key !== this.key) this.request(key);
-    else this.redraw();
+    if (key === this.key) {
+      this.redraw();
+      return;
+    }
+    const now = performance.now();
+    const dragged = now - this.lastChangeAt < REST_MS;
+    this.lastChangeAt = now;
+    if (dragged) this.hold(key);
+    else this.request(key);
   }
 
-  /** Starts a new map (for the test and benchmark: also with unchanged inputs). */
+  /** Starts a new map at once (for the test and benchmark: also with unchanged inputs). */
   refresh() {
     this.key = null;
+    this.lastChangeAt = -Infinity;
     this.update();
   }
 
+  /**
+   * A change during a drag: the map of the inputs before is taken off the
+   * screen and its work stopped at once; the map of `key` is requested once
+   * the inputs have not changed for REST_MS.
+   */
+  hold(key) {
+    if (!this.held) {
+      this.clear(key);
+      this.held = true;
+      for (const worker of this.workers) worker.postMessage({ generation: this.generation, cancel: true });
+      this.stats.textContent = "waiting for the controls to rest…";
+    }
+    this.key = key;
+    clearTimeout(this.restTimer);
+    this.restTimer = setTimeout(() => this.request(key), REST_MS);
+  }
+
   request(key) {
+    this.clear(key);
     if (!this.requestedOnce) performance.mark("forcetrack:map-first-request");
     this.requestedOnce = true;
-    this.stats.classList.remove("failed");
-    this.key = key;
-    this.requestedAxes = { x: this.x, y: this.y };
-    this.generation += 1;
     this.requestedAt = performance.now();
-    this.firstMs = null;
-    this.mapMs = null;
-    this.state.fill(PENDING);
-    this.metrics.fill(Number.NaN);
-    this.failures.clear();
-    this.done = 0;
-    this.doneByLevel = this.levels.map(() => 0);
-    this.paintedLevel = -1;
-    this.axes = {
-      x: this.axis(this.axisText("x")),
-      y: this.axis(this.axisText("y")),
-    };
     const query = this.model.state_query();
     const count = this.workers.length;
     this.workers.forEach((worker, w) => {
@@ -407,13 +429,37 @@ export class GainMapPanel {
         cells: Int32Array.from(cells), levelEnds: levelEnds.slice(0, -1),
       });
     });
-    // Nothing of the previous map stays on screen.
+    this.showProgress();
+  }
+
+  /** A new generation for `key`, nothing of the previous map left on screen. */
+  clear(key) {
+    clearTimeout(this.restTimer);
+    this.held = false;
+    this.stats.classList.remove("failed");
+    this.key = key;
+    this.requestedAxes = { x: this.x, y: this.y };
+    this.generation += 1;
+    this.firstMs = null;
+    this.mapMs = null;
+    this.state.fill(PENDING);
+    this.metrics.fill(Number.NaN);
+    this.failures.clear();
+    this.done = 0;
+    this.doneByLevel = this.levels.map(() => 0);
+    this.paintedLevel = -1;
+    this.axes = {
+      x: this.axis(this.axisText("x")),
+      y: this.axis(this.axisText("y")),
+    };
     this.painter.setCells(new Uint8ClampedArray(this.points * this.points * 4).fill(PENDING_RGB[0]));
     this.stats.dataset.mapMs = "";
     this.stats.dataset.mapFirstMs = "";
     this.stats.dataset.mapLevel = "0";
+    this.stats.dataset.mapCells = "0";
+    this.stats.dataset.mapFailed = "0";
     this.stats.dataset.mapGeneration = String(this.generation);
-    this.showProgress();
+    this.progress.value = 0;
     this.drawBase();
   }
 

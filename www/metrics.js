@@ -53,6 +53,14 @@ export class MetricsStrip {
       const meaning = meanings[cell.dataset.metric];
       if (meaning) cell.title = meaning;
     }
+    // 10, 5 or 2 equal columns by the strip's own width, so every row is
+    // full (style.css, "Layout at every width"); its width does not depend
+    // on its columns, so this never loops.
+    new ResizeObserver(([entry]) => {
+      const width = entry.contentBoxSize[0].inlineSize;
+      const columns = String(width >= 1400 ? 10 : width >= 560 ? 5 : 2);
+      if (root.dataset.columns !== columns) root.dataset.columns = columns;
+    }).observe(root);
   }
 
   /** The values the strip shows for `run` (and the baseline's F_e, or null). */
@@ -67,7 +75,8 @@ export class MetricsStrip {
   show(values) {
     for (const cell of this.cells) {
       const key = cell.dataset.metric;
-      cell.textContent = formatMetric(key, values[key] ?? null, this.units[key]);
+      const text = formatMetric(key, values[key] ?? null, this.units[key]);
+      if (cell.textContent !== text) cell.textContent = text;
     }
   }
 }
