@@ -5,7 +5,7 @@
 //! - plotters measures text on wasm32 by appending a `<span>` to the document
 //!   and reading its `offsetWidth`, a forced page layout per label (tens per
 //!   frame); `measureText` needs no layout, and its widths are kept
-//!   ([`TextWidths`]): the legends and most tick labels are the same from one
+//!   ([`TextCache`]): the legends and most tick labels are the same from one
 //!   frame to the next.
 //! - The canvas is drawn by [`CanvasPen`], not plotters-canvas's
 //!   `CanvasBackend`, which sets the stroke style, line width, font, fill and
@@ -24,11 +24,13 @@ use std::collections::HashMap;
 use std::fmt;
 use std::rc::Rc;
 
+use js_sys::JsString;
 use plotters::prelude::{DrawingBackend, SVGBackend};
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
 };
+use wasm_bindgen::prelude::wasm_bindgen;
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
@@ -60,16 +62,50 @@ enum Target<'a> {
     Svg(SVGBackend<'a>),
 }
 
-/// Widths of the labels measured so far, by font and text, kept from one
-/// frame to the next (a [`crate::figure::Figure`] owns one): a frame's
-/// legends and most of its tick labels were measured the frame before.
-/// Emptied when it holds [`TEXT_WIDTHS_KEPT`] entries, as tick labels change
-/// while a slider moves the axes.
+/// What the labels drawn so far left to reuse, kept from one frame to the
+/// next (a [`crate::figure::Figure`] owns one): their widths, by font and
+/// text, and each label's and font's text as a JS string, so that drawing
+/// it again copies nothing out of wasm's memory (decoding the strings of a
+/// frame's ~150 labels and fonts was ~10 % of its drawing, profiled 15 Dec
+/// 2026). A frame's legends and most of its tick labels are the frame
+/// before's. Each map is emptied when it holds [`TEXT_KEPT`] entries, as
+/// tick labels change while a slider moves the axes.
 #[derive(Debug, Default)]
-pub struct TextWidths(RefCell<HashMap<String, u32>>);
+pub struct TextCache {
+    widths: RefCell<HashMap<String, u32>>,
+    strings: RefCell<HashMap<String, JsString>>,
+}
 
-/// At most this many widths are kept (a frame measures about 80 labels).
-const TEXT_WIDTHS_KEPT: usize = 2048;
+/// At most this many widths, and as many strings, are kept (a frame draws
+/// about 80 labels).
+const TEXT_KEPT: usize = 2048;
+
+impl TextCache {
+    /// `text` as a JS string, made once.
+    fn js(&self, text: &str) -> JsString {
+        if let Some(known) = self.strings.borrow().get(text) {
+            return known.clone();
+        }
+        let made = JsString::from(text);
+        let mut strings = self.strings.borrow_mut();
+        if strings.len() >= TEXT_KEPT {
+            strings.clear();
+        }
+        strings.insert(text.to_owned(), made.clone());
+        made
+    }
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// A 2D context seen through the two calls made with JS strings (web-sys
+    /// takes `&str` there, copied out of wasm's memory at every call).
+    type StringContext;
+    #[wasm_bindgen(method, catch, js_name = fillText)]
+    fn fill_text(this: &StringContext, text: &JsString, x: f64, y: f64) -> Result<(), JsValue>;
+    #[wasm_bindgen(method, setter = font)]
+    fn set_font(this: &StringContext, font: &JsString);
+}
 
 /// A colour as the pen last set it: red, green, blue and the alpha's bits.
 type Rgba = (u8, u8, u8, u64);
@@ -138,10 +174,12 @@ impl CanvasPen {
         }
     }
 
-    fn font(&self, font: &str) {
+    fn font(&self, font: &str, text: &TextCache) {
         let mut state = self.state.borrow_mut();
         if state.font != font {
-            self.context.set_font(font);
+            self.context
+                .unchecked_ref::<StringContext>()
+                .set_font(&text.js(font));
             state.font.clear();
             state.font.push_str(font);
         }
@@ -205,7 +243,7 @@ pub struct PageBackend<'a> {
     target: Target<'a>,
     /// Draws on the canvas target, measures text for both.
     pen: CanvasPen,
-    widths: &'a TextWidths,
+    text: &'a TextCache,
 }
 
 fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
@@ -217,13 +255,13 @@ fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
 }
 
 impl<'a> PageBackend<'a> {
-    /// Draws on `canvas`, keeping label widths in `widths`; `None` if it has
-    /// no 2D context.
-    pub fn canvas(canvas: &HtmlCanvasElement, widths: &'a TextWidths) -> Option<Self> {
+    /// Draws on `canvas`, keeping what its labels leave to reuse in `text`;
+    /// `None` if it has no 2D context.
+    pub fn canvas(canvas: &HtmlCanvasElement, text: &'a TextCache) -> Option<Self> {
         Some(PageBackend {
             target: Target::Canvas(canvas.clone()),
             pen: CanvasPen::new(context_of(canvas)?),
-            widths,
+            text,
         })
     }
 
@@ -233,12 +271,12 @@ impl<'a> PageBackend<'a> {
         document: &'a mut String,
         size: (u32, u32),
         measure: &HtmlCanvasElement,
-        widths: &'a TextWidths,
+        text: &'a TextCache,
     ) -> Option<Self> {
         Some(PageBackend {
             target: Target::Svg(SVGBackend::with_string(document, size)),
             pen: CanvasPen::new(context_of(measure)?),
-            widths,
+            text,
         })
     }
 
@@ -457,8 +495,11 @@ impl DrawingBackend for PageBackend<'_> {
             };
             self.pen.anchor(align, baseline);
             self.pen.fill(colour);
-            self.pen.font(&font_of(style));
-            let drawn = context.fill_text(text, x, y).map_err(js_failure);
+            self.pen.font(&font_of(style), self.text);
+            let drawn = context
+                .unchecked_ref::<StringContext>()
+                .fill_text(&self.text.js(text), x, y)
+                .map_err(js_failure);
             if turn != 0.0 {
                 context.restore();
                 self.pen.forget();
@@ -477,11 +518,11 @@ impl DrawingBackend for PageBackend<'_> {
         key.push_str(&font);
         key.push('\n');
         key.push_str(text);
-        let known = self.widths.0.borrow().get(&key).copied();
+        let known = self.text.widths.borrow().get(&key).copied();
         let width = match known {
             Some(width) => width,
             None => {
-                self.pen.font(&font);
+                self.pen.font(&font, self.text);
                 let width = self
                     .pen
                     .context
@@ -489,8 +530,8 @@ impl DrawingBackend for PageBackend<'_> {
                     .map(|metrics| metrics.width())
                     .unwrap_or(0.0)
                     .ceil() as u32;
-                let mut widths = self.widths.0.borrow_mut();
-                if widths.len() >= TEXT_WIDTHS_KEPT {
+                let mut widths = self.text.widths.borrow_mut();
+                if widths.len() >= TEXT_KEPT {
                     widths.clear();
                 }
                 widths.insert(key, width);

@@ -11,7 +11,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
-use crate::canvas::{PageBackend, TextWidths};
+use crate::canvas::{PageBackend, TextCache};
 use crate::js::{now_ms, put};
 use crate::plot;
 use crate::run::Run;
@@ -32,8 +32,8 @@ pub struct Figure {
     /// forces a page layout, so it is done only when the layout changed.
     fitted_scale: Option<f64>,
     scratch: Scratch,
-    /// Label widths measured at earlier draws.
-    text_widths: TextWidths,
+    /// Label widths and strings of earlier draws.
+    text: TextCache,
     /// Slot `i` is drawn in `OVERLAY_STYLES[i]`.
     overlays: [Overlay; OVERLAY_SLOTS],
     theme: Theme,
@@ -64,7 +64,7 @@ impl Figure {
             ],
             fitted_scale: None,
             scratch: Scratch::default(),
-            text_widths: TextWidths::default(),
+            text: TextCache::default(),
             overlays: Default::default(),
             theme: Theme::LIGHT,
             areas: Vec::with_capacity(Panel::ALL.len()),
@@ -93,15 +93,9 @@ impl Figure {
         let look = Look::new(scale, self.theme);
         self.areas.clear();
         for (canvas, panel) in self.canvases.iter().zip(Panel::ALL) {
-            let mut areas = plot::draw_on_canvas(
-                canvas,
-                &self.text_widths,
-                &[panel],
-                look,
-                frame,
-                &mut self.scratch,
-            )
-            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+            let mut areas =
+                plot::draw_on_canvas(canvas, &self.text, &[panel], look, frame, &mut self.scratch)
+                    .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
             if let Some(area) = areas.pop() {
                 self.areas.push((panel, area));
             }
@@ -169,7 +163,7 @@ impl Figure {
         self.filled(run)?;
         let mut document = String::new();
         // Text is measured on a panel's canvas (fonts as on screen).
-        let backend = PageBackend::svg(&mut document, pixels, &self.canvases[0], &self.text_widths)
+        let backend = PageBackend::svg(&mut document, pixels, &self.canvases[0], &self.text)
             .ok_or_else(|| JsError::new("the canvas has no 2D context to measure text"))?;
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(1.0, self.theme);
@@ -205,16 +199,9 @@ impl Figure {
         canvas.set_height(pixels_high);
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(scale, self.theme);
-        plot::draw_on_canvas(
-            canvas,
-            &self.text_widths,
-            &panels,
-            look,
-            frame,
-            &mut self.scratch,
-        )
-        .map(drop)
-        .map_err(|e| JsError::new(&format!("drawing failed: {e}")))
+        plot::draw_on_canvas(canvas, &self.text, &panels, look, frame, &mut self.scratch)
+            .map(drop)
+            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))
     }
 
     /// Draws `run` over the current run from the next [`Figure::draw`] on,

@@ -11,7 +11,7 @@ use plotters_backend::BackendColor;
 use wasm_bindgen::JsValue;
 use web_sys::HtmlCanvasElement;
 
-use crate::canvas::{CanvasPen, PageBackend, TextWidths};
+use crate::canvas::{CanvasPen, PageBackend, TextCache};
 
 /// Strokes dashed polylines on a canvas's 2D context, or cuts them into
 /// paths on an SVG document.
@@ -98,15 +98,15 @@ pub fn draw_stacked(
     Ok(areas)
 }
 
-/// [`draw_stacked`] on a canvas, its labels' widths kept in `widths`.
+/// [`draw_stacked`] on a canvas, what its labels leave to reuse kept in `text`.
 pub fn draw_on_canvas(
     canvas: &HtmlCanvasElement,
-    widths: &TextWidths,
+    text: &TextCache,
     panels: &[Panel],
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
 ) -> Result<Vec<PlotArea>, String> {
-    let backend = PageBackend::canvas(canvas, widths).ok_or("the canvas has no 2D context")?;
+    let backend = PageBackend::canvas(canvas, text).ok_or("the canvas has no 2D context")?;
     draw_stacked(backend, panels, look, frame, scratch)
 }
