@@ -112,9 +112,15 @@ pub fn simplify_into(
 pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for values in series {
+        // Comparisons, not `f64::min`/`max`: those carry NaN handling that
+        // wasm32 has no instruction for (NaN is filtered out already).
         for &value in values.iter().filter(|v| v.is_finite()) {
-            lo = lo.min(value);
-            hi = hi.max(value);
+            if value < lo {
+                lo = value;
+            }
+            if value > hi {
+                hi = value;
+            }
         }
     }
     if lo > hi {

@@ -112,17 +112,24 @@ impl Run {
         let params = &self.params;
         let boundary = params.x_e.min(params.model_x_e());
         let (mut low, mut high) = (boundary, params.x_e.max(params.model_x_e()));
+        // Comparisons, not `f64::min`/`max`, whose NaN handling wasm32 has
+        // no instruction for (a NaN is skipped either way).
         for column in [&trace.x, &trace.x_r, &trace.x_r_star] {
             for &value in column.iter() {
-                low = low.min(value);
-                high = high.max(value);
+                if value < low {
+                    low = value;
+                }
+                if value > high {
+                    high = value;
+                }
             }
         }
-        let force = trace
-            .f_in
-            .iter()
-            .chain(&trace.f_e)
-            .fold(1e-9_f64, |largest, value| largest.max(value.abs()));
+        let mut force = 1e-9_f64;
+        for value in trace.f_in.iter().chain(&trace.f_e) {
+            if value.abs() > force {
+                force = value.abs();
+            }
+        }
         let object = Object::new();
         put(&object, "low", low.into());
         put(&object, "high", high.into());
