@@ -29,9 +29,9 @@ const METRICS_PER_CELL = 8;
  * A change of the map's inputs within this long of the one before (a slider
  * being dragged) holds the map until they have rested this long, ms: a map
  * restarted at every input of a drag never gets past its first cells, and
- * its worker takes the core the drawing needs (on two cores, the redraws'
- * 95th percentile went from about 7.5 to 12–15 ms). A lone change starts
- * the map at once.
+ * its worker takes the core the drawing needs (on two cores, 200 slider
+ * inputs' 95th percentile read 9.7–14.6 ms with it running, 6.5–9.0 ms with
+ * it stopped). A lone change starts the map at once.
  */
 const REST_MS = 150;
 
