@@ -100,9 +100,11 @@ async function pinnedLabels(page) {
 
 /** Types `value` into a parameter's number box and waits for the redraw. */
 async function setNumber(page, param, value) {
-  const before = await frames(page);
   await page.fill(`input[type=number][data-param="${param}"]`, String(value));
-  await waitForFrameAfter(page, before);
+  // The run made with the value on screen: any frame after the fill is not
+  // enough, a redraw for another cause (the plots resized after a pin) can
+  // come first. (Simulated and drawn in the same task, so it is drawn.)
+  await page.waitForFunction(([param, value]) => window.forcetrack.shown().param(param) === value, [param, value], { timeout: 5_000 });
 }
 
 /** Clicks a control that only redraws (pin, unpin) and waits for that frame. */
