@@ -554,6 +554,32 @@ fn stroke_curve<DB: DrawingBackend, D: Dasher>(
 /// The on/off lengths of the main curves' dashes (F_d, k_e, x_e, ±f_max), CSS px.
 const CURVE_DASH: [f64; 2] = [6.0, 4.0];
 
+/// `curves` (values over `t`, style, dash pattern) on the chart's main
+/// area, in order (a later curve over an earlier one).
+fn stroke_columns<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &LinearChart<'_, DB>,
+    dasher: &mut D,
+    look: Look,
+    t: &[f64],
+    curves: &[(&[f64], ShapeStyle, &[f64])],
+    scratch: &mut Scratch,
+) -> Result<(), String> {
+    for &(values, style, dash) in curves {
+        stroke_curve(
+            root,
+            chart.plotting_area(),
+            dasher,
+            look,
+            (t, values),
+            style,
+            dash,
+            &mut scratch.stroke,
+        )?;
+    }
+    Ok(())
+}
+
 /// A dashed horizontal line at `level` across the whole horizon.
 fn draw_level<DB: DrawingBackend, D: Dasher>(
     root: &DrawingArea<DB, Shift>,
@@ -564,16 +590,8 @@ fn draw_level<DB: DrawingBackend, D: Dasher>(
     style: ShapeStyle,
     scratch: &mut Scratch,
 ) -> Result<(), String> {
-    stroke_curve(
-        root,
-        chart.plotting_area(),
-        dasher,
-        look,
-        (&[0.0, t_end], &[level, level]),
-        style,
-        &CURVE_DASH,
-        &mut scratch.stroke,
-    )
+    let curve = (&[level, level][..], style, &CURVE_DASH[..]);
+    stroke_columns(root, chart, dasher, look, &[0.0, t_end], &[curve], scratch)
 }
 
 /// Shades `intervals` of time over the whole height of the plot, each at
@@ -699,23 +717,12 @@ fn draw_position<DB: DrawingBackend, D: Dasher>(
         boundary,
         scratch,
     )?;
-    for (values, style) in [
-        (&trace.x, robot),
-        (&trace.x_r, online),
-        (&trace.x_r_star, ideal),
-    ] {
-        let column = (&trace.t[..], &values[..]);
-        stroke_curve(
-            root,
-            chart.plotting_area(),
-            dasher,
-            look,
-            column,
-            style,
-            &[],
-            &mut scratch.stroke,
-        )?;
-    }
+    let curves = [
+        (&trace.x[..], robot, &[][..]),
+        (&trace.x_r[..], online, &[][..]),
+        (&trace.x_r_star[..], ideal, &[][..]),
+    ];
+    stroke_columns(root, &chart, dasher, look, &trace.t, &curves, scratch)?;
     finish_linear(root, &chart, look, frame, |o| &o.x, scratch, dasher)
 }
 
@@ -758,17 +765,8 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
     );
     let mut chart = linear_chart(&body, look, "stiffness (N/mⁿ)", frame.t_end, y_range)?;
     draw_bands(&mut chart, look, &held, theme.warning)?;
-    let column = (&trace.t[..], &trace.k_hat[..]);
-    stroke_curve(
-        root,
-        chart.plotting_area(),
-        dasher,
-        look,
-        column,
-        estimate,
-        &[],
-        &mut scratch.stroke,
-    )?;
+    let curve = (&trace.k_hat[..], estimate, &[][..]);
+    stroke_columns(root, &chart, dasher, look, &trace.t, &[curve], scratch)?;
     draw_level(
         root,
         &chart,
@@ -814,23 +812,12 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
         .chain(frame.overlay_columns(|o| &o.f_e)),
     );
     let chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
-    for (values, style, dash) in [
-        (&trace.f_e, force, &[][..]),
-        (&trace.f_e_hat, estimate, &[][..]),
-        (&trace.f_d, desired, &CURVE_DASH[..]),
-    ] {
-        let column = (&trace.t[..], &values[..]);
-        stroke_curve(
-            root,
-            chart.plotting_area(),
-            dasher,
-            look,
-            column,
-            style,
-            dash,
-            &mut scratch.stroke,
-        )?;
-    }
+    let curves = [
+        (&trace.f_e[..], force, &[][..]),
+        (&trace.f_e_hat[..], estimate, &[][..]),
+        (&trace.f_d[..], desired, &CURVE_DASH[..]),
+    ];
+    stroke_columns(root, &chart, dasher, look, &trace.t, &curves, scratch)?;
     finish_linear(root, &chart, look, frame, |o| &o.f_e, scratch, dasher)
 }
 
@@ -881,17 +868,8 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
             )?;
         }
     }
-    let column = (&trace.t[..], &trace.f_in[..]);
-    stroke_curve(
-        root,
-        chart.plotting_area(),
-        dasher,
-        look,
-        column,
-        actuator,
-        &[],
-        &mut scratch.stroke,
-    )?;
+    let curve = (&trace.f_in[..], actuator, &[][..]);
+    stroke_columns(root, &chart, dasher, look, &trace.t, &[curve], scratch)?;
     finish_linear(root, &chart, look, frame, |o| &o.f_in, scratch, dasher)
 }
 
