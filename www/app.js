@@ -245,7 +245,8 @@ async function start() {
     // The overlays' key first: its height places the plots.
     if (baselineKey.hidden === baselineShown) baselineKey.hidden = !baselineShown;
     const values = MetricsStrip.values(shown, baselineShown ? baseline : null);
-    if (framesDrawn === 0) {
+    const first = framesDrawn === 0;
+    if (first) {
       // The first plot at its final size (below the strip), not at the
       // default and again.
       metrics.show(values);
@@ -253,15 +254,15 @@ async function start() {
       plotsSize = plotsSizeNow();
     }
     const drawMs = figure.draw(shown);
-    // The strip's new text after the canvases: changed text makes Chromium
-    // recompute styles at the first font a canvas is given.
-    metrics.show(values);
+    // Later, the strip's new text after the canvases: changed text makes
+    // Chromium recompute styles at the first font a canvas is given.
+    if (!first) metrics.show(values);
     cursors.drawn(shown);
     pins.update(shown);
     if (simulated) {
       // The first frame shows the plots before the step-by-step section
       // (below the fold) draws its schematic and poles: ~25 ms sooner.
-      if (framesDrawn === 0) setTimeout(() => teach.setRun(shown), 0);
+      if (first) setTimeout(() => teach.setRun(shown), 0);
       else teach.setRun(shown);
       cliCommand.textContent = shown.cli_command();
     }
@@ -569,8 +570,7 @@ async function start() {
       }
     });
     pinModel.free();
-    urlNote.textContent = notes.length > 0 ? `From the link: ${notes.join("; ")}.` : "";
-    urlNote.hidden = notes.length === 0;
+    setText(urlNote, notes.length > 0 ? `From the link: ${notes.join("; ")}.` : "");
     presetNote.hidden = model.settings().preset !== "trial-a";
     ktMoved.hidden = true;
     controls.syncWith(model);
