@@ -140,7 +140,7 @@ function pageView() {
     nan: /\bNaN\b/.test(shownText) ? shownText.slice(0, 200) : null,
     finite: [finals, ...pinFinals].every((values) => Object.values(values).every((v) => v === null || Number.isFinite(v))),
     markup: document.querySelectorAll("script").length === 1 && document.querySelectorAll("img, b, iframe, object, embed, style").length === 0 && handlers === 0,
-    styled: styled.filter((text) => !/^HTML: --plots-top: \d+px;$/.test(text)),
+    styled: styled.filter((text) => !/^DIV: --plots-top: \d+px;$/.test(text)),
     alerted: window.__alerted === true,
     frames: window.forcetrack.frames,
   };

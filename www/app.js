@@ -131,7 +131,7 @@ async function start() {
   });
   // The gain map: a click loads a cell through the controls, as a slider does.
   const map = new GainMapPanel(document, {
-    workers: startMapWorkers(), GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
+    startWorkers: startMapWorkers, GainMap, wasmModule, model, schema, metricSpecs: Run.metric_specs(),
     onLoad: (pairs) => {
       for (const [name, value] of pairs) {
         controls.show(name, value);
@@ -257,13 +257,21 @@ async function start() {
     // Later, the strip's new text after the canvases: changed text makes
     // Chromium recompute styles at the first font a canvas is given.
     if (!first) metrics.show(values);
-    cursors.drawn(shown);
     pins.update(shown);
+    if (first) {
+      // The first plot before what it does not need: the step-by-step
+      // section (below the fold: its schematic and poles, ~25 ms) and the
+      // cursor layers (blank until that section sets a time; their five
+      // canvases cost 4–6 ms).
+      setTimeout(() => {
+        cursors.drawn(shown);
+        if (simulated) teach.setRun(shown);
+      }, 0);
+    } else {
+      cursors.drawn(shown);
+      if (simulated) teach.setRun(shown);
+    }
     if (simulated) {
-      // The first frame shows the plots before the step-by-step section
-      // (below the fold) draws its schematic and poles: ~25 ms sooner.
-      if (first) setTimeout(() => teach.setRun(shown), 0);
-      else teach.setRun(shown);
       cliCommand.textContent = shown.cli_command();
     }
     const stats = shown.stats();
@@ -508,7 +516,10 @@ async function start() {
   const main = document.querySelector("main");
   const placePlots = () => {
     // offsetTop: of the plots in the results pane (sticky, so their offset parent), unscrolled.
-    document.documentElement.style.setProperty("--plots-top", `${main.offsetTop + plotsBox.offsetTop}px`);
+    // Set on the plots' box, not the root: a custom property on the root
+    // restyles the whole page (measured: 4–5 ms more at the first plot).
+    const top = `${main.offsetTop + plotsBox.offsetTop}px`;
+    if (plotsBox.style.getPropertyValue("--plots-top") !== top) plotsBox.style.setProperty("--plots-top", top);
   };
   const plotsTop = new ResizeObserver(placePlots);
   for (const element of [document.querySelector("body > header"), document.getElementById("metrics"),

@@ -80,8 +80,9 @@ function levelOrder(points) {
 }
 
 /**
- * The map's workers, `max(1, hardwareConcurrency − 1)`, started once; each
- * instantiates the page's compiled wasm module (handed over by the panel).
+ * The map's workers, `max(1, hardwareConcurrency − 1)`, started once (by
+ * the panel, at its first request); each instantiates the page's compiled
+ * wasm module (handed over by the panel).
  */
 export function startMapWorkers() {
   const count = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
@@ -90,7 +91,9 @@ export function startMapWorkers() {
 
 export class GainMapPanel {
   /**
-   * `workers`: from startMapWorkers(); `GainMap`: the wasm class (for its
+   * `startWorkers()`: startMapWorkers, called at the first request (after
+   * the first plot: started before it, the workers' start-up took the
+   * second core from the first plot's draw); `GainMap`: the wasm class (for its
    * axes); `wasmModule`: the compiled WebAssembly.Module the workers
    * instantiate; `model`: the page's Model;
    * `schema`: Model.schema(); `metricSpecs`: Run.metric_specs();
@@ -98,7 +101,7 @@ export class GainMapPanel {
    * `onStateChange()`: the map's part of the link changed (axes, ranges,
    * points, metric, colour scale).
    */
-  constructor(root, { workers, GainMap, wasmModule, model, schema, metricSpecs, onLoad, onStateChange = () => {} }) {
+  constructor(root, { startWorkers, GainMap, wasmModule, model, schema, metricSpecs, onLoad, onStateChange = () => {} }) {
     this.GainMap = GainMap;
     this.model = model;
     this.onLoad = onLoad;
@@ -137,12 +140,15 @@ export class GainMapPanel {
     this.restTimer = 0;
     this.held = false; // a map is held until the controls rest
 
-    this.workers = workers;
-    for (const worker of workers) {
-      worker.onmessage = (event) => this.receive(event.data);
-      worker.onerror = (event) => this.showProblem(`The map's worker failed: ${event.message}`);
-      worker.postMessage({ wasmModule });
-    }
+    this.workers = [];
+    this.startWorkers = () => {
+      this.workers = startWorkers();
+      for (const worker of this.workers) {
+        worker.onmessage = (event) => this.receive(event.data);
+        worker.onerror = (event) => this.showProblem(`The map's worker failed: ${event.message}`);
+        worker.postMessage({ wasmModule });
+      }
+    };
 
     this.listen();
     new ResizeObserver(() => {
@@ -174,6 +180,19 @@ export class GainMapPanel {
     this.showRanges();
   }
 
+  // The order and the painter are made at first use: the panel is built
+  // before the first plot (the link sets its state), drawn after it.
+  /** The cell indices of each level, coarse first (levelOrder). */
+  get order() {
+    this.cellOrder ??= levelOrder(this.points);
+    return this.cellOrder;
+  }
+
+  get painter() {
+    this.mapPainter ??= new MapPainter(this.canvas, this.points);
+    return this.mapPainter;
+  }
+
   /** Cells per axis: the buffers, levels and image follow. */
   setPoints(points) {
     // Every result on its way is of the old grid: dropped (a newer generation), and nothing painted.
@@ -183,9 +202,8 @@ export class GainMapPanel {
     this.done = 0;
     this.points = points;
     this.levels = levelsOf(points);
-    this.order = levelOrder(points);
-    if (this.painter) this.painter.setPoints(points);
-    else this.painter = new MapPainter(this.canvas, points);
+    this.cellOrder = null;
+    this.mapPainter?.setPoints(points);
     this.metrics = new Float64Array(points * points * METRICS_PER_CELL);
     this.state = new Uint8Array(points * points);
     this.reported = new Float64Array(points * points * 2); // the workers' x, y of each cell
@@ -412,7 +430,10 @@ export class GainMapPanel {
 
   request(key) {
     this.clear(key);
-    if (!this.requestedOnce) performance.mark("forcetrack:map-first-request");
+    if (!this.requestedOnce) {
+      performance.mark("forcetrack:map-first-request");
+      this.startWorkers();
+    }
     this.requestedOnce = true;
     this.requestedAt = performance.now();
     const query = this.model.state_query();
