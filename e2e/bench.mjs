@@ -22,7 +22,22 @@ const quantile = (values, q) => {
   const sorted = [...values].sort((a, b) => a - b);
   return sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
 };
-const ms = (value) => `${value.toFixed(2)} ms`;
+const ms = (value) => (value == null ? "not found" : `${value.toFixed(2)} ms`);
+
+// When the first plot's frame was painted (ms after navigation start): the
+// end of the long animation frame (its task alone is over 50 ms) that holds
+// the draw (window.forcetrack.firstPlotMs, when the draw returned). Found by
+// the browser's long-animation-frame timing, not by a task queued after the
+// paint, which a task of the test harness can delay. Null if none holds it.
+const paintedFirstPlot = (page) => page.evaluate(async () => {
+  const drawnAt = window.forcetrack.firstPlotMs;
+  const holding = () => performance.getEntriesByType("long-animation-frame")
+    .find((frame) => frame.startTime <= drawnAt && drawnAt <= frame.startTime + frame.duration);
+  // The entry is reported a little after its frame.
+  for (let wait = 0; wait < 40 && !holding(); wait += 1) await new Promise((done) => setTimeout(done, 25));
+  const frame = holding();
+  return frame ? frame.startTime + frame.duration : null;
+});
 
 const { page: firstPage, problems, close } = await openPage(url, {
   viewport: { width: WIDTH, height: HEIGHT },
@@ -35,17 +50,21 @@ try {
   // same browser (no HTTP cache: the server sends `no-store`), the one before
   // closed.
   await loadAndWaitForFirstPlot(firstPage, url);
-  const coldFirstPlotMs = await firstPage.evaluate(() => window.forcetrack.firstPlotMs);
+  const coldFirstPlotMs = await paintedFirstPlot(firstPage);
   let page = firstPage;
   const warmFirstPlots = [];
+  const warmFirstDraws = [];
   for (let i = 0; i < WARM_LOADS; i += 1) {
     const next = await page.context().newPage();
     await page.close();
     page = next;
     await loadAndWaitForFirstPlot(page, url);
-    warmFirstPlots.push(await page.evaluate(() => window.forcetrack.firstPlotMs));
+    warmFirstDraws.push(await page.evaluate(() => window.forcetrack.firstPlotMs));
+    warmFirstPlots.push(await paintedFirstPlot(page));
   }
+  if (warmFirstPlots.includes(null)) throw new Error("a first plot's frame was not found in the long-animation-frame timing");
   const firstPlotMs = WARM_LOADS > 0 ? quantile(warmFirstPlots, 0.5) : coldFirstPlotMs;
+  const firstDrawMs = WARM_LOADS > 0 ? quantile(warmFirstDraws, 0.5) : null;
   // Where start-up time goes: app.js sets these marks (ms after navigation start).
   const startup = await page.evaluate(() => {
     const phases = { dom_content_loaded: performance.getEntriesByType("navigation")[0]?.domContentLoadedEventEnd };
@@ -155,6 +174,8 @@ try {
     first_plot_ms: firstPlotMs,
     first_plot_cold_ms: coldFirstPlotMs,
     first_plot_warm_ms: warmFirstPlots,
+    first_plot_drawn_ms: firstDrawMs,
+    first_plot_drawn_warm_ms: warmFirstDraws,
     startup_ms: startup,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
     input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
@@ -179,8 +200,9 @@ try {
     wasm_gzip_bytes: wasmGzipBytes,
   };
   console.log(`window ${WIDTH}×${HEIGHT} at ${DPR}×`);
-  console.log(`first plot after navigation start, warm (median of ${WARM_LOADS} loads in new tabs): ${ms(firstPlotMs)} (${warmFirstPlots.map((v) => Math.round(v)).join(", ")})`);
-  console.log(`  the browser's first load (its renderer started by it): ${ms(coldFirstPlotMs)}`);
+  console.log(`first plot painted, after navigation start, warm (median of ${WARM_LOADS} loads in new tabs): ${ms(firstPlotMs)} (${warmFirstPlots.map((v) => Math.round(v)).join(", ")})`);
+  console.log(`  its draw returned at ${ms(firstDrawMs)} (${warmFirstDraws.map((v) => Math.round(v)).join(", ")})`);
+  console.log(`  the browser's first load (its renderer started by it), painted: ${ms(coldFirstPlotMs)}`);
   console.log(`  start-up phases of the last load (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
   console.log(`pinned runs drawn over each redraw: ${pinned}`);
   console.log(`slider input -> redrawn frame (${INPUTS} inputs): median ${ms(report.input_to_frame_median_ms)}, p90 ${ms(report.input_to_frame_p90_ms)}, p95 ${ms(report.input_to_frame_p95_ms)}`);

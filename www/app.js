@@ -52,6 +52,14 @@ const controls = new Controls(document);
 /** Errors by parameter name, plus "run" for a failed simulation. */
 const errors = new Map();
 
+/**
+ * Runs `work` once the browser has rendered the next frame: a task queued
+ * from an animation frame's callback runs after that frame's paint.
+ */
+function afterNextPaint(work) {
+  requestAnimationFrame(() => setTimeout(work, 0));
+}
+
 function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
 }
@@ -259,14 +267,14 @@ async function start() {
     if (!first) metrics.show(values);
     pins.update(shown);
     if (first) {
-      // The first plot before what it does not need: the step-by-step
-      // section (below the fold: its schematic and poles, ~25 ms) and the
-      // cursor layers (blank until that section sets a time; their five
-      // canvases cost 4–6 ms).
-      setTimeout(() => {
+      // The first plot is painted before what it does not need: the
+      // step-by-step section (below the fold: its schematic and poles,
+      // ~25 ms) and the cursor layers (blank until that section sets a
+      // time; their five canvases cost 4–6 ms).
+      afterNextPaint(() => {
         cursors.drawn(shown);
         if (simulated) teach.setRun(shown);
-      }, 0);
+      });
     } else {
       cursors.drawn(shown);
       if (simulated) teach.setRun(shown);
@@ -536,7 +544,9 @@ async function start() {
     return frame;
   }
 
-  // For the end-to-end test and the page benchmark (see e2e/).
+  // For the end-to-end test and the page benchmark (see e2e/). firstPlotMs:
+  // when the first plot's draw returned (ms after navigation start); the
+  // benchmark finds when its frame was painted (e2e/bench.mjs).
   window.forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
@@ -605,8 +615,10 @@ async function start() {
   statusBox.hidden = true;
   redrawNow();
   performance.mark("forcetrack:first-plot");
-  document.documentElement.classList.add("settled"); // the map and the step-by-step section
-  map.update();
+  afterNextPaint(() => {
+    document.documentElement.classList.add("settled"); // the map and the step-by-step section
+    map.update();
+  });
 }
 
 start().catch((error) => {

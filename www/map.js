@@ -151,7 +151,9 @@ export class GainMapPanel {
     };
 
     this.listen();
-    new ResizeObserver(() => {
+    new ResizeObserver(([entry]) => {
+      // Not shown yet (the panel appears after the first plot is painted): nothing to fit.
+      if (entry.contentRect.width === 0 && !this.mapPainter) return;
       this.painter.resize();
       this.drawBase();
     }).observe(this.canvas);
