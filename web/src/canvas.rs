@@ -28,7 +28,8 @@ use js_sys::JsString;
 use plotters::prelude::{DrawingBackend, SVGBackend};
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
-    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontTransform,
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind, FontFamily,
+    FontTransform,
 };
 use wasm_bindgen::prelude::wasm_bindgen;
 use wasm_bindgen::{JsCast, JsValue};
@@ -205,14 +206,19 @@ fn css_colour(colour: BackendColor) -> String {
     format!("rgba({red},{green},{blue},{})", colour.alpha)
 }
 
-/// The CSS font of a plotters text style (as plotters-canvas writes it).
+/// The CSS font of a plotters text style (as plotters-canvas writes it),
+/// with plotters' `sans-serif` written as the page's own font list
+/// (style.css; the map's and the schematic's canvases use it too): the
+/// plots' text in the page's font, and no second family for the browser to
+/// look up (a new tab's first draw looked up Arial, then fallback fonts for
+/// some of the labels' characters: 2–4 ms).
 fn font_of<S: BackendTextStyle>(style: &S) -> String {
-    format!(
-        "{} {}px {}",
-        style.style().as_str(),
-        style.size(),
-        style.family().as_str(),
-    )
+    let family = style.family();
+    let family = match family {
+        FontFamily::SansSerif => "system-ui, sans-serif",
+        _ => family.as_str(),
+    };
+    format!("{} {}px {family}", style.style().as_str(), style.size())
 }
 
 fn js_failure(error: JsValue) -> Failure {
