@@ -122,6 +122,36 @@ try {
   });
   const inputsTeachInView = await measureInputs(INPUTS);
 
+  // An input storm: inputs sent back to back for 2 s (each one a message
+  // after the last one's handler, no timer's clamp), far faster than any
+  // drag: the redraws coalesce, and the frames rendered (animation frames)
+  // must stay at the display's rate.
+  const storm = await page.evaluate(async () => {
+    const slider = document.getElementById("fd-range");
+    let redraws = 0;
+    const counted = () => { redraws += 1; };
+    window.addEventListener("forcetrack:frame", counted);
+    const frames = [];
+    let running = true;
+    const onFrame = (t) => { frames.push(t); if (running) requestAnimationFrame(onFrame); };
+    requestAnimationFrame(onFrame);
+    const channel = new MessageChannel();
+    const nextTask = () => new Promise((done) => { channel.port1.onmessage = () => done(); channel.port2.postMessage(0); });
+    const start = performance.now();
+    let inputs = 0;
+    while (performance.now() - start < 2000) {
+      slider.value = String(1 + (inputs % 20) * 0.01);
+      slider.dispatchEvent(new Event("input", { bubbles: true }));
+      inputs += 1;
+      await nextTask();
+    }
+    const seconds = (performance.now() - start) / 1000;
+    running = false;
+    window.removeEventListener("forcetrack:frame", counted);
+    const intervals = frames.slice(1).map((t, i) => t - frames[i]);
+    return { inputs, redraws, framesPerSecond: frames.length / seconds, longestFrameMs: Math.max(...intervals) };
+  });
+
   const memory = await page.evaluate((count) => {
     const { model, redrawNow, memoryBytes } = window.forcetrack;
     redrawNow(); // warm: buffers at full size
@@ -192,6 +222,10 @@ try {
     long_horizon_draw_median_ms: quantile(long.map((u) => u.draw), 0.5),
     long_horizon_update_median_ms: quantile(long.map((u) => u.sim + u.draw), 0.5),
     long_horizon_update_p90_ms: quantile(long.map((u) => u.sim + u.draw), 0.9),
+    storm_inputs: storm.inputs,
+    storm_redraws: storm.redraws,
+    storm_frames_per_s: storm.framesPerSecond,
+    storm_longest_frame_ms: storm.longestFrameMs,
     cursor_median_ms: quantile(cursor, 0.5),
     cursor_p95_ms: quantile(cursor, 0.95),
     memory_before_bytes: memory.before,
@@ -209,6 +243,7 @@ try {
   console.log(`slider input -> frame rendered by the browser: median ${ms(report.input_to_paint_median_ms)}`);
   console.log(`  of which simulation ${ms(report.sim_median_ms)}, drawing ${ms(report.draw_median_ms)} (medians); the rest is the page's other updates and, for an input coalesced into the next animation frame, the wait for it`);
   console.log(`  the same with the step-by-step section (schematic, poles) in view: median ${ms(report.teach_in_view_input_to_frame_median_ms)}, p95 ${ms(report.teach_in_view_input_to_frame_p95_ms)}`);
+  console.log(`input storm (inputs back to back for 2 s): ${storm.inputs} inputs, ${storm.redraws} redraws, ${storm.framesPerSecond.toFixed(1)} frames rendered a second, the longest ${ms(storm.longestFrameMs)}`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
   console.log(`time cursor moved (schematic, readout, five layers; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
   console.log(`60 s horizon at α = 1e-9 (${report.long_horizon_steps} steps), per update: simulation ${ms(report.long_horizon_sim_median_ms)} + drawing ${ms(report.long_horizon_draw_median_ms)}; the sum's median ${ms(report.long_horizon_update_median_ms)}, p90 ${ms(report.long_horizon_update_p90_ms)} (16 updates)`);

@@ -364,15 +364,23 @@ async function start() {
   }
 
   // A change is drawn at once (no wait for the next display frame: that
-  // wait would be most of the latency) while this frame's redraws have
-  // taken less than FRAME_BUDGET_MS with the next one's expected cost (the
-  // last one's); past that, changes are coalesced into one redraw at the
-  // next animation frame. A 4 ms redraw is drawn at once up to twice a
-  // frame, a 60 s horizon's 15 ms one once.
-  const FRAME_BUDGET_MS = 8;
+  // wait would be most of the latency) while this frame's redraws, with
+  // the next one's expected cost (the last one's), stay within
+  // FRAME_BUDGET_SHARE of the display's frame interval; past that, changes
+  // are coalesced into one redraw at the next animation frame. The rest of
+  // the frame is the browser's (it commits the five canvases in 1–3 ms). At
+  // 60 Hz that is 11 ms: a 4 ms redraw is drawn at once up to twice a
+  // frame, a 60 s horizon's 15 ms one once. (Until 15 Dec 2026 a fixed
+  // 8 ms: a second redraw in a frame often waited for the next one, which
+  // made most of the input → frame p95; inputs sent back to back rendered
+  // as many frames with either, e2e/bench.mjs "input storm".)
+  const FRAME_BUDGET_SHARE = 2 / 3;
   let frameRequested = false;
   let frameWorkMs = 0;
   let lastWorkMs = 0;
+  /** The last animation frame's time (its callback's timestamp), and the display's frame interval (the shortest seen). */
+  let frameStart = -Infinity;
+  let frameInterval = 1000 / 60;
   // The gain map follows the Model once a display frame, before that frame
   // is rendered (so it never shows a map of other inputs), not at each
   // input: its restart (the state, a message to each worker, its axes
@@ -386,8 +394,11 @@ async function start() {
     frameWorkMs += lastWorkMs;
   }
 
-  function onAnimationFrame() {
+  function onAnimationFrame(timestamp) {
     frameRequested = false;
+    const interval = timestamp - frameStart;
+    if (interval >= 4 && interval < frameInterval) frameInterval = interval;
+    frameStart = timestamp;
     frameWorkMs = 0;
     if (pendingParams.size > 0 || settingsChanged || layoutChanged) {
       applyTimed();
@@ -409,7 +420,7 @@ async function start() {
   }
 
   function schedule() {
-    if (frameWorkMs > 0 && frameWorkMs + lastWorkMs > FRAME_BUDGET_MS) {
+    if (frameWorkMs > 0 && frameWorkMs + lastWorkMs > FRAME_BUDGET_SHARE * frameInterval) {
       requestFrame();
       return;
     }
