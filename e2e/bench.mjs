@@ -149,6 +149,11 @@ try {
     running = false;
     window.removeEventListener("forcetrack:frame", counted);
     const intervals = frames.slice(1).map((t, i) => t - frames[i]);
+    // Back to F_d = 1: what is measured next runs the configuration it did before the storm.
+    const settled = new Promise((done) => window.addEventListener("forcetrack:frame", done, { once: true }));
+    slider.value = "1";
+    slider.dispatchEvent(new Event("input", { bubbles: true }));
+    await settled;
     return { inputs, redraws, framesPerSecond: frames.length / seconds, longestFrameMs: Math.max(...intervals) };
   });
 
