@@ -28,7 +28,8 @@ const ms = (value) => (value == null ? "not found" : `${value.toFixed(2)} ms`);
 // end of the long animation frame (its task alone is over 50 ms) that holds
 // the draw (window.forcetrack.firstPlotMs, when the draw returned). Found by
 // the browser's long-animation-frame timing, not by a task queued after the
-// paint, which a task of the test harness can delay. Null if none holds it.
+// paint, which a task of the test harness can delay. Null if none holds it
+// (a frame under 50 ms, which a much faster machine could give).
 const paintedFirstPlot = (page) => page.evaluate(async () => {
   const drawnAt = window.forcetrack.firstPlotMs;
   const holding = () => performance.getEntriesByType("long-animation-frame")
@@ -62,7 +63,9 @@ try {
     warmFirstDraws.push(await page.evaluate(() => window.forcetrack.firstPlotMs));
     warmFirstPlots.push(await paintedFirstPlot(page));
   }
-  if (warmFirstPlots.includes(null)) throw new Error("a first plot's frame was not found in the long-animation-frame timing");
+  // A load whose frame was not a long one is timed at its draw, and counted.
+  const timedAtDraw = warmFirstPlots.filter((value) => value === null).length;
+  warmFirstPlots.forEach((value, i) => { if (value === null) warmFirstPlots[i] = warmFirstDraws[i]; });
   const firstPlotMs = WARM_LOADS > 0 ? quantile(warmFirstPlots, 0.5) : coldFirstPlotMs;
   const firstDrawMs = WARM_LOADS > 0 ? quantile(warmFirstDraws, 0.5) : null;
   // Where start-up time goes: app.js sets these marks (ms after navigation start).
@@ -211,6 +214,7 @@ try {
     first_plot_warm_ms: warmFirstPlots,
     first_plot_drawn_ms: firstDrawMs,
     first_plot_drawn_warm_ms: warmFirstDraws,
+    first_plot_timed_at_draw: timedAtDraw,
     startup_ms: startup,
     input_to_frame_median_ms: quantile(inputs.latency, 0.5),
     input_to_frame_p90_ms: quantile(inputs.latency, 0.9),
@@ -241,6 +245,7 @@ try {
   console.log(`window ${WIDTH}×${HEIGHT} at ${DPR}×`);
   console.log(`first plot painted, after navigation start, warm (median of ${WARM_LOADS} loads in new tabs): ${ms(firstPlotMs)} (${warmFirstPlots.map((v) => Math.round(v)).join(", ")})`);
   console.log(`  its draw returned at ${ms(firstDrawMs)} (${warmFirstDraws.map((v) => Math.round(v)).join(", ")})`);
+  if (timedAtDraw > 0) console.log(`  ${timedAtDraw} of ${WARM_LOADS} loads timed at the draw: their frame was under 50 ms, so not in the long-animation-frame timing`);
   console.log(`  the browser's first load (its renderer started by it), painted: ${ms(coldFirstPlotMs)}`);
   console.log(`  start-up phases of the last load (ms after navigation start): ${Object.entries(startup).map(([k, v]) => `${k} ${Math.round(v)}`).join(", ")}`);
   console.log(`pinned runs drawn over each redraw: ${pinned}`);
