@@ -368,12 +368,12 @@ async function start() {
   // the next one's expected cost (the last one's), stay within
   // FRAME_BUDGET_SHARE of the display's frame interval; past that, changes
   // are coalesced into one redraw at the next animation frame. The rest of
-  // the frame is the browser's (it commits the five canvases in 1–3 ms). At
-  // 60 Hz that is 11 ms: a 4 ms redraw is drawn at once up to twice a
-  // frame, a 60 s horizon's 15 ms one once. (Until 15 Dec 2026 a fixed
-  // 8 ms: a second redraw in a frame often waited for the next one, which
-  // made most of the input → frame p95; inputs sent back to back rendered
-  // as many frames with either, e2e/bench.mjs "input storm".)
+  // the frame is left to the browser to paint and commit it. At 60 Hz that
+  // is 11 ms: a 4 ms redraw is drawn at once up to twice a frame, a 60 s
+  // horizon's 15 ms one once. (Until 15 Dec 2026 a fixed 8 ms: a second
+  // redraw in a frame often waited for the next one, which made most of the
+  // input → frame p95; inputs sent back to back rendered about as many
+  // frames a second with either, e2e/bench.mjs "input storm".)
   const FRAME_BUDGET_SHARE = 2 / 3;
   let frameRequested = false;
   let frameWorkMs = 0;

@@ -210,8 +210,8 @@ fn css_colour(colour: BackendColor) -> String {
 /// with plotters' `sans-serif` written as the page's own font list
 /// (style.css; the map's and the schematic's canvases use it too): the
 /// plots' text in the page's font, and no second family for the browser to
-/// look up (a new tab's first draw looked up Arial, then fallback fonts for
-/// some of the labels' characters: 2–4 ms).
+/// look up (a new tab's first draw looked up Arial, Times New Roman, then
+/// fallback fonts for some of the labels' characters: about 2 ms).
 fn font_of<S: BackendTextStyle>(style: &S) -> String {
     let family = style.family();
     let family = match family {
