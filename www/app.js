@@ -266,19 +266,16 @@ async function start() {
     // Chromium recompute styles at the first font a canvas is given.
     if (!first) metrics.show(values);
     pins.update(shown);
-    if (first) {
-      // The first plot is painted before what it does not need: the
-      // step-by-step section (below the fold: its schematic and poles,
-      // ~25 ms) and the cursor layers (blank until that section sets a
-      // time; their five canvases cost 4–6 ms).
-      afterNextPaint(() => {
-        cursors.drawn(shown);
-        if (simulated) teach.setRun(shown);
-      });
-    } else {
+    const followRun = () => {
       cursors.drawn(shown);
       if (simulated) teach.setRun(shown);
-    }
+    };
+    // The first plot is painted before what it does not need: the
+    // step-by-step section (below the fold: its schematic and poles, ~25 ms)
+    // and the cursor layers (blank until that section sets a time; their
+    // five canvases cost 4–6 ms).
+    if (first) afterNextPaint(followRun);
+    else followRun();
     if (simulated) {
       cliCommand.textContent = shown.cli_command();
     }
