@@ -88,13 +88,21 @@ impl TextCache {
             return known.clone();
         }
         let made = JsString::from(text);
-        let mut strings = self.strings.borrow_mut();
-        if strings.len() >= TEXT_KEPT {
-            strings.clear();
-        }
-        strings.insert(text.to_owned(), made.clone());
+        keep(
+            &mut self.strings.borrow_mut(),
+            text.to_owned(),
+            made.clone(),
+        );
         made
     }
+}
+
+/// Inserts into one of a [`TextCache`]'s maps, emptied first once full.
+fn keep<V>(map: &mut HashMap<String, V>, key: String, value: V) {
+    if map.len() >= TEXT_KEPT {
+        map.clear();
+    }
+    map.insert(key, value);
 }
 
 #[wasm_bindgen]
@@ -536,11 +544,7 @@ impl DrawingBackend for PageBackend<'_> {
                     .map(|metrics| metrics.width())
                     .unwrap_or(0.0)
                     .ceil() as u32;
-                let mut widths = self.text.widths.borrow_mut();
-                if widths.len() >= TEXT_KEPT {
-                    widths.clear();
-                }
-                widths.insert(key, width);
+                keep(&mut self.text.widths.borrow_mut(), key, width);
                 width
             }
         };
