@@ -19,6 +19,7 @@
 //! runs the large version (tens of millions of pairs) and prints its figures.
 
 use forcetrack_core::power::{AnchoredPower, Power, MAX_EXPONENT, MIN_EXPONENT};
+use forcetrack_core::step_power::TablePower;
 
 /// The bound asserted for the general path (measured: about 0.52 ulp).
 const GENERAL_BOUND_ULP: f64 = 1.0;
@@ -832,5 +833,84 @@ fn anchored_power_special_values_and_the_anchor_itself() {
         }
         let x = x0 * (1.0 + 1e-3);
         assert!(ulp_error(anchored.pow(x), x, y) <= ANCHORED_BOUND_ULP);
+    }
+}
+
+/// `TablePower` (the step-size controller's `err^-0.17` and `err^0.04`, as
+/// powers −0.085 and 0.02 of `err²`; also −0.2 and ½) within its documented
+/// bound of `f64::powf` (itself within an ulp, far below the bound): the
+/// first neglected term `|q(q − 1)|/2 · 2^-14`, 1 % for the later terms and
+/// 1e-15 for the roundings. Bases log-uniform over the held binades
+/// `[2^-64, 2^64)`, and each cell's edges, centre and the doubles beside
+/// the edges in six binades.
+#[test]
+fn table_powers_within_their_bound() {
+    let mut checked = 0;
+    for (seed, q) in [-0.085, 0.02, -0.2, 0.5].into_iter().enumerate() {
+        let table = TablePower::new(q);
+        let bound = (q * (q - 1.0)).abs() / 2.0 * 2f64.powi(-14) * 1.01 + 1e-15;
+        let mut worst: f64 = 0.0;
+        let mut check = |x: f64| {
+            let exact = x.powf(q);
+            let relative = ((table.pow(x) - exact) / exact).abs();
+            assert!(
+                relative <= bound,
+                "q = {q}, x = {x:e}: {} against {exact} ({relative:e} > {bound:e})",
+                table.pow(x)
+            );
+            worst = worst.max(relative);
+            checked += 1;
+        };
+        let mut rng = Rng(0x5eed + seed as u64);
+        for _ in 0..100_000 {
+            check(rng.log_uniform(2f64.powi(-64), 2f64.powi(64)));
+        }
+        for e in [-64, -27, -1, 0, 1, 63] {
+            for i in 0..128 {
+                let m = 1.0 + i as f64 / 128.0;
+                for x in [
+                    m,
+                    f64::from_bits(m.to_bits() + 1),
+                    f64::from_bits(m.to_bits() - 1),
+                ] {
+                    if (1.0..2.0).contains(&x) {
+                        check(ldexp(x, e));
+                    }
+                }
+            }
+        }
+        println!("TablePower({q}): worst relative error {worst:.3e}, bound {bound:.3e}");
+    }
+    assert_eq!(checked, 4 * (100_000 + 6 * (128 * 3 - 1)));
+}
+
+/// Outside the held binades `TablePower` raises the base as if its binary
+/// exponent were −64 or 63 (zero and subnormals as `2^-64`): for the
+/// controller's `err^-0.17` that is a factor above 40 below 2^-64 and below
+/// 0.025 from 2^64 on, which its clamp to `[0.2, 10]` (after `0.9 · err_prev^0.04
+/// ≥ 0.9 · 0.69`) turns into the bounds, as it would the exact power.
+#[test]
+fn table_powers_outside_the_held_binades() {
+    let factor = TablePower::new(-0.085);
+    for tiny in [
+        0.0,
+        f64::from_bits(1),
+        f64::MIN_POSITIVE,
+        1e-30,
+        2f64.powi(-65),
+    ] {
+        let value = factor.pow(tiny);
+        assert!(value >= 40.0, "err² = {tiny:e}: {value}");
+        assert!(0.9 * 1e-8f64.powf(0.02) * value > 10.0);
+    }
+    for huge in [2f64.powi(64), 1e30, f64::MAX] {
+        let value = factor.pow(huge);
+        assert!(value <= 0.025, "err² = {huge:e}: {value}");
+        assert!(0.9 * value < 0.2);
+    }
+    // The memory's power takes err² in [1e-8, 1], inside the tables.
+    let memory = TablePower::new(0.02);
+    for x in [1e-8, 1e-4, 0.5, 1.0] {
+        assert!(((memory.pow(x) - x.powf(0.02)) / x.powf(0.02)).abs() < 1e-6);
     }
 }

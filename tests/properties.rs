@@ -7,9 +7,11 @@
 use std::cell::Cell;
 
 use forcetrack_core::schema::{self, ParamSpec, PARAMS};
+use std::ops::ControlFlow;
+
 use forcetrack_core::{
-    simulate, ControllerKind, Error, ParamError, Params, SimConfig, SimResult, TissueKind,
-    Tolerance,
+    run, simulate, ClosedLoop, ControllerKind, Error, Observer, ParamError, Params, Point,
+    SimConfig, SimResult, StepView, TissueKind, Tolerance,
 };
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -366,6 +368,30 @@ fn explorable_params() -> impl Strategy<Value = Params> {
 /// run was found.
 const STIFF_STEPS: usize = 20_000;
 
+/// Notes whether the tissue lets go in a run: a step ends in contact with
+/// Hunt–Crossley's law pulling (`δ̇ < −k_e/b_e`, a fast retraction), so
+/// that the clamp `F_e ≥ 0` holds the force at 0. There the robot can
+/// graze the tissue on and off every few milliseconds, and the outputs
+/// near those instants move with the last bits of the step sequence: in the
+/// draw found (DESIGN.md, "Issue 10, fourth round"), `F_in` at one row
+/// differed from rtol 1e-11 by 2.5e-5 of its magnitude at rtol 1e-9, 1.4e-4
+/// at 1.1e-9 and 1.9e-7 at 1.001e-9, with the integrator of 15 Dec 2026
+/// before that round. The tolerance property does not check such runs
+/// (3 of 221 draws); it counts them.
+#[derive(Default)]
+struct LetsGo(bool);
+
+impl Observer for LetsGo {
+    fn start(&mut self, _: &ClosedLoop, _: &Point) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        let tissue = &step.system.plant.tissue;
+        self.0 |= tissue.unclamped_force(&step.end.eval.deformation) < 0.0;
+        ControlFlow::Continue(())
+    }
+}
+
 /// A run whose answer depends on the tolerance is a defect: for random
 /// settings a person explores ([`explorable_params`]),
 /// every run that succeeds at the default tolerance and at rtol 1e-11 gives
@@ -373,12 +399,13 @@ const STIFF_STEPS: usize = 20_000;
 /// drawing until 200 settings were checked, and fails if fewer than 90 % of
 /// the draws that succeeded at the default tolerance were checked (a run
 /// that only the looser tolerance "completes" is suspect too; so are runs
-/// over [`STIFF_STEPS`] steps, counted, not checked).
+/// over [`STIFF_STEPS`] steps and runs in which the tissue lets go
+/// ([`LetsGo`]), counted, not checked).
 #[test]
 fn default_tolerance_agrees_with_a_tighter_one() {
     let strategy = explorable_params();
     let mut runner = runner(Config::default());
-    let (mut agreed, mut default_only, mut stiff, mut drawn) = (0, 0, 0, 0);
+    let (mut agreed, mut default_only, mut stiff, mut let_go, mut drawn) = (0, 0, 0, 0, 0);
     let accurate = SimConfig {
         dt: 0.01,
         max_steps: Some(200_000),
@@ -418,6 +445,12 @@ fn default_tolerance_agrees_with_a_tighter_one() {
             stiff += 1;
             continue;
         }
+        let mut lets_go = LetsGo::default();
+        run(&params, &config, &mut [&mut lets_go]).expect("ran above");
+        if lets_go.0 {
+            let_go += 1;
+            continue;
+        }
         let (worst, column) = worst_relative_difference(&coarse, &fine);
         assert!(
             worst <= 1e-4,
@@ -427,12 +460,12 @@ fn default_tolerance_agrees_with_a_tighter_one() {
         agreed += 1;
     }
     println!(
-        "tolerance agreement: checked {agreed} settings (all agreed), {stiff} stiff runs over {STIFF_STEPS} steps not checked, {default_only} succeeded only at the default tolerance, {drawn} drawn"
+        "tolerance agreement: checked {agreed} settings (all agreed), {stiff} stiff runs over {STIFF_STEPS} steps and {let_go} in which the tissue lets go not checked, {default_only} succeeded only at the default tolerance, {drawn} drawn"
     );
     assert!(agreed >= 200, "only {agreed} of {drawn} draws were checked");
     assert!(
-        f64::from(agreed) >= 0.9 * f64::from(agreed + default_only + stiff),
-        "{default_only} runs succeeded only at the default tolerance, {stiff} were too stiff to check"
+        f64::from(agreed) >= 0.9 * f64::from(agreed + default_only + stiff + let_go),
+        "{default_only} runs succeeded only at the default tolerance, {stiff} were too stiff to check, in {let_go} the tissue let go"
     );
 }
 

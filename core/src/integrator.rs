@@ -36,8 +36,10 @@
 //! The last stage is evaluated at the new point and reused as the first stage
 //! of the next step (FSAL).
 
+use std::sync::OnceLock;
+
 use crate::error::SimError;
-use crate::power::Power;
+use crate::step_power::TablePower;
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -90,6 +92,20 @@ const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
 const PI_BETA: f64 = 0.04;
 const PI_EXPONENT: f64 = 0.2 - PI_BETA * 0.75;
+
+/// `err² ↦ err^-0.17` and `err² ↦ err^0.04` of the PI controller (the
+/// powers −0.085 and 0.02 of the mean square), to a few millionths
+/// ([`TablePower`]: these two powers are on the chain from a step's last
+/// evaluation to the next step's first), built once.
+fn pi_powers() -> &'static (TablePower, TablePower) {
+    static POWERS: OnceLock<(TablePower, TablePower)> = OnceLock::new();
+    POWERS.get_or_init(|| {
+        (
+            TablePower::new(-PI_EXPONENT / 2.0),
+            TablePower::new(PI_BETA / 2.0),
+        )
+    })
+}
 
 /// An ODE `y' = f(t, y)` on `N` real components.
 pub trait OdeSystem<const N: usize> {
@@ -215,20 +231,19 @@ pub struct Dopri5<const N: usize, A> {
     aux: A,
     h: f64,
     /// `err^β` of the last accepted step (PI controller memory), kept raised
-    /// to the power so that a step costs one `powf`, not two.
+    /// to the power.
     previous_error_pow: f64,
     /// The last attempt was rejected: do not grow the next step.
     just_rejected: bool,
-    /// `err² ↦ err^0.17` and `err² ↦ err^0.04` of the PI controller (the
-    /// powers 0.085 and 0.02 of the mean square).
-    pi_powers: (Power, Power),
+    /// [`pi_powers`].
+    pi_powers: &'static (TablePower, TablePower),
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
 }
 
 /// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
 /// one stage's input of an explicit Runge–Kutta method (Hairer–Nørsett–Wanner
-/// I, eq. II.1.8), or with `y = 0` its error estimate.
+/// I, eq. II.1.8).
 #[inline(always)]
 fn stage<const N: usize>(
     y: &[f64; N],
@@ -245,6 +260,23 @@ fn stage<const N: usize>(
         *value = (y[i] + sum) + (h * c_last) * k_last[i];
     }
     out
+}
+
+/// `Σ v_i²`, summed in pairs: the sum is on the chain from a step's last
+/// evaluation to the next step size, and pairs halve its adds there.
+#[inline(always)]
+fn sum_of_squares<const N: usize>(v: &[f64; N]) -> f64 {
+    let mut pairs = v.chunks_exact(2);
+    let mut sum = pairs
+        .next()
+        .map_or(0.0, |pair| pair[0] * pair[0] + pair[1] * pair[1]);
+    for pair in pairs.by_ref() {
+        sum += pair[0] * pair[0] + pair[1] * pair[1];
+    }
+    if let [last] = pairs.remainder() {
+        sum += last * last;
+    }
+    sum
 }
 
 #[inline]
@@ -278,9 +310,10 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             f,
             aux,
             h: 0.0,
-            previous_error_pow: 1e-4_f64.powf(PI_BETA),
+            // Hairer's initial err_prev = 1e-4, as err² = 1e-8.
+            previous_error_pow: pi_powers().1.pow(1e-8),
             just_rejected: false,
-            pi_powers: (Power::new(PI_EXPONENT / 2.0), Power::new(PI_BETA / 2.0)),
+            pi_powers: pi_powers(),
             dense: None,
             stats: SolverStats {
                 rhs_evals: 1,
@@ -329,13 +362,17 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         (sum / N as f64).sqrt()
     }
 
-    /// `1/(atol + rtol·max(|a_i|, |b_i|))`: the inverse weights of
-    /// [`Self::error_norm`] (Hairer–Nørsett–Wanner eq. II.4.11).
+    /// `1/(√N·(atol + rtol·max(|a_i|, |b_i|)))`: the inverse weights of
+    /// [`Self::error_norm`] (Hairer–Nørsett–Wanner eq. II.4.11) with its
+    /// `1/N` inside, so that the sum of the weighted squares is the mean
+    /// square (for N = 4 the factor is ½, exact).
     #[inline]
-    fn inverse_scales(&self, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+    fn error_weights(&self, a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+        let root_n = (N as f64).sqrt();
         let mut out = [0.0; N];
         for (i, value) in out.iter_mut().enumerate() {
-            *value = 1.0 / (self.options.atol + self.options.rtol * a[i].abs().max(b[i].abs()));
+            *value = 1.0
+                / (root_n * (self.options.atol + self.options.rtol * a[i].abs().max(b[i].abs())));
         }
         out
     }
@@ -427,26 +464,32 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5)],
                 (A76, &k6),
             );
-            // The error weights are known before k7: their inverses are
-            // computed while it is evaluated.
-            let inv_scale = self.inverse_scales(&y, &y_new);
+            // The weighted error estimate r_i = e_i/(√N·scale_i), with e the
+            // difference of the two solutions (b − b̂ above) and the weights
+            // of eq. II.4.11 (Hairer–Nørsett–Wanner I): all but k7's term are
+            // summed and weighted while k7 is evaluated, so that after it a
+            // multiply, an add and the sum of squares give err².
+            let weights = self.error_weights(&y, &y_new);
+            let mut weighted_before_k7 = [0.0; N];
+            let mut k7_weight = [0.0; N];
+            for i in 0..N {
+                let sum = (h * E1) * k1[i]
+                    + (h * E3) * k3[i]
+                    + (h * E4) * k4[i]
+                    + (h * E5) * k5[i]
+                    + (h * E6) * k6[i];
+                weighted_before_k7[i] = sum * weights[i];
+                k7_weight[i] = (h * E7) * weights[i];
+            }
             let (k7, aux_new) = system.rhs_aux(t_new, &y_new);
             self.stats.rhs_evals += 6;
-
-            let error = stage(
-                &[0.0; N],
-                h,
-                &[(E1, &k1), (E3, &k3), (E4, &k4), (E5, &k5), (E6, &k6)],
-                (E7, &k7),
-            );
+            let mut weighted = [0.0; N];
+            for i in 0..N {
+                weighted[i] = weighted_before_k7[i] + k7_weight[i] * k7[i];
+            }
             // err² (the mean square; err itself is never needed: err > 1 iff
             // err² > 1, and err^p = (err²)^(p/2)).
-            let mut err_squared = 0.0;
-            for i in 0..N {
-                let r = error[i] * inv_scale[i];
-                err_squared += r * r;
-            }
-            let err_squared = err_squared * (1.0 / N as f64);
+            let err_squared = sum_of_squares(&weighted);
             if !err_squared.is_finite() {
                 // A non-finite stage: shrink hard and retry; the budget ends it.
                 self.stats.rejected_steps += 1;
@@ -455,16 +498,17 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             }
             // Hairer's dopri5.f: fac11 = err^0.17, PI-corrected by the
             // previous accepted error^0.04; the new step is
-            // h · clamp(SAFETY · err_prev^0.04 / err^0.17, FAC_MIN, FAC_MAX)
-            // (one division).
-            let err_pow = self.pi_powers.0.pow(err_squared);
+            // h · clamp(SAFETY · err_prev^0.04 · err^-0.17, FAC_MIN, FAC_MAX)
+            // (the negative power from its table: no division).
+            let inverse_err_pow = self.pi_powers.0.pow(err_squared);
             if err_squared > 1.0 {
                 self.stats.rejected_steps += 1;
                 self.just_rejected = true;
-                self.h = h * (SAFETY / err_pow).max(FAC_MIN);
+                self.h = h * (SAFETY * inverse_err_pow).max(FAC_MIN);
                 continue;
             }
-            let growth = (SAFETY * self.previous_error_pow / err_pow).clamp(FAC_MIN, FAC_MAX);
+            let growth =
+                ((SAFETY * self.previous_error_pow) * inverse_err_pow).clamp(FAC_MIN, FAC_MAX);
             let mut h_next = h * growth;
             if self.just_rejected {
                 h_next = h_next.min(h);

@@ -52,6 +52,7 @@ pub mod power;
 pub mod sampling;
 pub mod schema;
 pub mod setpoint;
+pub mod step_power;
 pub mod sweep;
 pub mod timing;
 pub mod tissue;
