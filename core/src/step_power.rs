@@ -11,7 +11,8 @@
 //! clamped to `[0.2, 10]`): a few millionths change the next step size by a
 //! few millionths of itself, and the test that accepts or rejects a step
 //! (`err² ≤ 1`) is exact. Measured on trial B at ode45's tolerances (DESIGN.md,
-//! "Issue 10, fourth round"): the bare solve about 6 % faster.
+//! "Issue 10, fourth round", both in one binary, alternating run by run):
+//! the bare solve 4.5 % faster, a run with its trace and metrics 8.7 %.
 //!
 //! # Algorithm
 //! `x = 2^e m`, `m` in `[1, 2)`, read from the bits. `m` falls in one of 64
