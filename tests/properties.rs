@@ -5,10 +5,9 @@
 //! counted as such), prints the count and fails below 90 %.
 
 use std::cell::Cell;
-
-use forcetrack_core::schema::{self, ParamSpec, PARAMS};
 use std::ops::ControlFlow;
 
+use forcetrack_core::schema::{self, ParamSpec, PARAMS};
 use forcetrack_core::{
     run, simulate, ClosedLoop, ControllerKind, Error, Observer, ParamError, Params, Point,
     SimConfig, SimResult, StepView, TissueKind, Tolerance,
