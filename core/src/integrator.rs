@@ -243,7 +243,7 @@ pub struct Dopri5<const N: usize, A> {
 
 /// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
 /// one stage's input of an explicit Runge–Kutta method (Hairer–Nørsett–Wanner
-/// I, eq. II.1.8).
+/// I, eq. II.1.8), or with `y = 0` part of its error estimate.
 #[inline(always)]
 fn stage<const N: usize>(
     y: &[f64; N],
@@ -470,15 +470,16 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             // summed and weighted while k7 is evaluated, so that after it a
             // multiply, an add and the sum of squares give err².
             let weights = self.error_weights(&y, &y_new);
+            let before_k7 = stage(
+                &[0.0; N],
+                h,
+                &[(E1, &k1), (E3, &k3), (E4, &k4), (E5, &k5)],
+                (E6, &k6),
+            );
             let mut weighted_before_k7 = [0.0; N];
             let mut k7_weight = [0.0; N];
             for i in 0..N {
-                let sum = (h * E1) * k1[i]
-                    + (h * E3) * k3[i]
-                    + (h * E4) * k4[i]
-                    + (h * E5) * k5[i]
-                    + (h * E6) * k6[i];
-                weighted_before_k7[i] = sum * weights[i];
+                weighted_before_k7[i] = before_k7[i] * weights[i];
                 k7_weight[i] = (h * E7) * weights[i];
             }
             let (k7, aux_new) = system.rhs_aux(t_new, &y_new);
