@@ -47,6 +47,18 @@ pub(crate) fn spread(values: &[f64]) -> (f64, f64) {
         })
 }
 
+/// Spread of `numerator / (denominator · scale)` taken round by round (both
+/// sides of a round ran in the same minute): what the minima over rounds,
+/// each side's from its own best round, hide.
+pub(crate) fn round_ratios(numerators: &[f64], denominators: &[f64], scale: f64) -> (f64, f64) {
+    let ratios: Vec<f64> = numerators
+        .iter()
+        .zip(denominators)
+        .map(|(n, d)| n / (d * scale))
+        .collect();
+    spread(&ratios)
+}
+
 /// A Python with numpy and scipy: the system's if it has them, else a venv
 /// made (once) in the target directory.
 fn python_with_scipy(tools: &Tools) -> TaskResult<PathBuf> {
@@ -208,6 +220,9 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     let overhead = per_run * 1e3 / (seen.rhs_evals * rhs);
     let (rhs_v, rhs_v_hi) = spread(&seen.rhs_v_chain_ns);
     let overhead_v = per_run * 1e3 / (seen.rhs_evals * rhs_v);
+    let overhead_rounds = round_ratios(&seen.per_run_us, &seen.rhs_ns, seen.rhs_evals * 1e-3);
+    let scipy_plain_rounds = round_ratios(&seen.scipy_plain_us, &seen.per_run_us, 1.0);
+    let scipy_event_rounds = round_ratios(&seen.scipy_event_us, &seen.per_run_us, 1.0);
     let (wasm_per_run, wasm_per_run_hi) = spread(&seen.wasm_per_run_us);
     let (wasm_solve, wasm_solve_hi) = spread(&seen.wasm_solve_us);
     println!(
@@ -223,6 +238,15 @@ pub fn bench_core(rounds: usize) -> TaskResult {
     );
     println!(
         "  the same, only ẋ chained (the definition before 15 Dec 2026): {rhs_v:.1} ns ({rhs_v:.1}–{rhs_v_hi:.1}); overhead by it {overhead_v:.2}"
+    );
+    println!(
+        "  within each round: overhead {:.2}–{:.2}; scipy ÷ forcetrack {:.0}–{:.0} (no event), {:.0}–{:.0} (event)",
+        overhead_rounds.0,
+        overhead_rounds.1,
+        scipy_plain_rounds.0,
+        scipy_plain_rounds.1,
+        scipy_event_rounds.0,
+        scipy_event_rounds.1
     );
     println!("  wasm in headless Chromium, per run: {wasm_per_run:.1} µs ({wasm_per_run:.1}–{wasm_per_run_hi:.1}); bare solve {wasm_solve:.1} µs ({wasm_solve:.1}–{wasm_solve_hi:.1})");
     println!(
@@ -260,5 +284,7 @@ mod tests {
         assert_eq!(number(&keys, "per_run_us", "t").unwrap(), 76.5);
         assert!(number(&keys, "solve_us", "t").is_err());
         assert_eq!(spread(&[3.0, 1.0, 2.0]), (1.0, 3.0));
+        // Round by round: 40/(10·2) = 2 and 60/(20·2) = 1.5.
+        assert_eq!(round_ratios(&[40.0, 60.0], &[10.0, 20.0], 2.0), (1.5, 2.0));
     }
 }
