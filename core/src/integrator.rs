@@ -95,8 +95,8 @@ const PI_EXPONENT: f64 = 0.2 - PI_BETA * 0.75;
 
 /// `err² ↦ err^-0.17` and `err² ↦ err^0.04` of the PI controller (the
 /// powers −0.085 and 0.02 of the mean square), to a few millionths
-/// ([`TablePower`]: these two powers are on the chain from a step's last
-/// evaluation to the next step's first), built once.
+/// ([`TablePower`]: less work than [`crate::power::Power`]'s and no
+/// division after the negative one), built once.
 fn pi_powers() -> &'static (TablePower, TablePower) {
     static POWERS: OnceLock<(TablePower, TablePower)> = OnceLock::new();
     POWERS.get_or_init(|| {
@@ -262,8 +262,10 @@ fn stage<const N: usize>(
     out
 }
 
-/// `Σ v_i²`, summed in pairs: the sum is on the chain from a step's last
-/// evaluation to the next step size, and pairs halve its adds there.
+/// `Σ v_i²`, summed in pairs. (Written to shorten the chain from a step's
+/// last evaluation to the next step size; that chain was later measured not
+/// to limit the step: DESIGN.md, "Issue 10, fifth round". Kept, as changing
+/// the order of the sum would change every step size's last bits.)
 #[inline(always)]
 fn sum_of_squares<const N: usize>(v: &[f64; N]) -> f64 {
     let mut pairs = v.chunks_exact(2);

@@ -3,9 +3,8 @@
 //! with its PI stabilisation, HNW II §IV.2), raised from `err²`.
 //!
 //! # Why not [`Power`]
-//! These two powers lie between one step's last evaluation and the next
-//! step's first: the step size waits for them. [`Power`]'s half-ulp accuracy
-//! costs a double-double exponent and a table-driven `exp2` (a chain of
+//! These two powers are raised once or twice in every step attempt.
+//! [`Power`]'s half-ulp accuracy costs a double-double exponent and a table-driven `exp2` (a chain of
 //! about 21 ns), and the negative power needed a division after it. The
 //! factor they make is a heuristic (a safety factor of 0.9 in front,
 //! clamped to `[0.2, 10]`): a few millionths change the next step size by a
@@ -13,6 +12,9 @@
 //! (`err² ≤ 1`) is exact. Measured on trial B at ode45's tolerances (DESIGN.md,
 //! "Issue 10, fourth round", both in one binary, alternating run by run):
 //! the bare solve 4.5 % faster, a run with its trace and metrics 8.7 %.
+//! The gain is the work removed, not a shorter wait for the step size: 80
+//! cycles added to that chain later cost nothing (DESIGN.md, "Issue 10,
+//! fifth round").
 //!
 //! # Algorithm
 //! `x = 2^e m`, `m` in `[1, 2)`, read from the bits. `m` falls in one of 64
