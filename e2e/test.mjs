@@ -40,8 +40,9 @@ async function metricsText(page) {
 }
 
 /** Waits until the page has drawn more frames than `before`. */
+/** Waits for a frame after the `before`-th, and for what follows its run below the plots (a paint later when off screen). */
 async function waitForFrameAfter(page, before) {
-  await page.waitForFunction((count) => window.forcetrack.frames > count, before, { timeout: 5_000 });
+  await page.waitForFunction((count) => window.forcetrack.frames > count && window.forcetrack.caughtUp(), before, { timeout: 5_000 });
 }
 
 async function frames(page) {

@@ -122,6 +122,7 @@ async function start() {
   wireFigureExport({ figure, shown: () => shown, download, status: exportStatus });
   document.getElementById("copy-cli").addEventListener("click", async () => {
     try {
+      catchUpCli(); // the latest run's, even before its paint
       await navigator.clipboard.writeText(cliCommand.textContent);
       exportStatus.textContent = "command copied";
     } catch {
@@ -247,6 +248,37 @@ async function start() {
 
   let framesDrawn = 0;
 
+  // The CLI command (below the plots) follows a new run at once while it is
+  // on screen, else in a task after the frame's paint, once for the latest
+  // run however many came in between (the step-by-step section does the
+  // same for its readout, poles and schematic: Teach.setRun). Off screen,
+  // the two cost 0.3–0.4 ms of a slider input's ~4 ms before its frame.
+  const cliRow = document.querySelector(".cli-row");
+  let cliOnScreen = false;
+  let cliBehind = false;
+  let cliCatchUpQueued = false;
+  const catchUpCli = () => {
+    if (!cliBehind) return;
+    cliBehind = false;
+    cliCommand.textContent = shown.cli_command();
+  };
+  new IntersectionObserver((entries) => {
+    cliOnScreen = entries[entries.length - 1].isIntersecting;
+    if (cliOnScreen) catchUpCli();
+  }).observe(cliRow);
+  function followBelow() {
+    teach.setRun(shown);
+    cliBehind = true;
+    if (cliOnScreen) catchUpCli();
+    else if (!cliCatchUpQueued) {
+      cliCatchUpQueued = true;
+      afterNextPaint(() => {
+        cliCatchUpQueued = false;
+        catchUpCli();
+      });
+    }
+  }
+
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
@@ -268,7 +300,7 @@ async function start() {
     pins.update(shown);
     const followRun = () => {
       cursors.drawn(shown);
-      if (simulated) teach.setRun(shown);
+      if (simulated) followBelow();
     };
     // The first plot is painted before what it does not need: the
     // step-by-step section (below the fold: its schematic and poles, ~25 ms)
@@ -276,9 +308,6 @@ async function start() {
     // five canvases cost 4–6 ms).
     if (first) afterNextPaint(followRun);
     else followRun();
-    if (simulated) {
-      cliCommand.textContent = shown.cli_command();
-    }
     const stats = shown.stats();
     const simMs = simulated ? lastSimMs : 0;
     frameStats.dataset.simMs = lastSimMs.toFixed(3);
@@ -558,6 +587,7 @@ async function start() {
   window.forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
+    caughtUp: () => !cliBehind && !teach.behind,
   };
 
   /**

@@ -92,12 +92,22 @@ export class Teach {
     this.playButton.addEventListener("keydown", (event) => this.key(event));
     // A canvas off screen is not drawn (the schematic costs about 2 ms, and
     // is below the plots while a slider moves them); it is drawn when it
-    // comes into view. Its numbers (readout, poles' data and note) are
-    // always kept current.
+    // comes into view. The numbers (readout, poles' data and note) follow a
+    // new run at once while the section is on screen, a paint later when not
+    // (setRun).
+    this.section = document.querySelector(".teach");
+    this.sectionInView = false;
+    this.behind = false;
+    this.catchUpQueued = false;
     this.inView = new Set();
     this.unpainted = new Set();
     const visibility = new IntersectionObserver((entries) => {
+      for (const entry of entries.filter((each) => each.target === this.section)) {
+        this.sectionInView = entry.isIntersecting;
+        if (entry.isIntersecting) this.catchUp(); // before its canvases are drawn
+      }
       for (const entry of entries) {
+        if (entry.target === this.section) continue;
         if (!entry.isIntersecting) {
           this.inView.delete(entry.target);
           continue;
@@ -108,6 +118,7 @@ export class Teach {
         else this.drawPoles();
       }
     });
+    visibility.observe(this.section);
     visibility.observe(this.schematic);
     visibility.observe(this.polePlot);
     new ResizeObserver(() => this.redraw()).observe(this.schematic); // re-measures
@@ -117,9 +128,30 @@ export class Teach {
     }).observe(this.polePlot);
   }
 
-  /** The run on screen changed: re-read its extent and poles, keep the cursor's time. */
+  /**
+   * The run on screen changed: re-read its extent and poles, keep the
+   * cursor's time. At once while the section is on screen; else in a task
+   * after the frame's paint (once for the latest run, however many came in
+   * between), or sooner when something here is used or comes into view.
+   */
   setRun(run) {
     this.run = run;
+    this.behind = true;
+    if (this.sectionInView) this.catchUp();
+    else if (!this.catchUpQueued) {
+      this.catchUpQueued = true;
+      requestAnimationFrame(() => setTimeout(() => {
+        this.catchUpQueued = false;
+        this.catchUp();
+      }, 0));
+    }
+  }
+
+  /** Brings the readout, poles and schematic to `this.run` if they are behind. */
+  catchUp() {
+    if (!this.behind) return;
+    this.behind = false;
+    const run = this.run;
     const rows = run.rows();
     if (rows === 0) return;
     const geometry = run.geometry();
@@ -139,6 +171,7 @@ export class Teach {
   }
 
   toggle() {
+    this.catchUp();
     this.playing = !this.playing;
     this.playButton.textContent = this.playing ? "Pause" : "Play";
     this.playButton.setAttribute("aria-pressed", String(this.playing));
@@ -161,6 +194,7 @@ export class Teach {
 
   /** Space plays or pauses; arrows step 1 % of the run (10 % with Shift). */
   key(event) {
+    this.catchUp();
     if (event.key === " ") {
       event.preventDefault();
       this.toggle();
@@ -182,6 +216,10 @@ export class Teach {
   }
 
   show() {
+    if (this.behind) {
+      this.catchUp(); // which shows
+      return;
+    }
     const row = this.currentRow();
     if (!row) return;
     const t = row[this.index.t];
@@ -209,6 +247,7 @@ export class Teach {
 
   /** The layout or the view changed: re-read the canvases' boxes and colours and draw. */
   redraw() {
+    this.catchUp();
     measure(this.schematic);
     measure(this.polePlot);
     const row = this.currentRow();
@@ -312,6 +351,7 @@ export class Teach {
 
   /** The poles in the complex plane, with the predicted and measured settling times. */
   drawPoles() {
+    this.catchUp();
     if (!this.poles) return;
     const measured = this.poles.measured;
     const poles = this.poles.poles;
