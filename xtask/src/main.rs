@@ -2,8 +2,10 @@
 //!
 //! - `serve [--port N]`: build the web demo and serve `www/` on 127.0.0.1.
 //! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
-//! - `bench-page`: the browser benchmarks of the demo page (input→frame, memory,
-//!   load; then the gain map: request→coarse/final map, input→frame while mapping).
+//! - `bench-page [--rounds N]`: the browser benchmarks of the demo page
+//!   (input→frame, memory, load) at issue 9's two sizes, round after round,
+//!   minima of medians (`bench_page.rs`); then the gain map once
+//!   (request→coarse/final map, input→frame while mapping).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
@@ -18,11 +20,13 @@
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
 mod bench_core;
+mod bench_page;
 mod bench_sweep;
 mod server;
 mod tools;
 
 use std::env;
+use std::ffi::OsString;
 use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
@@ -47,8 +51,11 @@ tasks:
   serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
   test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
                      wasm-bindgen tests in headless Chromium, end-to-end test
-  bench-page         build, serve on a free port and run the browser benchmarks
-                     (the page, then the gain map)
+  bench-page [--rounds N]
+                     build, serve on a free port and run the browser benchmarks:
+                     the page at 1366x768@1 and 1920x1080@2 in turn, N rounds
+                     (default 5; minima of medians, spreads, rounds that met each
+                     of issue 9's targets), then the gain map once
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
   bench-core [--rounds N]
                      scipy, native forcetrack and the page's wasm (headless Chromium)
@@ -65,7 +72,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("serve") => parse_port(&args[1..]).and_then(serve),
         Some("test") => test_all(),
-        Some("bench-page") => bench_page(),
+        Some("bench-page") => {
+            bench_core::parse_rounds(&args[1..], "bench-page").and_then(bench_page::bench_page)
+        }
         Some("bench-core") => {
             bench_core::parse_rounds(&args[1..], "bench-core").and_then(bench_core::bench_core)
         }
@@ -241,7 +250,7 @@ fn test_all() -> TaskResult {
     // The native tests above built the CLI (debug profile): the e2e test
     // runs the page's "Run this in the CLI" command with it.
     let cli = tools.target_dir().join("debug").join("forcetrack");
-    let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli)])?;
+    let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli.into())])?;
     require_all_passed(&summary, "end-to-end test")?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
     // presets, pins, map clicks, the cursor, resizes, hostile URLs).
@@ -252,15 +261,6 @@ fn test_all() -> TaskResult {
     require_all_passed(&storm, "hostile-link test")?;
     println!("\nAll checks passed (wasm {} KB).", wasm_bytes / 1024);
     Ok(())
-}
-
-fn bench_page() -> TaskResult {
-    let tools = Tools::new()?;
-    build_web(&tools)?;
-    let browser = tools.browser()?;
-    tools.npm_packages()?;
-    run_page_script(&browser, "bench.mjs")?;
-    run_page_script(&browser, "bench-map.mjs").map(drop)
 }
 
 /// Fails unless a page script's last non-empty line is `N passed, 0 failed`.
@@ -346,7 +346,7 @@ pub(crate) fn run_page_script(browser: &tools::Browser, script: &str) -> TaskRes
 pub(crate) fn run_page_script_with(
     browser: &tools::Browser,
     script: &str,
-    env: &[(&str, PathBuf)],
+    env: &[(&str, OsString)],
 ) -> TaskResult<String> {
     let root = repo_root();
     let server = server::bind(0)?;
