@@ -39,8 +39,10 @@ async function metricsText(page) {
   return page.evaluate(() => document.getElementById("metrics").textContent.replace(/\s+/g, " ").trim());
 }
 
-/** Waits until the page has drawn more frames than `before`. */
-/** Waits for a frame after the `before`-th, and for what follows its run below the plots (a paint later when off screen). */
+/**
+ * Waits until the page has drawn more frames than `before`, and what follows
+ * the run below the plots (a paint later while off screen) has caught up.
+ */
 async function waitForFrameAfter(page, before) {
   await page.waitForFunction((count) => window.forcetrack.frames > count && window.forcetrack.caughtUp(), before, { timeout: 5_000 });
 }
