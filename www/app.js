@@ -10,7 +10,7 @@ import { Teach } from "./teach.js";
 import { GainMapPanel, startMapWorkers } from "./map.js";
 import { readUrlState, UrlWriter } from "./url-state.js";
 import { PanelCursors } from "./cursor.js";
-import { wireFigureExport, wireView } from "./view.js";
+import { afterNextPaint, offscreenFollower, wireFigureExport, wireView } from "./view.js";
 
 /**
  * Shows `text` in `element`, hidden when empty; touches the DOM only for a
@@ -51,14 +51,6 @@ const controls = new Controls(document);
 
 /** Errors by parameter name, plus "run" for a failed simulation. */
 const errors = new Map();
-
-/**
- * Runs `work` once the browser has rendered the next frame: a task queued
- * from an animation frame's callback runs after that frame's paint.
- */
-function afterNextPaint(work) {
-  requestAnimationFrame(() => setTimeout(work, 0));
-}
 
 function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
@@ -122,7 +114,7 @@ async function start() {
   wireFigureExport({ figure, shown: () => shown, download, status: exportStatus });
   document.getElementById("copy-cli").addEventListener("click", async () => {
     try {
-      catchUpCli(); // the latest run's, even before its paint
+      cli.catchUp(); // the latest run's, even before its paint
       await navigator.clipboard.writeText(cliCommand.textContent);
       exportStatus.textContent = "command copied";
     } catch {
@@ -248,35 +240,15 @@ async function start() {
 
   let framesDrawn = 0;
 
-  // The CLI command (below the plots) follows a new run at once while it is
-  // on screen, else in a task after the frame's paint, once for the latest
-  // run however many came in between (the step-by-step section does the
-  // same for its readout, poles and schematic: Teach.setRun). Off screen,
+  // The CLI command (below the plots) follows a new run a paint later while
+  // off screen, as the step-by-step section does (Teach.setRun): off screen,
   // the two cost 0.3–0.4 ms of a slider input's ~4 ms before its frame.
-  const cliRow = document.querySelector(".cli-row");
-  let cliOnScreen = false;
-  let cliBehind = false;
-  let cliCatchUpQueued = false;
-  const catchUpCli = () => {
-    if (!cliBehind) return;
-    cliBehind = false;
+  const cli = offscreenFollower(document.querySelector(".cli-row"), () => {
     cliCommand.textContent = shown.cli_command();
-  };
-  new IntersectionObserver((entries) => {
-    cliOnScreen = entries[entries.length - 1].isIntersecting;
-    if (cliOnScreen) catchUpCli();
-  }).observe(cliRow);
+  });
   function followBelow() {
     teach.setRun(shown);
-    cliBehind = true;
-    if (cliOnScreen) catchUpCli();
-    else if (!cliCatchUpQueued) {
-      cliCatchUpQueued = true;
-      afterNextPaint(() => {
-        cliCatchUpQueued = false;
-        catchUpCli();
-      });
-    }
+    cli.changed();
   }
 
   /** Draws `shown` (never simulates); returns what the frame showed. */
@@ -587,7 +559,7 @@ async function start() {
   window.forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
-    caughtUp: () => !cliBehind && !teach.behind,
+    caughtUp: () => !cli.behind && !teach.behind,
   };
 
   /**

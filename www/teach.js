@@ -7,6 +7,7 @@
 
 import { formatNumber } from "./map-draw.js";
 import { symbolNodes } from "./cursor.js";
+import { offscreenFollower } from "./view.js";
 
 const SPEEDS = [0.1, 0.25, 1];
 
@@ -95,19 +96,13 @@ export class Teach {
     // comes into view. The numbers (readout, poles' data and note) follow a
     // new run at once while the section is on screen, a paint later when not
     // (setRun).
-    this.section = document.querySelector(".teach");
-    this.sectionInView = false;
-    this.behind = false;
-    this.catchUpQueued = false;
+    // Made before the canvases' observer, so that coming into view it
+    // catches up before they are drawn.
+    this.follower = offscreenFollower(document.querySelector(".teach"), () => this.refresh());
     this.inView = new Set();
     this.unpainted = new Set();
     const visibility = new IntersectionObserver((entries) => {
-      for (const entry of entries.filter((each) => each.target === this.section)) {
-        this.sectionInView = entry.isIntersecting;
-        if (entry.isIntersecting) this.catchUp(); // before its canvases are drawn
-      }
       for (const entry of entries) {
-        if (entry.target === this.section) continue;
         if (!entry.isIntersecting) {
           this.inView.delete(entry.target);
           continue;
@@ -118,7 +113,6 @@ export class Teach {
         else this.drawPoles();
       }
     });
-    visibility.observe(this.section);
     visibility.observe(this.schematic);
     visibility.observe(this.polePlot);
     new ResizeObserver(() => this.redraw()).observe(this.schematic); // re-measures
@@ -136,21 +130,21 @@ export class Teach {
    */
   setRun(run) {
     this.run = run;
-    this.behind = true;
-    if (this.sectionInView) this.catchUp();
-    else if (!this.catchUpQueued) {
-      this.catchUpQueued = true;
-      requestAnimationFrame(() => setTimeout(() => {
-        this.catchUpQueued = false;
-        this.catchUp();
-      }, 0));
-    }
+    this.follower.changed();
+  }
+
+  /** Whether the readout, poles and schematic show an older run than `this.run`. */
+  get behind() {
+    return this.follower.behind;
   }
 
   /** Brings the readout, poles and schematic to `this.run` if they are behind. */
   catchUp() {
-    if (!this.behind) return;
-    this.behind = false;
+    this.follower.catchUp();
+  }
+
+  /** Reads `this.run`'s extent and poles and shows it (the follower's update). */
+  refresh() {
     const run = this.run;
     const rows = run.rows();
     if (rows === 0) return;

@@ -1,6 +1,58 @@
 // How the panels are shown and kept: the view (light, dark, projector; "as
 // the system" follows prefers-color-scheme) and the figure's export as SVG
 // or PNG. Both draw through the Figure, with the code the canvases use.
+// Also when what is off screen follows a new run (afterNextPaint,
+// offscreenFollower).
+
+/**
+ * Runs `work` once the browser has rendered the next frame: a task queued
+ * from an animation frame's callback runs after that frame's paint.
+ */
+export function afterNextPaint(work) {
+  requestAnimationFrame(() => setTimeout(work, 0));
+}
+
+/**
+ * Keeps what a new run changes in `element` in step with the plots through
+ * `update()`: at once while `element` is on screen, so no frame shows it for
+ * another run; else in a task after the frame's paint, once for the latest
+ * run however many came in between (off screen, that work was part of every
+ * input's frame for nothing seen). `changed()` says a new run is shown,
+ * `catchUp()` updates now if behind (before anything reads the element),
+ * `behind` says whether it is. Created before other observers of `element`,
+ * it catches up before theirs run when the element comes into view.
+ */
+export function offscreenFollower(element, update) {
+  let onScreen = false;
+  let behind = false;
+  let queued = false;
+  const catchUp = () => {
+    if (!behind) return;
+    behind = false;
+    update();
+  };
+  new IntersectionObserver((entries) => {
+    onScreen = entries[entries.length - 1].isIntersecting;
+    if (onScreen) catchUp();
+  }).observe(element);
+  return {
+    changed() {
+      behind = true;
+      if (onScreen) catchUp();
+      else if (!queued) {
+        queued = true;
+        afterNextPaint(() => {
+          queued = false;
+          catchUp();
+        });
+      }
+    },
+    catchUp,
+    get behind() {
+      return behind;
+    },
+  };
+}
 
 /**
  * Sets the page's and the Figure's view now (before the first draw) and
