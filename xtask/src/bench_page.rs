@@ -27,7 +27,7 @@ enum Figure {
 }
 
 /// One of issue 9's speed targets: what, at which size (an index of
-/// [`SIZES`]), the bound and its unit.
+/// [`SIZES`]), the bound and its unit as printed after a number.
 struct Target {
     what: &'static str,
     size: usize,
@@ -42,14 +42,14 @@ const TARGETS: [Target; 7] = [
         size: 0,
         figure: Figure::Key("first_plot_ms"),
         at_most: 200.0,
-        unit: "ms",
+        unit: " ms",
     },
     Target {
         what: "slider input → frame drawn, median, 1366×768 at 1×",
         size: 0,
         figure: Figure::Key("input_to_frame_median_ms"),
         at_most: 4.0,
-        unit: "ms",
+        unit: " ms",
     },
     Target {
         what: "its p95 ÷ median, 1366×768 at 1×",
@@ -63,7 +63,7 @@ const TARGETS: [Target; 7] = [
         size: 1,
         figure: Figure::Key("input_to_frame_median_ms"),
         at_most: 8.0,
-        unit: "ms",
+        unit: " ms",
     },
     Target {
         what: "its p95 ÷ median, 1920×1080 at 2×",
@@ -77,14 +77,14 @@ const TARGETS: [Target; 7] = [
         size: 0,
         figure: Figure::Key("long_horizon_update_median_ms"),
         at_most: 16.0,
-        unit: "ms",
+        unit: " ms",
     },
     Target {
         what: "time cursor moved, median, 1366×768 (issue 8)",
         size: 0,
         figure: Figure::Key("cursor_median_ms"),
         at_most: 2.0,
-        unit: "ms",
+        unit: " ms",
     },
 ];
 
@@ -120,12 +120,13 @@ fn summary(values: &[f64], at_most: f64) -> (f64, f64, usize) {
 /// One line of the closing table.
 fn summary_line(target: &Target, values: &[f64]) -> String {
     let (lo, hi, met) = summary(values, target.at_most);
-    let digits = if target.unit == "ms" && lo >= 20.0 {
+    // Whole milliseconds from 20 ms on (the first plot's hundreds).
+    let digits = if target.unit == " ms" && lo >= 20.0 {
         0
     } else {
         2
     };
-    let unit = if target.unit == "×" { "×" } else { " ms" };
+    let unit = target.unit;
     format!(
         "  {}: {lo:.digits$}{unit} ({lo:.digits$}–{hi:.digits$}); ≤ {}{unit} in {met} of {} rounds",
         target.what,
