@@ -1,8 +1,8 @@
 //! The Dormand–Prince 5(4) integrator on problems with analytic solutions,
 //! before trusting it on the controller.
 
-use forcetrack_core::integrator::{Dopri5, OdeSystem, SolverOptions};
-use forcetrack_core::SimError;
+use forcetrack_core::integrator::{Const, DimMin, Dopri5, OdeSystem, SolverOptions};
+use forcetrack_core::{ClosedLoop, ControllerKind, Params, Preset, SimError, TissueKind};
 
 struct Decay;
 impl OdeSystem<1> for Decay {
@@ -38,6 +38,7 @@ fn options(rtol: f64, atol: f64) -> SolverOptions {
         atol,
         max_steps: 100_000,
         h_max: f64::INFINITY,
+        stiff_switch: true,
     }
 }
 
@@ -56,7 +57,10 @@ fn solve<const N: usize, S: OdeSystem<N, Aux = ()>>(
     t_end: f64,
     opts: SolverOptions,
     exact: impl Fn(f64) -> [f64; N],
-) -> (f64, f64, Dopri5<N, ()>) {
+) -> (f64, f64, Dopri5<N, ()>)
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
     let mut solver = Dopri5::new(system, 0.0, y0, t_end, opts);
     let (mut step_err, mut dense_err) = (0.0_f64, 0.0_f64);
     while solver.t() < t_end {
@@ -170,4 +174,67 @@ fn restart_discards_the_rest_of_the_step() {
         solver.step(&Decay, 1.0).unwrap();
     }
     assert!((solver.y()[0] - (-1.0_f64).exp()).abs() < 1e-9);
+}
+
+/// Trial B at α = 1e-9 over 60 s, the closed loop as an ODE (no events):
+/// its adaptation loop rings with poles −12.5 ± 634i around a slow
+/// convergence, and Dormand–Prince's step is held near 3 ms by its
+/// stability long after the ringing has died out, keeping a ringing of its
+/// own at the tolerance's level (±1.5e-8 in `k̂_e`). With the switch,
+/// Rodas4 (its difference Jacobian, its `∂f/∂t`, its dense output) takes
+/// over: the same states every 5 s, within a tolerance-sized bound, in a
+/// fraction of the evaluations.
+#[test]
+fn the_ringing_adaptation_loop_switches_to_rodas4_with_the_same_states() {
+    let mut params = Params::preset(Preset::TrialB);
+    params.alpha = 1e-9;
+    let mut system = ClosedLoop::new(&params, ControllerKind::Adaptive, TissueKind::HuntCrossley);
+    system.controller.lock_setpoint(0.0);
+    let y0 = [
+        params.x0,
+        params.v0,
+        params.k_hat_initial(),
+        params.b_hat_initial(),
+    ];
+    let checkpoints: Vec<f64> = (1..=12).map(|i| 5.0 * i as f64).collect();
+    let run = |stiff_switch: bool| {
+        let opts = SolverOptions {
+            stiff_switch,
+            max_steps: 1_000_000,
+            ..options(1e-9, 1e-12)
+        };
+        let mut solver = Dopri5::new(&system, 0.0, y0, 60.0, opts);
+        let mut states = Vec::new();
+        for &t_stop in &checkpoints {
+            while solver.t() < t_stop {
+                solver.step(&system, t_stop).expect("step");
+            }
+            states.push(*solver.y());
+        }
+        (states, solver.stats())
+    };
+    let (switching, stats) = run(true);
+    let (explicit, explicit_stats) = run(false);
+    println!("switching: {stats:?}; Dormand–Prince alone: {explicit_stats:?}");
+    assert!(
+        stats.stiff_switches >= 1 && stats.stiff_steps > 0,
+        "{stats:?}"
+    );
+    assert!(
+        3 * stats.rhs_evals < explicit_stats.rhs_evals,
+        "{stats:?} against {explicit_stats:?}"
+    );
+    // Each component against its scale over the run (v's is its largest
+    // speed), the same scale at every checkpoint.
+    let scale = [0.2, 0.1, 50.0, 7.5];
+    let mut worst = [0.0_f64; 4];
+    for (a, b) in switching.iter().zip(&explicit) {
+        for i in 0..4 {
+            worst[i] = worst[i].max((a[i] - b[i]).abs() / scale[i]);
+        }
+    }
+    println!("worst relative differences (x, v, k_hat, b_hat): {worst:?}");
+    for (i, w) in worst.iter().enumerate() {
+        assert!(*w < 1e-8, "component {i}: {w:e}");
+    }
 }

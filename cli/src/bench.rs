@@ -95,13 +95,15 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
     });
     let stats = result.stats;
     let line = format!(
-        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rhs_paper_ns={rhs_paper_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3}\n",
+        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rhs_paper_ns={rhs_paper_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3} stiff_steps={} stiff_switches={}\n",
         stats.steps,
         stats.rejected_steps,
         stats.rhs_evals,
         result.trace.len(),
         per_run_us * 1e3 / (stats.rhs_evals as f64 * rhs_ns),
         metrics_us / solve_us,
+        stats.stiff_steps,
+        stats.stiff_switches,
     );
     let mut out = Output::open(None).map_err(Failure::Input)?;
     out.write_all(line.as_bytes())

@@ -203,7 +203,7 @@ fn bad_input_is_one_line_naming_the_value_and_leaves_no_file() {
         assert!(message.contains(expected), "{args:?}: {message}");
         assert!(!message.contains("panicked"), "{args:?}");
     }
-    // A run that fails (α = 1e-12 with K = 10⁴ exhausts the step budget,
+    // A run that fails (α = 1e-12 with K = 500 exhausts the step budget,
     // as in the sweep tests) is exit 1 with its reason, and leaves no file.
     let output = forcetrack(&[
         "plot",
@@ -212,7 +212,7 @@ fn bad_input_is_one_line_naming_the_value_and_leaves_no_file() {
         "--set",
         "alpha=1e-12",
         "--set",
-        "k=10000",
+        "k=500",
         "--ode45",
         "--t-end",
         "2",

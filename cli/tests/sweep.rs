@@ -6,8 +6,9 @@ mod common;
 
 use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
 
-/// A small grid with a failed row: with α = 1e-12 (a very fast stiffness
-/// adaptation) no K finishes 2 s within the step budget.
+/// A small grid with failed cells: with α = 1e-12 (a very fast stiffness
+/// adaptation) K = 25 and 500 do not finish 2 s within the step budget;
+/// K = 10⁴ does, on Rodas4 once its transient has passed.
 const GRID: [&str; 8] = [
     "sweep",
     "--x",
@@ -73,7 +74,7 @@ fn every_cell_equals_forcetrack_metrics_for_its_two_values() {
         checked += 1;
     }
     assert_eq!(checked, 6);
-    assert_eq!(ok, 3, "the grid has one failed row and one that runs");
+    assert_eq!(ok, 4, "two failed cells, four that run");
 }
 
 #[test]

@@ -236,6 +236,7 @@ fn run_validated(
         atol,
         max_steps: config.step_budget(t_end).saturating_add(sample_steps),
         h_max: t_end,
+        stiff_switch: true,
     };
     let mut y0 = State {
         x: params.x0,

@@ -38,7 +38,14 @@
 
 use std::sync::OnceLock;
 
+use nalgebra::SMatrix;
+/// The bound [`Dopri5::step`] puts on the state's size `N` (Rodas4's LU is
+/// nalgebra's), re-exported for generic callers: `where Const<N>:
+/// DimMin<Const<N>, Output = Const<N>>`, which every `N` meets.
+pub use nalgebra::{Const, DimMin};
+
 use crate::error::SimError;
+use crate::rodas;
 use crate::step_power::TablePower;
 
 const C2: f64 = 1.0 / 5.0;
@@ -93,6 +100,39 @@ const FAC_MAX: f64 = 10.0;
 const PI_BETA: f64 = 0.04;
 const PI_EXPONENT: f64 = 0.2 - PI_BETA * 0.75;
 
+/// Stiffness detection (Hairer's `dopri5.f`): a step whose estimate `h·|λ|`
+/// of the dominant eigenvalue exceeds 3.25 sits on the edge of
+/// Dormand–Prince's stability region (its step is held there by stability,
+/// not accuracy); 15 such accepted steps in a row, with no 6 in a row below
+/// it in between, switch to Rodas4.
+const STIFF_H_LAMBDA: f64 = 3.25;
+const STIFF_STEPS: u32 = 15;
+const NONSTIFF_STEPS: u32 = 6;
+
+/// Rodas4 costs `N + 7` evaluations a step against Dormand–Prince's 6, so it
+/// hands back once its steps stay below this multiple of the
+/// stability-limited Dormand–Prince step it replaced for more than
+/// [`STIFF_PATIENCE`] steps in a row. The patience is what lets it pay: a
+/// Dormand–Prince step held on its stability edge leaves the mode it is
+/// held by ringing at the tolerance's level (a numerical limit cycle; trial
+/// B at α = 1e-9 rings with ±1.5e-8 in `k̂_e` at 101 Hz, 30 s in), which
+/// Rodas4 must first damp at about the same step. Measured on that run
+/// (60 s, rtol 1e-9): a patience of 0 switched back 374 times and saved
+/// nothing, 20 took 5,408 steps, 50 took 4,818, against 22,339 without it.
+const STIFF_GAIN_TO_STAY: f64 = 2.0;
+const STIFF_PATIENCE: u32 = 50;
+
+/// Switching costs a Jacobian and a Rodas4 phase that may not pay before
+/// the end: only when at least this many Dormand–Prince steps of the
+/// current size remain before `t_stop`. (Trial B at ode45's tolerances
+/// would otherwise switch 0.6 s before its end and take 5 Rodas4 steps,
+/// 35 evaluations fewer and a slower run.)
+const STIFF_MIN_REMAINING_STEPS: f64 = 100.0;
+
+/// Rodas4's step-size factor bounds (`rodas.f`: 0.2 and 6) and safety.
+const RODAS_FAC_MIN: f64 = 0.2;
+const RODAS_FAC_MAX: f64 = 6.0;
+
 /// `err² ↦ err^-0.17` and `err² ↦ err^0.04` of the PI controller (the
 /// powers −0.085 and 0.02 of the mean square), to a few millionths
 /// ([`TablePower`]: less work than [`crate::power::Power`]'s and no
@@ -146,6 +186,9 @@ pub struct SolverOptions {
     pub max_steps: usize,
     /// Largest step, same unit as `t`.
     pub h_max: f64,
+    /// Switch to Rodas4 ([`crate::rodas`]) where Dormand–Prince's steps are
+    /// held by its stability region, and back where they no longer are.
+    pub stiff_switch: bool,
 }
 
 /// Counters of one solve.
@@ -155,9 +198,13 @@ pub struct SolverStats {
     pub steps: usize,
     /// Rejected steps (error too large, retried with a smaller step).
     pub rejected_steps: usize,
-    /// Right-hand-side evaluations, including the initial-step heuristic and
-    /// restarts after events.
+    /// Right-hand-side evaluations, including the initial-step heuristic,
+    /// restarts after events and Rodas4's difference Jacobians.
     pub rhs_evals: usize,
+    /// Accepted steps taken by Rodas4 (included in `steps`).
+    pub stiff_steps: usize,
+    /// Switches from Dormand–Prince to Rodas4.
+    pub stiff_switches: usize,
 }
 
 /// The continuous extension of one accepted step (Hairer's `CONTD5`), a
@@ -239,6 +286,26 @@ pub struct Dopri5<const N: usize, A> {
     pi_powers: &'static (TablePower, TablePower),
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
+    /// `Some` while Rodas4 takes the steps.
+    stiff: Option<StiffMode<N>>,
+    /// Accepted Dormand–Prince steps in a row with `h·|λ| > 3.25`, and in a
+    /// row without (`dopri5.f`'s `IASTI`, `NONSTI`).
+    stiff_in_a_row: u32,
+    nonstiff_in_a_row: u32,
+    /// Accepted Rodas4 steps in a row that proposed less than
+    /// [`STIFF_GAIN_TO_STAY`] times the Dormand–Prince step it replaced.
+    unpaid_in_a_row: u32,
+}
+
+/// What Rodas4 keeps between its steps.
+#[derive(Debug, Clone)]
+struct StiffMode<const N: usize> {
+    /// The Dormand–Prince step size when it switched (held there by
+    /// stability), the measure of whether Rodas4 still pays.
+    explicit_step: f64,
+    /// `∂f/∂y`, `∂f/∂t` at the current point, once computed (a rejected
+    /// attempt keeps them).
+    jacobian: Option<(SMatrix<f64, N, N>, [f64; N])>,
 }
 
 /// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
@@ -321,6 +388,10 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 rhs_evals: 1,
                 ..SolverStats::default()
             },
+            stiff: None,
+            stiff_in_a_row: 0,
+            nonstiff_in_a_row: 0,
+            unpaid_in_a_row: 0,
         };
         solver.h = solver.initial_step(system, t_span);
         solver
@@ -414,7 +485,13 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         &mut self,
         system: &S,
         t_stop: f64,
-    ) -> Result<StepOutcome, SimError> {
+    ) -> Result<StepOutcome, SimError>
+    where
+        Const<N>: DimMin<Const<N>, Output = Const<N>>,
+    {
+        if let Some(mode) = self.stiff.take() {
+            return self.stiff_step(system, t_stop, mode);
+        }
         loop {
             if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
                 return Err(SimError::StepBudget {
@@ -451,15 +528,13 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 &stage(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3)], (A54, &k4)),
             );
             let t_new = if h == remaining { t_stop } else { t + h };
-            let k6 = system.rhs(
-                t_new,
-                &stage(
-                    &y,
-                    h,
-                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4)],
-                    (A65, &k5),
-                ),
+            let y6 = stage(
+                &y,
+                h,
+                &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4)],
+                (A65, &k5),
             );
+            let k6 = system.rhs(t_new, &y6);
             let y_new = stage(
                 &y,
                 h,
@@ -540,11 +615,186 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             }
             self.dense = Some(dense);
             self.stats.steps += 1;
+            if self.options.stiff_switch {
+                self.note_stiffness(h, t_stop - t_new, (&y6, &k6), (&y_new, &k7));
+            }
             self.t = t_new;
             self.y = y_new;
             self.f = k7;
             self.aux = aux_new;
             self.h = h_next;
+            return Ok(if t_new == t_stop {
+                StepOutcome::StopReached
+            } else {
+                StepOutcome::Step
+            });
+        }
+    }
+
+    /// Hairer's stiffness detection (`dopri5.f`) after an accepted
+    /// Dormand–Prince step of length `h`: `h·|λ| ≈ h ‖k₇ − k₆‖ / ‖y₁ − y₆‖`,
+    /// from the last two stages, both at the step's end (HNW II, §IV.2,
+    /// eq. 2.11), with `y₆` the 6th stage's input. Switches to Rodas4 after
+    /// [`STIFF_STEPS`] such steps, if [`STIFF_MIN_REMAINING_STEPS`] steps of
+    /// this size remain before `t_stop` (`remaining` after this step, in
+    /// the unit of `t`).
+    #[inline]
+    fn note_stiffness(
+        &mut self,
+        h: f64,
+        remaining: f64,
+        (y6, k6): (&[f64; N], &[f64; N]),
+        (y_new, k7): (&[f64; N], &[f64; N]),
+    ) {
+        let (mut rates, mut states) = (0.0, 0.0);
+        for i in 0..N {
+            rates += (k7[i] - k6[i]) * (k7[i] - k6[i]);
+            states += (y_new[i] - y6[i]) * (y_new[i] - y6[i]);
+        }
+        if states > 0.0 && h * h * rates > STIFF_H_LAMBDA * STIFF_H_LAMBDA * states {
+            self.nonstiff_in_a_row = 0;
+            self.stiff_in_a_row += 1;
+            if self.stiff_in_a_row >= STIFF_STEPS && remaining >= STIFF_MIN_REMAINING_STEPS * h {
+                self.stiff_in_a_row = 0;
+                self.stats.stiff_switches += 1;
+                self.stiff = Some(StiffMode {
+                    explicit_step: h,
+                    jacobian: None,
+                });
+            }
+        } else {
+            self.nonstiff_in_a_row += 1;
+            if self.nonstiff_in_a_row >= NONSTIFF_STEPS {
+                self.stiff_in_a_row = 0;
+            }
+        }
+    }
+
+    /// One accepted Rodas4 step ([`crate::rodas`]), with the contract of
+    /// [`Self::step`]; its dense output is `rodas.f`'s (3rd order) in
+    /// [`DenseStep`]'s form (`r5 = 0`). The Jacobian at the step's start
+    /// costs `N + 1` evaluations, each attempt 5, the accepted step's end 1
+    /// (its rate and by-products, as Dormand–Prince's FSAL stage gives).
+    /// Hands the next step back to Dormand–Prince once Rodas4's proposed step
+    /// falls below [`STIFF_GAIN_TO_STAY`] times the one it replaced.
+    fn stiff_step<S: OdeSystem<N, Aux = A>>(
+        &mut self,
+        system: &S,
+        t_stop: f64,
+        mode: StiffMode<N>,
+    ) -> Result<StepOutcome, SimError>
+    where
+        Const<N>: DimMin<Const<N>, Output = Const<N>>,
+    {
+        let (t, y) = (self.t, self.y);
+        let jacobian = match mode.jacobian {
+            Some(jacobian) => jacobian,
+            None => {
+                self.stats.rhs_evals += rodas::jacobian_evals(N);
+                rodas::jacobian(system, t, &y, &self.f)
+            }
+        };
+        let keep = |solver: &mut Self, jacobian| {
+            solver.stiff = Some(StiffMode {
+                explicit_step: mode.explicit_step,
+                jacobian: Some(jacobian),
+            });
+        };
+        let mut rejected = false;
+        loop {
+            if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
+                keep(self, jacobian);
+                return Err(SimError::StepBudget {
+                    time: t,
+                    max_steps: self.options.max_steps,
+                    cause: String::new(),
+                });
+            }
+            let remaining = t_stop - t;
+            let mut h = self.h.min(self.options.h_max);
+            if h >= remaining * (1.0 - 1e-12) {
+                h = remaining;
+            }
+            if h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
+                keep(self, jacobian);
+                return Err(SimError::StepSizeTooSmall {
+                    time: t,
+                    step: h,
+                    cause: String::new(),
+                });
+            }
+            let t_new = if h == remaining { t_stop } else { t + h };
+            self.stats.rhs_evals += rodas::ATTEMPT_EVALS;
+            let attempt = rodas::attempt(system, (t, t_new, h), &y, &self.f, &jacobian)
+                .map(|attempt| {
+                    let err = self.error_norm(&attempt.error, &y, &attempt.y_new);
+                    (attempt, err)
+                })
+                .filter(|(_, err)| err.is_finite());
+            let Some((attempt, err)) = attempt else {
+                // A singular matrix or a non-finite stage: shrink hard and
+                // retry; the budget ends it.
+                self.stats.rejected_steps += 1;
+                self.h = h * RODAS_FAC_MIN;
+                rejected = true;
+                continue;
+            };
+            // h_new = h · clamp(SAFETY · err^(-1/4), …) (rodas.f, order 4).
+            let factor = SAFETY * err.powf(-0.25);
+            if err > 1.0 {
+                self.stats.rejected_steps += 1;
+                self.h = h * factor.max(RODAS_FAC_MIN);
+                rejected = true;
+                continue;
+            }
+            let mut h_next = h * factor.clamp(RODAS_FAC_MIN, RODAS_FAC_MAX);
+            if rejected {
+                h_next = h_next.min(h);
+            }
+            let (f_new, aux_new) = system.rhs_aux(t_new, &attempt.y_new);
+            self.stats.rhs_evals += 1;
+            let mut r2 = [0.0; N];
+            for i in 0..N {
+                r2[i] = attempt.y_new[i] - y[i];
+            }
+            self.dense = Some(DenseStep {
+                t_start: t,
+                h,
+                inv_h: 1.0 / h,
+                r1: y,
+                r2,
+                r3: attempt.r3,
+                r4: attempt.r4,
+                r5: [0.0; N],
+            });
+            self.stats.steps += 1;
+            self.stats.stiff_steps += 1;
+            self.t = t_new;
+            self.y = attempt.y_new;
+            self.f = f_new;
+            self.aux = aux_new;
+            // A step cut short by t_stop says nothing about the step size.
+            if h != remaining {
+                if h_next < STIFF_GAIN_TO_STAY * mode.explicit_step {
+                    self.unpaid_in_a_row += 1;
+                } else {
+                    self.unpaid_in_a_row = 0;
+                }
+            }
+            if self.unpaid_in_a_row > STIFF_PATIENCE {
+                self.h = h_next.min(mode.explicit_step);
+                self.previous_error_pow = self.pi_powers.1.pow(1e-8);
+                self.just_rejected = false;
+                self.stiff_in_a_row = 0;
+                self.nonstiff_in_a_row = 0;
+                self.unpaid_in_a_row = 0;
+            } else {
+                self.h = h_next;
+                self.stiff = Some(StiffMode {
+                    explicit_step: mode.explicit_step,
+                    jacobian: None,
+                });
+            }
             return Ok(if t_new == t_stop {
                 StepOutcome::StopReached
             } else {
@@ -586,5 +836,8 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         self.aux = aux;
         self.stats.rhs_evals += 1;
         self.dense = None;
+        if let Some(mode) = self.stiff.as_mut() {
+            mode.jacobian = None;
+        }
     }
 }

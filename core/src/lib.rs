@@ -49,6 +49,7 @@ pub mod observer;
 pub mod params;
 pub mod plant;
 pub mod power;
+pub mod rodas;
 pub mod sampling;
 pub mod schema;
 pub mod setpoint;
