@@ -1,6 +1,21 @@
 //! Adaptive Dormand–Prince 5(4) with error control, dense output and a step
 //! budget, driven one step at a time by the caller (who locates events on the
-//! dense output and restarts there).
+//! dense output and restarts there), switching to Rodas4 where stability,
+//! not accuracy, holds Dormand–Prince's steps.
+//!
+//! # Stiffness switching
+//! Hairer's `dopri5.f` estimates `h·|λ|` of the dominant eigenvalue from
+//! each accepted step's last two stages; 15 steps in a row on the edge of
+//! the stability region (`h·|λ| > 3.25`), with at least 100 steps of that
+//! size left before the stop time, switch to Rodas4 (`core/src/rodas.rs`:
+//! L-stable, order 4(3), 3rd-order dense output in [`DenseStep`]'s form,
+//! its Jacobian by central differences, `2N + 7` evaluations a step). It hands back
+//! once its proposed steps have stayed below twice the Dormand–Prince step
+//! it replaced for 50 steps. Where it never fires (trials A and B at
+//! ode45's and the accurate tolerances) the steps are Dormand–Prince's, bit
+//! for bit. Where it does (the adaptation loop ringing at 101 Hz around a
+//! slow convergence: α = 1e-9, or long horizons), the run takes a quarter
+//! of the steps.
 //!
 //! # Why hand-written
 //! `../shared/TOOLCHAIN.md` measured the crates on this very problem:
@@ -109,16 +124,18 @@ const STIFF_H_LAMBDA: f64 = 3.25;
 const STIFF_STEPS: u32 = 15;
 const NONSTIFF_STEPS: u32 = 6;
 
-/// Rodas4 costs `N + 7` evaluations a step against Dormand–Prince's 6, so it
+/// Rodas4 costs `2N + 7` evaluations a step against Dormand–Prince's 6, so it
 /// hands back once its steps stay below this multiple of the
 /// stability-limited Dormand–Prince step it replaced for more than
 /// [`STIFF_PATIENCE`] steps in a row. The patience is what lets it pay: a
 /// Dormand–Prince step held on its stability edge leaves the mode it is
 /// held by ringing at the tolerance's level (a numerical limit cycle; trial
 /// B at α = 1e-9 rings with ±1.5e-8 in `k̂_e` at 101 Hz, 30 s in), which
-/// Rodas4 must first damp at about the same step. Measured on that run
-/// (60 s, rtol 1e-9): a patience of 0 switched back 374 times and saved
-/// nothing, 20 took 5,408 steps, 50 took 4,818, against 22,339 without it.
+/// Rodas4 must first damp at about the same step. Measured (rtol 1e-9,
+/// evaluations; Dormand–Prince alone 143,109 and 594,527): at α = 1e-9 over
+/// 60 s a patience of 0 switched back 348 times and saved nothing
+/// (152,195), 20 took 34,529, 50 and 100 35,538; at α = 1e-10 20 saved
+/// nothing (596,274), 50 took 122,745, 100 125,415.
 const STIFF_GAIN_TO_STAY: f64 = 2.0;
 const STIFF_PATIENCE: u32 = 50;
 
@@ -186,7 +203,7 @@ pub struct SolverOptions {
     pub max_steps: usize,
     /// Largest step, same unit as `t`.
     pub h_max: f64,
-    /// Switch to Rodas4 ([`crate::rodas`]) where Dormand–Prince's steps are
+    /// Switch to Rodas4 (`core/src/rodas.rs`) where Dormand–Prince's steps are
     /// held by its stability region, and back where they no longer are.
     pub stiff_switch: bool,
 }
@@ -670,10 +687,10 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         }
     }
 
-    /// One accepted Rodas4 step ([`crate::rodas`]), with the contract of
+    /// One accepted Rodas4 step (`core/src/rodas.rs`), with the contract of
     /// [`Self::step`]; its dense output is `rodas.f`'s (3rd order) in
     /// [`DenseStep`]'s form (`r5 = 0`). The Jacobian at the step's start
-    /// costs `N + 1` evaluations, each attempt 5, the accepted step's end 1
+    /// costs `2N + 1` evaluations, each attempt 5, the accepted step's end 1
     /// (its rate and by-products, as Dormand–Prince's FSAL stage gives).
     /// Hands the next step back to Dormand–Prince once Rodas4's proposed step
     /// falls below [`STIFF_GAIN_TO_STAY`] times the one it replaced.
@@ -691,7 +708,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             Some(jacobian) => jacobian,
             None => {
                 self.stats.rhs_evals += rodas::jacobian_evals(N);
-                rodas::jacobian(system, t, &y, &self.f)
+                rodas::jacobian(|t, y| system.rhs(t, y), t, &y, &self.f)
             }
         };
         let keep = |solver: &mut Self, jacobian| {
@@ -725,7 +742,8 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             }
             let t_new = if h == remaining { t_stop } else { t + h };
             self.stats.rhs_evals += rodas::ATTEMPT_EVALS;
-            let attempt = rodas::attempt(system, (t, t_new, h), &y, &self.f, &jacobian)
+            let rhs = |t: f64, y: &[f64; N]| system.rhs(t, y);
+            let attempt = rodas::attempt(rhs, (t, t_new, h), &y, &self.f, &jacobian)
                 .map(|attempt| {
                     let err = self.error_norm(&attempt.error, &y, &attempt.y_new);
                     (attempt, err)

@@ -4,7 +4,8 @@
 //! Hunt–Crossley tissue with a set-point force `F_d`, without a force sensor
 //! and without acceleration; `k_e`, `b_e` unknown and adapted by laws from a
 //! Lyapunov function), the tissue models, the robot, an adaptive
-//! Dormand–Prince 5(4) integrator with events, observers that make traces and
+//! Dormand–Prince 5(4) integrator (switching to Rodas4 where the
+//! adaptation loop's ringing holds its steps) with events, observers that make traces and
 //! metrics, and the one parameter table. Pure Rust; no browser dependency.
 //! The model is `shared/MODEL.md`.
 //!
@@ -34,8 +35,10 @@
 //! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
 //! `plant`, `sampling` (the sampled controller), `controller`, `params`,
-//! `implementation`, `setpoint`, `events`, `integrator`,
-//! `schema`, `tissue`, `error`, `power` (a fast `x^y` for a fixed `y`).
+//! `implementation`, `setpoint`, `events`, `integrator` (Dormand–Prince
+//! 5(4), switching to Rodas4 where its stability holds its steps), `rodas`,
+//! `step_power`, `schema`, `tissue`, `error`, `power` (a fast `x^y` for a
+//! fixed `y`).
 
 pub mod controller;
 pub mod driver;
@@ -49,7 +52,7 @@ pub mod observer;
 pub mod params;
 pub mod plant;
 pub mod power;
-pub mod rodas;
+mod rodas;
 pub mod sampling;
 pub mod schema;
 pub mod setpoint;
