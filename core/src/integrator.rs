@@ -694,6 +694,10 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
     /// (its rate and by-products, as Dormand–Prince's FSAL stage gives).
     /// Hands the next step back to Dormand–Prince once Rodas4's proposed step
     /// falls below [`STIFF_GAIN_TO_STAY`] times the one it replaced.
+    // Out of line: the page's wasm compiles a function at its first call, and
+    // the runs that never switch (the page's first) then never compile this
+    // one (measured: the first plot 8 ms later with it inlined into `step`).
+    #[inline(never)]
     fn stiff_step<S: OdeSystem<N, Aux = A>>(
         &mut self,
         system: &S,
