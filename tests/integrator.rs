@@ -182,8 +182,9 @@ fn restart_discards_the_rest_of_the_step() {
 /// stability long after the ringing has died out, keeping a ringing of its
 /// own at the tolerance's level (±1.5e-8 in `k̂_e`). With the switch,
 /// Rodas4 (its difference Jacobian, its `∂f/∂t`, its dense output) takes
-/// over: the same states every 5 s, within a tolerance-sized bound, in a
-/// fraction of the evaluations.
+/// over: the same states every 5 s and the same interpolated states on a
+/// 7 ms grid, within ten times the relative tolerance of each component's
+/// scale, in under a third of the evaluations.
 #[test]
 fn the_ringing_adaptation_loop_switches_to_rodas4_with_the_same_states() {
     let mut params = Params::preset(Preset::TrialB);
@@ -204,17 +205,24 @@ fn the_ringing_adaptation_loop_switches_to_rodas4_with_the_same_states() {
             ..options(1e-9, 1e-12)
         };
         let mut solver = Dopri5::new(&system, 0.0, y0, 60.0, opts);
-        let mut states = Vec::new();
+        // The step ends at the checkpoints, and the dense output every 7 ms
+        // (a grid the steps do not land on).
+        let (mut states, mut dense) = (Vec::new(), Vec::new());
         for &t_stop in &checkpoints {
             while solver.t() < t_stop {
                 solver.step(&system, t_stop).expect("step");
+                let end = solver.t();
+                while (dense.len() + 1) as f64 * GRID <= end {
+                    dense.push(solver.dense((dense.len() + 1) as f64 * GRID));
+                }
             }
             states.push(*solver.y());
         }
-        (states, solver.stats())
+        (states, dense, solver.stats())
     };
-    let (switching, stats) = run(true);
-    let (explicit, explicit_stats) = run(false);
+    const GRID: f64 = 0.007;
+    let (switching, switching_dense, stats) = run(true);
+    let (explicit, explicit_dense, explicit_stats) = run(false);
     println!("switching: {stats:?}; Dormand–Prince alone: {explicit_stats:?}");
     assert!(
         stats.stiff_switches >= 1 && stats.stiff_steps > 0,
@@ -227,14 +235,23 @@ fn the_ringing_adaptation_loop_switches_to_rodas4_with_the_same_states() {
     // Each component against its scale over the run (v's is its largest
     // speed), the same scale at every checkpoint.
     let scale = [0.2, 0.1, 50.0, 7.5];
-    let mut worst = [0.0_f64; 4];
-    for (a, b) in switching.iter().zip(&explicit) {
-        for i in 0..4 {
-            worst[i] = worst[i].max((a[i] - b[i]).abs() / scale[i]);
+    let worst = |a: &[[f64; 4]], b: &[[f64; 4]]| {
+        assert_eq!(a.len(), b.len());
+        let mut worst = [0.0_f64; 4];
+        for (a, b) in a.iter().zip(b) {
+            for i in 0..4 {
+                worst[i] = worst[i].max((a[i] - b[i]).abs() / scale[i]);
+            }
         }
-    }
-    println!("worst relative differences (x, v, k_hat, b_hat): {worst:?}");
-    for (i, w) in worst.iter().enumerate() {
-        assert!(*w < 1e-8, "component {i}: {w:e}");
+        worst
+    };
+    let at_checkpoints = worst(&switching, &explicit);
+    let between = worst(&switching_dense, &explicit_dense);
+    println!(
+        "worst relative differences (x, v, k_hat, b_hat): at the checkpoints {at_checkpoints:?}, on the 7 ms grid {between:?}"
+    );
+    assert_eq!(switching_dense.len(), 8571);
+    for (i, w) in at_checkpoints.iter().chain(&between).enumerate() {
+        assert!(*w < 1e-8, "component {}: {w:e}", i % 4);
     }
 }

@@ -224,8 +224,9 @@ pub struct SolverStats {
     pub stiff_switches: usize,
 }
 
-/// The continuous extension of one accepted step (Hairer's `CONTD5`), a
-/// value that outlives the solver's next step or restart.
+/// The continuous extension of one accepted step (Hairer's `CONTD5`, or
+/// for a Rodas4 step `rodas.f`'s `CONTRO` with `r5 = 0`), a value that
+/// outlives the solver's next step or restart.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DenseStep<const N: usize> {
     t_start: f64,
@@ -266,7 +267,8 @@ impl<const N: usize> DenseStep<N> {
         (start.min(chord_end) - slack, start.max(chord_end) + slack)
     }
 
-    /// The interpolated state at `t` (4th order; exact at both ends).
+    /// The interpolated state at `t` (4th order on a Dormand–Prince step,
+    /// 3rd on a Rodas4 one; exact at both ends).
     #[inline]
     pub fn at(&self, t: f64) -> [f64; N] {
         let theta = (t - self.t_start) * self.inv_h;
@@ -693,10 +695,12 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
     /// costs `2N + 1` evaluations, each attempt 5, the accepted step's end 1
     /// (its rate and by-products, as Dormand–Prince's FSAL stage gives).
     /// Hands the next step back to Dormand–Prince once Rodas4's proposed step
-    /// falls below [`STIFF_GAIN_TO_STAY`] times the one it replaced.
-    // Out of line: the page's wasm compiles a function at its first call, and
-    // the runs that never switch (the page's first) then never compile this
-    // one (measured: the first plot 8 ms later with it inlined into `step`).
+    /// has stayed below [`STIFF_GAIN_TO_STAY`] times the one it replaced for
+    /// more than [`STIFF_PATIENCE`] steps in a row.
+    // Out of line: the page's wasm compiles a function at its first call, so
+    // the runs that never switch (the page's first) never compile this one.
+    // (One interleaved measurement read the first run and draw 8 ms later
+    // with it inlined into `step`; later ones could not tell the two apart.)
     #[inline(never)]
     fn stiff_step<S: OdeSystem<N, Aux = A>>(
         &mut self,
@@ -826,7 +830,8 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
     }
 
     /// The continuous extension of the last accepted step at time `t`
-    /// (4th order; exact at both ends of the step). Before any step, the
+    /// (4th order, 3rd after a Rodas4 step; exact at both ends of the
+    /// step). Before any step, the
     /// current state.
     #[inline]
     pub fn dense(&self, t: f64) -> [f64; N] {
