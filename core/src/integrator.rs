@@ -512,26 +512,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             return self.stiff_step(system, t_stop, mode);
         }
         loop {
-            if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
-                return Err(SimError::StepBudget {
-                    time: self.t,
-                    max_steps: self.options.max_steps,
-                    cause: String::new(),
-                });
-            }
-            let remaining = t_stop - self.t;
-            let mut h = self.h.min(self.options.h_max);
-            // Land exactly on t_stop instead of leaving a sliver.
-            if h >= remaining * (1.0 - 1e-12) {
-                h = remaining;
-            }
-            if h <= 16.0 * f64::EPSILON * self.t.abs().max(1.0) {
-                return Err(SimError::StepSizeTooSmall {
-                    time: self.t,
-                    step: h,
-                    cause: String::new(),
-                });
-            }
+            let (h, remaining) = self.attempt_size(t_stop)?;
             let (t, y, k1) = (self.t, self.y, self.f);
             // Each stage's input is y + h Σ a_ij k_j with the newest k_j added
             // last, so that only a multiply and an add wait for the stage
@@ -650,6 +631,34 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         }
     }
 
+    /// The next attempt's length `h` and what remains to `t_stop`: the
+    /// proposed step within `h_max`, landing exactly on `t_stop` instead of
+    /// leaving a sliver; an error once the budget is spent or the step is
+    /// lost in the rounding of `t` (either method's attempt).
+    #[inline(always)]
+    fn attempt_size(&self, t_stop: f64) -> Result<(f64, f64), SimError> {
+        if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
+            return Err(SimError::StepBudget {
+                time: self.t,
+                max_steps: self.options.max_steps,
+                cause: String::new(),
+            });
+        }
+        let remaining = t_stop - self.t;
+        let mut h = self.h.min(self.options.h_max);
+        if h >= remaining * (1.0 - 1e-12) {
+            h = remaining;
+        }
+        if h <= 16.0 * f64::EPSILON * self.t.abs().max(1.0) {
+            return Err(SimError::StepSizeTooSmall {
+                time: self.t,
+                step: h,
+                cause: String::new(),
+            });
+        }
+        Ok((h, remaining))
+    }
+
     /// Hairer's stiffness detection (`dopri5.f`) after an accepted
     /// Dormand–Prince step of length `h`: `h·|λ| ≈ h ‖k₇ − k₆‖ / ‖y₁ − y₆‖`,
     /// from the last two stages, both at the step's end (HNW II, §IV.2,
@@ -727,27 +736,13 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         };
         let mut rejected = false;
         loop {
-            if self.stats.steps + self.stats.rejected_steps >= self.options.max_steps {
-                keep(self, jacobian);
-                return Err(SimError::StepBudget {
-                    time: t,
-                    max_steps: self.options.max_steps,
-                    cause: String::new(),
-                });
-            }
-            let remaining = t_stop - t;
-            let mut h = self.h.min(self.options.h_max);
-            if h >= remaining * (1.0 - 1e-12) {
-                h = remaining;
-            }
-            if h <= 16.0 * f64::EPSILON * t.abs().max(1.0) {
-                keep(self, jacobian);
-                return Err(SimError::StepSizeTooSmall {
-                    time: t,
-                    step: h,
-                    cause: String::new(),
-                });
-            }
+            let (h, remaining) = match self.attempt_size(t_stop) {
+                Ok(size) => size,
+                Err(error) => {
+                    keep(self, jacobian);
+                    return Err(error);
+                }
+            };
             let t_new = if h == remaining { t_stop } else { t + h };
             self.stats.rhs_evals += rodas::ATTEMPT_EVALS;
             let rhs = |t: f64, y: &[f64; N]| system.rhs(t, y);

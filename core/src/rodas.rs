@@ -95,7 +95,11 @@ pub(crate) fn jacobian<const N: usize>(
     f: &[f64; N],
 ) -> (SMatrix<f64, N, N>, [f64; N]) {
     let increment = |z: f64| {
-        let delta = (f64::EPSILON * z.abs().max(1e-5)).sqrt();
+        // Past |z| ≈ 1/u the square root is below z's last place; at least
+        // two of its units keep the rounded step from vanishing.
+        let delta = (f64::EPSILON * z.abs().max(1e-5))
+            .sqrt()
+            .max(2.0 * f64::EPSILON * z.abs());
         (z + delta) - z
     };
     let mut jac = SMatrix::<f64, N, N>::zeros();
