@@ -147,9 +147,9 @@ fn combine<const N: usize>(terms: &[(f64, &SVector<f64, N>)]) -> SVector<f64, N>
 }
 
 /// One attempt of length `h` from `(t, y)` with `f = f(t, y)` (`rhs` the
-/// right-hand side `f`) and the
-/// [`jacobian`] there (eq. 7.4' of Hairer–Wanner II §IV.7 with `rodas.f`'s
-/// coefficients); `None` if `1/(hγ) − J` is singular. Five evaluations, at
+/// right-hand side `f`) and the [`jacobian`] there (eq. 7.4' of
+/// Hairer–Wanner II §IV.7 with `rodas.f`'s coefficients); `None` if
+/// `1/(hγ) − J` is singular. Five evaluations, at
 /// `t_new` for the last two stages (`t + h`, or exactly the stop time).
 pub(crate) fn attempt<const N: usize>(
     rhs: impl Fn(f64, &[f64; N]) -> [f64; N],
@@ -171,8 +171,8 @@ where
     let inv_h = 1.0 / h;
     // u_i = (1/(hγ) − J)⁻¹ (f_i + Σ (c_ij/h) u_j + h d_i f_t).
     let solve = |rate: [f64; N], coupling: SVector<f64, N>, d: f64| {
-        let rhs = SVector::<f64, N>::from(rate) + coupling * inv_h + f_t * (h * d);
-        lu.solve(&rhs)
+        let right = SVector::<f64, N>::from(rate) + coupling * inv_h + f_t * (h * d);
+        lu.solve(&right)
     };
     let at = |v: SVector<f64, N>| -> [f64; N] { v.into() };
     let u1 = solve(*f, SVector::zeros(), D1)?;
