@@ -11,7 +11,8 @@
 //! L-stable, order 4(3), 3rd-order dense output in [`DenseStep`]'s form,
 //! its Jacobian by central differences, `2N + 7` evaluations a step). It hands back
 //! once its proposed steps have stayed below twice the Dormand–Prince step
-//! it replaced for 50 steps. Where it never fires (trials A and B at
+//! it replaced for 50 steps, after a grace of a tenth of the horizon that
+//! remained when it switched. Where it never fires (trials A and B at
 //! ode45's and the accurate tolerances) the steps are Dormand–Prince's, bit
 //! for bit. Where it does (the adaptation loop ringing at 101 Hz around a
 //! slow convergence: α = 1e-9, or long horizons), the run takes a quarter
@@ -127,17 +128,34 @@ const NONSTIFF_STEPS: u32 = 6;
 /// Rodas4 costs `2N + 7` evaluations a step against Dormand–Prince's 6, so it
 /// hands back once its steps stay below this multiple of the
 /// stability-limited Dormand–Prince step it replaced for more than
-/// [`STIFF_PATIENCE`] steps in a row. The patience is what lets it pay: a
-/// Dormand–Prince step held on its stability edge leaves the mode it is
-/// held by ringing at the tolerance's level (a numerical limit cycle; trial
-/// B at α = 1e-9 rings with ±1.5e-8 in `k̂_e` at 101 Hz, 30 s in), which
-/// Rodas4 must first damp at about the same step. Measured (rtol 1e-9,
-/// evaluations; Dormand–Prince alone 143,109 and 594,527): at α = 1e-9 over
-/// 60 s a patience of 0 switched back 348 times and saved nothing
-/// (152,195), 20 took 34,529, 50 and 100 35,538; at α = 1e-10 20 saved
-/// nothing (596,274), 50 took 122,745, 100 125,415.
+/// [`STIFF_PATIENCE`] steps in a row, after a grace of [`STIFF_GRACE`] of
+/// the horizon that remained when it switched.
+///
+/// The grace is what lets it pay: a Dormand–Prince step held on its
+/// stability edge leaves the mode it is held by ringing at the tolerance's
+/// level (a numerical limit cycle; trial B at α = 1e-9 rings with ±1.5e-8 in
+/// `k̂_e` at 101 Hz, 30 s in), and Rodas4 must first damp that ringing at
+/// about the same step, for a time set by the mode's decay (12.5/s there),
+/// not by a number of steps. Measured with a patience of steps alone: at
+/// α = 1e-9 over 60 s (rtol 1e-9; Dormand–Prince alone 143,109
+/// evaluations) none switched back 348 times and saved nothing, 20 and 50
+/// steps took 34,529 and 35,538; at α = 1e-10 (594,527 alone) 20 steps saved
+/// nothing, 50 took 122,745, and 50 again saved nothing once the step
+/// factor's power was taken by square roots instead of `powf` (the last
+/// bits of the steps): a count of steps sat on an edge. With a grace of 5,
+/// 10 or 20 % of the remaining horizon the two runs took 35,103 and 136,021
+/// in each case, with one switch.
 const STIFF_GAIN_TO_STAY: f64 = 2.0;
 const STIFF_PATIENCE: u32 = 50;
+const STIFF_GRACE: f64 = 0.1;
+
+/// In the grace, Rodas4 still hands back after [`STIFF_PATIENCE`] steps in a
+/// row below this fraction of the Dormand–Prince step it replaced: then
+/// something else than the ringing holds it (a violent transient, `k̂_e`
+/// chattering on its floor), where Dormand–Prince's steps are cheaper. (α =
+/// 1e-12 with K = 10⁴ at ode45's tolerances, 2 s: the grace alone kept Rodas4
+/// at a tenth of the replaced step from 0.008 s to 0.3 s.)
+const STIFF_GRACE_STEP: f64 = 0.5;
 
 /// Switching costs a Jacobian and a Rodas4 phase that may not pay before
 /// the end: only when at least this many Dormand–Prince steps of the
@@ -325,6 +343,9 @@ struct StiffMode<const N: usize> {
     /// `∂f/∂y`, `∂f/∂t` at the current point, once computed (a rejected
     /// attempt keeps them).
     jacobian: Option<(SMatrix<f64, N, N>, [f64; N])>,
+    /// Until this time Rodas4 stays however small its steps
+    /// ([`STIFF_GRACE`]).
+    grace_end: f64,
 }
 
 /// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
@@ -688,6 +709,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 self.stiff = Some(StiffMode {
                     explicit_step: h,
                     jacobian: None,
+                    grace_end: self.t + h + STIFF_GRACE * remaining,
                 });
             }
         } else {
@@ -705,7 +727,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
     /// (its rate and by-products, as Dormand–Prince's FSAL stage gives).
     /// Hands the next step back to Dormand–Prince once Rodas4's proposed step
     /// has stayed below [`STIFF_GAIN_TO_STAY`] times the one it replaced for
-    /// more than [`STIFF_PATIENCE`] steps in a row.
+    /// more than [`STIFF_PATIENCE`] steps in a row, past its grace.
     // Out of line: the page's wasm compiles a function at its first call, so
     // the runs that never switch (the page's first) never compile this one.
     // (One interleaved measurement read the first run and draw 8 ms later
@@ -732,6 +754,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             solver.stiff = Some(StiffMode {
                 explicit_step: mode.explicit_step,
                 jacobian: Some(jacobian),
+                grace_end: mode.grace_end,
             });
         };
         let mut rejected = false;
@@ -760,8 +783,11 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 rejected = true;
                 continue;
             };
-            // h_new = h · clamp(SAFETY · err^(-1/4), …) (rodas.f, order 4).
-            let factor = SAFETY * err.powf(-0.25);
+            // h_new = h · clamp(SAFETY · err^(-1/4), …) (rodas.f, order 4),
+            // the power as two square roots: correctly rounded, so the page's
+            // wasm takes the same steps as the native build (`powf` is the
+            // platform's).
+            let factor = SAFETY / err.sqrt().sqrt();
             if err > 1.0 {
                 self.stats.rejected_steps += 1;
                 self.h = h * factor.max(RODAS_FAC_MIN);
@@ -795,8 +821,15 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             self.f = f_new;
             self.aux = aux_new;
             // A step cut short by t_stop says nothing about the step size.
+            // In the grace a step pays if it is not far below the one
+            // replaced (the ringing being damped), after it if it is twice it.
+            let to_pay = if self.t < mode.grace_end {
+                STIFF_GRACE_STEP
+            } else {
+                STIFF_GAIN_TO_STAY
+            };
             if h != remaining {
-                if h_next < STIFF_GAIN_TO_STAY * mode.explicit_step {
+                if h_next < to_pay * mode.explicit_step {
                     self.unpaid_in_a_row += 1;
                 } else {
                     self.unpaid_in_a_row = 0;
@@ -814,6 +847,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 self.stiff = Some(StiffMode {
                     explicit_step: mode.explicit_step,
                     jacobian: None,
+                    grace_end: mode.grace_end,
                 });
             }
             return Ok(if t_new == t_stop {
