@@ -54,7 +54,6 @@
 
 use std::sync::OnceLock;
 
-use nalgebra::SMatrix;
 /// The bound [`Dopri5::step`] puts on the state's size `N` (Rodas4's LU is
 /// nalgebra's), re-exported for generic callers: `where Const<N>:
 /// DimMin<Const<N>, Output = Const<N>>`, which every `N` meets.
@@ -324,28 +323,27 @@ pub struct Dopri5<const N: usize, A> {
     dense: Option<DenseStep<N>>,
     stats: SolverStats,
     /// `Some` while Rodas4 takes the steps.
-    stiff: Option<StiffMode<N>>,
+    stiff: Option<StiffMode>,
     /// Accepted Dormand–Prince steps in a row with `h·|λ| > 3.25`, and in a
     /// row without (`dopri5.f`'s `IASTI`, `NONSTI`).
     stiff_in_a_row: u32,
     nonstiff_in_a_row: u32,
-    /// Accepted Rodas4 steps in a row that proposed less than
-    /// [`STIFF_GAIN_TO_STAY`] times the Dormand–Prince step it replaced.
-    unpaid_in_a_row: u32,
 }
 
-/// What Rodas4 keeps between its steps.
-#[derive(Debug, Clone)]
-struct StiffMode<const N: usize> {
+/// What Rodas4 keeps between its steps (the Jacobian is taken afresh at
+/// each step's start, and kept across its rejected attempts only).
+#[derive(Debug, Clone, Copy)]
+struct StiffMode {
     /// The Dormand–Prince step size when it switched (held there by
     /// stability), the measure of whether Rodas4 still pays.
     explicit_step: f64,
-    /// `∂f/∂y`, `∂f/∂t` at the current point, once computed (a rejected
-    /// attempt keeps them).
-    jacobian: Option<(SMatrix<f64, N, N>, [f64; N])>,
-    /// Until this time Rodas4 stays however small its steps
-    /// ([`STIFF_GRACE`]).
+    /// Until this time only steps under [`STIFF_GRACE_STEP`] of
+    /// `explicit_step` count against Rodas4 ([`STIFF_GRACE`]).
     grace_end: f64,
+    /// Accepted steps in a row that did not pay (under
+    /// [`STIFF_GAIN_TO_STAY`] times `explicit_step`, or in the grace
+    /// [`STIFF_GRACE_STEP`]).
+    unpaid_in_a_row: u32,
 }
 
 /// `y + h (Σ c_j k_j + c_last k_last)`, summed so that `k_last` enters last:
@@ -431,7 +429,6 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             stiff: None,
             stiff_in_a_row: 0,
             nonstiff_in_a_row: 0,
-            unpaid_in_a_row: 0,
         };
         solver.h = solver.initial_step(system, t_span);
         solver
@@ -708,8 +705,8 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 self.stats.stiff_switches += 1;
                 self.stiff = Some(StiffMode {
                     explicit_step: h,
-                    jacobian: None,
                     grace_end: self.t + h + STIFF_GRACE * remaining,
+                    unpaid_in_a_row: 0,
                 });
             }
         } else {
@@ -737,32 +734,20 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         &mut self,
         system: &S,
         t_stop: f64,
-        mode: StiffMode<N>,
+        mut mode: StiffMode,
     ) -> Result<StepOutcome, SimError>
     where
         Const<N>: DimMin<Const<N>, Output = Const<N>>,
     {
         let (t, y) = (self.t, self.y);
-        let jacobian = match mode.jacobian {
-            Some(jacobian) => jacobian,
-            None => {
-                self.stats.rhs_evals += rodas::jacobian_evals(N);
-                rodas::jacobian(|t, y| system.rhs(t, y), t, &y, &self.f)
-            }
-        };
-        let keep = |solver: &mut Self, jacobian| {
-            solver.stiff = Some(StiffMode {
-                explicit_step: mode.explicit_step,
-                jacobian: Some(jacobian),
-                grace_end: mode.grace_end,
-            });
-        };
+        self.stats.rhs_evals += rodas::jacobian_evals(N);
+        let jacobian = rodas::jacobian(|t, y| system.rhs(t, y), t, &y, &self.f);
         let mut rejected = false;
         loop {
             let (h, remaining) = match self.attempt_size(t_stop) {
                 Ok(size) => size,
                 Err(error) => {
-                    keep(self, jacobian);
+                    self.stiff = Some(mode);
                     return Err(error);
                 }
             };
@@ -830,25 +815,20 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             };
             if h != remaining {
                 if h_next < to_pay * mode.explicit_step {
-                    self.unpaid_in_a_row += 1;
+                    mode.unpaid_in_a_row += 1;
                 } else {
-                    self.unpaid_in_a_row = 0;
+                    mode.unpaid_in_a_row = 0;
                 }
             }
-            if self.unpaid_in_a_row > STIFF_PATIENCE {
+            if mode.unpaid_in_a_row > STIFF_PATIENCE {
+                // Back to Dormand–Prince, its PI memory afresh (its stiffness
+                // counters were reset when it switched).
                 self.h = h_next.min(mode.explicit_step);
                 self.previous_error_pow = self.pi_powers.1.pow(1e-8);
                 self.just_rejected = false;
-                self.stiff_in_a_row = 0;
-                self.nonstiff_in_a_row = 0;
-                self.unpaid_in_a_row = 0;
             } else {
                 self.h = h_next;
-                self.stiff = Some(StiffMode {
-                    explicit_step: mode.explicit_step,
-                    jacobian: None,
-                    grace_end: mode.grace_end,
-                });
+                self.stiff = Some(mode);
             }
             return Ok(if t_new == t_stop {
                 StepOutcome::StopReached
@@ -892,8 +872,5 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         self.aux = aux;
         self.stats.rhs_evals += 1;
         self.dense = None;
-        if let Some(mode) = self.stiff.as_mut() {
-            mode.jacobian = None;
-        }
     }
 }

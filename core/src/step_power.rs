@@ -4,8 +4,9 @@
 //!
 //! # Why not [`Power`]
 //! These two powers are raised once or twice in every step attempt.
-//! [`Power`]'s half-ulp accuracy costs a double-double exponent and a table-driven `exp2` (a chain of
-//! about 21 ns), and the negative power needed a division after it. The
+//! [`Power`]'s half-ulp accuracy costs a double-double exponent and a
+//! table-driven `exp2` (a chain of about 21 ns), and the negative power
+//! needed a division after it. The
 //! factor they make is a heuristic (a safety factor of 0.9 in front,
 //! clamped to `[0.2, 10]`): a few millionths change the next step size by a
 //! few millionths of itself, and the test that accepts or rejects a step
