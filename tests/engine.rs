@@ -318,6 +318,47 @@ fn a_trace_has_the_streamed_rows_bit_for_bit() {
     }
 }
 
+/// `F_in`'s reach between rows holds every row's value and every value at
+/// the integrator's points, so the actuator plot reaches the strip's peak
+/// |F_in|: at 60 s and α = 1e-10 on the page's 12 ms rows, where `F_in`
+/// climbs to 1.7 kN in the 4 ms before `k̂_e` meets its floor and the rows
+/// alone stay under 90 N; and for trial B on 1 ms rows.
+#[test]
+fn the_reach_of_f_in_holds_its_peak_between_rows() {
+    let spiking = Params {
+        alpha: 1e-10,
+        t_end: 60.0,
+        ..Params::preset(Preset::TrialB)
+    };
+    for (params, dt, rows_miss_it) in [
+        (spiking, 0.012, true),
+        (Params::preset(Preset::TrialB), 0.001, false),
+    ] {
+        let result = simulate_ok(&params, &fine(dt));
+        let (trace, reach) = (&result.trace, &result.f_in_reach);
+        assert_eq!(reach.len(), trace.len());
+        for i in 0..trace.len() {
+            assert!(
+                reach.low[i] <= trace.f_in[i] && trace.f_in[i] <= reach.high[i],
+                "row {i}: {} not within [{}, {}]",
+                trace.f_in[i],
+                reach.low[i],
+                reach.high[i]
+            );
+        }
+        let reached = max_abs(&reach.low).max(max_abs(&reach.high));
+        let peak = result.metrics.peak_abs_f_in;
+        // Every point the metric saw is in the reach; beyond it, only rows.
+        assert_eq!(reached, peak.max(max_abs(&trace.f_in)), "dt = {dt}");
+        let rows_alone = max_abs(&trace.f_in);
+        assert_eq!(
+            peak > 10.0 * rows_alone,
+            rows_miss_it,
+            "dt = {dt}: peak |F_in| {peak} N, rows {rows_alone} N"
+        );
+    }
+}
+
 /// A run with no observer integrates exactly what the others do.
 #[test]
 fn observers_do_not_change_the_solution() {

@@ -23,7 +23,7 @@ use crate::plant::{check_state, ClosedLoop, Evaluation, PaperLoop, State};
 use crate::sampling::Sampler;
 use crate::schema::{self, check_range};
 use crate::tissue::TissueKind;
-use crate::trace::{GridSampler, OutputGrid, Trace};
+use crate::trace::{GridSampler, OutputGrid, Reach, ReachRecorder, Trace};
 
 /// Integrator tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -163,6 +163,9 @@ pub struct SimResult {
     pub stats: SolverStats,
     /// What a person tuning gains looks at.
     pub metrics: Metrics,
+    /// How far `F_in` went between the rows, row by row (what the plots
+    /// draw beside `trace.f_in`).
+    pub f_in_reach: Reach,
 }
 
 /// Simulates and returns a new result. See [`simulate_into`].
@@ -187,8 +190,10 @@ pub fn simulate_into(
     result.trace.clear_and_reserve(grid.rows as usize);
     let mut rows = GridSampler::new(grid, &mut result.trace);
     let mut metrics = MetricsRecorder::new();
-    result.stats = run_validated(params, config, &mut [&mut rows, &mut metrics])?;
+    let mut reach = ReachRecorder::new(grid, &mut result.f_in_reach);
+    result.stats = run_validated(params, config, &mut [&mut rows, &mut metrics, &mut reach])?;
     result.metrics = metrics.metrics();
+    result.f_in_reach.include_rows(&result.trace.f_in);
     Ok(())
 }
 

@@ -337,13 +337,16 @@ impl TimeEvents {
     /// The times strictly inside `(0, t_end)`, sorted, duplicates removed,
     /// and, with `period = Some(T_s)`, every `k·T_s` (k ≥ 1) inside it.
     pub fn new(times: &[f64], t_end: f64, period: Option<f64>) -> Self {
-        let mut times: Vec<f64> = times
-            .iter()
-            .copied()
-            .filter(|&t| t > 0.0 && t < t_end)
-            .collect();
-        times.sort_by(f64::total_cmp);
-        times.dedup();
+        // Each inserted in order (a set-point has at most two breakpoints):
+        // a general sort's code is 3 KB of the page's wasm.
+        let mut sorted: Vec<f64> = Vec::with_capacity(times.len());
+        for &t in times.iter().filter(|&&t| t > 0.0 && t < t_end) {
+            let at = sorted.partition_point(|&earlier| earlier < t);
+            if sorted.get(at) != Some(&t) {
+                sorted.insert(at, t);
+            }
+        }
+        let times = sorted;
         TimeEvents {
             times,
             next: 0,

@@ -78,5 +78,6 @@ pub use schema::{ParamSpec, PARAMS};
 pub use setpoint::{Setpoint, Shape};
 pub use tissue::TissueKind;
 pub use trace::{
-    push_csv_line, GridSampler, OutputGrid, RowBatch, RowSink, Trace, CSV_COLUMNS, CSV_COLUMN_UNITS,
+    push_csv_line, GridSampler, OutputGrid, Reach, ReachRecorder, RowBatch, RowSink, Trace,
+    CSV_COLUMNS, CSV_COLUMN_UNITS,
 };

@@ -137,7 +137,7 @@ const fn log_slider(min: f64, max: f64, step: f64) -> Option<Slider> {
 pub const K_HAT_LIMIT: f64 = 1e9;
 
 /// Every parameter, in the order the CLI's help and `forcetrack params` list them.
-pub const PARAMS: &[ParamSpec] = &[
+pub static PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "m",
         symbol: "m",

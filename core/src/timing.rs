@@ -24,10 +24,14 @@ pub struct SolveTimes {
     pub result: SimResult,
 }
 
-/// Median of samples (sorted in place); NaN for none.
+/// Median of samples (the upper one of an even count; reordered in place);
+/// NaN for none.
 pub fn median(samples: &mut [f64]) -> f64 {
-    samples.sort_by(f64::total_cmp);
-    samples.get(samples.len() / 2).copied().unwrap_or(f64::NAN)
+    if samples.is_empty() {
+        return f64::NAN;
+    }
+    let middle = samples.len() / 2;
+    *samples.select_nth_unstable_by(middle, f64::total_cmp).1
 }
 
 /// Times `rounds` rounds of each kind, each timed over `batch` runs (a coarse

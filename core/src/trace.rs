@@ -35,6 +35,21 @@ impl OutputGrid {
         }
     }
 
+    /// The first row at or after time `t` (s): the row whose interval
+    /// `(t_{i−1}, t_i]` holds `t`; the last row for `t` past the horizon.
+    pub fn row_at_or_after(&self, t: f64) -> u64 {
+        let last = self.rows.saturating_sub(1);
+        // ⌈t/dt⌉ is that row but for the rounding of t/dt: step to it.
+        let mut i = ((t / self.dt).ceil().max(0.0) as u64).min(last);
+        while i > 0 && self.time(i - 1) >= t {
+            i -= 1;
+        }
+        while i < last && self.time(i) < t {
+            i += 1;
+        }
+        i
+    }
+
     /// The `i`-th output time.
     #[inline]
     pub fn time(&self, i: u64) -> f64 {
@@ -583,11 +598,140 @@ impl Trace {
     }
 }
 
+/// Where `F_in` went between the output rows: for row `i`, the least and
+/// the greatest of its row value and of its values at the integrator's points
+/// (the first point, each accepted step's end) in `(t_{i−1}, t_i]`, N.
+///
+/// Why: the rows are the dense output sampled at the output times, so a
+/// spike of `F_in` narrower than `dt` (eq. (6) while `k̂_e` dives to its
+/// floor: 1.7 kN for 4 ms in trial B at α = 1e-10) falls between them, while
+/// the metrics' peak `|F_in|` is taken at the integrator's points. The
+/// plots draw this reach, so what the actuator panel shows agrees with the
+/// strip's figure.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Reach {
+    /// Least value in each row's interval, N.
+    pub low: Vec<f64>,
+    /// Greatest value in each row's interval, N.
+    pub high: Vec<f64>,
+}
+
+impl Reach {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.low.len()
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.low.is_empty()
+    }
+
+    /// Rows up to `rows` (exclusive) that no point fell in yet: `+∞` low,
+    /// `−∞` high. (Pushed, not `resize`d: 0.7 KB less of the page's wasm.)
+    fn extend_to(&mut self, rows: usize) {
+        while self.low.len() < rows {
+            self.low.push(f64::INFINITY);
+            self.high.push(f64::NEG_INFINITY);
+        }
+    }
+
+    /// Folds each row's own value in (`values`, the trace's column), so
+    /// that the reach has one entry per row.
+    pub fn include_rows(&mut self, values: &[f64]) {
+        self.low.truncate(values.len());
+        self.high.truncate(values.len());
+        self.extend_to(values.len());
+        for ((low, high), &value) in self.low.iter_mut().zip(&mut self.high).zip(values) {
+            // Comparisons, not `f64::min`/`max`: wasm32 has no instruction
+            // for their NaN handling (and the state is checked finite).
+            if value < *low {
+                *low = value;
+            }
+            if value > *high {
+                *high = value;
+            }
+        }
+    }
+}
+
+/// Records the [`Reach`] of `F_in` on an output grid while observing a run;
+/// the rows' own values are folded in afterwards ([`Reach::include_rows`]).
+#[derive(Debug)]
+pub struct ReachRecorder<'a> {
+    grid: OutputGrid,
+    reach: &'a mut Reach,
+}
+
+impl<'a> ReachRecorder<'a> {
+    /// A recorder on `grid` writing into `reach`.
+    pub fn new(grid: OutputGrid, reach: &'a mut Reach) -> Self {
+        ReachRecorder { grid, reach }
+    }
+
+    #[inline(never)]
+    fn note(&mut self, point: &Point) {
+        let i = self.grid.row_at_or_after(point.t) as usize;
+        // Points come in time order: the rows before `i` are done.
+        self.reach.extend_to(i + 1);
+        let f_in = point.eval.control.f_in;
+        if let (Some(low), Some(high)) = (self.reach.low.get_mut(i), self.reach.high.get_mut(i)) {
+            if f_in < *low {
+                *low = f_in;
+            }
+            if f_in > *high {
+                *high = f_in;
+            }
+        }
+    }
+}
+
+impl Observer for ReachRecorder<'_> {
+    fn start(&mut self, _system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
+        self.reach.low.clear();
+        self.reach.high.clear();
+        self.note(first);
+        ControlFlow::Continue(())
+    }
+
+    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        self.note(step.end);
+        ControlFlow::Continue(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::driver::{simulate, SimConfig, Tolerance};
     use crate::params::{Params, Preset};
+
+    /// A time goes to the row whose interval `(t_{i−1}, t_i]` holds it:
+    /// row times to themselves, times just past one to the next row, times
+    /// past the horizon to the last, on grids on and off `t_end`.
+    #[test]
+    fn a_time_goes_to_the_row_that_ends_its_interval() {
+        for (t_end, dt) in [(5.0, 0.001), (60.0, 0.012), (1.0, 0.3), (0.7, 0.7)] {
+            let grid = OutputGrid::new(t_end, dt);
+            let last = grid.rows - 1;
+            for i in 0..grid.rows {
+                let t = grid.time(i);
+                assert_eq!(
+                    grid.row_at_or_after(t),
+                    i,
+                    "t_end {t_end}, dt {dt}: row {i}"
+                );
+                let after = t + 1e-9 * dt;
+                assert_eq!(grid.row_at_or_after(after), (i + 1).min(last));
+                if i > 0 {
+                    let inside = grid.time(i - 1) + 0.5 * (t - grid.time(i - 1));
+                    assert_eq!(grid.row_at_or_after(inside), i);
+                }
+            }
+            assert_eq!(grid.row_at_or_after(2.0 * t_end), last);
+            assert_eq!(grid.row_at_or_after(0.0), 0);
+        }
+    }
 
     /// The paper's case's rows by [`RowLaw`] (powers first, then the law a
     /// column at a time) against each row by [`ClosedLoop::sample_near`],

@@ -7,7 +7,7 @@
 
 use plotters::prelude::*;
 
-use crate::panels::{draw_panel, Frame, Panel, Scratch, SegmentDasher};
+use crate::panels::{draw_panel, Dasher, Frame, Panel, Scratch, SegmentDasher};
 use crate::style::Look;
 #[cfg(feature = "svg")]
 use crate::style::Theme;
@@ -74,16 +74,81 @@ pub fn draw_stacked<DB: DrawingBackend>(
     panels: &[Panel],
     look: Look,
 ) -> Result<(), String> {
+    draw_stacked_with(root, frame, panels, look, &mut SegmentDasher)
+}
+
+/// [`draw_stacked`] with the strokes through `dasher`.
+fn draw_stacked_with<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    frame: Frame<'_>,
+    panels: &[Panel],
+    look: Look,
+    dasher: &mut D,
+) -> Result<(), String> {
     let mut scratch = Scratch::default();
     for (area, &panel) in root
         .split_evenly((panels.len().max(1), 1))
         .iter()
         .zip(panels)
     {
-        draw_panel(area, panel, look, frame, &mut scratch, &mut SegmentDasher)?;
+        draw_panel(area, panel, look, frame, &mut scratch, dasher)?;
     }
     root.present().map_err(|e| e.to_string())
 }
+
+/// [`SegmentDasher`] for plotters' bitmap backend, with each path split at
+/// its sharp turns ([`split_at_sharp_turns`]).
+#[cfg(feature = "native")]
+struct BitmapDasher;
+
+#[cfg(feature = "native")]
+impl Dasher for BitmapDasher {
+    fn stroke<DB: DrawingBackend>(
+        &mut self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+        path: &[(f64, f64)],
+        colour: RGBColor,
+        width: u32,
+        pattern: &[f64],
+    ) -> Result<(), String> {
+        for piece in split_at_sharp_turns(path) {
+            SegmentDasher.stroke(root, piece, colour, width, pattern)?;
+        }
+        Ok(())
+    }
+}
+
+/// The pieces of `path` between its vertices where it turns sharper than
+/// [`SHARP_TURN_COS`], each piece ending where the next begins. Why:
+/// plotters' bitmap backend joins a wide path's segments by mitre, capped
+/// only on the outer side of a turn; on the inner side of a near reversal
+/// the mitre point runs far from the line (a spike of F_in drawn with its
+/// reach reached past its panel into the title). Split there, the two
+/// sides meet with plain ends. (The page's canvas joins round; an SVG
+/// renderer limits its mitres.)
+#[cfg(feature = "native")]
+fn split_at_sharp_turns(path: &[(f64, f64)]) -> Vec<&[(f64, f64)]> {
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    for i in 1..path.len().saturating_sub(1) {
+        let (a, b, c) = (path[i - 1], path[i], path[i + 1]);
+        let back = (a.0 - b.0, a.1 - b.1);
+        let on = (c.0 - b.0, c.1 - b.1);
+        let dot = back.0 * on.0 + back.1 * on.1;
+        if dot > SHARP_TURN_COS * back.0.hypot(back.1) * on.0.hypot(on.1) {
+            pieces.push(&path[start..=i]);
+            start = i;
+        }
+    }
+    pieces.push(&path[start..]);
+    pieces
+}
+
+/// The cosine of the widest angle between a vertex's two segments at which
+/// [`split_at_sharp_turns`] splits a path: 30°, where the inner mitre point
+/// lies under four half-widths from the vertex (½w / sin 15°).
+#[cfg(feature = "native")]
+const SHARP_TURN_COS: f64 = 0.866;
 
 /// The figure as an SVG document.
 #[cfg(feature = "svg")]
@@ -115,7 +180,7 @@ pub fn png(
             hand_marks: true,
             ..Look::new(size.scale, theme)
         };
-        draw_stacked(&root, frame, panels, look)?;
+        draw_stacked_with(&root, frame, panels, look, &mut BitmapDasher)?;
     }
     let mut file = Vec::new();
     let mut encoder = png::Encoder::new(&mut file, width, height);
@@ -152,4 +217,32 @@ fn register_font() -> Result<(), String> {
 #[cfg(all(feature = "svg", not(feature = "native")))]
 fn register_font() -> Result<(), String> {
     Ok(())
+}
+
+#[cfg(all(test, feature = "native"))]
+mod tests {
+    use super::*;
+
+    /// A path splits at its turns sharper than 30° (a spike's tip), each
+    /// piece ending where the next begins, and not at gentler ones.
+    #[test]
+    fn paths_split_at_sharp_turns_only() {
+        let spike = [
+            (0.0, 100.0),
+            (10.0, 100.0),
+            (11.0, 0.0),
+            (12.0, 100.0),
+            (30.0, 100.0),
+        ];
+        assert_eq!(split_at_sharp_turns(&spike), [&spike[..3], &spike[2..]]);
+        let gentle = [
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (20.0, 5.0),
+            (30.0, 15.0),
+            (31.0, 30.0),
+        ];
+        assert_eq!(split_at_sharp_turns(&gentle), [&gentle[..]]);
+        assert_eq!(split_at_sharp_turns(&[(1.0, 1.0)]), [&[(1.0, 1.0)][..]]);
+    }
 }

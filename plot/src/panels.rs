@@ -4,14 +4,14 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
-use forcetrack_core::{Params, SimResult, Trace};
+use forcetrack_core::{Params, SimResult};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::marks::{held_intervals, rising_intervals, LYAPUNOV_RISE_TOLERANCE};
 use crate::series::{
-    decade_label, decade_range, decimate_into, padded_range, simplify_into, tick_decimals,
+    decade_label, decade_range, decimate_reach_into, padded_range, simplify_into, tick_decimals,
     tick_label, SimplifyScratch,
 };
 use crate::style::{parse_hex, Look, OverlayStyle, OVERLAY_STYLES};
@@ -79,18 +79,23 @@ pub struct Overlay {
     k_hat: Vec<f64>,
     f_e: Vec<f64>,
     f_in: Vec<f64>,
+    f_in_low: Vec<f64>,
+    f_in_high: Vec<f64>,
     lyapunov: Vec<f64>,
 }
 
 impl Overlay {
-    /// Copies the plotted columns of `trace` (no allocation once the buffers
-    /// have grown to its length).
-    pub fn copy_from(&mut self, trace: &Trace, t_end: f64) {
+    /// Copies the plotted columns of `result`'s trace, and `F_in`'s reach
+    /// (no allocation once the buffers have grown to its length).
+    pub fn copy_from(&mut self, result: &SimResult, t_end: f64) {
+        let trace = &result.trace;
         self.t.clone_from(&trace.t);
         self.x.clone_from(&trace.x);
         self.k_hat.clone_from(&trace.k_hat);
         self.f_e.clone_from(&trace.f_e);
         self.f_in.clone_from(&trace.f_in);
+        self.f_in_low.clone_from(&result.f_in_reach.low);
+        self.f_in_high.clone_from(&result.f_in_reach.high);
         self.lyapunov.clone_from(&trace.lyapunov);
         self.t_end = t_end;
         self.shown = true;
@@ -499,7 +504,33 @@ fn stroke_curve<DB: DrawingBackend, D: Dasher>(
     dash: &[f64],
     scratch: &mut StrokeScratch,
 ) -> Result<(), String> {
-    decimate_into(t, y, plot_columns(area), &mut scratch.points);
+    stroke_reach_curve(
+        root,
+        area,
+        dasher,
+        look,
+        (t, y, (y, y)),
+        style,
+        dash,
+        scratch,
+    )
+}
+
+/// [`stroke_curve`] for rows with their reach between rows (`F_in`'s,
+/// [`forcetrack_core::Reach`]; `(y, y)` for none): a spike the rows miss is
+/// drawn as well.
+#[allow(clippy::too_many_arguments)]
+fn stroke_reach_curve<DB: DrawingBackend, D: Dasher>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    dasher: &mut D,
+    look: Look,
+    (t, y, reach): (&[f64], &[f64], ReachColumns<'_>),
+    style: ShapeStyle,
+    dash: &[f64],
+    scratch: &mut StrokeScratch,
+) -> Result<(), String> {
+    decimate_reach_into(t, y, reach, plot_columns(area), &mut scratch.points);
     let points = &scratch.points;
     scratch.pixels.clear();
     let path = if dasher.joins_round() {
@@ -618,6 +649,13 @@ fn draw_bands<DB: DrawingBackend>(
 /// Which of an overlay's columns a panel draws.
 type OverlayColumn = fn(&Overlay) -> &[f64];
 
+/// The least and the greatest value of each row's interval
+/// ([`forcetrack_core::Reach`]'s `low` and `high`).
+type ReachColumns<'a> = (&'a [f64], &'a [f64]);
+
+/// The reach of an overlay's column between rows (`F_in`'s).
+type OverlayReach = fn(&Overlay) -> ReachColumns<'_>;
+
 /// Draws `column` of every shown overlay over the current run, each in its
 /// colour and dash, its values passed through `value` (the log axis' map).
 fn draw_overlays<DB: DrawingBackend, D: Dasher>(
@@ -625,7 +663,7 @@ fn draw_overlays<DB: DrawingBackend, D: Dasher>(
     area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     look: Look,
     frame: Frame<'_>,
-    (column, value): (OverlayColumn, &dyn Fn(f64) -> f64),
+    (column, value, reach): (OverlayColumn, &dyn Fn(f64) -> f64, Option<OverlayReach>),
     scratch: &mut Scratch,
     dasher: &mut D,
 ) -> Result<(), String> {
@@ -635,12 +673,17 @@ fn draw_overlays<DB: DrawingBackend, D: Dasher>(
         scratch
             .values
             .extend(column(overlay).iter().map(|&v| value(v)));
-        stroke_curve(
+        let values = &scratch.values[..];
+        stroke_reach_curve(
             root,
             area,
             dasher,
             look,
-            (&overlay.t, &scratch.values),
+            (
+                &overlay.t,
+                values,
+                reach.map_or((values, values), |reach| reach(overlay)),
+            ),
             parse_hex(style.colour_for(look.theme)).stroke_width(width),
             style.dash,
             &mut scratch.stroke,
@@ -660,12 +703,20 @@ fn finish_linear<DB: DrawingBackend, D: Dasher>(
     chart: &LinearChart<'_, DB>,
     look: Look,
     frame: Frame<'_>,
-    column: OverlayColumn,
+    (column, reach): (OverlayColumn, Option<OverlayReach>),
     scratch: &mut Scratch,
     dasher: &mut D,
 ) -> Drawn {
     let area = chart.plotting_area();
-    draw_overlays(root, area, look, frame, (column, &same), scratch, dasher)?;
+    draw_overlays(
+        root,
+        area,
+        look,
+        frame,
+        (column, &same, reach),
+        scratch,
+        dasher,
+    )?;
     Ok(area.get_pixel_range())
 }
 
@@ -723,7 +774,7 @@ fn draw_position<DB: DrawingBackend, D: Dasher>(
         (&trace.x_r_star[..], ideal, &[][..]),
     ];
     stroke_columns(root, &chart, dasher, look, &trace.t, &curves, scratch)?;
-    finish_linear(root, &chart, look, frame, |o| &o.x, scratch, dasher)
+    finish_linear(root, &chart, look, frame, (|o| &o.x, None), scratch, dasher)
 }
 
 /// Panel 2: the stiffness estimate converging to the truth, and where the
@@ -776,7 +827,15 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
         truth,
         scratch,
     )?;
-    finish_linear(root, &chart, look, frame, |o| &o.k_hat, scratch, dasher)
+    finish_linear(
+        root,
+        &chart,
+        look,
+        frame,
+        (|o| &o.k_hat, None),
+        scratch,
+        dasher,
+    )
 }
 
 /// Panel 3: tissue force, its estimate and the set-point; F̂_e and F_d are
@@ -818,7 +877,15 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
         (&trace.f_d[..], desired, &CURVE_DASH[..]),
     ];
     stroke_columns(root, &chart, dasher, look, &trace.t, &curves, scratch)?;
-    finish_linear(root, &chart, look, frame, |o| &o.f_e, scratch, dasher)
+    finish_linear(
+        root,
+        &chart,
+        look,
+        frame,
+        (|o| &o.f_e, None),
+        scratch,
+        dasher,
+    )
 }
 
 /// Panel 4: the actuator force F_in, eq. (6), and the saturation limits
@@ -835,9 +902,9 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
     let trace = &frame.result.trace;
     let (actuator, limit) = (look.thick(theme.blue), look.thin(theme.warning));
     // What F_in reaches: the run's metric (at the integrator's resolution).
-    let reach = frame.result.metrics.peak_abs_f_in;
+    let peak = frame.result.metrics.peak_abs_f_in;
     let f_max = frame.params.implementation.f_max;
-    let limit_on_axis = f_max.filter(|&f_max| f_max <= 3.0 * reach.max(f64::MIN_POSITIVE));
+    let limit_on_axis = f_max.filter(|&f_max| f_max <= 3.0 * peak.max(f64::MIN_POSITIVE));
     let mut keys = vec![key("F_{in}  actuator force (6)", actuator)];
     match (f_max, limit_on_axis) {
         (Some(_), Some(_)) => keys.push(dashed_key("±f_{max}  saturation", limit)),
@@ -849,10 +916,14 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
     }
     let body = header(root, look, "Actuator force", &keys)?;
     let bounds = limit_on_axis.map_or([0.0, 0.0], |f_max| [f_max, -f_max]);
+    // The reach, not the rows alone: the range holds what F_in did between
+    // rows (the strip's peak |F_in|), the overlays' too.
+    let between_rows = &frame.result.f_in_reach;
     let y_range = padded_range(
-        [&trace.f_in[..], &bounds[..]]
+        [&between_rows.low[..], &between_rows.high[..], &bounds[..]]
             .into_iter()
-            .chain(frame.overlay_columns(|o| &o.f_in)),
+            .chain(frame.overlay_columns(|o| &o.f_in_low))
+            .chain(frame.overlay_columns(|o| &o.f_in_high)),
     );
     let chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
     if let Some(f_max) = limit_on_axis {
@@ -868,9 +939,32 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
             )?;
         }
     }
-    let curve = (&trace.f_in[..], actuator, &[][..]);
-    stroke_columns(root, &chart, dasher, look, &trace.t, &[curve], scratch)?;
-    finish_linear(root, &chart, look, frame, |o| &o.f_in, scratch, dasher)
+    let curve = (
+        &trace.t[..],
+        &trace.f_in[..],
+        (&between_rows.low[..], &between_rows.high[..]),
+    );
+    let area = chart.plotting_area();
+    stroke_reach_curve(
+        root,
+        area,
+        dasher,
+        look,
+        curve,
+        actuator,
+        &[],
+        &mut scratch.stroke,
+    )?;
+    let overlay_reach: OverlayReach = |o| (&o.f_in_low, &o.f_in_high);
+    finish_linear(
+        root,
+        &chart,
+        look,
+        frame,
+        (|o| &o.f_in, Some(overlay_reach)),
+        scratch,
+        dasher,
+    )
 }
 
 /// Panel 5: V on a log axis (left), σ on a linear one (right), and where V
@@ -996,7 +1090,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         area,
         look,
         frame,
-        (|o| &o.lyapunov, &|v| v.max(floor).log10()),
+        (|o| &o.lyapunov, &|v| v.max(floor).log10(), None),
         scratch,
         dasher,
     )?;

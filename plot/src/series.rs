@@ -8,36 +8,67 @@ use std::ops::Range;
 /// series to a few hundred. `out` is cleared and reused (no allocation once
 /// it has grown).
 pub fn decimate_into(t: &[f64], y: &[f64], columns: usize, out: &mut Vec<(f64, f64)>) {
+    decimate_reach_into(t, y, (y, y), columns, out);
+}
+
+/// [`decimate_into`] for rows that also carry the least and the greatest
+/// value reached since the row before (`low[i] ≤ y[i] ≤ high[i]`, as
+/// [`forcetrack_core::Reach`] holds them): each pixel column keeps the
+/// least `low` and the greatest `high` of its rows, and where rows are few,
+/// a row's reach is drawn as a vertical stroke at its time before the row's
+/// own value. A spike between rows is then drawn, at most one row late.
+#[inline(never)]
+pub fn decimate_reach_into(
+    t: &[f64],
+    y: &[f64],
+    (low, high): (&[f64], &[f64]),
+    columns: usize,
+    out: &mut Vec<(f64, f64)>,
+) {
     out.clear();
-    let len = t.len().min(y.len());
+    let len = t.len().min(y.len()).min(low.len()).min(high.len());
     if len == 0 {
         return;
     }
     let columns = columns.max(1);
     if len <= 2 * columns {
-        out.extend(t[..len].iter().copied().zip(y[..len].iter().copied()));
+        for i in 0..len {
+            if high[i] > y[i] {
+                out.push((t[i], high[i]));
+            }
+            if low[i] < y[i] {
+                out.push((t[i], low[i]));
+            }
+            out.push((t[i], y[i]));
+        }
         return;
     }
     out.push((t[0], y[0]));
     for column in 0..columns {
         let start = column * len / columns;
         let end = ((column + 1) * len / columns).min(len);
-        let Some(bucket) = y.get(start..end) else {
+        if start >= end {
             continue;
-        };
+        }
         let (mut lowest, mut highest) = (start, start);
-        for (offset, value) in bucket.iter().enumerate() {
-            if *value < y[lowest] {
-                lowest = start + offset;
+        for i in start..end {
+            if low[i] < low[lowest] {
+                lowest = i;
             }
-            if *value > y[highest] {
-                highest = start + offset;
+            if high[i] > high[highest] {
+                highest = i;
             }
         }
-        let (first, second) = (lowest.min(highest), lowest.max(highest));
-        out.push((t[first], y[first]));
-        if second != first {
-            out.push((t[second], y[second]));
+        if lowest == highest {
+            out.push((t[highest], high[highest]));
+            if low[lowest] != high[highest] {
+                out.push((t[lowest], low[lowest]));
+            }
+        } else {
+            let value = |i: usize| if i == lowest { low[i] } else { high[i] };
+            let (first, second) = (lowest.min(highest), lowest.max(highest));
+            out.push((t[first], value(first)));
+            out.push((t[second], value(second)));
         }
     }
     out.push((t[len - 1], y[len - 1]));
@@ -260,6 +291,45 @@ mod tests {
         }
         simplify_into(&points[..2], 0.5, &mut scratch, &mut out);
         assert_eq!(out, points[..2].to_vec());
+    }
+
+    /// A spike between rows, only in the reach, is drawn in both regimes:
+    /// rows many to a pixel column (its extremes kept) and few (a vertical
+    /// stroke at its row, before the row's value); without one, the reach
+    /// form gives the plain decimation's points.
+    #[test]
+    fn a_reach_between_rows_survives_decimation() {
+        let t: Vec<f64> = (0..10_000).map(|i| i as f64 * 1e-3).collect();
+        let y = vec![1.0; t.len()];
+        let (mut low, mut high) = (y.clone(), y.clone());
+        high[4321] = 1741.0;
+        low[4321] = -270.0;
+        let mut out = Vec::new();
+        decimate_reach_into(&t, &y, (&low, &high), 300, &mut out);
+        assert!(out.contains(&(t[4321], 1741.0)), "{out:?}");
+        assert!(out.contains(&(t[4321], -270.0)));
+        assert!(out.windows(2).all(|w| w[0].0 <= w[1].0), "time order");
+
+        let few = 200;
+        decimate_reach_into(
+            &t[..few],
+            &y[..few],
+            (&low[..few], &high[..few]),
+            300,
+            &mut out,
+        );
+        assert_eq!(out.len(), few);
+        let (mut low, mut high) = (low[..few].to_vec(), high[..few].to_vec());
+        high[50] = 9.0;
+        low[50] = -2.0;
+        decimate_reach_into(&t[..few], &y[..few], (&low, &high), 300, &mut out);
+        assert_eq!(&out[50..53], &[(t[50], 9.0), (t[50], -2.0), (t[50], 1.0)]);
+
+        let wiggle: Vec<f64> = t.iter().map(|t| (37.0 * t).sin()).collect();
+        let mut plain = Vec::new();
+        decimate_into(&t, &wiggle, 300, &mut plain);
+        decimate_reach_into(&t, &wiggle, (&wiggle, &wiggle), 300, &mut out);
+        assert_eq!(out, plain);
     }
 
     #[test]

@@ -215,7 +215,7 @@ impl Figure {
             return Err(JsError::new("nothing to overlay: the run holds no result"));
         }
         self.overlay_slot(slot)?
-            .copy_from(&run.result.trace, run.params.t_end);
+            .copy_from(&run.result, run.params.t_end);
         Ok(())
     }
 
