@@ -359,6 +359,48 @@ fn the_reach_of_f_in_holds_its_peak_between_rows() {
     }
 }
 
+/// Each point's `F_in` lands in the row whose interval `(t_{i−1}, t_i]`
+/// holds it: the reach rebuilt from every point of the same run (an
+/// observer of its own) and the rows equals the recorded one, bit for bit.
+#[test]
+fn the_reach_is_the_points_of_each_rows_interval() {
+    #[derive(Default)]
+    struct Points(Vec<(f64, f64)>);
+    impl Observer for Points {
+        fn start(&mut self, _: &ClosedLoop, first: &Point) -> ControlFlow<()> {
+            self.0.push((first.t, first.eval.control.f_in));
+            ControlFlow::Continue(())
+        }
+        fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+            self.0.push((step.end.t, step.end.eval.control.f_in));
+            ControlFlow::Continue(())
+        }
+    }
+    let params = Params::preset(Preset::TrialB);
+    for dt in [0.25, 0.3, 0.001] {
+        let config = fine(dt);
+        let mut points = Points::default();
+        run(&params, &config, &mut [&mut points]).unwrap();
+        let result = simulate_ok(&params, &config);
+        let trace = &result.trace;
+        let (mut low, mut high) = (trace.f_in.clone(), trace.f_in.clone());
+        for &(t, f_in) in &points.0 {
+            // The first row time at or after t, found by a linear scan.
+            let i = trace.t.iter().position(|&row| row >= t).unwrap();
+            low[i] = low[i].min(f_in);
+            high[i] = high[i].max(f_in);
+        }
+        assert_eq!(result.f_in_reach.low, low, "dt = {dt}");
+        assert_eq!(result.f_in_reach.high, high, "dt = {dt}");
+        if dt > 0.1 {
+            assert!(
+                (0..trace.len()).any(|i| high[i] > trace.f_in[i] + 1e-3),
+                "dt = {dt}: some row's interval reaches past its value"
+            );
+        }
+    }
+}
+
 /// A run with no observer integrates exactly what the others do.
 #[test]
 fn observers_do_not_change_the_solution() {

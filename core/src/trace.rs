@@ -661,17 +661,30 @@ impl Reach {
 pub struct ReachRecorder<'a> {
     grid: OutputGrid,
     reach: &'a mut Reach,
+    /// The row the last point fell in.
+    row: u64,
 }
 
 impl<'a> ReachRecorder<'a> {
     /// A recorder on `grid` writing into `reach`.
     pub fn new(grid: OutputGrid, reach: &'a mut Reach) -> Self {
-        ReachRecorder { grid, reach }
+        ReachRecorder {
+            grid,
+            reach,
+            row: 0,
+        }
     }
 
     #[inline(never)]
     fn note(&mut self, point: &Point) {
-        let i = self.grid.row_at_or_after(point.t) as usize;
+        let t = point.t;
+        // Most steps of a coarse grid end in the row the last one did.
+        let row = self.row;
+        let same_row = self.grid.time(row) >= t && (row == 0 || self.grid.time(row - 1) < t);
+        if !same_row {
+            self.row = self.grid.row_at_or_after(t);
+        }
+        let i = self.row as usize;
         // Points come in time order: the rows before `i` are done.
         self.reach.extend_to(i + 1);
         let f_in = point.eval.control.f_in;
@@ -690,6 +703,7 @@ impl Observer for ReachRecorder<'_> {
     fn start(&mut self, _system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
         self.reach.low.clear();
         self.reach.high.clear();
+        self.row = 0;
         self.note(first);
         ControlFlow::Continue(())
     }
