@@ -245,4 +245,48 @@ mod tests {
         assert_eq!(split_at_sharp_turns(&gentle), [&gentle[..]]);
         assert_eq!(split_at_sharp_turns(&[(1.0, 1.0)]), [&[(1.0, 1.0)][..]]);
     }
+
+    /// The actuator panel's curve: up to 1,742 N with `F_in`'s reach at
+    /// 60 s and α = 1e-10 (the rows alone stay under 90 N), and the rows'
+    /// curve, not none, for a result without a reach.
+    #[test]
+    fn the_actuator_panel_draws_the_reach_or_else_the_rows() {
+        use forcetrack_core::{simulate, Params, Preset, SimConfig};
+        let params = Params {
+            alpha: 1e-10,
+            t_end: 60.0,
+            ..Params::preset(Preset::TrialB)
+        };
+        let config = SimConfig {
+            dt: 0.012,
+            ..SimConfig::default()
+        };
+        let mut result = simulate(&params, &config).unwrap();
+        // The y tick labels of the actuator panel alone, and the run's
+        // curve (its colour, 0072B2) as SVG polylines' points.
+        let panel = |result: &forcetrack_core::SimResult| {
+            let frame = Frame::single(result, &params);
+            svg(frame, &[Panel::Actuator], Theme::LIGHT, Size::REPORT).unwrap()
+        };
+        let curve_points = |svg: &str| -> usize {
+            svg.split("<polyline")
+                .filter(|element| element.contains("stroke=\"#0072B2\""))
+                .map(|element| {
+                    element.split("points=\"").nth(1).map_or(0, |p| {
+                        p.split('"').next().unwrap_or("").split_whitespace().count()
+                    })
+                })
+                .sum()
+        };
+        let with_reach = panel(&result);
+        assert!(with_reach.contains("\n1500\n"), "an axis up to the spike");
+        assert!(curve_points(&with_reach) > 100);
+        result.f_in_reach = Default::default();
+        let rows_only = panel(&result);
+        assert!(
+            !rows_only.contains("\n1500\n"),
+            "the rows' axis, under 90 N"
+        );
+        assert!(curve_points(&rows_only) > 100);
+    }
 }

@@ -94,8 +94,12 @@ impl Overlay {
         self.k_hat.clone_from(&trace.k_hat);
         self.f_e.clone_from(&trace.f_e);
         self.f_in.clone_from(&trace.f_in);
-        self.f_in_low.clone_from(&result.f_in_reach.low);
-        self.f_in_high.clone_from(&result.f_in_reach.high);
+        let reach = &result.f_in_reach;
+        let whole = reach.len() == trace.len();
+        self.f_in_low
+            .clone_from(if whole { &reach.low } else { &trace.f_in });
+        self.f_in_high
+            .clone_from(if whole { &reach.high } else { &trace.f_in });
         self.lyapunov.clone_from(&trace.lyapunov);
         self.t_end = t_end;
         self.shown = true;
@@ -919,8 +923,14 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
     // The reach, not the rows alone: the range holds what F_in did between
     // rows (the strip's peak |F_in|), the overlays' too.
     let between_rows = &frame.result.f_in_reach;
+    // A result made elsewhere than `simulate_into` may lack it: the rows.
+    let (low, high) = if between_rows.len() == trace.len() {
+        (&between_rows.low[..], &between_rows.high[..])
+    } else {
+        (&trace.f_in[..], &trace.f_in[..])
+    };
     let y_range = padded_range(
-        [&between_rows.low[..], &between_rows.high[..], &bounds[..]]
+        [low, high, &bounds[..]]
             .into_iter()
             .chain(frame.overlay_columns(|o| &o.f_in_low))
             .chain(frame.overlay_columns(|o| &o.f_in_high)),
@@ -939,11 +949,7 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
             )?;
         }
     }
-    let curve = (
-        &trace.t[..],
-        &trace.f_in[..],
-        (&between_rows.low[..], &between_rows.high[..]),
-    );
+    let curve = (&trace.t[..], &trace.f_in[..], (low, high));
     let area = chart.plotting_area();
     stroke_reach_curve(
         root,
