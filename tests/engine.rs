@@ -321,8 +321,8 @@ fn a_trace_has_the_streamed_rows_bit_for_bit() {
 /// `F_in`'s reach between rows holds every row's value and every value at
 /// the integrator's points, so the actuator plot reaches the strip's peak
 /// |F_in|: at 60 s and α = 1e-10 on the page's 12 ms rows, where `F_in`
-/// climbs to 1.7 kN in the 4 ms before `k̂_e` meets its floor and the rows
-/// alone stay under 90 N; and for trial B on 1 ms rows.
+/// is above 100 N for 1.6 ms, up to 1.7 kN, as `k̂_e` dives to its floor,
+/// and the rows alone stay under 90 N; and for trial B on 1 ms rows.
 #[test]
 fn the_reach_of_f_in_holds_its_peak_between_rows() {
     let spiking = Params {

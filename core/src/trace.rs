@@ -604,7 +604,8 @@ impl Trace {
 ///
 /// Why: the rows are the dense output sampled at the output times, so a
 /// spike of `F_in` narrower than `dt` (eq. (6) while `k̂_e` dives to its
-/// floor: 1.7 kN for 4 ms in trial B at α = 1e-10) falls between them, while
+/// floor: above 100 N for 1.6 ms, up to 1.7 kN, in trial B at α = 1e-10)
+/// falls between them, while
 /// the metrics' peak `|F_in|` is taken at the integrator's points. The
 /// plots draw this reach, so what the actuator panel shows agrees with the
 /// strip's figure.
