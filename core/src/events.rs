@@ -338,7 +338,8 @@ impl TimeEvents {
     /// and, with `period = Some(T_s)`, every `k·T_s` (k ≥ 1) inside it.
     pub fn new(times: &[f64], t_end: f64, period: Option<f64>) -> Self {
         // Each inserted in order (a set-point has at most two breakpoints):
-        // a general sort's code is 3 KB of the page's wasm.
+        // with the benchmarks' median a selection, no sort is compiled into
+        // the page's wasm (1.6 KB).
         let mut sorted: Vec<f64> = Vec::with_capacity(times.len());
         for &t in times.iter().filter(|&&t| t > 0.0 && t < t_end) {
             let at = sorted.partition_point(|&earlier| earlier < t);
