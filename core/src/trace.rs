@@ -605,10 +605,9 @@ impl Trace {
 /// Why: the rows are the dense output sampled at the output times, so a
 /// spike of `F_in` narrower than `dt` (eq. (6) while `k̂_e` dives to its
 /// floor: above 100 N for 1.6 ms, up to 1.7 kN, in trial B at α = 1e-10)
-/// falls between them, while
-/// the metrics' peak `|F_in|` is taken at the integrator's points. The
-/// plots draw this reach, so what the actuator panel shows agrees with the
-/// strip's figure.
+/// falls between them, while the metrics' peak `|F_in|` is taken at the
+/// integrator's points. The plots draw this reach, so what the actuator
+/// panel shows agrees with the strip's figure.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Reach {
     /// Least value in each row's interval, N.
@@ -676,6 +675,7 @@ impl<'a> ReachRecorder<'a> {
         }
     }
 
+    /// Folds `point`'s `F_in` into the row whose interval holds its time.
     #[inline(never)]
     fn note(&mut self, point: &Point) {
         let t = point.t;
