@@ -163,6 +163,10 @@ const STIFF_GRACE_STEP: f64 = 0.5;
 /// 35 evaluations fewer and a slower run.)
 const STIFF_MIN_REMAINING_STEPS: f64 = 100.0;
 
+/// Hairer's `dopri5.f` keeps the previous error at least 1e-4 (`FACOLD`),
+/// and starts from it: as a mean square, 1e-8.
+const ERROR_SQUARED_FLOOR: f64 = 1e-8;
+
 /// Rodas4's step-size factor bounds (`rodas.f`: 0.2 and 6) and safety.
 const RODAS_FAC_MIN: f64 = 0.2;
 const RODAS_FAC_MAX: f64 = 6.0;
@@ -206,6 +210,17 @@ pub enum StepOutcome {
     Step,
     /// The accepted step ended exactly on `t_stop`.
     StopReached,
+}
+
+impl StepOutcome {
+    /// The outcome of an accepted step that ended at `t_new`.
+    fn of(t_new: f64, t_stop: f64) -> Self {
+        if t_new == t_stop {
+            StepOutcome::StopReached
+        } else {
+            StepOutcome::Step
+        }
+    }
 }
 
 /// Error control and budget of one solve.
@@ -417,8 +432,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             f,
             aux,
             h: 0.0,
-            // Hairer's initial err_prev = 1e-4, as err² = 1e-8.
-            previous_error_pow: pi_powers().1.pow(1e-8),
+            previous_error_pow: pi_powers().1.pow(ERROR_SQUARED_FLOOR),
             just_rejected: false,
             pi_powers: pi_powers(),
             dense: None,
@@ -609,7 +623,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             if self.just_rejected {
                 h_next = h_next.min(h);
             }
-            self.previous_error_pow = self.pi_powers.1.pow(err_squared.max(1e-8));
+            self.previous_error_pow = self.pi_powers.1.pow(err_squared.max(ERROR_SQUARED_FLOOR));
             self.just_rejected = false;
 
             let mut dense = DenseStep {
@@ -641,11 +655,7 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             self.f = k7;
             self.aux = aux_new;
             self.h = h_next;
-            return Ok(if t_new == t_stop {
-                StepOutcome::StopReached
-            } else {
-                StepOutcome::Step
-            });
+            return Ok(StepOutcome::of(t_new, t_stop));
         }
     }
 
@@ -740,8 +750,9 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         Const<N>: DimMin<Const<N>, Output = Const<N>>,
     {
         let (t, y) = (self.t, self.y);
+        let rhs = |t: f64, y: &[f64; N]| system.rhs(t, y);
         self.stats.rhs_evals += rodas::jacobian_evals(N);
-        let jacobian = rodas::jacobian(|t, y| system.rhs(t, y), t, &y, &self.f);
+        let jacobian = rodas::jacobian(rhs, t, &y, &self.f);
         let mut rejected = false;
         loop {
             let (h, remaining) = match self.attempt_size(t_stop) {
@@ -753,7 +764,6 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
             };
             let t_new = if h == remaining { t_stop } else { t + h };
             self.stats.rhs_evals += rodas::ATTEMPT_EVALS;
-            let rhs = |t: f64, y: &[f64; N]| system.rhs(t, y);
             let attempt = rodas::attempt(rhs, (t, t_new, h), &y, &self.f, &jacobian)
                 .map(|attempt| {
                     let err = self.error_norm(&attempt.error, &y, &attempt.y_new);
@@ -824,17 +834,13 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
                 // Back to Dormand–Prince, its PI memory afresh (its stiffness
                 // counters were reset when it switched).
                 self.h = h_next.min(mode.explicit_step);
-                self.previous_error_pow = self.pi_powers.1.pow(1e-8);
+                self.previous_error_pow = self.pi_powers.1.pow(ERROR_SQUARED_FLOOR);
                 self.just_rejected = false;
             } else {
                 self.h = h_next;
                 self.stiff = Some(mode);
             }
-            return Ok(if t_new == t_stop {
-                StepOutcome::StopReached
-            } else {
-                StepOutcome::Step
-            });
+            return Ok(StepOutcome::of(t_new, t_stop));
         }
     }
 
