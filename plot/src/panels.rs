@@ -94,12 +94,11 @@ impl Overlay {
         self.k_hat.clone_from(&trace.k_hat);
         self.f_e.clone_from(&trace.f_e);
         self.f_in.clone_from(&trace.f_in);
-        let reach = &result.f_in_reach;
-        let whole = reach.len() == trace.len();
-        self.f_in_low
-            .clone_from(if whole { &reach.low } else { &trace.f_in });
-        self.f_in_high
-            .clone_from(if whole { &reach.high } else { &trace.f_in });
+        let (low, high) = f_in_reach(result);
+        self.f_in_low.clear();
+        self.f_in_low.extend_from_slice(low);
+        self.f_in_high.clear();
+        self.f_in_high.extend_from_slice(high);
         self.lyapunov.clone_from(&trace.lyapunov);
         self.t_end = t_end;
         self.shown = true;
@@ -660,6 +659,17 @@ type ReachColumns<'a> = (&'a [f64], &'a [f64]);
 /// The reach of an overlay's column between rows (`F_in`'s).
 type OverlayReach = fn(&Overlay) -> ReachColumns<'_>;
 
+/// `result`'s reach of `F_in` between rows, or its rows where it has none (a
+/// result made elsewhere than `simulate_into`).
+fn f_in_reach(result: &SimResult) -> ReachColumns<'_> {
+    let (reach, rows) = (&result.f_in_reach, &result.trace.f_in);
+    if reach.len() == rows.len() {
+        (&reach.low, &reach.high)
+    } else {
+        (rows, rows)
+    }
+}
+
 /// Draws `column` of every shown overlay over the current run, each in its
 /// colour and dash, its values passed through `value` (the log axis' map).
 fn draw_overlays<DB: DrawingBackend, D: Dasher>(
@@ -922,13 +932,7 @@ fn draw_actuator<DB: DrawingBackend, D: Dasher>(
     let bounds = limit_on_axis.map_or([0.0, 0.0], |f_max| [f_max, -f_max]);
     // The reach, not the rows alone: the range holds what F_in did between
     // rows (the strip's peak |F_in|), the overlays' too.
-    let between_rows = &frame.result.f_in_reach;
-    // A result made elsewhere than `simulate_into` may lack it: the rows.
-    let (low, high) = if between_rows.len() == trace.len() {
-        (&between_rows.low[..], &between_rows.high[..])
-    } else {
-        (&trace.f_in[..], &trace.f_in[..])
-    };
+    let (low, high) = f_in_reach(frame.result);
     let y_range = padded_range(
         [low, high, &bounds[..]]
             .into_iter()
