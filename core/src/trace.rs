@@ -274,6 +274,9 @@ impl RowBatch {
 pub struct GridSampler<S> {
     grid: OutputGrid,
     next_row: u64,
+    /// `next_row`'s time, s (`+∞` once every row is out): most steps of a
+    /// coarse grid end before it, and leave after one comparison.
+    next_time: f64,
     sink: S,
     /// The rows' powers, anchored at the previous row's bases (set by `start`).
     powers: Option<RowPowers>,
@@ -289,6 +292,7 @@ impl<S: RowSink> GridSampler<S> {
         GridSampler {
             grid,
             next_row: 0,
+            next_time: 0.0,
             sink,
             powers: None,
             batch: RowBatch::new(),
@@ -304,6 +308,15 @@ impl<S: RowSink> GridSampler<S> {
     /// The sink (to recover what it collected, or its error).
     pub fn into_sink(self) -> S {
         self.sink
+    }
+
+    /// Sets `next_time` from `next_row`.
+    fn note_next_time(&mut self) {
+        self.next_time = if self.next_row < self.grid.rows {
+            self.grid.time(self.next_row)
+        } else {
+            f64::INFINITY
+        };
     }
 
     /// Hands the rows held to the sink.
@@ -328,19 +341,16 @@ impl<S: RowSink> Observer for GridSampler<S> {
                 .row(&system.sample(first.t, &State::from_array(&y)).csv_values())?;
             self.next_row = 1;
         }
+        self.note_next_time();
         ControlFlow::Continue(())
     }
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
         // Most steps of a coarse grid hold no row: leave at once.
-        if self.next_row >= self.grid.rows || self.grid.time(self.next_row) > step.end.t {
+        if self.next_time > step.end.t {
             return ControlFlow::Continue(());
         }
-        // The paper's case has its own compiled rows (natively).
-        match step.system.compiled_paper_case() {
-            Some(case) => self.gather_rows(step, case),
-            None => self.gather_rows(step, AnyCase),
-        }
+        self.rows_in(step)
     }
 
     fn finish(&mut self, _system: &ClosedLoop, _last: &Point) -> ControlFlow<()> {
@@ -349,6 +359,19 @@ impl<S: RowSink> Observer for GridSampler<S> {
 }
 
 impl<S: RowSink> GridSampler<S> {
+    /// The rows in `step` (there is at least one). Out of line, so that a
+    /// step with none is a comparison and a return.
+    #[inline(never)]
+    fn rows_in(&mut self, step: &StepView) -> ControlFlow<()> {
+        // The paper's case has its own compiled rows (natively).
+        let flow = match step.system.compiled_paper_case() {
+            Some(case) => self.gather_rows(step, case),
+            None => self.gather_rows(step, AnyCase),
+        };
+        self.note_next_time();
+        flow
+    }
+
     /// The rows in `step` (there is at least one), written into the batch
     /// and handed to the sink when it is full, or for a sink that streams,
     /// at the end of the step; evaluated in `case` (one that holds for the
@@ -657,46 +680,94 @@ impl Reach {
 
 /// Records the [`Reach`] of `F_in` on an output grid while observing a run;
 /// the rows' own values are folded in afterwards ([`Reach::include_rows`]).
+///
+/// The current row's interval and extremes are held here and written to the
+/// reach when a point falls in a later row (and at the end): most steps of
+/// a coarse grid end in the row the last one did, and then a point costs two
+/// comparisons of its time and two of its value.
 #[derive(Debug)]
 pub struct ReachRecorder<'a> {
     grid: OutputGrid,
     reach: &'a mut Reach,
     /// The row the last point fell in.
     row: u64,
+    /// Its interval `(after, until]`, s (`−∞` before the first row, `+∞`
+    /// after the last: the last row takes every later point).
+    after: f64,
+    until: f64,
+    /// Its least and greatest `F_in` so far, N.
+    low: f64,
+    high: f64,
 }
 
 impl<'a> ReachRecorder<'a> {
     /// A recorder on `grid` writing into `reach`.
     pub fn new(grid: OutputGrid, reach: &'a mut Reach) -> Self {
-        ReachRecorder {
+        let mut recorder = ReachRecorder {
             grid,
             reach,
             row: 0,
+            after: 0.0,
+            until: 0.0,
+            low: f64::INFINITY,
+            high: f64::NEG_INFINITY,
+        };
+        recorder.enter(0);
+        recorder
+    }
+
+    /// Makes `row` the current one, with no point in it yet.
+    fn enter(&mut self, row: u64) {
+        let last = self.grid.rows.saturating_sub(1);
+        self.row = row;
+        self.after = if row == 0 {
+            f64::NEG_INFINITY
+        } else {
+            self.grid.time(row - 1)
+        };
+        self.until = if row >= last {
+            f64::INFINITY
+        } else {
+            self.grid.time(row)
+        };
+        self.low = f64::INFINITY;
+        self.high = f64::NEG_INFINITY;
+    }
+
+    /// Writes the current row's extremes into the reach (the rows before it
+    /// that no point fell in get `±∞`).
+    fn store(&mut self) {
+        let i = self.row as usize;
+        self.reach.extend_to(i + 1);
+        if let (Some(low), Some(high)) = (self.reach.low.get_mut(i), self.reach.high.get_mut(i)) {
+            *low = self.low;
+            *high = self.high;
         }
     }
 
     /// Folds `point`'s `F_in` into the row whose interval holds its time.
-    #[inline(never)]
+    #[inline]
     fn note(&mut self, point: &Point) {
         let t = point.t;
-        // Most steps of a coarse grid end in the row the last one did.
-        let row = self.row;
-        let same_row = self.grid.time(row) >= t && (row == 0 || self.grid.time(row - 1) < t);
-        if !same_row {
-            self.row = self.grid.row_at_or_after(t);
+        // Points come in time order: a later row means this one is done.
+        if !(t > self.after && t <= self.until) {
+            self.move_to(t);
         }
-        let i = self.row as usize;
-        // Points come in time order: the rows before `i` are done.
-        self.reach.extend_to(i + 1);
         let f_in = point.eval.control.f_in;
-        if let (Some(low), Some(high)) = (self.reach.low.get_mut(i), self.reach.high.get_mut(i)) {
-            if f_in < *low {
-                *low = f_in;
-            }
-            if f_in > *high {
-                *high = f_in;
-            }
+        // Comparisons, not `f64::min`/`max` (see `include_rows`).
+        if f_in < self.low {
+            self.low = f_in;
         }
+        if f_in > self.high {
+            self.high = f_in;
+        }
+    }
+
+    /// The point at `t` is past the current row: store it, enter `t`'s.
+    #[inline(never)]
+    fn move_to(&mut self, t: f64) {
+        self.store();
+        self.enter(self.grid.row_at_or_after(t));
     }
 }
 
@@ -704,13 +775,18 @@ impl Observer for ReachRecorder<'_> {
     fn start(&mut self, _system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
         self.reach.low.clear();
         self.reach.high.clear();
-        self.row = 0;
+        self.enter(0);
         self.note(first);
         ControlFlow::Continue(())
     }
 
     fn step(&mut self, step: &StepView) -> ControlFlow<()> {
         self.note(step.end);
+        ControlFlow::Continue(())
+    }
+
+    fn finish(&mut self, _system: &ClosedLoop, _last: &Point) -> ControlFlow<()> {
+        self.store();
         ControlFlow::Continue(())
     }
 }
