@@ -796,7 +796,7 @@ try {
           };
           worker.onerror = (event) => reject(new Error(`worker error: ${event.message}`));
           worker.postMessage({ wasmModule });
-          worker.postMessage({ generation: 1, query: "preset=trial-b", x: "k", y: "bt", points: 2, cells: Int32Array.of(0), levelEnds: [] });
+          worker.postMessage({ generation: 1, query: "preset=trial-b", x: "k", y: "bt", points: 2, cells: Int32Array.of(0) });
           setTimeout(() => reject(new Error("no answer from the worker within 10 s")), 10_000);
         });
         const model = new glue.Model();

@@ -1,29 +1,32 @@
 // One gain-map worker: its own wasm instance, started once by map.js and
-// kept alive. It runs the cells it is handed, in order, and posts their
-// metrics in small batches; between batches it yields to its event loop so
-// that a newer request gets through, and it drops a job as soon as a newer
-// generation has arrived.
+// kept alive. It runs the chunks of cells it is handed, in order, and posts
+// their metrics in small batches; between batches it yields to its event
+// loop so that a newer request gets through, and it drops its chunks as soon
+// as a newer generation has arrived.
 //
-// In:  {wasmModule} first, then jobs
-//      {generation, query, x, y, points, cells: Int32Array, levelEnds: number[]}
-//      (`x`, `y`: the axes, `NAME` or `NAME:LO:HI:lin|log`, see GainMap.axis)
-//      (`query`: Model.state_query() of the page; `levelEnds`: positions in
-//      `cells` where a refinement level ends, so each level's last batch is
-//      posted at once), or {generation, cancel: true}: stop the job running
-//      and forget any queued
+// In:  {wasmModule} first, then chunks
+//      {generation, query, x, y, points, cells: Int32Array}
+//      (`x`, `y`: the axes, `NAME` or `NAME:LO:HI:lin|log`, see GainMap.axis;
+//      `query`: Model.state_query() of the page; the panel hands out a map's
+//      cells a chunk at a time, never across a level's end), or
+//      {generation, cancel: true}: stop the chunk running and forget any queued
 // Out: {ready: true} once, then per batch
 //      {generation, cells: Int32Array, x: Float64Array, y: Float64Array,
-//       metrics: Float64Array (8 per cell, NaN = none), failures: [[cell, reason]]}
-//      or {generation, error} when the job could not start.
+//       metrics: Float64Array (8 per cell, NaN = none), failures: [[cell, reason]],
+//       chunkDone: true on a chunk's last batch}
+//      or {generation, error} when the chunk could not start.
 import init, { GainMap, Model } from "./pkg/forcetrack_web.js";
 
-/** A batch ends after this long (or at a level's end), ms. */
+/** A batch ends after this long (or at its chunk's end), ms. */
 const BATCH_MS = 4;
 const METRICS_PER_CELL = 8;
 
 let newest = -1;
-let queued = null;
+/** The chunks of the newest generation not yet started, in order. */
+let queued = [];
 let running = false;
+/** The Model and GainMap of the newest generation (one per map, not per chunk). */
+let current = null;
 
 // A macrotask that is not clamped like a nested setTimeout (4 ms).
 const channel = new MessageChannel();
@@ -34,70 +37,70 @@ const yieldToEvents = () => new Promise((done) => {
   channel.port2.postMessage(0);
 });
 
-async function run(job) {
+/** The GainMap of `job`'s generation, made at its first chunk; null (the error posted) if it cannot be. */
+function mapOf(job) {
+  if (current?.generation === job.generation) return current.map;
+  current?.map.free();
+  current?.model.free();
+  current = null;
   const model = new Model();
-  let map;
   try {
     model.apply_state_query(job.query);
-    map = new GainMap(model, job.x, job.y, job.points);
+    current = { generation: job.generation, model, map: new GainMap(model, job.x, job.y, job.points) };
+    return current.map;
   } catch (error) {
     postMessage({ generation: job.generation, error: String(error?.message ?? error) });
     model.free();
-    return;
+    return null;
   }
+}
+
+async function run(job) {
+  const map = mapOf(job);
+  if (map === null) return;
   const out = new Float64Array(METRICS_PER_CELL);
-  const ends = [...job.levelEnds, job.cells.length];
   let next = 0;
-  try {
-    while (next < job.cells.length) {
-      if (newest !== job.generation) return;
-      const levelEnd = ends.find((end) => end > next);
-      const started = performance.now();
-      const cells = [];
-      const xs = [];
-      const ys = [];
-      const metrics = [];
-      const failures = [];
-      while (next < levelEnd && (cells.length === 0 || performance.now() - started < BATCH_MS)) {
-        const cell = job.cells[next];
-        next += 1;
-        const failure = map.run_cell(cell, out);
-        if (failure !== undefined) failures.push([cell, failure]);
-        cells.push(cell);
-        xs.push(map.x_of(cell));
-        ys.push(map.y_of(cell));
-        metrics.push(...out);
-      }
-      const message = {
-        generation: job.generation,
-        cells: Int32Array.from(cells),
-        x: Float64Array.from(xs),
-        y: Float64Array.from(ys),
-        metrics: Float64Array.from(metrics),
-        failures,
-      };
-      postMessage(message, [message.cells.buffer, message.x.buffer, message.y.buffer, message.metrics.buffer]);
-      await yieldToEvents();
+  while (next < job.cells.length) {
+    if (newest !== job.generation) return;
+    const started = performance.now();
+    const cells = [];
+    const xs = [];
+    const ys = [];
+    const metrics = [];
+    const failures = [];
+    while (next < job.cells.length && (cells.length === 0 || performance.now() - started < BATCH_MS)) {
+      const cell = job.cells[next];
+      next += 1;
+      const failure = map.run_cell(cell, out);
+      if (failure !== undefined) failures.push([cell, failure]);
+      cells.push(cell);
+      xs.push(map.x_of(cell));
+      ys.push(map.y_of(cell));
+      metrics.push(...out);
     }
-  } finally {
-    map.free();
-    model.free();
+    const message = {
+      generation: job.generation,
+      cells: Int32Array.from(cells),
+      x: Float64Array.from(xs),
+      y: Float64Array.from(ys),
+      metrics: Float64Array.from(metrics),
+      failures,
+      chunkDone: next === job.cells.length,
+    };
+    postMessage(message, [message.cells.buffer, message.x.buffer, message.y.buffer, message.metrics.buffer]);
+    await yieldToEvents();
   }
 }
 
 async function drain() {
   if (running) return;
   running = true;
-  while (queued) {
-    const job = queued;
-    queued = null;
-    await run(job);
-  }
+  while (queued.length > 0) await run(queued.shift());
   running = false;
 }
 
 // The first message is {wasmModule}: the page's compiled WebAssembly.Module
-// (not fetched and compiled again here). Every later one is a job.
+// (not fetched and compiled again here). Every later one is a chunk or a cancel.
 let ready = null;
 
 /** Resolves true once the wasm is ready, false if it could not load. */
@@ -120,11 +123,10 @@ onmessage = (event) => {
     return;
   }
   const job = event.data;
+  // A newer generation drops what is queued; the running chunk stops at its next batch.
+  if (job.generation !== newest || job.cancel) queued = [];
   newest = job.generation;
-  if (job.cancel) {
-    queued = null; // the running job, if any, stops at its next batch
-    return;
-  }
-  queued = job;
+  if (job.cancel) return;
+  queued.push(job);
   ready.then((ok) => ok && drain());
 };

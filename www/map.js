@@ -80,12 +80,24 @@ function levelOrder(points) {
 }
 
 /**
- * The map's workers, `max(1, hardwareConcurrency − 1)`, started once (by
+ * Chunks of cells a worker holds at once: one running, one waiting, so that
+ * it never idles while the next chunk is on its way.
+ */
+const CHUNKS_IN_FLIGHT = 2;
+/** Most cells in a chunk; fewer as the map nears its end (see nextChunk). */
+const CHUNK_CELLS = 32;
+
+/**
+ * The map's workers, `max(2, hardwareConcurrency − 1)`, started once (by
  * the panel, at its first request); each instantiates the page's compiled
- * wasm module (handed over by the panel).
+ * wasm module (handed over by the panel). Two on two cores: the map is
+ * computed while the controls rest (a drag of another slider holds it), so
+ * the core the page's own drawing needs is free then (measured on two
+ * cores, 64 × 64 at rtol 1e-9: one worker 2.07–2.25 s, two 1.53–1.96 s
+ * with the cells split evenly, before chunks were handed out on demand).
  */
 export function startMapWorkers() {
-  const count = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+  const count = Math.max(2, (navigator.hardwareConcurrency || 2) - 1);
   return Array.from({ length: count }, () => new Worker(new URL("./map-worker.js", import.meta.url), { type: "module" }));
 }
 
@@ -144,7 +156,7 @@ export class GainMapPanel {
     this.startWorkers = () => {
       this.workers = startWorkers();
       for (const worker of this.workers) {
-        worker.onmessage = (event) => this.receive(event.data);
+        worker.onmessage = (event) => this.receive(event.data, worker);
         worker.onerror = (event) => this.showProblem(`The map's worker failed: ${event.message}`);
         worker.postMessage({ wasmModule });
       }
@@ -438,21 +450,35 @@ export class GainMapPanel {
     }
     this.requestedOnce = true;
     this.requestedAt = performance.now();
-    const query = this.model.state_query();
-    const count = this.workers.length;
-    this.workers.forEach((worker, w) => {
-      const cells = [];
-      const levelEnds = [];
-      for (const levelCells of this.order.cellsOf) {
-        for (let i = w; i < levelCells.length; i += count) cells.push(levelCells[i]);
-        levelEnds.push(cells.length);
-      }
-      worker.postMessage({
-        generation: this.generation, query, x: this.axisText("x"), y: this.axisText("y"), points: this.points,
-        cells: Int32Array.from(cells), levelEnds: levelEnds.slice(0, -1),
-      });
-    });
+    // One queue of the cells, coarse level first; each worker takes chunks
+    // of it as it finishes the ones it has (a cell of the slow wedge costs
+    // ten times another, so an even split left one worker running alone).
+    this.job = {
+      generation: this.generation, query: this.model.state_query(),
+      x: this.axisText("x"), y: this.axisText("y"), points: this.points,
+    };
+    this.queue = Int32Array.from(this.order.cellsOf.flat());
+    this.levelEnds = [];
+    for (const levelCells of this.order.cellsOf) this.levelEnds.push((this.levelEnds.at(-1) ?? 0) + levelCells.length);
+    this.queued = 0;
+    for (let i = 0; i < CHUNKS_IN_FLIGHT; i += 1) for (const worker of this.workers) this.sendChunk(worker);
     this.showProgress();
+  }
+
+  /**
+   * Hands `worker` the next chunk of the queue, if any is left: at most
+   * CHUNK_CELLS cells, fewer near the end (an eighth of what is left per
+   * worker, at least 4) so that the workers finish together; never across
+   * a level's end, so that a level is painted as soon as its last cell is in.
+   */
+  sendChunk(worker) {
+    const left = this.queue.length - this.queued;
+    if (left <= 0) return;
+    const levelEnd = this.levelEnds.find((end) => end > this.queued);
+    const size = Math.min(CHUNK_CELLS, Math.max(4, Math.ceil(left / (8 * this.workers.length))), levelEnd - this.queued);
+    const cells = this.queue.slice(this.queued, this.queued + size);
+    this.queued += size;
+    worker.postMessage({ ...this.job, cells });
   }
 
   /** A new generation for `key`, nothing of the previous map left on screen. */
@@ -523,7 +549,7 @@ export class GainMapPanel {
     this.axisError.hidden = !why;
   }
 
-  receive(message) {
+  receive(message, worker) {
     if (message.ready) {
       performance.mark("forcetrack:map-worker-ready");
       return;
@@ -554,6 +580,7 @@ export class GainMapPanel {
       this.doneByLevel[this.order.levelOf[cell]] += 1;
     });
     this.done += message.cells.length;
+    if (message.chunkDone) this.sendChunk(worker);
     let level = this.paintedLevel;
     while (level + 1 < this.levels.length && this.doneByLevel[level + 1] === this.order.cellsOf[level + 1].length) level += 1;
     if (level > this.paintedLevel) {
