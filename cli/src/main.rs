@@ -457,9 +457,16 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
-            // --help, --version: a closed stdout is not an error either.
-            let _ = write!(io::stdout(), "{}", e.render());
-            return ExitCode::SUCCESS;
+            // --help, --version: a closed stdout is not an error, a full disk is.
+            let mut stdout = io::stdout();
+            let written = write!(stdout, "{}", e.render()).and_then(|()| stdout.flush());
+            return match written.map_err(|error| OutputError::from_io(&error, "stdout")) {
+                Err(OutputError(Some(message))) => {
+                    report(&message);
+                    ExitCode::from(1)
+                }
+                _ => ExitCode::SUCCESS,
+            };
         }
         Err(e) => {
             // Bad input is one line on stderr: clap's message with its hint

@@ -351,6 +351,9 @@ fn a_full_stdout_is_an_error_of_one_line() {
         &["bench", "--runs", "2", "--dt", "5"],
         &["poles"],
         &["sweep", "--x", "k=5:100:3", "--y", "bt=1:2:2"],
+        &["--help"],
+        &["--version"],
+        &["simulate", "--help"],
     ] {
         let output = with_full_stdout(args);
         let message = stderr(&output);
