@@ -68,7 +68,7 @@ enum Command {
         #[arg(long, value_name = "NAME=LO:HI:N[:log]", allow_hyphen_values = true)]
         y: String,
         /// Worker threads, 1 to 1024 (default: every core).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<usize>(1, sweep::MAX_THREADS as u64))]
         threads: Option<usize>,
         /// Compute only the I-th of N contiguous blocks of rows (1-based; the
         /// header is in shard 1, so the shards concatenated are the whole).
@@ -95,7 +95,7 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
         /// Number of timed simulations of each kind, 1 to 1,000,000.
-        #[arg(long, default_value_t = 2000)]
+        #[arg(long, default_value_t = 2000, allow_hyphen_values = true, value_parser = whole_number::<u64>(1, bench::MAX_RUNS))]
         runs: u64,
     },
 }
@@ -172,7 +172,7 @@ pub(crate) struct RunArgs {
     #[arg(long, value_enum, default_value = "measured")]
     velocity: VelocityArg,
     /// Seed of the measurement noise (the same as --set seed=N).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<u32>(0, u32::MAX.into()))]
     seed: Option<u32>,
 }
 
@@ -445,6 +445,19 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             let (params, config) = run.build()?;
             bench::bench(&params, &config, runs)
         }
+    }
+}
+
+/// Parses a whole-number option; what is not one (a sign, a fraction, more
+/// digits than the type holds) is refused naming the range allowed, which
+/// the command checks again with its own message for numbers that parse.
+pub(crate) fn whole_number<T: std::str::FromStr + Clone + Send + Sync + 'static>(
+    lo: u64,
+    hi: u64,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |text: &str| {
+        text.parse::<T>()
+            .map_err(|_| format!("{text} is not a whole number from {lo} to {hi}"))
     }
 }
 

@@ -33,10 +33,10 @@ pub struct PlotArgs {
     #[arg(long, default_value = "light")]
     theme: String,
     /// Figure width, px (100 to 8000).
-    #[arg(long, default_value_t = Size::REPORT.width)]
+    #[arg(long, default_value_t = Size::REPORT.width, allow_hyphen_values = true, value_parser = crate::whole_number::<u32>(100, 8000))]
     width: u32,
     /// Height of each panel, px (80 to 4000).
-    #[arg(long, default_value_t = Size::REPORT.panel_height)]
+    #[arg(long, default_value_t = Size::REPORT.panel_height, allow_hyphen_values = true, value_parser = crate::whole_number::<u32>(80, 4000))]
     panel_height: u32,
     /// Device pixels per px, 0.5 to 4 (default 2 for PNG, for slides; 1 for SVG).
     #[arg(long)]

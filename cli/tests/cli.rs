@@ -150,7 +150,34 @@ fn bad_input_exits_2_with_one_line_naming_it() {
             &["bench", "--runs", "18446744073709551615"],
             "allowed 1 to 1000000",
         ),
-        (&["bench", "--runs", "18446744073709551616"], "--runs"),
+        (
+            &["bench", "--runs", "18446744073709551616"],
+            "18446744073709551616 is not a whole number from 1 to 1000000",
+        ),
+        (
+            &["bench", "--runs", "-3"],
+            "-3 is not a whole number from 1 to 1000000",
+        ),
+        (
+            &[
+                "sweep",
+                "--x",
+                "k=1:2:2",
+                "--y",
+                "bt=1:2:2",
+                "--threads",
+                "1e99",
+            ],
+            "1e99 is not a whole number from 1 to 1024",
+        ),
+        (
+            &["simulate", "--seed", "-1"],
+            "-1 is not a whole number from 0 to 4294967295",
+        ),
+        (
+            &["plot", "--output", "never.svg", "--width", "99999999999"],
+            "99999999999 is not a whole number from 100 to 8000",
+        ),
         (
             &["simulate", "--t-end", "10000", "--dt", "1e-7"],
             "rows: allowed at most 100000000",
