@@ -588,8 +588,9 @@ try {
     const point = await mapPoint(40, 20);
     await page.mouse.move(point.x, point.y);
     const text = await page.textContent("#map-readout");
+    const html = await page.innerHTML("#map-readout");
     const formatNumber = (v) => String(Number(v.toPrecision(5)));
-    assert(text.includes(`K = ${formatNumber(cell.x)} 1/s`) && text.includes(`B_t = ${formatNumber(cell.y)} N·s/m`), `readout: ${text}`);
+    assert(text.includes(`K = ${formatNumber(cell.x)} 1/s`) && html.includes(`B<sub>t</sub> = ${formatNumber(cell.y)} N·s/m`), `readout: ${html}`);
     assert(/→ settling time \(±2 %\) \d+\.?\d* s \(run ok\)/.test(text), `readout: ${text}`);
     assert(!text.includes("NaN"), `NaN in the readout: ${text}`);
   });

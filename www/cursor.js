@@ -4,7 +4,7 @@
 // simulates nor redraws a panel: the layers are cleared and stroked alone.
 // Where the data sits comes from `Figure.plot_areas()` after each draw.
 
-import { formatNumber } from "./map-draw.js";
+import { formatNumber, labelRuns } from "./map-draw.js";
 
 /** The columns each panel's hover readout lists (names of `Run.columns()`). */
 const PANEL_COLUMNS = {
@@ -29,6 +29,16 @@ export function symbolNodes(symbol) {
     nodes.push(sub);
   }
   return nodes;
+}
+
+/** A label as DOM nodes, its subscripts (see labelRuns) as <sub>: `peak |F_in|`. */
+export function labelNodes(label) {
+  return labelRuns(label).map(({ text, subscript }) => {
+    if (!subscript) return document.createTextNode(text);
+    const sub = document.createElement("sub");
+    sub.textContent = text;
+    return sub;
+  });
 }
 
 export class PanelCursors {

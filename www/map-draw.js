@@ -27,6 +27,47 @@ export const PENDING_RGB = [240, 240, 240];
 const INK = "#222";
 const MUTED = "#5a5a5a";
 
+/** Subscripts' size relative to the text and drop (of the text's size), as the plots' (plot/src/text.rs). */
+const SUBSCRIPT_SIZE = 0.72;
+const SUBSCRIPT_DROP = 0.28;
+
+/** `label`'s runs of text, `{text, subscript}`: `_` and the letters and digits after it are a subscript. */
+export function labelRuns(label) {
+  return label.split(/_([\p{L}\p{N}\p{M}]+)/u).map((text, i) => ({ text, subscript: i % 2 === 1 })).filter((run) => run.text);
+}
+
+/**
+ * Fills `label` at (x, y) on a canvas as fillText does (its font, alignment
+ * and baseline), with the page's symbols: `_` and the letters and digits
+ * after it are a subscript, smaller and lowered (`B_t (N·s/m)`,
+ * `F_in = 7.2 N`, `x*_r`), as the controls write them with <sub>.
+ */
+export function fillLabel(context, label, x, y) {
+  const runs = labelRuns(label);
+  if (!runs.some((run) => run.subscript)) {
+    context.fillText(label, x, y);
+    return;
+  }
+  const font = context.font;
+  const size = Number(/(\d+(?:\.\d+)?)px/.exec(font)?.[1] ?? 12);
+  const small = font.replace(/(\d+(?:\.\d+)?)px/, `${(size * SUBSCRIPT_SIZE).toFixed(1)}px`);
+  const widths = runs.map((run) => {
+    context.font = run.subscript ? small : font;
+    return context.measureText(run.text).width;
+  });
+  const total = widths.reduce((a, b) => a + b, 0);
+  const align = context.textAlign;
+  let at = x - (align === "center" ? total / 2 : align === "right" || align === "end" ? total : 0);
+  context.textAlign = "left";
+  runs.forEach((run, i) => {
+    context.font = run.subscript ? small : font;
+    context.fillText(run.text, at, run.subscript ? y + SUBSCRIPT_DROP * size : y);
+    at += widths[i];
+  });
+  context.font = font;
+  context.textAlign = align;
+}
+
 /** A number for a tick or a readout: up to 4 significant digits, no exponent between 1e-3 and 1e5. */
 export function formatNumber(value, digits = 4) {
   if (!Number.isFinite(value)) return "—";
@@ -320,12 +361,12 @@ export class MapPainter {
     c.font = "12px system-ui, sans-serif";
     c.textAlign = "center";
     c.textBaseline = "bottom";
-    c.fillText(x.label, p.left + p.width / 2, this.height - 2);
+    fillLabel(c, x.label, p.left + p.width / 2, this.height - 2);
     c.save();
     c.translate(12, p.top + p.height / 2);
     c.rotate(-Math.PI / 2);
     c.textBaseline = "middle";
-    c.fillText(y.label, 0, 0);
+    fillLabel(c, y.label, 0, 0);
     c.restore();
   }
 
@@ -358,7 +399,7 @@ export class MapPainter {
     c.rotate(-Math.PI / 2);
     c.font = "12px system-ui, sans-serif";
     c.textAlign = "center";
-    c.fillText(colour.label, 0, 0);
+    fillLabel(c, colour.label, 0, 0);
     c.restore();
   }
 

@@ -11,6 +11,7 @@
 // A metric or colour-scale change only repaints. Hover or the arrow keys
 // read a cell out; a click or Enter loads it into the sliders (`onLoad`).
 import { ColourScale, FAILED_RGB, MapAxis, MapPainter, NO_VALUE_RGB, PENDING_RGB, formatNumber } from "./map-draw.js";
+import { labelNodes, symbolNodes } from "./cursor.js";
 
 /** Cells per axis the map offers (a power of two: its levels nest); 64 by default. */
 export const MAP_POINTS = [16, 32, 64, 128];
@@ -743,21 +744,26 @@ export class GainMapPanel {
     const block = this.blockOf(this.cursor);
     const cell = block.iy * this.points + block.ix;
     const { name, index, unit } = this.metric();
+    // The symbols as the controls write them (<sub>); a failure's reason as it is.
     const describe = (param, value) => {
       const spec = this.specs.get(param);
-      return `${spec.symbol} = ${formatNumber(value, 5)}${spec.unit ? ` ${spec.unit}` : ""}`;
+      return [...symbolNodes(spec.symbol), ` = ${formatNumber(value, 5)}${spec.unit ? ` ${spec.unit}` : ""}`];
     };
-    const values = `${describe(this.x, this.axes.x.values[block.ix])}, ${describe(this.y, this.axes.y.values[block.iy])}`;
-    const label = METRIC_LABELS[name] ?? name;
+    const label = labelNodes(METRIC_LABELS[name] ?? name);
     let status;
-    if (this.state[cell] === FAILED) status = `run failed: ${this.failures.get(cell)}`;
+    if (this.state[cell] === FAILED) status = [`run failed: ${this.failures.get(cell)}`];
     else {
       const value = this.valueOf(cell, index);
-      status = value === null ? `${label}: none (${NO_VALUE[name] ?? "no value"})` : `${label} ${formatNumber(value, 4)} ${unit}`;
-      status += " (run ok)";
+      status = value === null
+        ? [...label, `: none (${NO_VALUE[name] ?? "no value"})`]
+        : [...label, ` ${formatNumber(value, 4)} ${unit}`];
+      status.push(" (run ok)");
     }
     const coarse = block.size > 1 ? ` (coarse: this value covers ${block.size} × ${block.size} cells)` : "";
-    this.readout.textContent = `${values} → ${status}${coarse}`;
+    this.readout.replaceChildren(
+      ...describe(this.x, this.axes.x.values[block.ix]), ", ", ...describe(this.y, this.axes.y.values[block.iy]),
+      " → ", ...status, coarse,
+    );
   }
 
   /** Loads a cell's two values into the sliders (the value its block is painted with). */

@@ -5,7 +5,7 @@
 // `poles`) and never simulates or redraws the traces. No wasm import: the
 // caller hands in the column list.
 
-import { formatNumber } from "./map-draw.js";
+import { fillLabel, formatNumber } from "./map-draw.js";
 import { symbolNodes } from "./cursor.js";
 import { offscreenFollower } from "./view.js";
 
@@ -53,7 +53,7 @@ function arrow(context, x0, y, x1, colour, label) {
   context.lineTo(x1 - head, y + 5);
   context.closePath();
   context.fill();
-  context.fillText(label, Math.max(x0, x1) + 6, y + 4);
+  fillLabel(context, label, Math.max(x0, x1) + 6, y + 4);
 }
 
 export class Teach {
@@ -296,7 +296,7 @@ export class Teach {
     context.lineTo(wall, ground);
     context.stroke();
     context.fillStyle = ink;
-    context.fillText("tissue: k_e δⁿ + b_e δⁿ δ̇", wall - 175, ground + 16);
+    fillLabel(context, "tissue: k_e δⁿ + b_e δⁿ δ̇", wall - 175, ground + 16);
 
     // Ground and the robot, a mass whose right face is at x.
     context.beginPath();
@@ -319,7 +319,7 @@ export class Teach {
       context.stroke();
       context.setLineDash([]);
       context.fillStyle = ink;
-      context.fillText(label, toX(at) + 3, ground + 16 + level * 14);
+      fillLabel(context, label, toX(at) + 3, ground + 16 + level * 14);
     };
     marker(geometry.x_e, "x_e", [], 0);
     marker(row[this.index.x_r], "x_r", [5, 3], 1);
