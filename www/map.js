@@ -89,7 +89,7 @@ const CHUNKS_IN_FLIGHT = 2;
 const CHUNK_CELLS = 32;
 
 /**
- * The map's workers, `max(2, hardwareConcurrency − 1)`, started once (by
+ * The map's workers, `max(2, hardwareConcurrency − 1)` (one on one core), started once (by
  * the panel, at its first request); each instantiates the page's compiled
  * wasm module (handed over by the panel). Two on two cores: the map is
  * computed while the controls rest (a drag of another slider holds it), so
@@ -98,7 +98,8 @@ const CHUNK_CELLS = 32;
  * with the cells split evenly, before chunks were handed out on demand).
  */
 export function startMapWorkers() {
-  const count = Math.max(2, (navigator.hardwareConcurrency || 2) - 1);
+  const cores = navigator.hardwareConcurrency || 2;
+  const count = cores < 2 ? 1 : Math.max(2, cores - 1);
   return Array.from({ length: count }, () => new Worker(new URL("./map-worker.js", import.meta.url), { type: "module" }));
 }
 
