@@ -116,3 +116,29 @@ export async function loadAndWaitForFirstPlot(page, url) {
   );
   if (failure) throw new Error(`the page did not start: ${failure}`);
 }
+
+/**
+ * Still alive: five inputs to the K slider a few frames apart, each timed
+ * from the input to the frame it draws, sorted. The first input of a
+ * display frame is drawn at once, so the quickest must be within one 60 Hz
+ * frame (the quickest: a page left with a backlog of work fails all five,
+ * while other work on a 2-core machine only delays some).
+ */
+export function sliderLatencies(page) {
+  return page.evaluate(async () => {
+    const el = document.getElementById("k-range");
+    const frame = () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+    const out = [];
+    for (let i = 0; i < 5; i += 1) {
+      await frame();
+      // An input between two frames, as a user's arrives; timed to the frame it draws.
+      await new Promise((done) => setTimeout(done, 4));
+      const drawn = new Promise((done) => window.addEventListener("forcetrack:frame", () => done(performance.now()), { once: true }));
+      const startedAt = performance.now();
+      el.value = String(Number(el.value) + 1);
+      el.dispatchEvent(new Event("input", { bubbles: true }));
+      out.push((await drawn) - startedAt);
+    }
+    return out.sort((a, b) => a - b);
+  });
+}

@@ -7,7 +7,7 @@
 // number the page shows, on wasm memory growth after warm-up, and if after
 // the storm a slider no longer redraws within a frame. Prints one line per
 // phase and `N passed, M failed` as test.mjs does.
-import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom } from "./browser.mjs";
+import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";
 
 const url = pageUrl();
 const ACTIONS = Number(process.env.MONKEY_ACTIONS ?? 10_000);
@@ -132,16 +132,9 @@ try {
   await page.waitForLoadState("networkidle");
   await loadAndWaitForFirstPlot(page, url);
   await page.setViewportSize({ width: 1366, height: 768 });
-  const latency = await page.evaluate(() => new Promise((resolve) => {
-    const el = document.getElementById("k-range");
-    const before = window.forcetrack.frames;
-    const startedAt = performance.now();
-    el.value = String(Number(el.value) + 1);
-    el.dispatchEvent(new Event("input", { bubbles: true }));
-    const poll = () => (window.forcetrack.frames > before ? resolve(performance.now() - startedAt) : requestAnimationFrame(poll));
-    poll();
-  }));
-  report(`after the storm a slider redraws in ${latency.toFixed(1)} ms`, latency < 100, "");
+  const latencies = await sliderLatencies(page);
+  report(`after the storm a slider redraws in ${latencies[0].toFixed(1)} ms (5 inputs: ${latencies.map((ms) => ms.toFixed(1)).join(", ")} ms)`,
+    latencies[0] < 1000 / 60, "");
   report("no console errors, page errors or CSP violations", problems.length === 0, problems.slice(0, 5).join("\n      "));
 } finally {
   await close();

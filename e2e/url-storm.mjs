@@ -10,7 +10,7 @@
 // or a style from the link, on wasm memory growth after warm-up, and if
 // after the storm a slider no longer redraws within a frame. Prints one
 // line per phase and `N passed, M failed` as test.mjs does.
-import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom } from "./browser.mjs";
+import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";
 
 const url = pageUrl();
 const IN_PAGE = Number(process.env.STORM_IN_PAGE ?? 970);
@@ -237,26 +237,7 @@ try {
   // Still alive: a slider answers within a frame.
   await page.waitForLoadState("networkidle");
   await loadAndWaitForFirstPlot(page, url);
-  // Five inputs a few frames apart; the first input of a display frame is
-  // drawn at once, so the quickest must be within one 60 Hz frame (the
-  // quickest: a page left with a backlog of work fails all five, while other
-  // work on this 2-core machine only delays some).
-  const latencies = await page.evaluate(async () => {
-    const el = document.getElementById("k-range");
-    const frame = () => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
-    const out = [];
-    for (let i = 0; i < 5; i += 1) {
-      await frame();
-      // An input between two frames, as a user's arrives; timed to the frame it draws.
-      await new Promise((done) => setTimeout(done, 4));
-      const drawn = new Promise((done) => window.addEventListener("forcetrack:frame", () => done(performance.now()), { once: true }));
-      const startedAt = performance.now();
-      el.value = String(Number(el.value) + 1);
-      el.dispatchEvent(new Event("input", { bubbles: true }));
-      out.push((await drawn) - startedAt);
-    }
-    return out.sort((a, b) => a - b);
-  });
+  const latencies = await sliderLatencies(page);
   report(`after the storm a slider redraws in ${latencies[0].toFixed(1)} ms (5 inputs: ${latencies.map((ms) => ms.toFixed(1)).join(", ")} ms)`,
     latencies[0] < 1000 / 60, "");
   report("no console errors, page errors or CSP violations", problems.length === 0,
