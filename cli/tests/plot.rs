@@ -7,12 +7,29 @@ use std::path::{Path, PathBuf};
 
 use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
 
-/// A fresh directory for one test's files.
-fn scratch_dir(name: &str) -> PathBuf {
+/// A fresh directory for one test's files, removed when the test ends
+/// (passed or failed): the tests leave nothing behind either.
+struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scratch_dir(name: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("forcetrack-plot-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("create a scratch directory");
-    dir
+    Scratch(dir)
 }
 
 fn entries(dir: &Path) -> Vec<String> {
