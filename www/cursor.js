@@ -22,18 +22,17 @@ const PANEL_COLUMNS = {
  */
 export function symbolNodes(symbol) {
   const [base, ...subscripts] = symbol.split("_");
-  const nodes = [document.createTextNode(base)];
-  for (const subscript of subscripts) {
-    const sub = document.createElement("sub");
-    sub.textContent = subscript;
-    nodes.push(sub);
-  }
-  return nodes;
+  return runNodes([{ text: base, subscript: false }, ...subscripts.map((text) => ({ text, subscript: true }))]);
 }
 
 /** A label as DOM nodes, its subscripts (see labelRuns) as <sub>: `peak |F_in|`. */
 export function labelNodes(label) {
-  return labelRuns(label).map(({ text, subscript }) => {
+  return runNodes(labelRuns(label));
+}
+
+/** Runs of text `{text, subscript}` as text nodes and <sub> elements. */
+function runNodes(runs) {
+  return runs.map(({ text, subscript }) => {
     if (!subscript) return document.createTextNode(text);
     const sub = document.createElement("sub");
     sub.textContent = text;

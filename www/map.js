@@ -60,7 +60,10 @@ const NO_VALUE = {
   final_k_hat_error: "no identifiable stiffness",
 };
 
-/** The cell indices of each level, coarse first, each cell once. */
+/**
+ * The cell indices of each level, coarse first, each cell once; `queue`
+ * all of them in that order and `levelEnds` where each level ends in it.
+ */
 function levelOrder(points) {
   const levelOf = new Int8Array(points * points).fill(-1);
   const cellsOf = levelsOf(points).map((size, level) => {
@@ -77,7 +80,9 @@ function levelOrder(points) {
     }
     return cells;
   });
-  return { levelOf, cellsOf };
+  const levelEnds = [];
+  for (const cells of cellsOf) levelEnds.push((levelEnds.at(-1) ?? 0) + cells.length);
+  return { levelOf, cellsOf, queue: Int32Array.from(cellsOf.flat()), levelEnds };
 }
 
 /**
@@ -85,7 +90,7 @@ function levelOrder(points) {
  * it never idles while the next chunk is on its way.
  */
 const CHUNKS_IN_FLIGHT = 2;
-/** Most cells in a chunk; fewer as the map nears its end (see nextChunk). */
+/** Most cells in a chunk; fewer as the map nears its end (see sendChunk). */
 const CHUNK_CELLS = 32;
 
 /**
@@ -94,8 +99,8 @@ const CHUNK_CELLS = 32;
  * wasm module (handed over by the panel). Two on two cores: the map is
  * computed while the controls rest (a drag of another slider holds it), so
  * the core the page's own drawing needs is free then (measured on two
- * cores, 64 × 64 at rtol 1e-9: one worker 2.07–2.25 s, two 1.53–1.96 s
- * with the cells split evenly, before chunks were handed out on demand).
+ * cores, 64 × 64 at rtol 1e-9: one worker 2.04–2.41 s, two with the cells
+ * split evenly 1.53–1.96 s, two taking chunks on demand 1.22–1.33 s).
  */
 export function startMapWorkers() {
   const cores = navigator.hardwareConcurrency || 2;
@@ -459,9 +464,6 @@ export class GainMapPanel {
       generation: this.generation, query: this.model.state_query(),
       x: this.axisText("x"), y: this.axisText("y"), points: this.points,
     };
-    this.queue = Int32Array.from(this.order.cellsOf.flat());
-    this.levelEnds = [];
-    for (const levelCells of this.order.cellsOf) this.levelEnds.push((this.levelEnds.at(-1) ?? 0) + levelCells.length);
     this.queued = 0;
     for (let i = 0; i < CHUNKS_IN_FLIGHT; i += 1) for (const worker of this.workers) this.sendChunk(worker);
     this.showProgress();
@@ -474,11 +476,12 @@ export class GainMapPanel {
    * a level's end, so that a level is painted as soon as its last cell is in.
    */
   sendChunk(worker) {
-    const left = this.queue.length - this.queued;
+    const { queue, levelEnds } = this.order;
+    const left = queue.length - this.queued;
     if (left <= 0) return;
-    const levelEnd = this.levelEnds.find((end) => end > this.queued);
+    const levelEnd = levelEnds.find((end) => end > this.queued);
     const size = Math.min(CHUNK_CELLS, Math.max(4, Math.ceil(left / (8 * this.workers.length))), levelEnd - this.queued);
-    const cells = this.queue.slice(this.queued, this.queued + size);
+    const cells = queue.slice(this.queued, this.queued + size);
     this.queued += size;
     worker.postMessage({ ...this.job, cells });
   }
