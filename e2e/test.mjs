@@ -131,20 +131,21 @@ async function pixelsOf(page, id, colour, tolerance = 2) {
   }, [id, colour, tolerance]);
 }
 
-/** The columns (CSS px) of a panel's layer where the time cursor's line is drawn. */
-async function cursorColumns(page, panel) {
+/**
+ * Where a panel's time cursor line is, in the panel's CSS px: its middle x,
+ * its top and height, its colour; null if it is hidden. Also whether the
+ * panel's crosshair layer is shown.
+ */
+async function cursorLine(page, panel) {
   return page.evaluate((panel) => {
-    const layer = document.querySelector(`.panel[data-panel="${panel}"] .panel-layer`);
-    const ratio = layer.width / layer.clientWidth;
-    const { data } = layer.getContext("2d").getImageData(0, 0, layer.width, layer.height);
-    const columns = new Set();
-    for (let i = 0; i < data.length; i += 4) {
-      // The cursor's red (#d00000), opaque.
-      if (data[i + 3] > 200 && data[i] > 150 && data[i + 1] < 60 && data[i + 2] < 60) {
-        columns.add(Math.round(((i / 4) % layer.width) / ratio));
-      }
-    }
-    return [...columns];
+    const element = document.querySelector(`.panel[data-panel="${panel}"]`);
+    const line = element.querySelector(".panel-cursor");
+    const layerShown = !element.querySelector(".panel-layer").hidden;
+    if (!line || line.hidden) return { shown: false, layerShown };
+    const box = line.getBoundingClientRect();
+    const at = element.getBoundingClientRect();
+    const [red, green, blue] = getComputedStyle(line).backgroundColor.match(/\d+/g).map(Number);
+    return { shown: true, layerShown, x: box.left + box.width / 2 - at.left, top: box.top - at.top, height: box.height, width: box.width, red, green, blue };
   }, panel);
 }
 
@@ -1126,7 +1127,7 @@ try {
     assert(beta.includes("how slowly b̂_e adapts"), beta);
   });
 
-  await check("the time cursor's line crosses every panel at the same t, on a layer: no panel redrawn", async () => {
+  await check("the time cursor's line crosses every panel at the same t, moved alone: no panel redrawn, no layer shown", async () => {
     await page.click("#reset");
     await settle(page);
     const hashes = await panelHashes(page);
@@ -1137,9 +1138,14 @@ try {
     assert(areas.length === 5, `${areas.length} plot areas`);
     for (const area of areas) {
       const expected = area.left + ((2 - area.t0) / (area.t1 - area.t0)) * area.width;
-      const columns = await cursorColumns(page, area.panel);
-      assert(columns.length > 0, `${area.panel}: no cursor line`);
-      assert(columns.every((x) => Math.abs(x - expected) <= 2), `${area.panel}: cursor at ${columns}, t = 2 s is at ${expected.toFixed(1)}`);
+      const line = await cursorLine(page, area.panel);
+      assert(line.shown, `${area.panel}: no cursor line`);
+      assert(Math.abs(line.x - expected) <= 0.5, `${area.panel}: cursor at ${line.x}, t = 2 s is at ${expected.toFixed(1)}`);
+      assert(Math.abs(line.top - area.top) <= 0.5 && Math.abs(line.height - area.height) <= 0.5, `${area.panel}: line from ${line.top} over ${line.height} px, the plot area from ${area.top} over ${area.height}`);
+      // The cursor's red (#d00000 in the light view), 1.5 px wide.
+      assert(line.red > 150 && line.green < 60 && line.blue < 60 && Math.abs(line.width - 1.5) < 0.01, `${area.panel}: line ${JSON.stringify(line)}`);
+      // No crosshair: the layer is hidden, so it is not composited.
+      assert(!line.layerShown, `${area.panel}: the crosshair layer is shown with no pointer over it`);
     }
     assert(JSON.stringify(await panelHashes(page)) === JSON.stringify(hashes), "moving the cursor redrew a panel");
     assert(await simulations(page) === before, "moving the cursor re-simulated");
@@ -1170,6 +1176,7 @@ try {
     assert(JSON.stringify(await panelHashes(page)) === JSON.stringify(hashes), "hovering redrew a panel");
     await page.mouse.move(box.x - 20, box.y - 20);
     await page.waitForSelector('.panel[data-panel="force"] .panel-tip', { state: "hidden", timeout: 2_000 });
+    assert(!(await cursorLine(page, "force")).layerShown, "the crosshair layer stays shown after the pointer left");
   });
 
   await check("F_in's panel draws ±f_max when set; V's panel marks where V rises (sampled), and neither otherwise", async () => {

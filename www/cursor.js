@@ -1,8 +1,13 @@
-// Over every panel, on a layer of its own (a canvas stacked on the panel's
-// canvas): the time cursor's vertical line, the same t in every panel, and
-// the hover crosshair with the panel's values at the nearest sample. Neither
-// simulates nor redraws a panel: the layers are cleared and stroked alone.
+// Over every panel: the time cursor's vertical line, the same t in every
+// panel (an element moved by a transform), and the hover crosshair with the
+// panel's values at the nearest sample (on a canvas layer, shown only while
+// the pointer is over the panel). Neither simulates nor redraws a panel.
 // Where the data sits comes from `Figure.plot_areas()` after each draw.
+//
+// The line is not drawn on the layer: a full-size transparent canvas over
+// each panel is composited in every frame the panels change, and without a
+// GPU that blending was about a third of the compositor's frame at 1920 ×
+// 1080 at 2× (10 → 7 ms a frame, DESIGN "Issue 9, the compositor's share").
 
 import { formatNumber, labelRuns } from "./map-draw.js";
 
@@ -40,10 +45,24 @@ function runNodes(runs) {
   });
 }
 
+/** The cursor line's width (CSS px; style.css draws it in `--cursor`). */
+const CURSOR_WIDTH = 1.5;
+
+/** A panel's `.panel-cursor` line, made once, hidden until placed. */
+function cursorLine(panel) {
+  const line = document.createElement("div");
+  line.className = "panel-cursor";
+  line.setAttribute("aria-hidden", "true");
+  line.hidden = true;
+  panel.append(line);
+  return line;
+}
+
 export class PanelCursors {
   /**
    * `figure`: the page's Figure; `columns`: `Run.columns()`. Binds to every
-   * `.panel` of the page (its `.plot` canvas, `.panel-layer` and `.panel-tip`).
+   * `.panel` of the page (its `.plot` canvas, `.panel-layer` and `.panel-tip`)
+   * and gives each a `.panel-cursor` line.
    */
   constructor(figure, columns) {
     this.figure = figure;
@@ -54,15 +73,15 @@ export class PanelCursors {
       plot: element.querySelector(".plot"),
       layer: element.querySelector(".panel-layer"),
       tip: element.querySelector(".panel-tip"),
+      line: cursorLine(element),
       area: null,
       hover: null,
-      painted: null, // what the layer shows: {cursorX, crosshair, ratio}
+      placed: null, // where the line is: {cursorX, areaKey}
     }));
     this.run = null;
     this.time = null;
-    this.colour = "#d00000";
-    // Layers are sized and the cursor's colour read only after a layout or
-    // view change: reading them on every frame forced a style and layout pass.
+    // Layers are sized only after a layout or view change: reading their
+    // boxes on every frame forced a style and layout pass.
     this.layoutDirty = true;
     for (const panel of this.panels) {
       panel.plot.addEventListener("pointermove", (event) => this.hover(panel, event));
@@ -70,7 +89,7 @@ export class PanelCursors {
     }
   }
 
-  /** The page's layout or view changed: re-read sizes and colours at the next draw. */
+  /** The page's layout or view changed: re-read sizes at the next draw. */
   invalidateLayout() {
     this.layoutDirty = true;
   }
@@ -79,10 +98,7 @@ export class PanelCursors {
   drawn(run) {
     this.run = run;
     const fit = this.layoutDirty;
-    if (fit) {
-      this.colour = getComputedStyle(document.documentElement).getPropertyValue("--cursor").trim() || this.colour;
-      this.layoutDirty = false;
-    }
+    this.layoutDirty = false;
     const areas = new Map(Array.from(this.figure.plot_areas(), (area) => [area.panel, area]));
     for (const panel of this.panels) {
       panel.area = areas.get(panel.name) ?? null;
@@ -109,7 +125,6 @@ export class PanelCursors {
     if (panel.layer.width !== width || panel.layer.height !== height) {
       panel.layer.width = width;
       panel.layer.height = height;
-      panel.painted = null; // a resized canvas is blank
     }
   }
 
@@ -121,29 +136,30 @@ export class PanelCursors {
   }
 
   /**
-   * Clears what the layer showed and strokes the cursor line and, if given,
-   * a crosshair. A lone cursor line is cleared as a strip around it, not the
-   * whole layer: at 2× a full clear of five layers was most of a frame's cost.
+   * Places the cursor's line (hidden outside the time span) and shows the
+   * layer with a crosshair, if given; without one the layer is hidden, so
+   * that it is not composited.
    */
   paint(panel, crosshair = null) {
-    const context = panel.layer.getContext("2d");
-    const ratio = panel.layer.width / (panel.cssWidth ?? Math.max(1, panel.plot.clientWidth));
-    const last = panel.painted;
     const area = panel.area;
     const cursorX = !area || this.time === null ? null : this.xOf(panel, this.time);
     const areaKey = area ? `${area.top} ${area.height}` : null;
-    // The same lone line where it is (a new run over the same axes' box):
-    // the layer is left as it is, not cleared and stroked again.
-    if (!crosshair && last && !last.crosshair && last.ratio === ratio && last.cursorX === cursorX && last.areaKey === areaKey && last.colour === this.colour) return;
-    context.setTransform(1, 0, 0, 1, 0, 0);
-    if (last?.crosshair || last?.ratio !== ratio || !last) {
-      context.clearRect(0, 0, panel.layer.width, panel.layer.height);
-    } else if (last.cursorX !== null) {
-      const x = Math.floor((last.cursorX - 3) * ratio);
-      context.clearRect(x, 0, Math.ceil(6 * ratio) + 2, panel.layer.height);
+    const placed = panel.placed;
+    if (!placed || placed.cursorX !== cursorX || placed.areaKey !== areaKey) {
+      panel.placed = { cursorX, areaKey };
+      panel.line.hidden = cursorX === null;
+      if (cursorX !== null) {
+        panel.line.style.height = `${area.height}px`;
+        panel.line.style.transform = `translate(${cursorX - CURSOR_WIDTH / 2}px, ${area.top}px)`;
+      }
     }
-    panel.painted = { cursorX, crosshair: Boolean(crosshair && area), ratio, areaKey, colour: this.colour };
-    if (!area) return;
+    const shown = Boolean(crosshair && area);
+    if (panel.layer.hidden !== !shown) panel.layer.hidden = !shown;
+    if (!shown) return;
+    const context = panel.layer.getContext("2d");
+    const ratio = panel.layer.width / (panel.cssWidth ?? Math.max(1, panel.plot.clientWidth));
+    context.setTransform(1, 0, 0, 1, 0, 0);
+    context.clearRect(0, 0, panel.layer.width, panel.layer.height);
     context.setTransform(ratio, 0, 0, ratio, 0, 0);
     const line = (x0, y0, x1, y1) => {
       context.beginPath();
@@ -151,19 +167,12 @@ export class PanelCursors {
       context.lineTo(x1, y1);
       context.stroke();
     };
-    if (cursorX !== null) {
-      context.strokeStyle = this.colour;
-      context.lineWidth = 1.5;
-      line(cursorX, area.top, cursorX, area.top + area.height);
-    }
-    if (crosshair) {
-      context.strokeStyle = getComputedStyle(panel.plot).color || "#444";
-      context.lineWidth = 1;
-      context.setLineDash([4, 3]);
-      line(crosshair.x, area.top, crosshair.x, area.top + area.height);
-      line(area.left, crosshair.y, area.left + area.width, crosshair.y);
-      context.setLineDash([]);
-    }
+    context.strokeStyle = getComputedStyle(panel.plot).color || "#444";
+    context.lineWidth = 1;
+    context.setLineDash([4, 3]);
+    line(crosshair.x, area.top, crosshair.x, area.top + area.height);
+    line(area.left, crosshair.y, area.left + area.width, crosshair.y);
+    context.setLineDash([]);
   }
 
   hover(panel, event) {
