@@ -33,7 +33,7 @@ use plotters_backend::{
 };
 use wasm_bindgen::prelude::wasm_bindgen;
 use wasm_bindgen::{JsCast, JsValue};
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+use web_sys::{CanvasRenderingContext2d, ContextAttributes2d, HtmlCanvasElement};
 
 /// A drawing failure of either target, as text.
 #[derive(Debug)]
@@ -260,9 +260,16 @@ pub struct PageBackend<'a> {
     text: &'a TextCache,
 }
 
+/// The canvas's 2D context, opaque (`alpha: false`) if this call creates it:
+/// every panel fills its whole canvas with the theme's background first
+/// (`plot::panels`), and without a GPU an opaque canvas is cheaper for the
+/// browser to composite (DESIGN.md, "Issue 9 on a third machine"). A context
+/// made before (by the page's JS) keeps its own attributes.
 fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
+    let options = ContextAttributes2d::new();
+    options.set_alpha(false);
     canvas
-        .get_context("2d")
+        .get_context_with_context_options("2d", &options)
         .ok()??
         .dyn_into::<CanvasRenderingContext2d>()
         .ok()
