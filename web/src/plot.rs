@@ -13,6 +13,10 @@ use web_sys::HtmlCanvasElement;
 
 use crate::canvas::{CanvasPen, PageBackend, TextCache};
 
+/// Sub-pixels a canvas vertex is placed to (a power of two: the scale and
+/// the products are exact).
+const SUBPIXELS: f64 = 16.0;
+
 /// Strokes dashed polylines on a canvas's 2D context, or cuts them into
 /// paths on an SVG document.
 enum PageDasher {
@@ -46,24 +50,40 @@ impl Dasher for PageDasher {
             },
             f64::from(width),
         );
+        // The vertices as whole numbers of 1/16 px, through a 1/16 scale: a
+        // whole number crosses from wasm to JS as a small integer, a fraction
+        // as a new heap number, and these paths' fractions were ~1,700 heap
+        // numbers a frame, half of the page's garbage (DESIGN.md, "Issue 9 on
+        // a third machine"). 1/16 px is finer than the curves' sub-pixel
+        // placement needs (thinned within 0.1 px). `restore` gives back the
+        // pen's width and the solid line.
         let context = pen.context();
-        let dashed = !pattern.is_empty();
-        if dashed {
-            let segments: Array = pattern.iter().map(|&l| JsValue::from_f64(l)).collect();
-            context
-                .set_line_dash(&segments)
-                .map_err(|_| "the canvas refused a line dash")?;
-        }
-        context.begin_path();
-        context.move_to(x, y);
-        for &(x, y) in rest {
-            context.line_to(x, y);
-        }
-        context.stroke();
-        if dashed {
-            // Back to solid: plotters' own lines must not inherit the dash.
-            let _ = context.set_line_dash(&Array::new());
-        }
+        context.save();
+        let scaled = context
+            .scale(1.0 / SUBPIXELS, 1.0 / SUBPIXELS)
+            .map_err(|_| "the canvas refused a scale");
+        let stroked = scaled.and_then(|()| {
+            context.set_line_width(f64::from(width) * SUBPIXELS);
+            if !pattern.is_empty() {
+                let segments: Array = pattern
+                    .iter()
+                    .map(|&length| JsValue::from_f64(length * SUBPIXELS))
+                    .collect();
+                context
+                    .set_line_dash(&segments)
+                    .map_err(|_| "the canvas refused a line dash")?;
+            }
+            let whole = |value: f64| (value * SUBPIXELS).round();
+            context.begin_path();
+            context.move_to(whole(x), whole(y));
+            for &(x, y) in rest {
+                context.line_to(whole(x), whole(y));
+            }
+            context.stroke();
+            Ok(())
+        });
+        context.restore();
+        stroked?;
         Ok(())
     }
 
