@@ -174,7 +174,7 @@ try {
   }, REDRAWS);
 
   // The time cursor: schematic (in view, as scrolled above), readout and the
-  // five panels' layers, per move of the scrub slider (its input handler
+  // five panels' lines, per move of the scrub slider (its input handler
   // runs synchronously).
   const cursor = await page.evaluate(() => {
     const slider = document.getElementById("cursor-time");
@@ -255,7 +255,7 @@ try {
   console.log(`  the same with the step-by-step section (schematic, poles) in view: median ${ms(report.teach_in_view_input_to_frame_median_ms)}, p95 ${ms(report.teach_in_view_input_to_frame_p95_ms)}`);
   console.log(`input storm (inputs back to back for 2 s): ${storm.inputs} inputs, ${storm.redraws} redraws, ${storm.framesPerSecond.toFixed(1)} frames rendered a second, the longest ${ms(storm.longestFrameMs)}`);
   console.log(`${REDRAWS} back-to-back redraws: ${ms(memory.perRedrawMs)} each`);
-  console.log(`time cursor moved (schematic, readout, five layers; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
+  console.log(`time cursor moved (schematic, readout, five lines; 400 moves): median ${ms(report.cursor_median_ms)}, p95 ${ms(report.cursor_p95_ms)}`);
   console.log(`60 s horizon at α = 1e-9 (${report.long_horizon_steps} steps), per update: simulation ${ms(report.long_horizon_sim_median_ms)} + drawing ${ms(report.long_horizon_draw_median_ms)}; the sum's median ${ms(report.long_horizon_update_median_ms)}, p90 ${ms(report.long_horizon_update_p90_ms)} (16 updates)`);
   console.log(`wasm memory: ${memory.before} bytes before, ${memory.after} bytes after ${REDRAWS} redraws (${memory.after === memory.before ? "no growth" : `grew ${memory.after - memory.before} bytes`})`);
   console.log(`wasm size: ${(wasmBytes / 1024).toFixed(1)} KB (${(wasmGzipBytes / 1024).toFixed(1)} KB gzipped)`);
