@@ -133,14 +133,22 @@ function pageView() {
   const run = window.forcetrack.shown();
   const finals = run.is_empty() ? {} : run.finals();
   const pinFinals = window.forcetrack.pins().map((pin) => pin.finals());
-  const styled = [...document.querySelectorAll("[style]")].map((element) => `${element.tagName}: ${element.getAttribute("style")}`);
+  const styled = [...document.querySelectorAll("[style]")].map((element) =>
+    `${element.tagName}${element.classList.contains("panel-cursor") ? ".panel-cursor" : ""}: ${element.getAttribute("style")}`);
+  // The page's own styles, numbers it computed: the plots' top (the phone's
+  // sticky strip) and each time cursor line's height and place.
+  const number = "-?\\d+(?:\\.\\d+)?(?:e-?\\d+)?";
+  const own = [
+    /^DIV: --plots-top: \d+px;$/,
+    new RegExp(`^DIV\\.panel-cursor: height: ${number}px; transform: translate\\(${number}px, ${number}px\\);$`),
+  ];
   const handlers = [...document.querySelectorAll("*")].filter((element) => [...element.attributes].some((a) => a.name.startsWith("on"))).length;
   return {
     memory: window.forcetrack.memoryBytes(),
     nan: /\bNaN\b/.test(shownText) ? shownText.slice(0, 200) : null,
     finite: [finals, ...pinFinals].every((values) => Object.values(values).every((v) => v === null || Number.isFinite(v))),
     markup: document.querySelectorAll("script").length === 1 && document.querySelectorAll("img, b, iframe, object, embed, style").length === 0 && handlers === 0,
-    styled: styled.filter((text) => !/^DIV: --plots-top: \d+px;$/.test(text)),
+    styled: styled.filter((text) => !own.some((pattern) => pattern.test(text))),
     alerted: window.__alerted === true,
     frames: window.forcetrack.frames,
   };
