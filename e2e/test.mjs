@@ -160,6 +160,21 @@ try {
     assert(title.includes("forcetrack"), `title: ${title}`);
   });
 
+  await check("the panels' canvases are opaque and painted edge to edge (no corner left black)", async () => {
+    const corners = await page.evaluate((ids) => ids.map((id) => {
+      const canvas = document.getElementById(id);
+      const context = canvas.getContext("2d");
+      const at = (x, y) => [...context.getImageData(x, y, 1, 1).data].join(",");
+      const [w, h] = [canvas.width - 1, canvas.height - 1];
+      return { id, alpha: context.getContextAttributes().alpha, corners: [at(0, 0), at(w, 0), at(0, h), at(w, h)] };
+    }), PANELS);
+    for (const { id, alpha, corners: seen } of corners) {
+      assert(alpha === false, `${id}: its context has alpha ${alpha}`);
+      // The light view's background, white (an opaque canvas starts black).
+      assert(seen.every((pixel) => pixel === "255,255,255,255"), `${id}: corners ${seen.join(" / ")}`);
+    }
+  });
+
   await check("all five panels are drawn (canvas pixels not blank)", async () => {
     assert(loaded, "page did not load");
     const coverage = await page.evaluate((ids) => ids.map((id) => {
