@@ -133,8 +133,8 @@ async function pixelsOf(page, id, colour, tolerance = 2) {
 
 /**
  * Where a panel's time cursor line is, in the panel's CSS px: its middle x,
- * its top and height, its colour; null if it is hidden. Also whether the
- * panel's crosshair layer is shown.
+ * its top, height and width, its colour (`shown: false` if it is hidden);
+ * and whether the panel's crosshair layer is shown.
  */
 async function cursorLine(page, panel) {
   return page.evaluate((panel) => {
