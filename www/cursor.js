@@ -46,9 +46,6 @@ function runNodes(runs) {
   });
 }
 
-/** The cursor line's width (CSS px; style.css draws it in `--cursor`). */
-const CURSOR_WIDTH = 1.5;
-
 /** A panel's `.panel-cursor` line, made once, hidden until placed. */
 function cursorLine(panel) {
   const line = document.createElement("div");
@@ -151,7 +148,8 @@ export class PanelCursors {
       panel.line.hidden = cursorX === null;
       if (cursorX !== null) {
         panel.line.style.height = `${area.height}px`;
-        panel.line.style.transform = `translate(${cursorX - CURSOR_WIDTH / 2}px, ${area.top}px)`;
+        // Its middle at cursorX: style.css centres it by its left.
+        panel.line.style.transform = `translate(${cursorX}px, ${area.top}px)`;
       }
     }
     const shown = Boolean(crosshair && area);
