@@ -5,7 +5,10 @@
 import { loadAndWaitForFirstPlot, openPage, pageUrl } from "./browser.mjs";
 
 const BATCHES = Number(process.env.BENCH_BATCHES ?? 30);
-const BATCH = Number(process.env.BENCH_BATCH ?? 40);
+// The page's clock is coarsened to ~0.1 ms (no cross-origin isolation): 400
+// runs a batch make its step 0.25 µs a run, under 1 % of one (at 40 a batch
+// every figure came out a multiple of 2.5 µs).
+const BATCH = Number(process.env.BENCH_BATCH ?? 400);
 
 const url = pageUrl();
 const { page, close } = await openPage(url);
