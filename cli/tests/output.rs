@@ -1,0 +1,198 @@
+//! `--output` as a user meets it: a symbolic link is never replaced (its
+//! target is written), a directory is refused before any work, for every
+//! command that has the option.
+
+// Not every helper is used here.
+#[allow(dead_code)]
+mod common;
+
+use std::os::unix::fs::symlink;
+use std::path::{Path, PathBuf};
+
+use common::{forcetrack, stderr, stdout};
+
+/// A fresh directory for one test's files, removed when the test ends
+/// (passed or failed).
+struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn scratch_dir(name: &str) -> Scratch {
+    let dir = std::env::temp_dir().join(format!("forcetrack-output-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch directory");
+    Scratch(dir)
+}
+
+/// The names in `dir`, sorted.
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|entry| {
+            entry
+                .expect("entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// `path`'s text, for an argument.
+fn arg(path: &Path) -> &str {
+    path.to_str().expect("a UTF-8 path")
+}
+
+/// Asserts `path` is still a symbolic link pointing at `to`.
+fn assert_link(path: &Path, to: &str) {
+    let meta = std::fs::symlink_metadata(path).expect("the link");
+    assert!(meta.file_type().is_symlink(), "{path:?} was replaced");
+    assert_eq!(std::fs::read_link(path).unwrap(), Path::new(to));
+}
+
+#[test]
+fn a_symlinked_output_writes_its_target_and_stays_a_link() {
+    let dir = scratch_dir("link");
+    let (real, link) = (dir.join("real.csv"), dir.join("link.csv"));
+    std::fs::write(&real, "old\n").unwrap();
+    symlink("real.csv", &link).unwrap();
+    let expected = stdout(&forcetrack(&["simulate", "--dt", "1"]));
+    let output = forcetrack(&["simulate", "--dt", "1", "--output", arg(&link)]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(output.stdout.is_empty());
+    assert_link(&link, "real.csv");
+    assert_eq!(std::fs::read_to_string(&real).unwrap(), expected);
+    assert_eq!(entries(&dir), ["link.csv", "real.csv"], "a temporary left");
+
+    // A chain of links ends at the same file; a failed run leaves it as it was.
+    let chain = dir.join("chain.csv");
+    symlink("link.csv", &chain).unwrap();
+    std::fs::write(&real, "old\n").unwrap();
+    let output = forcetrack(&["simulate", "--set", "alpha=1e-12", "--output", arg(&chain)]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert_eq!(std::fs::read_to_string(&real).unwrap(), "old\n");
+    let output = forcetrack(&["simulate", "--dt", "1", "--output", arg(&chain)]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_link(&chain, "link.csv");
+    assert_link(&link, "real.csv");
+    assert_eq!(std::fs::read_to_string(&real).unwrap(), expected);
+    assert_eq!(entries(&dir), ["chain.csv", "link.csv", "real.csv"]);
+}
+
+#[test]
+fn a_dangling_link_gets_its_target_created() {
+    let dir = scratch_dir("dangling");
+    let link = dir.join("new.csv");
+    symlink("made.csv", &link).unwrap();
+    let output = forcetrack(&[
+        "sweep",
+        "--x",
+        "k=5:100:2",
+        "--y",
+        "bt=1:2:2",
+        "--output",
+        arg(&link),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_link(&link, "made.csv");
+    let made = dir.join("made.csv");
+    assert!(std::fs::symlink_metadata(&made).unwrap().is_file());
+    let expected = stdout(&forcetrack(&[
+        "sweep",
+        "--x",
+        "k=5:100:2",
+        "--y",
+        "bt=1:2:2",
+    ]));
+    assert_eq!(std::fs::read_to_string(&made).unwrap(), expected);
+    assert_eq!(entries(&dir), ["made.csv", "new.csv"]);
+}
+
+/// A directory (or a name ending in `/`) is refused before the run, exit 2,
+/// naming the path and why, for every command with `--output`; nothing is
+/// created.
+#[test]
+fn a_directory_output_is_refused_before_any_work() {
+    let dir = scratch_dir("directory");
+    let csv_dir = dir.join("out");
+    let svg_dir = dir.join("fig.svg");
+    std::fs::create_dir(&csv_dir).unwrap();
+    std::fs::create_dir(&svg_dir).unwrap();
+    std::fs::write(dir.join("file.csv"), "").unwrap();
+    let link_to_dir = dir.join("to-dir.csv");
+    symlink("out", &link_to_dir).unwrap();
+    let trailing = format!("{}/", arg(&dir.join("file.csv")));
+    let missing = format!("{}/", arg(&dir.join("missing")));
+    // A long horizon: a directory found only after the run was exit 1.
+    let long = ["--t-end", "1000", "--dt", "1"];
+    let cases: Vec<(Vec<&str>, &str, &str)> = vec![
+        (
+            vec!["simulate", "--output", arg(&csv_dir)],
+            arg(&csv_dir),
+            "is a directory; give a file path",
+        ),
+        (
+            vec!["simulate", "--output", arg(&link_to_dir)],
+            arg(&link_to_dir),
+            "is a directory",
+        ),
+        (
+            vec!["simulate", "--output", &trailing],
+            &trailing,
+            "ends in '/'",
+        ),
+        (
+            vec!["simulate", "--output", &missing],
+            &missing,
+            "ends in '/'",
+        ),
+        (
+            vec![
+                "sweep",
+                "--x",
+                "k=5:100:64",
+                "--y",
+                "bt=1:2:64",
+                "--output",
+                arg(&csv_dir),
+            ],
+            arg(&csv_dir),
+            "is a directory",
+        ),
+        (
+            vec!["plot", "--output", arg(&svg_dir)],
+            arg(&svg_dir),
+            "is a directory",
+        ),
+    ];
+    for (mut args, path, why) in cases {
+        if args[0] != "sweep" {
+            args.extend(long);
+        }
+        let output = forcetrack(&args);
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        assert!(
+            message.contains(&format!("--output {path}: {why}")),
+            "{args:?}: {message}"
+        );
+        assert!(output.stdout.is_empty(), "{args:?}");
+    }
+    assert_eq!(entries(&dir), ["fig.svg", "file.csv", "out", "to-dir.csv"]);
+    assert!(entries(&csv_dir).is_empty() && entries(&svg_dir).is_empty());
+}
