@@ -33,7 +33,8 @@ use output::{Output, OutputError};
 #[command(
     name = "forcetrack",
     version,
-    about = "Adaptive impedance force tracking on Hunt–Crossley tissue"
+    about = "Adaptive impedance force tracking on Hunt–Crossley tissue",
+    arg_required_else_help = true
 )]
 struct Cli {
     #[command(subcommand)]
@@ -134,6 +135,9 @@ fn set_help() -> String {
     )
 }
 
+// The numeric options take values starting with '-' (`-1`, `-inf`, `-nan`):
+// they reach the range checks, which name the value and the range allowed,
+// instead of clap's "unexpected argument '-i'".
 #[derive(Args, Debug)]
 pub(crate) struct RunArgs {
     /// Start from one of the paper's trials (trial A is a reconstruction).
@@ -142,16 +146,16 @@ pub(crate) struct RunArgs {
     #[arg(long = "set", value_name = "NAME=VALUE", help = set_help())]
     set: Vec<String>,
     /// Horizon, s (the same as --set t_end=S; default 5).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     t_end: Option<f64>,
     /// Output interval, s.
-    #[arg(long, default_value_t = 0.001, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.001, allow_hyphen_values = true)]
     dt: f64,
     /// Relative tolerance (default: the accurate 1e-9).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     rtol: Option<f64>,
     /// Absolute tolerance (default: the accurate 1e-12).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     atol: Option<f64>,
     /// MATLAB ode45's defaults, rtol 1e-3 and atol 1e-6 (as the paper's figures).
     #[arg(long, conflicts_with_all = ["rtol", "atol"])]
@@ -281,6 +285,12 @@ impl RunArgs {
             .map_err(|e| Failure::Input(e.to_string()))?;
         config
             .validate()
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        // The output interval, checked as `simulate` checks it (the number
+        // of rows only where rows are written): `metrics`, `sweep` and
+        // `poles` do not use it, but a value that is not one is still bad input.
+        config
+            .grid(params.t_end, u64::MAX)
             .map_err(|e| Failure::Input(e.to_string()))?;
         Ok((params, config))
     }
@@ -469,6 +479,11 @@ fn report(message: &str) {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `forcetrack` alone: the help, on stderr as for any bad input.
+            let _ = write!(io::stderr(), "{}", e.render());
+            return ExitCode::from(2);
+        }
         Err(e) if !e.use_stderr() => {
             // --help, --version: a closed stdout is not an error, a full disk is.
             let mut stdout = io::stdout();

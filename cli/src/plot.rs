@@ -39,7 +39,8 @@ pub struct PlotArgs {
     #[arg(long, default_value_t = Size::REPORT.panel_height, allow_hyphen_values = true, value_parser = crate::whole_number::<u32>(80, 4000))]
     panel_height: u32,
     /// Device pixels per px, 0.5 to 4 (default 2 for PNG, for slides; 1 for SVG).
-    #[arg(long)]
+    // A value starting with '-' (`-1`, `-inf`) reaches the range check.
+    #[arg(long, allow_hyphen_values = true)]
     scale: Option<f64>,
 }
 
@@ -84,6 +85,10 @@ pub fn plot(args: &PlotArgs, params: &Params, config: &SimConfig) -> Result<(), 
             Format::Png => 2.0,
         }),
     };
+    // The scale checked with the project's wording (value, allowed range;
+    // NaN and ±∞ named), before the drawing code's own check.
+    forcetrack_core::schema::check_range("scale", size.scale, 0.5, 4.0, "")
+        .map_err(|e| Failure::Input(format!("--{e}")))?;
     size.pixels(panels.len()).map_err(Failure::Input)?;
     config
         .grid(params.t_end, MAX_PLOT_ROWS)

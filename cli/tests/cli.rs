@@ -430,3 +430,101 @@ fn poles_prints_the_equilibrium_then_one_eigenvalue_a_line() {
         stderr(&output)
     );
 }
+
+/// Asserts `args` exits 2 with one line on stderr containing `expected` and
+/// nothing on stdout.
+fn assert_bad_input(args: &[&str], expected: &str) {
+    let output = forcetrack(args);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+    assert_eq!(message.lines().count(), 1, "{args:?}: {message:?}");
+    assert!(
+        message.contains(expected),
+        "{args:?}: {message:?} lacks {expected:?}"
+    );
+    assert!(output.stdout.is_empty(), "{args:?}: nothing on stdout");
+}
+
+/// `-inf`, `-nan` and negative values of the float options reach the range
+/// checks (not clap's "unexpected argument '-i'"), with or without `=`.
+#[test]
+fn float_options_take_values_starting_with_a_minus() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["simulate", "--t-end", "-inf"],
+            "t_end = −∞ is not a finite number: allowed 0.001 to 10000 s",
+        ),
+        (
+            &["simulate", "--t-end", "-nan"],
+            "t_end = NaN is not a finite number",
+        ),
+        (
+            &["simulate", "--dt", "-inf"],
+            "dt = −∞ is not a finite number",
+        ),
+        (
+            &["metrics", "--rtol", "-1"],
+            "rtol = -1 is out of range: allowed 1e-13 to 1",
+        ),
+        (
+            &["metrics", "--atol", "-inf"],
+            "atol = −∞ is not a finite number",
+        ),
+        (
+            &["plot", "--output", "never.svg", "--scale", "-1"],
+            "scale = -1 is out of range: allowed 0.5 to 4",
+        ),
+        (
+            &["plot", "--output", "never.svg", "--scale", "-inf"],
+            "scale = −∞ is not a finite number: allowed 0.5 to 4",
+        ),
+    ];
+    for (args, expected) in cases {
+        assert_bad_input(args, expected);
+    }
+    assert!(!std::path::Path::new("never.svg").exists());
+}
+
+/// `--dt` is checked by every command that takes it, as `simulate` checks
+/// it, even where it changes nothing (`metrics`, `poles`, `sweep`).
+#[test]
+fn dt_is_checked_by_every_command() {
+    let sweep = ["sweep", "--x", "k=5:100:2", "--y", "bt=1:2:2"];
+    for command in [
+        &["metrics"][..],
+        &["poles"],
+        &sweep,
+        &["bench", "--runs", "1"],
+    ] {
+        for (dt, expected) in [
+            (
+                "nan",
+                "dt = NaN is not a finite number: allowed 1e-7 to 5 s",
+            ),
+            ("-1", "dt = -1 s is out of range: allowed 1e-7 to 5 s"),
+            ("1e308", "dt = 1e308 s is out of range: allowed 1e-7 to 5 s"),
+            ("0", "dt = 0 s is out of range"),
+        ] {
+            let mut args = command.to_vec();
+            args.extend(["--dt", dt]);
+            assert_bad_input(&args, expected);
+        }
+    }
+}
+
+/// `forcetrack` alone prints the help (the commands), exit 2.
+#[test]
+fn no_arguments_print_the_help() {
+    let output = forcetrack(&[]);
+    assert_eq!(output.status.code(), Some(2));
+    let help = stderr(&output);
+    assert!(help.contains("Usage: forcetrack <COMMAND>"), "{help}");
+    for command in [
+        "simulate", "metrics", "sweep", "poles", "plot", "params", "bench",
+    ] {
+        assert!(
+            help.contains(&format!("  {command} ")),
+            "{command} missing: {help}"
+        );
+    }
+}
