@@ -18,6 +18,17 @@ use crate::Failure;
 /// minute and a half at ode45's tolerances.
 pub const MAX_RUNS: u64 = 1_000_000;
 
+/// `value` with `decimals` digits after the point, or `n/a` when it is not
+/// a finite number (a ratio over a time too short for the clock to see):
+/// the line never holds a NaN or an ∞.
+fn figure(value: f64, decimals: usize) -> String {
+    if value.is_finite() {
+        format!("{value:.decimals$}")
+    } else {
+        "n/a".to_string()
+    }
+}
+
 /// Times `runs` simulations of each kind (with the output-grid trace and
 /// metrics, as `simulate`; metrics only, as `metrics`; no observer at all,
 /// the bare solve), one of each in turn, and one evaluation of the
@@ -85,7 +96,7 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
     // The same chain through the paper's case's own evaluation (what the
     // solve uses natively when it holds: no branch for the actuator or the
     // set-point's shape), for comparison; `overhead` stays by `rhs_ns`.
-    let rhs_paper_ns = system.paper_case().map_or(f64::NAN, |case| {
+    let rhs_paper_ns = system.paper_case().map(|case| {
         let paper = PaperLoop {
             system: &system,
             case,
@@ -93,15 +104,28 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
         let rates = |t: f64, input: &State| State::from_array(&paper.rhs(t, &input.to_array()));
         time_chain_of(state, rates, true)
     });
+    if rhs_paper_ns.is_none() {
+        // Said once, so that `n/a` in the line is not a mystery.
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: rhs_paper_ns=n/a: this run is not the paper's case (a continuous controller, f_max = ∞ and a constant F_d), which has its own evaluation"
+        );
+    }
     let stats = result.stats;
     let line = format!(
-        "runs={runs} per_run_us={per_run_us:.2} metrics_us={metrics_us:.2} solve_us={solve_us:.2} steps={} rejected_steps={} rhs_evals={} rhs_ns={rhs_ns:.2} rhs_v_chain_ns={rhs_v_chain_ns:.2} rhs_paper_ns={rhs_paper_ns:.2} rows={} overhead={:.2} metrics_overhead={:.3} stiff_steps={} stiff_switches={}\n",
+        "runs={runs} per_run_us={} metrics_us={} solve_us={} steps={} rejected_steps={} rhs_evals={} rhs_ns={} rhs_v_chain_ns={} rhs_paper_ns={} rows={} overhead={} metrics_overhead={} stiff_steps={} stiff_switches={}\n",
+        figure(per_run_us, 2),
+        figure(metrics_us, 2),
+        figure(solve_us, 2),
         stats.steps,
         stats.rejected_steps,
         stats.rhs_evals,
+        figure(rhs_ns, 2),
+        figure(rhs_v_chain_ns, 2),
+        rhs_paper_ns.map_or("n/a".to_string(), |ns| figure(ns, 2)),
         result.trace.len(),
-        per_run_us * 1e3 / (stats.rhs_evals as f64 * rhs_ns),
-        metrics_us / solve_us,
+        figure(per_run_us * 1e3 / (stats.rhs_evals as f64 * rhs_ns), 2),
+        figure(metrics_us / solve_us, 3),
         stats.stiff_steps,
         stats.stiff_switches,
     );

@@ -528,3 +528,39 @@ fn no_arguments_print_the_help() {
         );
     }
 }
+
+/// Off the paper's case (a finite f_max, a moving set-point) bench has no
+/// paper-case evaluation to time: `rhs_paper_ns=n/a`, said why on stderr;
+/// every other value is a finite number, never NaN.
+#[test]
+fn bench_prints_no_nan_off_the_paper_case() {
+    for (extra, paper_case) in [
+        (&["--set", "f_max=5"][..], false),
+        (&["--setpoint", "sine"], false),
+        (&[], true),
+    ] {
+        let mut args = vec!["bench", "--ode45", "--dt", "5", "--runs", "1"];
+        args.extend(extra);
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        let text = stdout(&output);
+        for pair in text.split_whitespace() {
+            let (key, value) = pair.split_once('=').expect("key=value");
+            if key == "rhs_paper_ns" && !paper_case {
+                assert_eq!(value, "n/a", "{args:?}");
+                continue;
+            }
+            let number: f64 = value
+                .parse()
+                .unwrap_or_else(|_| panic!("{args:?}: {pair} is not a number"));
+            assert!(number.is_finite(), "{args:?}: {pair}");
+        }
+        assert!(text.contains("rhs_paper_ns="), "{text}");
+        assert_eq!(
+            stderr(&output).contains("rhs_paper_ns=n/a: this run is not the paper's case"),
+            !paper_case,
+            "{args:?}: {}",
+            stderr(&output)
+        );
+    }
+}
