@@ -247,8 +247,11 @@ try {
     await page.keyboard.press("Enter");
     await page.waitForSelector("#param-error:not([hidden])", { timeout: 5_000 });
     const message = await page.textContent("#param-error");
-    // The box cannot hold 1e400 (beyond a double): it says so with the range.
-    assert(message.includes("is not a number") && message.includes("allowed 0.01 to 100000"), `error text: ${message}`);
+    // The box cannot hold 1e400 (beyond a double) and reads as empty: the
+    // message says both, with the range, and quotes no empty text.
+    assert(message.includes("beyond what a double holds") && message.includes("allowed 0.01 to 100000"), `error text: ${message}`);
+    assert(!message.includes('""'), `the message quotes an empty text: ${message}`);
+    assert(message.startsWith("k_e stiffness"), `the label's subscript lost: ${message}`);
     assert(await simulations(page) === runsBefore, "the refused value (or a prefix of it) was simulated");
     const hashesAfter = await panelHashes(page);
     assert(hashesAfter.every((hash, i) => hash === hashesBefore[i]), "plots changed after a refused value");
@@ -272,11 +275,30 @@ try {
     assert((await panelHashes(page)).every((hash, i) => hash === hashesBefore[i]), "plots changed after a failed run");
     assert((await metricsText(page)) === metricsBefore, "metrics changed after a failed run");
     await staleMarkerSays(page, "α = 1e-7 s²·m²ⁿ");
+    // The CLI command is the plots' run; the values set now are offered
+    // beside it, so that the failure can be run in the CLI too.
+    await page.evaluate(() => document.querySelector(".cli-row").scrollIntoView());
+    await page.waitForFunction(() => window.forcetrack.caughtUp());
+    const cli = await page.evaluate(() => ({
+      shown: document.getElementById("cli-command").textContent,
+      nowHidden: document.getElementById("cli-now-row").hidden,
+      now: document.getElementById("cli-command-now").textContent,
+      why: document.getElementById("cli-now-why").textContent,
+      expected: window.forcetrack.model.cli_command(),
+    }));
+    assert(!cli.shown.includes("alpha"), `the plots' command names the failed α: ${cli.shown}`);
+    assert(!cli.nowHidden && cli.now === cli.expected && cli.now.includes("--set alpha=1e-12"), `the values set now: ${JSON.stringify(cli)}`);
+    assert(cli.why.startsWith("The values set now, whose run") && cli.why.includes("the command above is the plots' run"), `its note: ${cli.why}`);
+    // A saved file of the plots says it is the last good run.
+    const [saved] = await Promise.all([page.waitForEvent("download"), page.click("#export-csv")]);
+    const status = await page.textContent("#export-status");
+    assert(status === `saved ${saved.suggestedFilename()} (the last good run, made with α = 1e-7 s²·m²ⁿ: not the values set now)`, `status: ${status}`);
     const framesBefore = await frames(page);
     await page.fill('input[type=number][data-param="alpha"]', "1e-7");
     await waitForFrameAfter(page, framesBefore);
     await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
     await staleMarkerGone(page);
+    assert(await page.evaluate(() => document.getElementById("cli-now-row").hidden), "the failed run's command still shown");
   });
 
   await check("K_t slider: the cancellation note appears and the plots do not change", async () => {
@@ -861,6 +883,9 @@ try {
   await check("the poles of trial B are MODEL.md's and move with K", async () => {
     const poles = () => page.evaluate(() => JSON.parse(document.getElementById("pole-plot").dataset.values ?? "[]"));
     const trialB = await poles();
+    // b̂_e's pole is 0 up to the eigenvalue solver's rounding: the note says 0, with real minus signs.
+    const note = await page.textContent("#pole-note");
+    assert(/^Poles at rest: (0|−1\.987), (0|−1\.987), −12\.53 \+ 62\.2i, −12\.53 − 62\.2i\./.test(note) && !/e-\d/.test(note), `pole note: ${note}`);
     const ringing = trialB.find(([, im]) => im > 0);
     assert(ringing && Math.abs(ringing[0] + 12.531) < 1e-3 && Math.abs(ringing[1] - 62.195) < 1e-3, `poles ${JSON.stringify(trialB)}`);
     assert(trialB.some(([re, im]) => im === 0 && Math.abs(re + 1.9874) < 1e-4), `no −1.9874 in ${JSON.stringify(trialB)}`);
@@ -1373,6 +1398,22 @@ try {
     assert(layout.lefts[0] < layout.lefts[1] && layout.widths.every((w) => w > 300), `force plot not first, or plots narrow: ${JSON.stringify(layout)}`);
     assert(layout.scroll <= 390, `page scrolls sideways: ${layout.scroll}px`);
     const problems = await forcePlotInViewWith(SLIDERS_TOP_TO_BOTTOM);
+    // A refused value's message sticks below the strip, not under it.
+    const nBox = 'input[type=number][data-param="n"]';
+    await page.evaluate((box) => document.querySelector(box).scrollIntoView({ block: "center" }), nBox);
+    await page.fill(nBox, "7");
+    await page.press(nBox, "Enter");
+    await page.waitForSelector("#param-error:not([hidden])", { timeout: 5_000 });
+    const message = await page.evaluate(() => {
+      const box = document.getElementById("param-error").getBoundingClientRect();
+      const strip = document.querySelector(".plots").getBoundingClientRect();
+      const top = document.elementFromPoint(box.left + box.width / 2, box.top + box.height / 2);
+      return { onTop: top?.closest("#param-error") !== null, below: box.top >= strip.bottom - 1, inView: box.bottom <= innerHeight };
+    });
+    if (!(message.onTop && message.below && message.inView)) problems.push(`the message of n = 7 is hidden: ${JSON.stringify(message)}`);
+    await page.fill(nBox, "1.8");
+    await page.press(nBox, "Enter");
+    await page.waitForSelector("#param-error", { state: "hidden", timeout: 5_000 });
     await page.screenshot({ path: join(artifacts, "phone-390-slider.png") });
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: join(artifacts, "phone-390.png"), fullPage: true });
@@ -1453,6 +1494,49 @@ try {
   });
 } finally {
   await close();
+}
+
+// A link whose first run fails: nothing plotted, and the page says so (not
+// "the last good run"); nothing to save or pin; the CLI line is the link's.
+const failing = await openPage(url);
+try {
+  await check("a link whose first run fails: 'nothing is plotted', nothing to save, the link's CLI command; a good value recovers", async () => {
+    const { page: first } = failing;
+    await first.goto(new URL("?ke=0.5", url).href);
+    await first.waitForSelector("#param-error:not([hidden])", { timeout: 20_000 });
+    const state = await first.evaluate(() => ({
+      error: document.getElementById("param-error").textContent,
+      stale: document.getElementById("stale").hidden ? null : document.getElementById("stale").textContent,
+      marked: document.querySelector(".plots").classList.contains("stale"),
+      disabled: ["pin", "export-csv", "export-svg", "export-png"].map((id) => document.getElementById(id).disabled),
+      cliHidden: document.querySelector(".cli-row").hidden,
+      now: document.getElementById("cli-now-row").hidden ? null : document.getElementById("cli-now-row").textContent,
+      empty: window.forcetrack.shown().is_empty(),
+    }));
+    assert(state.empty, "a run is shown");
+    assert(state.error.startsWith("This run failed, and no run has succeeded yet, so nothing is plotted:") && !state.error.includes("last good"), `message: ${state.error}`);
+    // The page's own way to a larger rtol, not the CLI's option.
+    assert(state.error.includes("try: choose the ode45 integrator (rtol 1e-3)") && !state.error.includes("raise rtol"), `advice: ${state.error}`);
+    assert(state.stale?.startsWith("Nothing is plotted") && state.marked, `banner: ${state.stale}, marked ${state.marked}`);
+    assert(state.disabled.every(Boolean), `buttons enabled: ${state.disabled}`);
+    assert(state.cliHidden, "the plots' CLI line shown without a run");
+    assert(state.now?.includes("budget of 50,000 steps") && state.now.includes("the CLI's is 200,000") &&
+      state.now.includes("forcetrack simulate --preset trial-b --set ke=0.5 --dt 1e-3"), `the link's command: ${state.now}`);
+    const box = 'input[type=number][data-param="ke"]';
+    await first.fill(box, "50");
+    await first.press(box, "Enter");
+    await first.waitForFunction(() => window.forcetrack.firstPlotMs !== null, null, { timeout: 10_000 });
+    await first.waitForSelector("#stale", { state: "hidden", timeout: 5_000 });
+    const after = await first.evaluate(() => ({
+      disabled: ["pin", "export-csv", "export-svg", "export-png"].map((id) => document.getElementById(id).disabled),
+      cliHidden: document.querySelector(".cli-row").hidden,
+      nowHidden: document.getElementById("cli-now-row").hidden,
+    }));
+    assert(after.disabled.every((d) => !d) && !after.cliHidden && after.nowHidden, `after a good value: ${JSON.stringify(after)}`);
+    assert(failing.problems.length === 0, failing.problems.join("\n"));
+  });
+} finally {
+  await failing.close();
 }
 
 const hiDpi = await openPage(url, { deviceScaleFactor: 2 });

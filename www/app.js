@@ -36,6 +36,11 @@ const setpointShape = document.getElementById("setpoint");
 const velocitySource = document.getElementById("velocity");
 const urlNote = document.getElementById("url-note");
 const cliCommand = document.getElementById("cli-command");
+const cliNowRow = document.getElementById("cli-now-row");
+const cliNowWhy = document.getElementById("cli-now-why");
+const cliCommandNow = document.getElementById("cli-command-now");
+/** What saves or pins the run on screen: off while there is none. */
+const runButtons = ["pin", "export-csv", "export-svg", "export-png"].map((id) => document.getElementById(id));
 const exportStatus = document.getElementById("export-status");
 
 /** Offers `contents` (text of MIME `type`, or a Blob) as a file download named `name`. */
@@ -99,7 +104,7 @@ async function start() {
     if (shown.is_empty()) return;
     const name = `${shown.file_stem()}.csv`;
     download(name, shown.csv(), "text/csv");
-    exportStatus.textContent = `saved ${name}`;
+    exportStatus.textContent = `saved ${name}${savedNote()}`;
   });
   document.getElementById("export-map").addEventListener("click", () => {
     const csv = map.csv();
@@ -111,7 +116,7 @@ async function start() {
     download(name, csv, "text/csv");
     exportStatus.textContent = `saved ${name}`;
   });
-  wireFigureExport({ figure, shown: () => shown, download, status: exportStatus });
+  wireFigureExport({ figure, shown: () => shown, download, status: exportStatus, note: () => savedNote() });
   document.getElementById("copy-cli").addEventListener("click", async () => {
     try {
       cli.catchUp(); // the latest run's, even before its paint
@@ -219,7 +224,12 @@ async function start() {
     try {
       model.simulate_into(next);
     } catch (error) {
-      errors.set("run", `This run failed, the plots show the last good one: ${messageOf(error)}`);
+      // The core's advice to raise rtol names what the CLI has; the page's
+      // own way to a larger rtol is its ode45 integrator.
+      const why = messageOf(error).replace(/raise rtol \(now [^)]*\)/, "choose the ode45 integrator (rtol 1e-3)");
+      errors.set("run", shown.is_empty()
+        ? `This run failed, and no run has succeeded yet, so nothing is plotted: ${why}`
+        : `This run failed, the plots show the last good one: ${why}`);
       return false;
     }
     [shown, next] = [next, shown];
@@ -243,8 +253,9 @@ async function start() {
   // The CLI command (below the plots) follows a new run a paint later while
   // off screen, as the step-by-step section does (Teach.setRun): off screen,
   // the two cost 0.3–0.4 ms of a slider input's ~4 ms before its frame.
-  const cli = offscreenFollower(document.querySelector(".cli-row"), () => {
-    cliCommand.textContent = shown.cli_command();
+  const cliRow = document.querySelector(".cli-row");
+  const cli = offscreenFollower(cliRow, () => {
+    cliCommand.textContent = shown.is_empty() ? "" : shown.cli_command();
   });
   function followBelow() {
     teach.setRun(shown);
@@ -295,26 +306,62 @@ async function start() {
     return frame;
   }
 
-  /** Says so over the plots whenever they show other inputs than the controls'. */
-  function showStale() {
+  /**
+   * The inputs of the run on screen that differ from the controls': the
+   * Model's values that did not make a run (it failed), and the values in
+   * use where a control shows a refused one. Empty when they agree.
+   */
+  function staleParts() {
     const parts = [];
-    if (!shown.is_empty()) {
-      const difference = shown.describe_difference(model);
-      if (difference) parts.push(difference);
-      // A refused value left the Model as it was: the control shows what
-      // was typed, the plots the value in use.
-      for (const name of errors.keys()) {
-        if (controls.has(name) && shown.param(name) === model.get_param(name)) {
-          parts.push(shown.describe_param(name));
-        }
+    if (shown.is_empty()) return parts;
+    const difference = shown.describe_difference(model);
+    if (difference) parts.push(difference);
+    // A refused value left the Model as it was: the control shows what
+    // was typed, the plots the value in use.
+    for (const name of errors.keys()) {
+      if (controls.has(name) && shown.param(name) === model.get_param(name)) {
+        parts.push(shown.describe_param(name));
       }
     }
-    setText(staleBox, parts.length === 0
-      ? ""
-      : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`);
-    plotsBox.classList.toggle("stale", parts.length > 0);
+    return parts;
+  }
+
+  /** Said after a saved file's name: whether it holds other inputs than the controls'. */
+  function savedNote() {
+    const parts = staleParts();
+    return parts.length === 0 ? "" : ` (the last good run, made with ${parts.join(", ")}: not the values set now)`;
+  }
+
+  /** Says so over the plots (and by the CLI command) whenever they show other inputs than the controls'. */
+  function showStale() {
+    const parts = staleParts();
+    const nothing = shown.is_empty();
+    setText(staleBox, nothing
+      ? "Nothing is plotted: no run has succeeded yet with the values set now (the message by the controls says why)."
+      : parts.length === 0
+        ? ""
+        : `The plots show the last good run, made with ${parts.join(", ")}: not the values set now.`);
+    plotsBox.classList.toggle("stale", nothing || parts.length > 0);
     // The schematic, the readout and the poles show the same run: said there too.
-    setText(teachStale, parts.length === 0 ? "" : `This shows the last good run, made with ${parts.join(", ")}.`);
+    setText(teachStale, nothing
+      ? "Nothing is shown: no run has succeeded yet."
+      : parts.length === 0 ? "" : `This shows the last good run, made with ${parts.join(", ")}.`);
+    for (const button of runButtons) if (button.disabled !== nothing) button.disabled = nothing;
+    if (cliRow.hidden !== nothing) cliRow.hidden = nothing;
+    // The Model's own command where its inputs did not make the run on
+    // screen, so that the failure can be run in the CLI too.
+    const failed = errors.has("run") && (nothing || shown.describe_difference(model) !== "");
+    if (cliNowRow.hidden === failed) cliNowRow.hidden = !failed;
+    if (failed) {
+      // A run out of the page's step budget may finish in the CLI, whose budget is larger.
+      const budget = model.exhausted_step_budget();
+      const how = budget === undefined
+        ? "whose run failed"
+        : `whose run stopped at the page's budget of ${budget.toLocaleString("en")} steps ` +
+          `(the CLI's is ${model.cli_step_budget().toLocaleString("en")}: there it may finish)`;
+      setText(cliNowWhy, `The values set now, ${how}${nothing ? "" : "; the command above is the plots' run"}:`);
+      setText(cliCommandNow, model.cli_command());
+    }
   }
 
   function showErrors() {

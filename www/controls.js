@@ -29,12 +29,20 @@ export class Controls {
     return this.byName.get(name)?.range?.dataset.scale === "log";
   }
 
-  /** The label text of a parameter, for messages ("F_d desired force (N)"). */
+  /**
+   * The label text of a parameter, for messages ("F_d desired force (N)"):
+   * a subscript as `_e`, as the messages' symbols write it (its text alone
+   * would read "ke stiffness").
+   */
   label(name) {
     const pair = this.byName.get(name);
     const input = pair?.range ?? pair?.number;
     const label = input?.id ? input.ownerDocument.querySelector(`label[for="${input.id}"]`) : null;
-    return label ? label.textContent.replace(/\s+/g, " ").trim() : name;
+    if (!label) return name;
+    const text = (node) => node.nodeName === "SUB"
+      ? `_${node.textContent}`
+      : node.childNodes.length > 0 ? [...node.childNodes].map(text).join("") : node.textContent;
+    return text(label).replace(/\s+/g, " ").trim();
   }
 
   /** A value as the number box shows it. */
@@ -44,9 +52,20 @@ export class Controls {
     return String(Number(value.toPrecision(5)));
   }
 
-  /** The value at a slider position. */
+  /** The value at a slider position, rounded as the box shows it (so the box, the link and the CLI command agree). */
   valueAt(name, position) {
-    return this.isLog(name) ? 10 ** position : position;
+    return this.rounded(name, this.isLog(name) ? 10 ** position : position);
+  }
+
+  /**
+   * `value` to the digits its box shows (3 significant on a log slider, 5
+   * otherwise): what a slider or a map cell loads, so that what the box shows
+   * is the value in use (a log slider's 10^-6.35 was 4.466835921509635e-7 in
+   * the Model and the link while the box read 4.47e-7).
+   */
+  rounded(name, value) {
+    if (!Number.isFinite(value) || value === 0) return value;
+    return Number(value.toPrecision(this.isLog(name) ? 3 : 5));
   }
 
   /** The slider position of a value (as far as the slider reaches). */
@@ -136,11 +155,17 @@ export class Controls {
         const value = Number(text);
         // NaN is not a number; ±∞ (1e400) is one the Model refuses by its range.
         if (text === "" || Number.isNaN(value)) {
-          // A number box holds "" for text that is no double (1e400, 1e): say
-          // what is allowed, since what was typed cannot be read back.
+          // A number box holds "" both when it is empty and for text that
+          // is no double (1e400, 1e): what was typed cannot be read back, so
+          // the message says what it may have been and what is allowed.
           const spec = this.ranges?.get(name);
           const range = spec ? ` (allowed ${spec.min} to ${spec.max}${spec.unit ? ` ${spec.unit}` : ""})` : "";
-          onNotANumber(name, box.validity?.badInput ? `what was typed is not a number${range}` : `"${box.value}" is not a number${range}`);
+          const why = box.validity?.badInput
+            ? "what was typed is not a number, or beyond what a double holds (±1.8e308)"
+            : text === ""
+              ? "no number in the box: it is empty, or its number is beyond what a double holds (±1.8e308)"
+              : `"${text}" is not a number`;
+          onNotANumber(name, `${why}${range}`);
           return;
         }
         // The slider follows as far as it can; the Model decides what is allowed.

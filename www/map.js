@@ -514,6 +514,7 @@ export class GainMapPanel {
     this.stats.dataset.mapFailed = "0";
     this.stats.dataset.mapGeneration = String(this.generation);
     this.progress.value = 0;
+    this.showReadout(); // nothing painted yet: not the cell of the map before
     this.drawBase();
   }
 
@@ -641,6 +642,8 @@ export class GainMapPanel {
 
   /** Builds the image of the level shown (once per refinement or metric/scale change), then redraws. */
   paint() {
+    // The readout follows what is painted (new values, another metric), not the map before.
+    this.showReadout();
     if (this.paintedLevel < 0) {
       this.drawBase();
       return;
@@ -742,7 +745,8 @@ export class GainMapPanel {
   /** The readout of the cell under the cursor: its two values, the metric, its status. */
   showReadout() {
     if (!this.cursor || this.paintedLevel < 0) {
-      this.readout.textContent = "Hover over the map (or focus it and use the arrow keys) to read a cell; click or Enter loads it.";
+      const hint = "Hover over the map (or focus it and use the arrow keys) to read a cell; click or Enter loads it.";
+      if (this.readout.textContent !== hint) this.readout.textContent = hint;
       return;
     }
     const block = this.blockOf(this.cursor);

@@ -2,12 +2,32 @@
 // come from the core's tables (Run.metric_specs(), Model.schema()), not from
 // this file.
 
-function fmt(value, digits, unit) {
+/**
+ * `value` to `digits` decimals; a smaller one in exponent form (1.2e-7), or
+ * as 0 when it is within `floor` of 0 (rounding, not a result).
+ */
+function fmt(value, digits, unit, floor = 0) {
   if (value === null || value === undefined || !Number.isFinite(value)) return "—";
-  const text = Math.abs(value) !== 0 && Math.abs(value) < 10 ** -digits
-    ? value.toExponential(1)
-    : value.toFixed(digits);
+  const magnitude = Math.abs(value);
+  const text = magnitude <= floor
+    ? (0).toFixed(digits)
+    : magnitude < 10 ** -digits ? value.toExponential(1) : value.toFixed(digits);
   return unit ? `${text} ${unit}` : text;
+}
+
+/**
+ * Below what a metric of `run` is rounding rather than a result: 1e-8 of its
+ * scale (F_d, k_e; the overshoot is relative already), ten times the
+ * accurate integrator's rtol. Without it a settled run read "overshoot
+ * 5.5e-12 %" and "final F_e − F_d -4.4e-14 N".
+ */
+export function noiseFloors(run) {
+  const relative = 1e-8;
+  return {
+    overshoot_pct: 100 * relative,
+    final_force_error: relative * Math.abs(run.param("fd")),
+    final_k_hat_error: relative * Math.abs(run.param("ke")),
+  };
 }
 
 /** Decimals shown per metric, and what a missing value means. */
@@ -30,11 +50,14 @@ const MISSING = {
   baseline_final_force: "off",
 };
 
-/** A metric's value as the page shows it (`null`: what its absence means). */
-export function formatMetric(key, value, unit) {
+/**
+ * A metric's value as the page shows it (`null`: what its absence means);
+ * `floors`: the run's noiseFloors.
+ */
+export function formatMetric(key, value, unit, floors = {}) {
   return (value === null || value === undefined) && MISSING[key]
     ? MISSING[key]
-    : fmt(value, DIGITS[key] ?? 4, unit);
+    : fmt(value, DIGITS[key] ?? 4, unit, floors[key] ?? 0);
 }
 
 export class MetricsStrip {
@@ -69,13 +92,14 @@ export class MetricsStrip {
       ...run.metrics(),
       final_b_hat: run.finals().b_hat,
       baseline_final_force: baseline ? baseline.finals().f_e : null,
+      floors: noiseFloors(run),
     };
   }
 
   show(values) {
     for (const cell of this.cells) {
       const key = cell.dataset.metric;
-      const text = formatMetric(key, values[key] ?? null, this.units[key]);
+      const text = formatMetric(key, values[key] ?? null, this.units[key], values.floors);
       if (cell.textContent !== text) cell.textContent = text;
     }
   }

@@ -4,7 +4,7 @@
 // listed in `#pinned` (the overlays' legend: what differs from the current
 // run) and in a table of metrics beside the current run's. The oldest pin
 // goes when a new one does not fit.
-import { formatMetric } from "./metrics.js";
+import { formatMetric, noiseFloors } from "./metrics.js";
 
 const SVG = "http://www.w3.org/2000/svg";
 
@@ -161,7 +161,7 @@ export class PinnedRuns {
       name.append(...this.labelOf(spec.name));
       if (spec.unit) name.append(document.createTextNode(` (${spec.unit})`));
       row.append(name, this.valueCell(spec, "current", null));
-      for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name]));
+      for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name], noiseFloors(pin.run)));
       return row;
     });
     this.table.tHead.replaceChildren(head);
@@ -202,24 +202,26 @@ export class PinnedRuns {
     return cell;
   }
 
-  valueCell(spec, column, value) {
+  valueCell(spec, column, value, floors) {
     const td = document.createElement("td");
     td.dataset.metric = spec.name;
     td.dataset.run = column;
-    this.fill(td, spec, value ?? null);
+    this.fill(td, spec, value ?? null, floors);
     return td;
   }
 
-  fill(td, spec, value) {
+  /** `floors`: noiseFloors of the cell's run. */
+  fill(td, spec, value, floors) {
     // The exact number, for the test's comparison with Run.metrics().
     td.dataset.value = value === null ? "" : String(value);
-    td.textContent = formatMetric(spec.name, value, ""); // the unit is in the row's name
+    td.textContent = formatMetric(spec.name, value, "", floors); // the unit is in the row's name
   }
 
   /** The current run's column (the only one that changes from frame to frame). */
   fillCurrent() {
     if (!this.current || this.currentCells.length === 0) return;
     const metrics = this.current.metrics();
-    this.metricSpecs.forEach((spec, i) => this.fill(this.currentCells[i], spec, metrics[spec.name] ?? null));
+    const floors = noiseFloors(this.current);
+    this.metricSpecs.forEach((spec, i) => this.fill(this.currentCells[i], spec, metrics[spec.name] ?? null, floors));
   }
 }

@@ -361,7 +361,11 @@ export class Teach {
     this.polePlot.dataset.poles = String(poles.length);
     this.polePlot.dataset.values = JSON.stringify(poles);
     const predicted = this.poles.predicted_settling_time;
-    const list = poles.map(([re, im]) => (im === 0 ? formatNumber(re) : `${formatNumber(re)} ${im > 0 ? "+" : "−"} ${formatNumber(Math.abs(im))}i`));
+    // b̂_e's pole is 0 in exact arithmetic; the eigenvalue solver leaves
+    // rounding (1e-59, of either sign), shown as the 0 the note speaks of.
+    const largest = Math.max(...poles.map(([re, im]) => Math.hypot(re, im)));
+    const part = (value) => (Math.abs(value) <= 1e-9 * largest ? "0" : formatNumber(value).replace(/^-/, "−"));
+    const list = poles.map(([re, im]) => (part(im) === "0" ? part(re) : `${part(re)} ${im > 0 ? "+" : "−"} ${part(Math.abs(im))}i`));
     this.poleNote.textContent =
       `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
       `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +

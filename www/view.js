@@ -86,8 +86,12 @@ function panelSize() {
   };
 }
 
-/** The Download SVG / PNG buttons: the panel chosen, or all five stacked. */
-export function wireFigureExport({ figure, shown, download, status }) {
+/**
+ * The Download SVG / PNG buttons: the panel chosen, or all five stacked;
+ * `note()` is said after the saved file's name (whether it is the last good
+ * run rather than the controls' values).
+ */
+export function wireFigureExport({ figure, shown, download, status, note }) {
   const which = document.getElementById("export-panel");
   const name = (extension) => {
     const panel = which.value === "all" ? "" : `-${which.value}`;
@@ -99,7 +103,7 @@ export function wireFigureExport({ figure, shown, download, status }) {
     try {
       const svg = figure.svg(shown(), which.value, width, height);
       download(name("svg"), new Blob([svg], { type: "image/svg+xml" }));
-      status.textContent = `saved ${name("svg")}`;
+      status.textContent = `saved ${name("svg")}${note()}`;
     } catch (error) {
       status.textContent = `the SVG could not be drawn: ${error instanceof Error ? error.message : error}`;
     }
@@ -121,7 +125,7 @@ export function wireFigureExport({ figure, shown, download, status }) {
         return;
       }
       download(file, blob);
-      status.textContent = `saved ${file}`;
+      status.textContent = `saved ${file}${note()}`;
     }, "image/png");
   });
 }

@@ -4,7 +4,9 @@
 use forcetrack_core::driver::proportional_budget;
 use forcetrack_core::implementation::Velocity;
 use forcetrack_core::schema::{Default as SchemaDefault, PARAMS};
-use forcetrack_core::{simulate_into, ControllerKind, Params, Preset, Shape, SimConfig, Tolerance};
+use forcetrack_core::{
+    simulate_into, ControllerKind, Error, Params, Preset, Shape, SimConfig, SimError, Tolerance,
+};
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
 
@@ -79,6 +81,10 @@ pub struct Model {
     pub(crate) settings: SimConfig,
     pub(crate) preset: Preset,
     simulations: u32,
+    /// The step budget of the last run, when that run failed by exhausting
+    /// it (the page's budget is smaller than the CLI's, so the CLI may
+    /// finish what the page did not).
+    exhausted_budget: Option<usize>,
 }
 
 impl Default for Model {
@@ -88,6 +94,7 @@ impl Default for Model {
             settings: SimConfig::default(),
             preset: Preset::TrialB,
             simulations: 0,
+            exhausted_budget: None,
         }
     }
 }
@@ -213,6 +220,29 @@ impl Model {
         self.fill(run, config)
     }
 
+    /// The `forcetrack simulate` command of the current inputs, as a run
+    /// of them would give it ([`Run::cli_command`]): what the page offers
+    /// when the values set now did not make the run on screen (refused or
+    /// failed), so that the failure can be reproduced from the CLI.
+    pub fn cli_command(&self) -> String {
+        let config = page_config(self.settings, self.params.t_end);
+        crate::state::cli_command(&self.params, &config, self.preset)
+    }
+
+    /// The step budget (accepted + rejected steps) of the last run when it
+    /// failed by exhausting it, else `undefined`: the page's budget is
+    /// [`MIN_STEPS`] or 100 a simulated second, the CLI's 200,000 or 100 a
+    /// second, so the page says that the CLI may finish such a run.
+    pub fn exhausted_step_budget(&self) -> Option<usize> {
+        self.exhausted_budget
+    }
+
+    /// The CLI's smallest step budget (`forcetrack simulate` has no option
+    /// for it), for the page's note beside [`Model::exhausted_step_budget`].
+    pub fn cli_step_budget(&self) -> usize {
+        proportional_budget(self.params.t_end, forcetrack_core::driver::BUDGET_MIN_STEPS)
+    }
+
     /// How many runs this Model has simulated (for tests that check a
     /// redraw did not re-simulate).
     pub fn simulations(&self) -> u32 {
@@ -316,7 +346,13 @@ impl Model {
         self.simulations += 1;
         let started = now_ms();
         run.clear();
-        simulate_into(&self.params, &config, &mut run.result).map_err(js_error)?;
+        self.exhausted_budget = None;
+        simulate_into(&self.params, &config, &mut run.result).map_err(|error| {
+            if let Error::Sim(SimError::StepBudget { max_steps, .. }) = &error {
+                self.exhausted_budget = Some(*max_steps);
+            }
+            js_error(error)
+        })?;
         run.record(&self.params, config, self.preset, now_ms() - started);
         Ok(())
     }
@@ -325,6 +361,32 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_out_of_the_pages_budget_is_said_so() {
+        // k_e = 0.5 N/mⁿ: the page's 50,000 steps run out (the CLI's 200,000
+        // finish it); www/app.js reads the budget, and replaces the advice to
+        // raise rtol (no such control in the page) by the ode45 integrator.
+        let mut model = Model::new();
+        model.set_param("ke", 0.5).expect("k_e");
+        let config = page_config(model.settings, model.params.t_end);
+        let mut run = Run::default();
+        let error = simulate_into(&model.params, &config, &mut run.result)
+            .expect_err("the page's budget runs out");
+        assert!(
+            error.to_string().contains("try: raise rtol (now 1e-9)"),
+            "{error}"
+        );
+        // The CLI's budget for the same inputs is larger, and its run finishes.
+        assert!(model.cli_step_budget() > MIN_STEPS);
+        let cli = SimConfig {
+            max_steps: None,
+            ..config
+        };
+        assert!(simulate_into(&model.params, &cli, &mut run.result).is_ok());
+        // (The Model's own bookkeeping goes through a JsError, which exists
+        // only in wasm: e2e/test.mjs checks the page's note.)
+    }
 
     #[test]
     fn the_output_grid_and_budget_follow_the_horizon() {
