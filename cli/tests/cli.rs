@@ -564,3 +564,54 @@ fn bench_prints_no_nan_off_the_paper_case() {
         );
     }
 }
+
+/// The frozen-estimate controller has poles too: its estimates are
+/// constants, so only the robot's two states are linearised, at the rest
+/// point the run reaches.
+#[test]
+fn poles_of_the_fixed_controller_are_the_robots_two() {
+    let output = forcetrack(&["poles", "--controller", "fixed", "--t-end", "20"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let (named, poles): (Vec<&str>, Vec<&str>) = text.lines().partition(|l| l.contains('='));
+    let value = |name: &str| -> f64 {
+        let line = named
+            .iter()
+            .find(|l| l.starts_with(&format!("{name}=")))
+            .unwrap_or_else(|| panic!("no {name} in {text}"));
+        line.split_once('=').unwrap().1.parse().unwrap()
+    };
+    assert_eq!(value("k_hat"), 37.5, "frozen at 75 % of trial B's 50");
+    // The equilibrium is where the run rests.
+    let run = Table::parse(&stdout(&forcetrack(&[
+        "simulate",
+        "--controller",
+        "fixed",
+        "--t-end",
+        "20",
+        "--dt",
+        "1",
+    ])));
+    let x_end = *run.column("x").last().unwrap();
+    assert!(
+        (value("x") - x_end).abs() < 1e-9,
+        "{} vs {x_end}",
+        value("x")
+    );
+    assert_eq!(poles.len(), 2, "{text}");
+    for pole in poles {
+        let (re, _) = pole.split_once(',').unwrap();
+        assert!(re.parse::<f64>().unwrap() < 0.0, "{pole} does not decay");
+    }
+    assert!(value("predicted_settling_time") > 0.0);
+}
+
+/// A Newton iterate outside the projection interval is said to be outside
+/// it (not "on a bound"), with ∞ for no upper bound.
+#[test]
+fn poles_outside_the_projection_interval_say_so() {
+    assert_bad_input(
+        &["poles", "--set", "ke=0.01"],
+        "outside its projection interval [0.00075, ∞] N/mⁿ",
+    );
+}

@@ -9,8 +9,9 @@
 //! final value, and the Jacobian has the eigenvalue 0 that belongs to it
 //! (MODEL.md, "Linearised at the equilibrium").
 
-use nalgebra::{Matrix3, Matrix4, Vector3};
+use nalgebra::{Matrix2, Matrix3, Matrix4, Vector2, Vector3};
 
+use crate::controller::ControllerKind;
 use crate::driver::{run, SimConfig};
 use crate::error::{rounded, Error, ParamError};
 use crate::metrics::{Metrics, MetricsRecorder};
@@ -43,7 +44,8 @@ pub struct Linearisation {
     /// `∂f/∂y` at the equilibrium, rows and columns `[x, ẋ, k̂_e, b̂_e]`.
     pub jacobian: [[f64; 4]; 4],
     /// The eigenvalues, sorted by real part (slowest first), conjugates
-    /// with the positive imaginary part first.
+    /// with the positive imaginary part first: four for the adaptive
+    /// controller, the robot's two for the frozen-estimate one.
     pub poles: Vec<Pole>,
 }
 
@@ -69,11 +71,22 @@ pub fn predicted_settling_time(poles: &[Pole]) -> Option<f64> {
         .map(|rate| 4.0 / rate)
 }
 
+/// A bound for a message: rounded, `∞` for none (as every other message).
+fn bound(value: f64) -> String {
+    if value == f64::INFINITY {
+        "∞".to_string()
+    } else {
+        rounded(value)
+    }
+}
+
 /// The analytic Jacobian `∂f/∂y` of the closed loop's right-hand side at
 /// `state`, rows and columns `[x, ẋ, k̂_e, b̂_e]`, for a system with a
 /// constant set-point and a state in contact with both the tissue and the
-/// controller's model of it, `k̂_e` inside its projection interval and
-/// `F_e > 0` (where the right-hand side is smooth).
+/// controller's model of it, `k̂_e` inside its projection interval (for
+/// the adaptive controller) and `F_e > 0` (where the right-hand side is
+/// smooth). For the frozen-estimate controller the rows of `k̂_e` and `b̂_e`
+/// are zero.
 pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Error> {
     let controller = &system.controller;
     let tissue = &system.plant.tissue;
@@ -92,12 +105,19 @@ pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Err
             rounded(tissue.x_e)
         ));
     }
-    if k_hat <= k_min || k_hat >= k_max {
+    // The projection's kink matters only where k̂_e moves: frozen, it is a constant.
+    let adaptive = controller.adaptation().is_some();
+    if adaptive && !(k_min < k_hat && k_hat < k_max) {
+        let place = if k_hat == k_min || k_hat == k_max {
+            "on a bound of"
+        } else {
+            "outside"
+        };
         return outside(format!(
-            "no linearisation at k̂_e = {} N/mⁿ: on a bound of its projection [{}, {}]",
+            "no linearisation at k̂_e = {} N/mⁿ: {place} its projection interval [{}, {}] N/mⁿ, where the adaptation law has a kink",
             rounded(k_hat),
-            rounded(k_min),
-            rounded(k_max)
+            bound(k_min),
+            bound(k_max)
         ));
     }
     // Plant, eqs. (2)/(4) or (1): F_e and its partials in x and ẋ.
@@ -179,9 +199,13 @@ const NEWTON_ITERATIONS: usize = 50;
 
 /// The equilibrium near `from` of `system`, whose set-point must be
 /// constant: Newton on `(ẋ, ẍ, k̂̇_e) = 0` in `(x, ẋ, k̂_e)` with
-/// `b̂_e` held (the rest line), using the analytic Jacobian. Returns it and
-/// the iterations taken.
+/// `b̂_e` held (the rest line), using the analytic Jacobian. For the
+/// frozen-estimate controller ([`robot_equilibrium`]) `k̂_e` is held too.
+/// Returns it and the iterations taken.
 pub fn equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
+    if system.controller.adaptation().is_none() {
+        return robot_equilibrium(system, from);
+    }
     let mut state = *from;
     let scale = [from.x.abs().max(1e-3), 1e-3, from.k_hat.abs().max(1e-6)];
     for iteration in 1..=NEWTON_ITERATIONS {
@@ -220,17 +244,76 @@ pub fn equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), 
     .into())
 }
 
+/// [`equilibrium`] for the frozen-estimate controller: `k̂_e` and `b̂_e`
+/// are constants there (their rows of the Jacobian are zero, so the 3 × 3
+/// block of the adaptive case is singular by construction), and Newton runs
+/// on `(ẋ, ẍ) = 0` in `(x, ẋ)` alone.
+fn robot_equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
+    let mut state = *from;
+    let scale = [from.x.abs().max(1e-3), 1e-3];
+    for iteration in 1..=NEWTON_ITERATIONS {
+        let (rate, _) = system.rates(0.0, &state);
+        let residual = Vector2::new(rate.x, rate.v);
+        let full = jacobian(system, &state)?;
+        let block = Matrix2::from_fn(|i, j| full[i][j]);
+        let step = block.lu().solve(&residual).ok_or_else(|| {
+            Error::from(ParamError::Inconsistent {
+                what: format!(
+                    "no equilibrium found near the final state: the robot's Jacobian is singular at x = {} m",
+                    rounded(state.x)
+                ),
+            })
+        })?;
+        state.x -= step[0];
+        state.v -= step[1];
+        if (step[0] / scale[0]).abs() < 1e-13 && (step[1] / scale[1]).abs() < 1e-13 {
+            return Ok((state, iteration));
+        }
+        if !(state.x.is_finite() && state.v.is_finite()) {
+            break;
+        }
+    }
+    Err(ParamError::Inconsistent {
+        what: format!(
+            "no equilibrium found near the final state (x = {} m) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
+            rounded(from.x)
+        ),
+    }
+    .into())
+}
+
+/// Eigenvalues of the robot's 2 × 2 block `[x, ẋ]` of a Jacobian, sorted
+/// as [`poles`] sorts: the poles of the frozen-estimate loop, whose
+/// estimates are constants, not states.
+pub fn robot_poles(jacobian: &[[f64; 4]; 4]) -> Vec<Pole> {
+    let matrix = Matrix2::from_fn(|i, j| jacobian[i][j]);
+    sorted(
+        matrix
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| Pole { re: z.re, im: z.im })
+            .collect(),
+    )
+}
+
+/// `poles` slowest (largest real part) first, conjugate pairs positive
+/// imaginary part first.
+fn sorted(mut poles: Vec<Pole>) -> Vec<Pole> {
+    poles.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    poles
+}
+
 /// Eigenvalues of a 4 × 4 Jacobian, sorted slowest (largest real part)
 /// first, conjugate pairs positive imaginary part first.
 pub fn poles(jacobian: &[[f64; 4]; 4]) -> Vec<Pole> {
     let matrix = Matrix4::from_fn(|i, j| jacobian[i][j]);
-    let mut poles: Vec<Pole> = matrix
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| Pole { re: z.re, im: z.im })
-        .collect();
-    poles.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
-    poles
+    sorted(
+        matrix
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| Pole { re: z.re, im: z.im })
+            .collect(),
+    )
 }
 
 /// Keeps the final point of a run.
@@ -291,12 +374,16 @@ pub fn linearise_at(
     let system = ClosedLoop::new(&frozen, config.controller, config.tissue);
     let (equilibrium, newton_iterations) = equilibrium(&system, &final_state)?;
     let jacobian = jacobian(&system, &equilibrium)?;
+    let poles = match config.controller {
+        ControllerKind::Adaptive => poles(&jacobian),
+        ControllerKind::Fixed => robot_poles(&jacobian),
+    };
     Ok(Linearisation {
         f_d,
         final_state,
         equilibrium,
         newton_iterations,
-        poles: poles(&jacobian),
+        poles,
         jacobian,
     })
 }
