@@ -898,10 +898,22 @@ try {
   });
 
   await check("set-point shapes and the sampled controller change the plots", async () => {
+    /** Which controls are dimmed (they act only with another shape, or a sampled controller), and the notes. */
+    const inert = () => page.evaluate(() => ({
+      dimmed: [...document.querySelectorAll("[data-acts-with].inert")].map((element) =>
+        element.querySelector("[data-param]")?.dataset.param ?? element.querySelector("select")?.id).sort().join(" "),
+      shapeNote: !document.getElementById("shape-note").hidden,
+      sampledNote: !document.getElementById("sampled-note").hidden,
+    }));
+    let dimmed = await inert();
+    assert(dimmed.dimmed === "delay_samples fd2 fd_amplitude fd_frequency fd_rise fd_t1 noise_v noise_x seed velocity" &&
+      dimmed.shapeNote && dimmed.sampledNote, `at the defaults: ${JSON.stringify(dimmed)}`);
     let before = await frames(page);
     const plain = await panelHashes(page);
     await page.selectOption("#setpoint", "step");
     await waitForFrameAfter(page, before);
+    dimmed = await inert();
+    assert(dimmed.dimmed === "delay_samples fd_amplitude fd_frequency noise_v noise_x seed velocity", `with a step: ${JSON.stringify(dimmed)}`);
     const stepped = await panelHashes(page);
     assert(stepped[2] !== plain[2], "the force panel did not change with a step set-point");
     const f_d = await page.evaluate(() => {
@@ -916,6 +928,8 @@ try {
     assert(sampled[2] !== stepped[2], "the force panel did not change with ts = 2 ms");
     const geometry = await page.evaluate(() => window.forcetrack.shown().geometry());
     assert(geometry.sampled === 0.002, `the shown run was made with ts = ${geometry.sampled}`);
+    dimmed = await inert();
+    assert(dimmed.dimmed === "fd_amplitude fd_frequency" && dimmed.shapeNote && !dimmed.sampledNote, `step, sampled: ${JSON.stringify(dimmed)}`);
     await page.click("#reset");
     await page.selectOption("#setpoint", "constant");
   });

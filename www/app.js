@@ -364,10 +364,33 @@ async function start() {
     }
   }
 
+  // Controls that do nothing with the set-point's shape or while the
+  // controller is continuous (T_s = 0) are dimmed, their notes shown.
+  const actsWith = [...document.querySelectorAll("[data-acts-with]")].map((element) => ({
+    element, needs: element.dataset.actsWith.split(" "),
+  }));
+  const shapeNote = document.getElementById("shape-note");
+  const sampledNote = document.getElementById("sampled-note");
+  function showInert() {
+    const sampled = model.get_param("ts") > 0;
+    const shape = setpointShape.value;
+    let shapeInert = false;
+    let sampledInert = false;
+    for (const { element, needs } of actsWith) {
+      const inert = needs.includes("sampled") ? !sampled : !needs.includes(shape);
+      if (inert && needs.includes("sampled")) sampledInert = true;
+      else if (inert) shapeInert = true;
+      if (element.classList.contains("inert") !== inert) element.classList.toggle("inert", inert);
+    }
+    if (shapeNote.hidden === shapeInert) shapeNote.hidden = !shapeInert;
+    if (sampledNote.hidden === sampledInert) sampledNote.hidden = !sampledInert;
+  }
+
   function showErrors() {
     setText(paramErrorBox, [...errors.values()].join("\n"));
     controls.markInvalid(errors);
     showStale();
+    showInert();
   }
 
   /** Changes waiting for the next animation frame, coalesced by name. */
