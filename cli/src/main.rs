@@ -361,7 +361,7 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     let mut text = String::new();
     for (name, value) in metrics.entries() {
         match value {
-            Some(v) => text.push_str(&format!("{name}={v}\n")),
+            Some(v) => text.push_str(&format!("{name}={}\n", float(v))),
             None => text.push_str(&format!("{name}=none\n")),
         }
     }
@@ -377,23 +377,22 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
 fn poles(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
     let (found, metrics) = linearise(&params, &config)?;
-    // `{:?}` of an f64: the shortest text that reads back, with an exponent
-    // for tiny values (the zero pole is ~1e-35).
-    let optional = |value: Option<f64>| value.map_or("none".to_string(), |v| format!("{v:?}"));
+    // The zero pole is ~1e-35: `float` gives it an exponent.
+    let optional = |value: Option<f64>| value.map_or("none".to_string(), float);
     let state = found.equilibrium;
     let mut text = format!(
-        "f_d={:?}\nx={:?}\nv={:?}\nk_hat={:?}\nb_hat={:?}\nnewton_iterations={}\npredicted_settling_time={}\nmeasured_settling_time={}\n",
-        found.f_d,
-        state.x,
-        state.v,
-        state.k_hat,
-        state.b_hat,
+        "f_d={}\nx={}\nv={}\nk_hat={}\nb_hat={}\nnewton_iterations={}\npredicted_settling_time={}\nmeasured_settling_time={}\n",
+        float(found.f_d),
+        float(state.x),
+        float(state.v),
+        float(state.k_hat),
+        float(state.b_hat),
         found.newton_iterations,
         optional(found.predicted_settling_time()),
         optional(metrics.settling_time),
     );
     for pole in &found.poles {
-        text.push_str(&format!("{:?},{:?}\n", pole.re, pole.im));
+        text.push_str(&format!("{},{}\n", float(pole.re), float(pole.im)));
     }
     let mut out = Output::open(None).map_err(Failure::Input)?;
     out.write_all(text.as_bytes())
@@ -471,6 +470,20 @@ pub(crate) fn whole_number<T: std::str::FromStr + Clone + Send + Sync + 'static>
     }
 }
 
+/// A number of `metrics`, `sweep` or `poles` output: the shortest text that
+/// reads back as the same f64 (Rust's and JavaScript's float parsing), with
+/// an exponent (`3.3306690738754696e-16`) below 1e-4 and from 1e16 in
+/// magnitude, plainly (`0.0697`, `18320`) between. (`simulate`'s CSV has
+/// its own format, shared with the page: not this.)
+pub(crate) fn float(value: f64) -> String {
+    let magnitude = value.abs();
+    if value != 0.0 && !(1e-4..1e16).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// One line on stderr; a closed stderr is not worth a panic.
 fn report(message: &str) {
     let _ = writeln!(io::stderr(), "error: {message}");
@@ -532,6 +545,23 @@ fn main() -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floats_read_back_with_an_exponent_only_when_tiny_or_huge() {
+        for (value, text) in [
+            (0.0, "0"),
+            (-3.3306690738754696e-16, "-3.3306690738754696e-16"),
+            (1e-12, "1e-12"),
+            (1e-4, "0.0001"),
+            (0.06968353194677074, "0.06968353194677074"),
+            (18320.0, "18320"),
+            (1e15, "1000000000000000"),
+            (1e16, "1e16"),
+        ] {
+            assert_eq!(float(value), text);
+            assert_eq!(float(value).parse::<f64>().unwrap(), value);
+        }
+    }
 
     #[test]
     fn the_set_help_names_every_schema_parameter() {

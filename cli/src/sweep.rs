@@ -12,13 +12,14 @@ use std::time::Instant;
 
 use forcetrack_core::error::number;
 use forcetrack_core::metrics::METRICS;
+use forcetrack_core::schema;
 use forcetrack_core::sweep::{shard_rows, Axis, Cell, Sweep};
 use forcetrack_core::{Params, SimConfig};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::output::{Output, OutputError};
-use crate::Failure;
+use crate::{float, Failure};
 
 /// Most threads `--threads` accepts.
 pub const MAX_THREADS: usize = 1024;
@@ -83,16 +84,16 @@ fn header(sweep: &Sweep) -> String {
 /// metric fields.
 fn row(cell: &Cell, line: &mut String) {
     use std::fmt::Write as _;
-    // `{}` of an f64 is the shortest text that reads back as the same f64,
-    // so `--set NAME=<x>` reproduces the cell exactly.
-    let _ = write!(line, "{},{},", cell.x, cell.y);
+    // The shortest text that reads back as the same f64 (an exponent for
+    // tiny and huge values), so `--set NAME=<x>` reproduces the cell exactly.
+    let _ = write!(line, "{},{},", float(cell.x), float(cell.y));
     match &cell.outcome {
         Ok(metrics) => {
             line.push_str("ok");
             for (_, value) in metrics.entries() {
                 match value {
                     Some(v) => {
-                        let _ = write!(line, ",{v}");
+                        let _ = write!(line, ",{}", float(v));
                     }
                     None => line.push_str(",none"),
                 }
@@ -126,6 +127,8 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
     let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
     let x = Axis::parse(&args.x).map_err(|e| input(&format!("--x: {e}")))?;
     let y = Axis::parse(&args.y).map_err(|e| input(&format!("--y: {e}")))?;
+    check_whole_values("--x", &args.x, &x)?;
+    check_whole_values("--y", &args.y, &y)?;
     let sweep = Sweep::new(x, y, base, config).map_err(|e| input(&e))?;
     let threads = match args.threads {
         Some(n) if !(1..=MAX_THREADS).contains(&n) => {
@@ -165,6 +168,7 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
     let bar = progress_bar(cells.len());
     let chunk = threads * CELLS_PER_THREAD_AND_CHUNK;
     let mut failed = 0;
+    let mut first_failure: Option<String> = None;
     let mut text = String::new();
     let mut start = cells.start;
     while start < cells.end {
@@ -177,7 +181,18 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
         });
         text.clear();
         for cell in &computed {
-            failed += usize::from(cell.outcome.is_err());
+            if let Err(error) = &cell.outcome {
+                failed += 1;
+                first_failure.get_or_insert_with(|| {
+                    format!(
+                        "{} = {}, {} = {}: {error}",
+                        sweep.x.name,
+                        float(cell.x),
+                        sweep.y.name,
+                        float(cell.y)
+                    )
+                });
+            }
             row(cell, &mut text);
         }
         if let Err(error) = out.write_all(text.as_bytes()) {
@@ -189,15 +204,50 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
     }
     bar.finish_and_clear();
     out.commit()?;
+    let total = cells.len();
     if std::io::stderr().is_terminal() {
         let _ = writeln!(
             std::io::stderr(),
-            "{} cells ({failed} failed) in {} s on {threads} threads",
-            cells.len(),
+            "{total} cells ({failed} failed) in {} s on {threads} threads",
             number((started.elapsed().as_secs_f64() * 1e3).round() / 1e3)
         );
+    } else if failed > 0 && (failed < total || shards > 1) {
+        // Said also when stderr is a file or a pipe: a failed cell is easy
+        // to miss in a long CSV.
+        let _ = writeln!(
+            std::io::stderr(),
+            "note: {failed} of {total} cells failed (their reasons are in the status column)"
+        );
+    }
+    // A shard is a part: one whose rows all failed may sit beside others that
+    // did not, so only a whole grid with no cell computed is a failed sweep.
+    if shards == 1 && total > 0 && failed == total {
+        // The CSV is written (with every reason), but nothing was computed.
+        return Err(Failure::Run(format!(
+            "every cell failed ({failed} of {total}); the first: {}",
+            first_failure.unwrap_or_default()
+        )));
     }
     Ok(())
+}
+
+/// Refuses an axis of a whole-number parameter (`delay_samples`, `seed`)
+/// that would give a value that is not whole between its ends (its ends
+/// were checked by [`Axis::parse`]): every such cell would fail.
+fn check_whole_values(flag: &str, text: &str, axis: &Axis) -> Result<(), Failure> {
+    let whole = schema::spec(axis.name).is_ok_and(|spec| spec.whole);
+    if !whole {
+        return Ok(());
+    }
+    match (0..axis.count).map(|i| axis.value(i)).find(|v| v.fract() != 0.0) {
+        None => Ok(()),
+        Some(value) => Err(Failure::Input(format!(
+            "{flag} {text}: the axis would give {} = {}, not a whole number: {} takes whole numbers (choose LO, HI and N so that every value is whole, e.g. N = HI − LO + 1 on a linear axis)",
+            axis.name,
+            float(value),
+            axis.name
+        ))),
+    }
 }
 
 #[cfg(test)]

@@ -615,3 +615,28 @@ fn poles_outside_the_projection_interval_say_so() {
         "outside its projection interval [0.00075, ∞] N/mⁿ",
     );
 }
+
+/// `metrics` and `poles` print the shortest text that reads back, with an
+/// exponent for tiny magnitudes (not `-0.00000000000000033306690738754696`).
+#[test]
+fn metrics_and_poles_numbers_read_back_and_tiny_ones_have_an_exponent() {
+    let metrics = stdout(&forcetrack(&["metrics", "--t-end", "10000"]));
+    let poles = stdout(&forcetrack(&["poles"]));
+    let values: Vec<&str> = metrics
+        .lines()
+        .chain(poles.lines())
+        .flat_map(|line| line.split_once('=').map_or(line, |(_, v)| v).split(','))
+        .filter(|v| *v != "none")
+        .collect();
+    assert!(values.len() > 20, "{metrics}{poles}");
+    let mut tiny = 0;
+    for text in values {
+        let value: f64 = text.parse().unwrap_or_else(|_| panic!("{text}"));
+        let is_tiny = value != 0.0 && value.abs() < 1e-4;
+        tiny += usize::from(is_tiny);
+        assert_eq!(is_tiny, text.contains('e'), "{text}");
+        assert!(text.len() <= 24, "{text}");
+    }
+    // The final force error at 10,000 s and the zero pole are tiny.
+    assert!(tiny >= 2, "{metrics}{poles}");
+}

@@ -178,3 +178,112 @@ fn output_is_written_atomically() {
     assert_eq!(written, stdout(&forcetrack(&GRID)));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An axis of a whole-number parameter whose middle values would not be
+/// whole is refused up front, naming the value; one whose values all are
+/// runs.
+#[test]
+fn a_whole_number_axis_with_fractional_values_is_refused() {
+    let output = forcetrack(&[
+        "sweep",
+        "--t-end",
+        "0.5",
+        "--x",
+        "delay_samples=0:1:3",
+        "--y",
+        "k=10:20:2",
+    ]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains(
+            "--x delay_samples=0:1:3: the axis would give delay_samples = 0.5, not a whole number"
+        ),
+        "{message}"
+    );
+    assert!(stdout(&output).is_empty());
+    let output = forcetrack(&[
+        "sweep",
+        "--t-end",
+        "0.5",
+        "--set",
+        "ts=0.001",
+        "--y",
+        "seed=1:3:3",
+        "--x",
+        "delay_samples=0:1:2",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6);
+    assert!(
+        rows.iter().all(|row| row.split(',').nth(2) == Some("ok")),
+        "{text}"
+    );
+}
+
+/// Failed cells are counted on stderr (a pipe here, not a terminal); a
+/// sweep where every cell failed still writes its CSV but exits 1.
+#[test]
+fn failed_cells_are_counted_and_all_failed_exits_1() {
+    let output = forcetrack(&GRID);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("note: 3 of 6 cells failed"),
+        "{}",
+        stderr(&output)
+    );
+    let output = forcetrack(&[
+        "sweep",
+        "--t-end",
+        "0.1",
+        "--x",
+        "xe=-10:-9:2",
+        "--y",
+        "k=1:2:2",
+    ]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("every cell failed (4 of 4); the first: xe = -10, k = 1: "),
+        "{message}"
+    );
+    let text = stdout(&output);
+    assert_eq!(
+        text.lines().count(),
+        5,
+        "the header and 4 failed rows: {text}"
+    );
+    // A sweep with no failure says nothing on stderr.
+    let output = forcetrack(&["sweep", "--x", "k=5:100:2", "--y", "bt=1:2:2"]);
+    assert!(output.status.success());
+    assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+}
+
+/// Axis values and metrics are the shortest text that reads back, with an
+/// exponent for tiny values (`1e-12`, not `0.000000000001`), as
+/// `forcetrack metrics` prints them.
+#[test]
+fn sweep_numbers_read_back_and_tiny_ones_have_an_exponent() {
+    let text = stdout(&forcetrack(&GRID));
+    let ys: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|row| row.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(ys, ["1e-12", "1e-12", "1e-12", "1e-7", "1e-7", "1e-7"]);
+    for row in text.lines().skip(1).filter(|row| row.contains(",ok,")) {
+        for field in row.split(',').filter(|f| *f != "ok" && *f != "none") {
+            let value: f64 = field.parse().unwrap_or_else(|_| panic!("{field} in {row}"));
+            assert_eq!(
+                value.abs() < 1e-4 && value != 0.0,
+                field.contains('e'),
+                "{field}"
+            );
+            assert!(field.len() <= 24, "{field}");
+        }
+    }
+}
