@@ -214,8 +214,54 @@ impl From<OutputError> for Failure {
     }
 }
 
+/// The parameters a continuous controller (`ts = 0`) does not use: the
+/// sampled controller's measurement noise, delay and noise seed.
+pub(crate) const SAMPLED_ONLY: [&str; 4] = ["noise_x", "noise_v", "delay_samples", "seed"];
+
+/// One line on stderr when `given` (option names as the user wrote them)
+/// set something only a sampled controller uses while `params` has none:
+/// they change nothing, which is easy to miss. The output is unchanged.
+pub(crate) fn note_sampled_only(given: &[String], params: &Params) {
+    if given.is_empty() || params.implementation.is_sampled() {
+        return;
+    }
+    let _ = writeln!(
+        io::stderr(),
+        "note: {} take{} effect only with a sampled controller (--set ts=…, e.g. ts=0.001); with ts = 0 {} nothing",
+        given.join(", "),
+        if given.len() == 1 { "s" } else { "" },
+        if given.len() == 1 { "it changes" } else { "they change" },
+    );
+}
+
 impl RunArgs {
+    /// The names `--set` assigns, in order (malformed assignments skipped:
+    /// [`RunArgs::build`] refuses them).
+    fn set_names(&self) -> impl Iterator<Item = &str> {
+        self.set
+            .iter()
+            .filter_map(|assignment| assignment.split_once('=').map(|(name, _)| name.trim()))
+    }
+
+    /// The run's parameters and settings from the options, checked; bad
+    /// input is `Failure::Input`, naming the option, value and range.
     fn build(&self) -> Result<(Params, SimConfig), Failure> {
+        // Two options for one value: which should win is a guess, so neither does.
+        for (option, given, name) in [
+            ("--t-end", self.t_end.map(number), "t_end"),
+            ("--seed", self.seed.map(|seed| seed.to_string()), "seed"),
+        ] {
+            let assigned = self.set.iter().find(|assignment| {
+                assignment
+                    .split_once('=')
+                    .is_some_and(|(n, _)| n.trim() == name)
+            });
+            if let (Some(value), Some(assignment)) = (given, assigned) {
+                return Err(Failure::Input(format!(
+                    "{option} {value} and --set {assignment} both set {name}: give one of them"
+                )));
+            }
+        }
         let mut params = Params::preset(match self.preset {
             PresetArg::TrialA => Preset::TrialA,
             PresetArg::TrialB => Preset::TrialB,
@@ -292,6 +338,18 @@ impl RunArgs {
         config
             .grid(params.t_end, u64::MAX)
             .map_err(|e| Failure::Input(e.to_string()))?;
+        let mut sampled_only: Vec<String> = self
+            .set_names()
+            .filter(|name| SAMPLED_ONLY.contains(name))
+            .map(|name| format!("--set {name}"))
+            .collect();
+        if self.seed.is_some() {
+            sampled_only.push("--seed".to_string());
+        }
+        if matches!(self.velocity, VelocityArg::Difference) {
+            sampled_only.push("--velocity difference".to_string());
+        }
+        note_sampled_only(&sampled_only, &params);
         Ok((params, config))
     }
 }

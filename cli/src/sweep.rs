@@ -129,6 +129,16 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
     let y = Axis::parse(&args.y).map_err(|e| input(&format!("--y: {e}")))?;
     check_whole_values("--x", &args.x, &x)?;
     check_whole_values("--y", &args.y, &y)?;
+    // An axis of noise, delay or seed changes nothing unless the controller
+    // is sampled, in the base or on the other axis.
+    if x.name != "ts" && y.name != "ts" {
+        let sampled_only: Vec<String> = [("--x", x.name), ("--y", y.name)]
+            .into_iter()
+            .filter(|(_, name)| crate::SAMPLED_ONLY.contains(name))
+            .map(|(flag, name)| format!("{flag} {name}"))
+            .collect();
+        crate::note_sampled_only(&sampled_only, &base);
+    }
     let sweep = Sweep::new(x, y, base, config).map_err(|e| input(&e))?;
     let threads = match args.threads {
         Some(n) if !(1..=MAX_THREADS).contains(&n) => {

@@ -640,3 +640,54 @@ fn metrics_and_poles_numbers_read_back_and_tiny_ones_have_an_exponent() {
     // The final force error at 10,000 s and the zero pole are tiny.
     assert!(tiny >= 2, "{metrics}{poles}");
 }
+
+/// An option and `--set` of the same parameter together are refused: which
+/// should win would be a guess.
+#[test]
+fn an_option_and_set_of_the_same_parameter_are_refused() {
+    for command in ["simulate", "metrics", "poles"] {
+        assert_bad_input(
+            &[command, "--t-end", "1", "--set", "t_end=2"],
+            "--t-end 1 and --set t_end=2 both set t_end: give one of them",
+        );
+        assert_bad_input(
+            &[command, "--seed", "5", "--set", "seed=7"],
+            "--seed 5 and --set seed=7 both set seed: give one of them",
+        );
+    }
+}
+
+/// Noise, delay, seed and the velocity source change nothing without a
+/// sampled controller: a note says so on stderr, the output is the same.
+#[test]
+fn settings_of_the_sampled_controller_are_noted_when_ts_is_0() {
+    let plain = forcetrack(&["metrics", "--t-end", "1"]);
+    assert!(plain.status.success());
+    assert!(stderr(&plain).is_empty(), "{}", stderr(&plain));
+    for (extra, named) in [
+        (&["--set", "noise_x=1e-4"][..], "--set noise_x"),
+        (&["--set", "noise_v=1e-3"], "--set noise_v"),
+        (&["--set", "delay_samples=1"], "--set delay_samples"),
+        (&["--seed", "5"], "--seed"),
+        (&["--velocity", "difference"], "--velocity difference"),
+    ] {
+        let mut args = vec!["metrics", "--t-end", "1"];
+        args.extend(extra);
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        assert_eq!(output.stdout, plain.stdout, "{args:?}: the output changed");
+        let note = stderr(&output);
+        assert_eq!(note.lines().count(), 1, "{args:?}: {note}");
+        assert!(
+            note.starts_with(&format!(
+                "note: {named} takes effect only with a sampled controller (--set ts="
+            )),
+            "{args:?}: {note}"
+        );
+        // Sampled, they take effect and nothing is noted.
+        args.extend(["--set", "ts=0.001"]);
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        assert!(stderr(&output).is_empty(), "{args:?}: {}", stderr(&output));
+    }
+}

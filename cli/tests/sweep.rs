@@ -287,3 +287,29 @@ fn sweep_numbers_read_back_and_tiny_ones_have_an_exponent() {
         }
     }
 }
+
+/// An axis of a sampled controller's setting with no sampled controller is
+/// noted on stderr (its cells are all alike), not with one.
+#[test]
+fn an_axis_of_noise_without_sampling_is_noted() {
+    let args = [
+        "sweep",
+        "--t-end",
+        "0.2",
+        "--x",
+        "noise_x=0:1e-4:2",
+        "--y",
+        "k=5:10:2",
+    ];
+    let output = forcetrack(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stderr(&output)
+            .starts_with("note: --x noise_x takes effect only with a sampled controller"),
+        "{}",
+        stderr(&output)
+    );
+    let output = forcetrack(&[&args[..], &["--set", "ts=0.001"]].concat());
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+}
