@@ -11,8 +11,8 @@ use plotters::prelude::*;
 
 use crate::marks::{held_intervals, rising_intervals, LYAPUNOV_RISE_TOLERANCE};
 use crate::series::{
-    decade_label, decade_range, decimate_reach_into, padded_range, simplify_into, tick_decimals,
-    tick_label, SimplifyScratch,
+    decade_label, decade_range, decimate_reach_into, format_tick, padded_range, simplify_into,
+    tick_format, SimplifyScratch,
 };
 use crate::style::{parse_hex, Look, OverlayStyle, OVERLAY_STYLES};
 use crate::text;
@@ -374,14 +374,18 @@ fn header<DB: DrawingBackend>(
     let width = root.dim_in_pixel().0 as i32;
     let caption_width = text::width(root, caption, &caption_font)?;
 
-    // Entries after the caption on its row while they fit, then in rows below.
+    // Entries after the caption on its row while they fit, then in rows
+    // below, those indented past the column of the rotated y-axis title: in
+    // a short panel (the projector's large text) that title is longer than
+    // the plot and reaches up into these rows.
+    let indent = margin + look.ipx(look.theme.axis_size * 1.6);
     let mut places = Vec::with_capacity(keys.len());
     let (mut x, mut y) = (margin + caption_width + 2 * spacing, caption_row / 2);
     let mut bottom = caption_row;
     for key in keys {
         let entry = swatch + gap + text::width(root, &key.label, &label_font)?;
-        if x + entry > width - margin && x > margin {
-            x = margin;
+        if x + entry > width - margin && x > indent {
+            x = indent;
             y = if y == caption_row / 2 {
                 caption_row + row / 2
             } else {
@@ -456,7 +460,7 @@ fn linear_chart<'a, DB: DrawingBackend>(
     t_end: f64,
     y_range: Range<f64>,
 ) -> Result<LinearChart<'a, DB>, String> {
-    let y_decimals = tick_decimals(&y_range, Y_TICKS);
+    let y_format = tick_format(&y_range, Y_TICKS);
     let (x_area, y_area) = label_areas(look);
     let mut chart = ChartBuilder::on(body)
         .margin(look.px(8.0))
@@ -478,7 +482,7 @@ fn linear_chart<'a, DB: DrawingBackend>(
         .max_light_lines(1)
         .x_labels(X_TICKS)
         .y_labels(Y_TICKS)
-        .y_label_formatter(&|v| tick_label(*v, y_decimals))
+        .y_label_formatter(&|v| format_tick(*v, y_format))
         .draw()
         .map_err(failed)?;
     Ok(chart)
@@ -990,17 +994,6 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
     let trace = &frame.result.trace;
     let rises = rising_intervals(&trace.t, &trace.lyapunov, LYAPUNOV_RISE_TOLERANCE);
     let (v_style, sigma_style) = (look.thick(theme.blue), look.medium(theme.orange));
-    let mut keys = vec![
-        key("V  Lyapunov (13), left axis", v_style),
-        key("σ = M_t ẋ + B_t e, right axis", sigma_style),
-    ];
-    if !rises.is_empty() {
-        keys.push(band_key(
-            "V rising: outside what (17) proves",
-            theme.warning,
-        ));
-    }
-    let body = header(root, look, "Lyapunov function and sliding variable", &keys)?;
 
     // The log axis as a linear axis of log₁₀ V with integer decades, so its
     // ticks are whole decades and there are always at least three.
@@ -1016,8 +1009,38 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         .log10()
         .round()
         .min(top - f64::from(LYAPUNOV_MIN_DECADES));
+    // The axis is at most LYAPUNOV_MAX_DECADES deep: a V below its floor is
+    // drawn on the floor, and the key says so (else it read as V = 10).
+    let floor = 10f64.powf(bottom);
+    let clipped = [&trace.lyapunov[..]]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.lyapunov))
+        .flatten()
+        .any(|&v| v < floor);
+    let v_key = if clipped {
+        Key {
+            label: Cow::Owned(format!(
+                "V  Lyapunov (13), left axis; below {} drawn on the axis's floor",
+                decade_label(bottom)
+            )),
+            swatch: Swatch::Line(v_style),
+        }
+    } else {
+        key("V  Lyapunov (13), left axis", v_style)
+    };
+    let mut keys = vec![
+        v_key,
+        key("σ = M_t ẋ + B_t e, right axis", sigma_style),
+    ];
+    if !rises.is_empty() {
+        keys.push(band_key(
+            "V rising: outside what (17) proves",
+            theme.warning,
+        ));
+    }
+    let body = header(root, look, "Lyapunov function and sliding variable", &keys)?;
     let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
-    let sigma_decimals = tick_decimals(&sigma_range, Y_TICKS);
+    let sigma_format = tick_format(&sigma_range, Y_TICKS);
     let (x_area, y_area) = label_areas(look);
     let mut chart = ChartBuilder::on(&body)
         .margin(look.px(8.0))
@@ -1050,7 +1073,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         .axis_desc_style(look.axis_font())
         .axis_style(look.theme.ink.mix(0.8))
         .y_labels(Y_TICKS)
-        .y_label_formatter(&|v| tick_label(*v, sigma_decimals))
+        .y_label_formatter(&|v| format_tick(*v, sigma_format))
         .draw()
         .map_err(failed)?;
 

@@ -210,6 +210,58 @@ pub fn tick_label(value: f64, decimals: usize) -> String {
     }
 }
 
+/// How an axis's tick labels are written: fixed decimals, or, from 10⁵ on,
+/// an exponent form with this many decimals in the mantissa (`5e5`, `1.5e6`):
+/// seven-digit labels ran into the axis title.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TickFormat {
+    /// [`tick_label`] with these decimals.
+    Fixed(usize),
+    /// `{:e}` with at most these mantissa decimals, trailing zeros dropped.
+    Exponent(usize),
+}
+
+/// The tick format of an axis over `range` with about `ticks` ticks.
+pub fn tick_format(range: &Range<f64>, ticks: usize) -> TickFormat {
+    let largest = range.start.abs().max(range.end.abs());
+    if !(largest.is_finite() && largest >= 1e5) {
+        return TickFormat::Fixed(tick_decimals(range, ticks));
+    }
+    let step = (range.end - range.start).abs() / ticks.max(1) as f64;
+    let digits = if step > 0.0 {
+        (largest.log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize
+    } else {
+        2
+    };
+    TickFormat::Exponent(digits)
+}
+
+/// A tick's label in `format`.
+pub fn format_tick(value: f64, format: TickFormat) -> String {
+    match format {
+        TickFormat::Fixed(decimals) => tick_label(value, decimals),
+        TickFormat::Exponent(decimals) => {
+            if value == 0.0 || !value.is_finite() {
+                return tick_label(value, 0);
+            }
+            // By hand rather than `{:e}`: Rust's exponent formatting added
+            // 4 KB to the page's wasm, the fixed one is linked already.
+            let mut exponent = value.abs().log10().floor() as i32;
+            let mut mantissa = format!("{:.decimals$}", value / 10f64.powi(exponent));
+            if mantissa.trim_start_matches('-').starts_with("10") {
+                exponent += 1;
+                mantissa = format!("{:.decimals$}", value / 10f64.powi(exponent));
+            }
+            let mantissa = if mantissa.contains('.') {
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                &mantissa
+            };
+            format!("{mantissa}e{exponent}")
+        }
+    }
+}
+
 /// The label of a tick at `exponent` on an axis of log₁₀ values: `10⁻³`,
 /// `1`, `10`, `10²`; nothing between whole decades.
 pub fn decade_label(exponent: f64) -> String {
@@ -358,6 +410,22 @@ mod tests {
         assert_eq!(tick_label(-1e-17, 2), "0.00");
         assert_eq!(tick_label(-0.1, 2), "-0.10");
         assert_eq!(tick_label(45.0, 0), "45");
+    }
+
+    #[test]
+    fn large_ticks_take_an_exponent() {
+        // T_s = 0.05 s: the force reached 10⁶ N, and "1000000" ran into the title.
+        let format = tick_format(&(-5e4..1.1e6), 6);
+        assert_eq!(format, TickFormat::Exponent(1));
+        let labels: Vec<String> = [0.0, 5e5, 1e6, 1.5e6, -2e5]
+            .iter()
+            .map(|&v| format_tick(v, format))
+            .collect();
+        assert_eq!(labels, ["0", "5e5", "1e6", "1.5e6", "-2e5"]);
+        // A tick a rounding below a decade still reads as that decade.
+        assert_eq!(format_tick(999_999.999_999, format), "1e6");
+        assert_eq!(tick_format(&(0.0..99_999.0), 6), TickFormat::Fixed(0));
+        assert_eq!(format_tick(0.25, tick_format(&(0.0..1.1), 6)), "0.2");
     }
 
     #[test]
