@@ -1028,10 +1028,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
     } else {
         key("V  Lyapunov (13), left axis", v_style)
     };
-    let mut keys = vec![
-        v_key,
-        key("σ = M_t ẋ + B_t e, right axis", sigma_style),
-    ];
+    let mut keys = vec![v_key, key("σ = M_t ẋ + B_t e, right axis", sigma_style)];
     if !rises.is_empty() {
         keys.push(band_key(
             "V rising: outside what (17) proves",
