@@ -691,3 +691,29 @@ fn settings_of_the_sampled_controller_are_noted_when_ts_is_0() {
         assert!(stderr(&output).is_empty(), "{args:?}: {}", stderr(&output));
     }
 }
+
+/// A bound derived with rounding error (k̂_e(0) = 33 % of 0.7 =
+/// 0.23099999999999998) accepts the value a person writes for it and is
+/// shown as one (0.231, not 17 digits).
+#[test]
+fn a_derived_bound_accepts_and_shows_its_rounded_value() {
+    let base = [
+        "metrics",
+        "--t-end",
+        "0.5",
+        "--set",
+        "ke=0.7",
+        "--set",
+        "k_hat0_pct=33",
+    ];
+    let output = forcetrack(&[&base[..], &["--set", "k_hat_min=0.231"]].concat());
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_bad_input(
+        &[&base[..], &["--set", "k_hat_min=0.2311"]].concat(),
+        "k_hat_min = 0.2311 N/mⁿ is out of range: allowed 1e-6 to 0.231 N/mⁿ",
+    );
+    assert_bad_input(
+        &[&base[..], &["--set", "k_hat_max=0.2309"]].concat(),
+        "k_hat_max = 0.2309 N/mⁿ is out of range: allowed 0.231 to 1e9 N/mⁿ",
+    );
+}

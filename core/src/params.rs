@@ -430,15 +430,64 @@ impl Params {
         let k_hat0 = self.k_hat_initial();
         let (k_min, k_max) = self.k_hat_bounds();
         let unit = "N/mⁿ";
+        // k̂_e(0) is derived (k_hat0_pct/100 · k_e: 33 % of 0.7 is
+        // 0.23099999999999998), so a bound on it allows its rounding error.
         if let Some(explicit_min) = self.k_hat_min {
-            check_range("k_hat_min", explicit_min, 1e-6, k_hat0, unit)
+            let (max, slack) = (k_hat0, derived_slack(k_hat0));
+            check_range("k_hat_min", explicit_min, 1e-6, max + slack, unit)
+                .map_err(|e| with_range(e, 1e-6, shown_bound(max, slack)))
                 .map_err(|e| with_reason(e, "at most the initial estimate k̂_e(0)"))?;
         }
         if self.k_hat_max.is_some() {
-            check_range("k_hat_max", k_max, k_hat0.max(k_min), K_HAT_LIMIT, unit)
+            let min = k_hat0.max(k_min);
+            let slack = derived_slack(min);
+            check_range("k_hat_max", k_max, min - slack, K_HAT_LIMIT, unit)
+                .map_err(|e| with_range(e, shown_bound(min, slack), K_HAT_LIMIT))
                 .map_err(|e| with_reason(e, "at least k̂_e(0) and k_hat_min"))?;
         }
         Ok(())
+    }
+}
+
+/// How far past a bound computed from other values (`bound`, in its unit)
+/// a value is still taken as on it: 4 ulps, the rounding error of the few
+/// operations that make such a bound.
+fn derived_slack(bound: f64) -> f64 {
+    4.0 * f64::EPSILON * bound.abs()
+}
+
+/// A derived `bound` as a person writes it: the shortest decimal within
+/// `slack` of it (so `0.231` for 0.23099999999999998), which the check
+/// accepts.
+fn shown_bound(bound: f64, slack: f64) -> f64 {
+    (0..17)
+        .filter_map(|digits| format!("{bound:.digits$e}").parse::<f64>().ok())
+        .find(|shown| (shown - bound).abs() <= slack)
+        .unwrap_or(bound)
+}
+
+/// The same range error with the range shown as `min` to `max`.
+fn with_range(error: ParamError, min: f64, max: f64) -> ParamError {
+    match error {
+        ParamError::OutOfRange {
+            name, value, unit, ..
+        } => ParamError::OutOfRange {
+            name,
+            value,
+            min,
+            max,
+            unit,
+        },
+        ParamError::NotFinite {
+            name, value, unit, ..
+        } => ParamError::NotFinite {
+            name,
+            value,
+            min,
+            max,
+            unit,
+        },
+        other => other,
     }
 }
 
