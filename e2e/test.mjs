@@ -1134,7 +1134,7 @@ try {
       csv: window.forcetrack.shown().csv(),
       stem: window.forcetrack.shown().file_stem(),
     }));
-    assert(stem === "forcetrack-trial-b-k40", `file name ${stem}`);
+    assert(stem === "forcetrack-trial-b-k40-ramp", `file name ${stem}`);
     const args = command.split(" ").slice(1);
     assert(command.startsWith("forcetrack simulate ") && args.every((a) => !a.includes("'")), `command: ${command}`);
     const { execFileSync } = await import("node:child_process");

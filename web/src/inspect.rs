@@ -39,9 +39,10 @@ impl Run {
     }
 
     /// A file name for what this run holds: `forcetrack-trial-b-k40.csv`
-    /// (the preset and the first few parameters that differ from it).
+    /// (the preset, what differs from it, the shapes, integrator and
+    /// controller when not the defaults; [`crate::state::file_stem`]).
     pub fn file_stem(&self) -> String {
-        file_stem(&self.params, self.preset)
+        file_stem(&self.params, &self.config, self.preset)
     }
 
     /// Number of output rows (0 for an empty Run).

@@ -85,11 +85,25 @@ pub(crate) fn cli_command(params: &Params, config: &SimConfig, preset: Preset) -
     words.join(" ")
 }
 
-/// `forcetrack-<preset>[-<name><value>…]`, at most three differing
-/// parameters, characters a file name can hold (`forcetrack-trial-b-k40-bt3`).
-pub(crate) fn file_stem(params: &Params, preset: Preset) -> String {
+/// Longest file stem before its parameters are cut short (`-and3more`):
+/// far below the 255 bytes a file name may have on common file systems.
+const STEM_CHARS: usize = 100;
+
+/// `forcetrack-<preset>[-<name><value>…][-<shape>…][-ode45][-frozen]`:
+/// every differing parameter while the stem stays within [`STEM_CHARS`]
+/// (then `-andNmore`), the chosen shapes, the integrator and controller when
+/// not the defaults, in characters a file name can hold
+/// (`forcetrack-trial-b-k40-bt3-ramp-ode45`). Runs that differ only in
+/// those last were given the same name when it took three parameters only.
+pub(crate) fn file_stem(params: &Params, config: &SimConfig, preset: Preset) -> String {
     let mut stem = format!("forcetrack-{}", preset.name());
-    for (name, value) in differing(params, preset).into_iter().take(3) {
+    let differing = differing(params, preset);
+    let total = differing.len();
+    for (written, (name, value)) in differing.into_iter().enumerate() {
+        if stem.len() >= STEM_CHARS {
+            stem.push_str(&format!("-and{}more", total - written));
+            break;
+        }
         let value: String = shortest(value)
             .chars()
             .map(|c| {
@@ -101,6 +115,15 @@ pub(crate) fn file_stem(params: &Params, preset: Preset) -> String {
             })
             .collect();
         stem.push_str(&format!("-{}{value}", name.replace('_', "")));
+    }
+    for (_, shape) in chosen_shapes(params) {
+        stem.push_str(&format!("-{shape}"));
+    }
+    if config.tolerance != Tolerance::Accurate {
+        stem.push_str(&format!("-{}", integrator_name(config.tolerance)));
+    }
+    if config.controller != ControllerKind::Adaptive {
+        stem.push_str(&format!("-{}", controller_name(config.controller)));
     }
     stem
 }
@@ -508,6 +531,57 @@ mod tests {
             assert!(error.contains(needle), "{code}: {error}");
             assert!(error.len() < 400, "{code}: a long message {}", error.len());
         }
+    }
+
+    #[test]
+    fn a_file_stem_names_what_differs_cut_short_only_past_its_length() {
+        let mut params = Params::preset(Preset::TrialB);
+        let accurate = SimConfig::default();
+        assert_eq!(
+            file_stem(&params, &accurate, Preset::TrialB),
+            "forcetrack-trial-b"
+        );
+        for (name, value) in [
+            ("ke", 120.0),
+            ("n", 1.3),
+            ("bt", 3.0),
+            ("k", 40.0),
+            ("alpha", 2e-7),
+        ] {
+            params.set(name, value).expect(name);
+        }
+        params.setpoint.shape = Shape::Ramp;
+        let ode45_frozen = SimConfig {
+            tolerance: Tolerance::Ode45,
+            controller: ControllerKind::Fixed,
+            ..accurate
+        };
+        // K and α were cut off when the stem took three parameters.
+        assert_eq!(
+            file_stem(&params, &ode45_frozen, Preset::TrialB),
+            "forcetrack-trial-b-ke120-n1.3-bt3-k40-alpha2e-7-ramp-ode45-frozen"
+        );
+        // Every parameter changed: cut short, and says how many are left out.
+        let mut all = Params::preset(Preset::TrialB);
+        let mut changed = 0;
+        for spec in forcetrack_core::schema::PARAMS {
+            let moved = spec.min + 0.37 * (spec.max.min(spec.min + 1.0) - spec.min);
+            if all.set(spec.name, moved).is_ok() {
+                changed += 1;
+            }
+        }
+        let stem = file_stem(&all, &accurate, Preset::TrialB);
+        let left_out: usize = stem
+            .rsplit_once("-and")
+            .and_then(|(_, tail)| tail.strip_suffix("more"))
+            .and_then(|count| count.parse().ok())
+            .unwrap_or_else(|| panic!("not cut short: {stem}"));
+        assert!(changed > 10 && left_out > 0 && left_out < changed, "{stem}");
+        assert!(
+            stem.len() < STEM_CHARS + 40,
+            "{} characters: {stem}",
+            stem.len()
+        );
     }
 
     #[test]
