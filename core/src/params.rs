@@ -460,8 +460,24 @@ fn derived_slack(bound: f64) -> f64 {
 /// `slack` of it (so `0.231` for 0.23099999999999998), which the check
 /// accepts.
 fn shown_bound(bound: f64, slack: f64) -> f64 {
+    if !bound.is_finite() || bound == 0.0 {
+        return bound;
+    }
+    // Rounded by arithmetic, not by formatting and parsing back: the
+    // float parser would add 18 KB to the page's wasm. A power of ten up
+    // to 10²² is exact, so each candidate is the double nearest its decimal.
+    let magnitude = bound.abs().log10().floor() as i32;
     (0..17)
-        .filter_map(|digits| format!("{bound:.digits$e}").parse::<f64>().ok())
+        .map(|digits| {
+            let decimals = digits - magnitude;
+            if decimals >= 0 {
+                let scale = 10f64.powi(decimals);
+                (bound * scale).round() / scale
+            } else {
+                let scale = 10f64.powi(-decimals);
+                (bound / scale).round() * scale
+            }
+        })
         .find(|shown| (shown - bound).abs() <= slack)
         .unwrap_or(bound)
 }
