@@ -369,7 +369,11 @@ export class Teach {
     this.poleNote.textContent =
       `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
       `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
-      "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped.";
+      (list.includes("0")
+        ? "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped."
+        : poles.length === 2
+          ? "The estimates are frozen: only x and ẋ move, and these are the robot's two poles."
+          : "");
     if (!this.paints(this.polePlot)) return;
     const { context, width, height, ink } = fitted(this.polePlot);
     context.clearRect(0, 0, width, height);
