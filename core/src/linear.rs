@@ -200,7 +200,7 @@ const NEWTON_ITERATIONS: usize = 50;
 /// The equilibrium near `from` of `system`, whose set-point must be
 /// constant: Newton on `(ẋ, ẍ, k̂̇_e) = 0` in `(x, ẋ, k̂_e)` with
 /// `b̂_e` held (the rest line), using the analytic Jacobian. For the
-/// frozen-estimate controller ([`robot_equilibrium`]) `k̂_e` is held too.
+/// frozen-estimate controller (`robot_equilibrium`) `k̂_e` is held too.
 /// Returns it and the iterations taken.
 pub fn equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
     if system.controller.adaptation().is_none() {

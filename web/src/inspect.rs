@@ -40,7 +40,7 @@ impl Run {
 
     /// A file name for what this run holds: `forcetrack-trial-b-k40.csv`
     /// (the preset, what differs from it, the shapes, integrator and
-    /// controller when not the defaults; [`crate::state::file_stem`]).
+    /// controller when not the defaults; `state::file_stem`).
     pub fn file_stem(&self) -> String {
         file_stem(&self.params, &self.config, self.preset)
     }

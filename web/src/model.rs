@@ -231,7 +231,7 @@ impl Model {
 
     /// The step budget (accepted + rejected steps) of the last run when it
     /// failed by exhausting it, else `undefined`: the page's budget is
-    /// [`MIN_STEPS`] or 100 a simulated second, the CLI's 200,000 or 100 a
+    /// 50,000 (`MIN_STEPS`) or 100 a simulated second, the CLI's 200,000 or 100 a
     /// second, so the page says that the CLI may finish such a run.
     pub fn exhausted_step_budget(&self) -> Option<usize> {
         self.exhausted_budget
