@@ -43,6 +43,14 @@ pub enum ParamError {
         /// The names that exist, space separated.
         known: String,
     },
+    /// A name that is not a preset.
+    #[error("unknown preset '{name}': known presets are {known}")]
+    UnknownPreset {
+        /// What was asked for.
+        name: String,
+        /// The presets that exist, space separated.
+        known: String,
+    },
     /// Values that are each in range but not together.
     #[error("{what}")]
     Inconsistent {
@@ -136,12 +144,21 @@ pub enum Error {
     },
 }
 
-/// A number for a message: integers plainly, very small or large values with
-/// an exponent, the rest with Rust's shortest round-trip form.
+/// A number for a message: integers plainly (from 10⁶ on, the shorter of
+/// that and the exponent form: `4294967295`, the seed's bound, but `1e9`),
+/// very small or large values with an exponent, the rest with Rust's
+/// shortest round-trip form.
 pub fn number(value: f64) -> String {
     let magnitude = value.abs();
     if value == value.trunc() && magnitude < 1e6 {
         format!("{value}")
+    } else if value == value.trunc() && magnitude < 1e16 {
+        let (plain, exponent) = (format!("{value}"), format!("{value:e}"));
+        if plain.len() <= exponent.len() {
+            plain
+        } else {
+            exponent
+        }
     } else if magnitude != 0.0 && !(1e-4..1e6).contains(&magnitude) {
         format!("{value:e}")
     } else {
@@ -193,5 +210,23 @@ fn quantity(value: f64, unit: &str) -> String {
         number(value)
     } else {
         format!("{} {unit}", number(value))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn whole_numbers_read_as_a_person_writes_them() {
+        // The seed's bound read 4.294967295e9; k̂_e's bound stays 1e9.
+        assert_eq!(number(4_294_967_295.0), "4294967295");
+        assert_eq!(number(4_294_967_296.0), "4294967296");
+        assert_eq!(number(1e9), "1e9");
+        assert_eq!(number(1.5e6), "1.5e6");
+        assert_eq!(number(100_000.0), "100000");
+        assert_eq!(number(2.5e-7), "2.5e-7");
+        assert_eq!(number(0.231), "0.231");
+        assert_eq!(number(1e20), "1e20");
     }
 }

@@ -105,7 +105,7 @@ impl Preset {
         Preset::ALL
             .into_iter()
             .find(|preset| preset.name() == name)
-            .ok_or_else(|| ParamError::Unknown {
+            .ok_or_else(|| ParamError::UnknownPreset {
                 name: name.to_string(),
                 known: "trial-a trial-b".to_string(),
             })
