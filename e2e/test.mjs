@@ -98,7 +98,7 @@ async function nudgeSlider(page, param, expectedValue) {
 
 /** The pinned runs' legend entries (`#pinned` li labels), oldest first. */
 async function pinnedLabels(page) {
-  return page.$$eval("#pinned li .pin-label", (labels) => labels.map((label) => label.textContent));
+  return page.$$eval("#pinned li .pin-label", (labels) => labels.map((label) => label.dataset.label));
 }
 
 /** Types `value` into a parameter's number box and waits for the redraw. */

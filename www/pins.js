@@ -5,6 +5,7 @@
 // run) and in a table of metrics beside the current run's. The oldest pin
 // goes when a new one does not fit.
 import { formatMetric, noiseFloors } from "./metrics.js";
+import { labelNodes } from "./cursor.js";
 
 const SVG = "http://www.w3.org/2000/svg";
 
@@ -23,8 +24,12 @@ export function recolourSwatches() {
 }
 
 export function overlaySwatch(style) {
+  // Two periods of the dash in a fixed width, so that a long dash (slot 0's
+  // 21 on, 18 off) does not read as a solid line; the pattern's proportions
+  // are kept, its length scaled.
   const period = style.dash.reduce((sum, length) => sum + length, 0);
-  const width = String(Math.ceil(period));
+  const width = "36";
+  const scale = period > 0 ? 36 / (2 * period) : 1;
   const svg = document.createElementNS(SVG, "svg");
   svg.setAttribute("class", "overlay-swatch");
   svg.setAttribute("width", width);
@@ -37,7 +42,7 @@ export function overlaySwatch(style) {
   line.dataset.onDark = style.colour_on_dark ?? style.colour;
   recolour(line);
   line.setAttribute("stroke-width", "2");
-  line.setAttribute("stroke-dasharray", style.dash.join(" "));
+  line.setAttribute("stroke-dasharray", style.dash.map((length) => (length * scale).toFixed(2)).join(" "));
   svg.append(line);
   return svg;
 }
@@ -134,11 +139,13 @@ export class PinnedRuns {
         : "pinned run, made with the same inputs as the current run";
       if (!pin.nodes) continue;
       const { item, name, unpin, csv, heading, headingName } = pin.nodes;
-      name.textContent = label;
+      // The symbols as the page writes them (B<sub>t</sub>); the plain label in data-label.
+      name.replaceChildren(...labelNodes(label));
+      name.dataset.label = label;
       item.title = pin.title;
       unpin.setAttribute("aria-label", `unpin the run with ${label}`);
       csv.setAttribute("aria-label", `download the CSV of the run with ${label}`);
-      headingName.textContent = label;
+      headingName.replaceChildren(...labelNodes(label));
       heading.title = pin.title;
     }
   }

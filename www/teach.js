@@ -6,7 +6,7 @@
 // caller hands in the column list.
 
 import { fillLabel, formatNumber } from "./map-draw.js";
-import { symbolNodes } from "./cursor.js";
+import { labelNodes, symbolNodes } from "./cursor.js";
 import { offscreenFollower } from "./view.js";
 
 const SPEEDS = [0.1, 0.25, 1];
@@ -366,7 +366,8 @@ export class Teach {
     const largest = Math.max(...poles.map(([re, im]) => Math.hypot(re, im)));
     const part = (value) => (Math.abs(value) <= 1e-9 * largest ? "0" : formatNumber(value).replace(/^-/, "−"));
     const list = poles.map(([re, im]) => (part(im) === "0" ? part(re) : `${part(re)} ${im > 0 ? "+" : "−"} ${part(Math.abs(im))}i`));
-    this.poleNote.textContent =
+    // b̂_e with its subscript, as the controls write it.
+    const note =
       `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
       `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
       (list.includes("0")
@@ -374,6 +375,7 @@ export class Teach {
         : poles.length === 2
           ? "The estimates are frozen: only x and ẋ move, and these are the robot's two poles."
           : "");
+    this.poleNote.replaceChildren(...labelNodes(note));
     if (!this.paints(this.polePlot)) return;
     const { context, width, height, ink } = fitted(this.polePlot);
     context.clearRect(0, 0, width, height);
