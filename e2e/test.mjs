@@ -1306,6 +1306,12 @@ try {
     for (const caption of ["Position", "Stiffness estimate", "Contact force", "Actuator force", "Lyapunov function"]) {
       assert(text.includes(caption), `${caption} missing from the SVG`);
     }
+    // Above the panels: the command that makes the run, and the overlays' key
+    // (here the frozen-estimate baseline), which on screen is the page's legend.
+    const command = await page.textContent("#cli-command");
+    for (const entry of ["forcetrack simulate", ...command.replace("forcetrack simulate ", "").split(/ (?=--)/), "frozen estimates"]) {
+      assert(text.includes(`>\n${entry}\n<`), `"${entry}" missing from the SVG's header (${command})`);
+    }
     await page.selectOption("#export-panel", "force");
     const png = await downloaded("#export-png");
     assert(png.name === "forcetrack-trial-b-force.png", `PNG named ${png.name}`);

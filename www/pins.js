@@ -134,6 +134,8 @@ export class PinnedRuns {
       if (label === pin.label) continue;
       const description = this.current ? pin.run.describe_difference_from(this.current) : "";
       pin.label = label;
+      // The key of an exported figure names it too (the legend is not in the canvas).
+      this.figure.set_overlay_label(pin.slot, `pinned: ${label}`);
       pin.title = description
         ? `pinned run, made with ${description}`
         : "pinned run, made with the same inputs as the current run";

@@ -24,6 +24,7 @@ pub mod text;
 pub mod export;
 
 pub use panels::{
-    dashes, draw_panel, Dasher, Frame, Overlay, Panel, PlotArea, Scratch, SegmentDasher,
+    dashes, draw_panel, export_header, Dasher, Frame, Overlay, Panel, PlotArea, Scratch,
+    SegmentDasher,
 };
 pub use style::{Look, OverlayStyle, Theme, OVERLAY_SLOTS, OVERLAY_STYLES};

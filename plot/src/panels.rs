@@ -325,6 +325,8 @@ enum Swatch {
     Dashed(ShapeStyle),
     /// A shaded band (a mark of where the proof's assumptions fail).
     Band(RGBColor),
+    /// None: a text entry (an exported figure's inputs).
+    Text,
 }
 
 /// One legend entry: a label with `_` subscripts (see `text`) and its swatch.
@@ -383,7 +385,12 @@ fn header<DB: DrawingBackend>(
     let (mut x, mut y) = (margin + caption_width + 2 * spacing, caption_row / 2);
     let mut bottom = caption_row;
     for key in keys {
-        let entry = swatch + gap + text::width(root, &key.label, &label_font)?;
+        let mark = if matches!(key.swatch, Swatch::Text) {
+            0
+        } else {
+            swatch + gap
+        };
+        let entry = mark + text::width(root, &key.label, &label_font)?;
         if x + entry > width - margin && x > indent {
             x = indent;
             y = if y == caption_row / 2 {
@@ -404,16 +411,66 @@ fn header<DB: DrawingBackend>(
         look.hand_marks,
     )?;
     for (key, &(x, y)) in keys.iter().zip(&places) {
+        let mark = if matches!(key.swatch, Swatch::Text) {
+            0
+        } else {
+            swatch + gap
+        };
         draw_swatch(root, look, key.swatch, (x, y), swatch)?;
         text::draw(
             root,
             &key.label,
-            (x + swatch + gap, y),
+            (x + mark, y),
             &label_font,
             look.hand_marks,
         )?;
     }
     Ok(root.split_vertically(bottom).1)
+}
+
+/// For an exported figure (a slide, a report): a strip above its panels
+/// with `inputs` (what made the run: the `forcetrack simulate` command),
+/// one entry per option so that a long command flows into rows as a legend
+/// does, then a key of the overlays shown, `labels[i]` naming slot `i` (on
+/// screen the page's own legend names them, outside the canvases). Returns
+/// the area left for the panels.
+#[inline(never)] // exports only: kept out of the on-screen draw
+pub fn export_header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    look: Look,
+    inputs: &str,
+    frame: Frame<'_>,
+    labels: &[String],
+) -> Result<DrawingArea<DB, Shift>, String> {
+    // The strip's own background (each panel fills its own area).
+    root.fill(&look.theme.background).map_err(failed)?;
+    let mut keys: Vec<Key> = Vec::new();
+    for word in inputs.split(' ') {
+        match keys.last_mut() {
+            // A word that is not an option goes with the option before it.
+            Some(last) if !word.starts_with("--") => {
+                last.label.to_mut().push(' ');
+                last.label.to_mut().push_str(word);
+            }
+            _ => keys.push(Key {
+                label: Cow::Owned(word.to_owned()),
+                swatch: Swatch::Text,
+            }),
+        }
+    }
+    keys.extend(
+        frame
+            .overlays
+            .iter()
+            .zip(OVERLAY_STYLES)
+            .zip(labels)
+            .filter(|((overlay, _), _)| overlay.shown)
+            .map(|((_, style), label)| Key {
+                label: Cow::Owned(label.clone()),
+                swatch: Swatch::Dashed(look.medium(parse_hex(style.colour_for(look.theme)))),
+            }),
+    );
+    header(root, look, "", &keys)
 }
 
 fn draw_swatch<DB: DrawingBackend>(
@@ -443,6 +500,7 @@ fn draw_swatch<DB: DrawingBackend>(
             ))
             .map_err(failed)
         }
+        Swatch::Text => Ok(()),
     }
 }
 

@@ -241,23 +241,20 @@ pub fn format_tick(value: f64, format: TickFormat) -> String {
     match format {
         TickFormat::Fixed(decimals) => tick_label(value, decimals),
         TickFormat::Exponent(decimals) => {
-            if value == 0.0 || !value.is_finite() {
-                return tick_label(value, 0);
-            }
-            // By hand rather than `{:e}`: Rust's exponent formatting added
-            // 4 KB to the page's wasm, the fixed one is linked already.
-            let mut exponent = value.abs().log10().floor() as i32;
-            let mut mantissa = format!("{:.decimals$}", value / 10f64.powi(exponent));
-            if mantissa.trim_start_matches('-').starts_with("10") {
-                exponent += 1;
-                mantissa = format!("{:.decimals$}", value / 10f64.powi(exponent));
-            }
+            // `{:e}` rounds the mantissa itself (999999.9999 → 1.0e6); its
+            // code is in the wasm already (the core's messages use it).
+            let text = format!("{value:.decimals$e}");
+            let (mantissa, exponent) = text.split_once('e').unwrap_or((text.as_str(), "0"));
             let mantissa = if mantissa.contains('.') {
                 mantissa.trim_end_matches('0').trim_end_matches('.')
             } else {
-                &mantissa
+                mantissa
             };
-            format!("{mantissa}e{exponent}")
+            if mantissa.trim_start_matches('-') == "0" {
+                "0".to_owned()
+            } else {
+                format!("{mantissa}e{exponent}")
+            }
         }
     }
 }

@@ -36,6 +36,8 @@ pub struct Figure {
     text: TextCache,
     /// Slot `i` is drawn in `OVERLAY_STYLES[i]`.
     overlays: [Overlay; OVERLAY_SLOTS],
+    /// Each slot's name in an exported figure's key ([`Figure::set_overlay_label`]).
+    overlay_labels: [String; OVERLAY_SLOTS],
     theme: Theme,
     /// Where each panel's data went at the last draw, in device px, and the
     /// device pixel ratio then.
@@ -66,6 +68,14 @@ impl Figure {
             scratch: Scratch::default(),
             text: TextCache::default(),
             overlays: Default::default(),
+            overlay_labels: std::array::from_fn(|slot| {
+                // The last slot is the frozen-estimate baseline's.
+                if slot == OVERLAY_SLOTS - 1 {
+                    "frozen estimates".to_owned()
+                } else {
+                    String::new()
+                }
+            }),
             theme: Theme::LIGHT,
             areas: Vec::with_capacity(Panel::ALL.len()),
             drawn_scale: 1.0,
@@ -93,9 +103,16 @@ impl Figure {
         let look = Look::new(scale, self.theme);
         self.areas.clear();
         for (canvas, panel) in self.canvases.iter().zip(Panel::ALL) {
-            let mut areas =
-                plot::draw_on_canvas(canvas, &self.text, &[panel], look, frame, &mut self.scratch)
-                    .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+            let mut areas = plot::draw_on_canvas(
+                canvas,
+                &self.text,
+                &[panel],
+                look,
+                frame,
+                &mut self.scratch,
+                None,
+            )
+            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
             if let Some(area) = areas.pop() {
                 self.areas.push((panel, area));
             }
@@ -167,8 +184,21 @@ impl Figure {
             .ok_or_else(|| JsError::new("the canvas has no 2D context to measure text"))?;
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(1.0, self.theme);
-        plot::draw_stacked(backend, &panels, look, frame, &mut self.scratch)
-            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
+        // Above an export's panels: the command that makes the run (exact,
+        // and already in the wasm) and the overlays' names.
+        let header = plot::ExportHeader {
+            caption: run.cli_command(),
+            labels: &self.overlay_labels,
+        };
+        plot::draw_stacked(
+            backend,
+            &panels,
+            look,
+            frame,
+            &mut self.scratch,
+            Some(&header),
+        )
+        .map_err(|e| JsError::new(&format!("drawing failed: {e}")))?;
         Ok(document)
     }
 
@@ -199,9 +229,23 @@ impl Figure {
         canvas.set_height(pixels_high);
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(scale, self.theme);
-        plot::draw_on_canvas(canvas, &self.text, &panels, look, frame, &mut self.scratch)
-            .map(drop)
-            .map_err(|e| JsError::new(&format!("drawing failed: {e}")))
+        // Above an export's panels: the command that makes the run (exact,
+        // and already in the wasm) and the overlays' names.
+        let header = plot::ExportHeader {
+            caption: run.cli_command(),
+            labels: &self.overlay_labels,
+        };
+        plot::draw_on_canvas(
+            canvas,
+            &self.text,
+            &panels,
+            look,
+            frame,
+            &mut self.scratch,
+            Some(&header),
+        )
+        .map(drop)
+        .map_err(|e| JsError::new(&format!("drawing failed: {e}")))
     }
 
     /// Draws `run` over the current run from the next [`Figure::draw`] on,
@@ -216,6 +260,16 @@ impl Figure {
         }
         self.overlay_slot(slot)?
             .copy_from(&run.result, run.params.t_end);
+        Ok(())
+    }
+
+    /// Names slot `slot` in the key of an exported figure (SVG, PNG): on
+    /// screen the page's legend names the overlays, outside the canvases.
+    /// The page names a pinned run by what differs from the current one, so
+    /// it renames them as the current run changes. Throws for a bad slot.
+    pub fn set_overlay_label(&mut self, slot: u32, label: &str) -> Result<(), JsError> {
+        self.overlay_slot(slot)?;
+        self.overlay_labels[slot as usize] = label.to_owned();
         Ok(())
     }
 

@@ -92,22 +92,37 @@ impl Dasher for PageDasher {
     }
 }
 
+/// What an exported figure says above its panels (`forcetrack_plot::export_header`):
+/// the inputs of the run, and the name of each overlay slot.
+pub struct ExportHeader<'a> {
+    pub caption: String,
+    pub labels: &'a [String],
+}
+
 /// Draws `panels` of `frame` stacked top to bottom on `backend` (one panel
-/// fills it); returns each panel's plot area in the backend's pixels.
+/// fills it), below `header` when given (an export); returns each panel's
+/// plot area in the backend's pixels.
 pub fn draw_stacked(
     backend: PageBackend<'_>,
     panels: &[Panel],
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
+    header: Option<&ExportHeader<'_>>,
 ) -> Result<Vec<PlotArea>, String> {
     let mut dasher = match backend.pen() {
         Some(pen) => PageDasher::Context(pen),
         None => PageDasher::Segments,
     };
     let root = backend.into_drawing_area();
+    let body = match header {
+        Some(header) => {
+            forcetrack_plot::export_header(&root, look, &header.caption, frame, header.labels)?
+        }
+        None => root.clone(),
+    };
     let mut areas = Vec::with_capacity(panels.len());
-    for (area, &panel) in root
+    for (area, &panel) in body
         .split_evenly((panels.len().max(1), 1))
         .iter()
         .zip(panels)
@@ -126,7 +141,8 @@ pub fn draw_on_canvas(
     look: Look,
     frame: Frame<'_>,
     scratch: &mut Scratch,
+    header: Option<&ExportHeader<'_>>,
 ) -> Result<Vec<PlotArea>, String> {
     let backend = PageBackend::canvas(canvas, text).ok_or("the canvas has no 2D context")?;
-    draw_stacked(backend, panels, look, frame, scratch)
+    draw_stacked(backend, panels, look, frame, scratch, header)
 }

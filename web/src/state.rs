@@ -96,34 +96,38 @@ const STEM_CHARS: usize = 100;
 /// (`forcetrack-trial-b-k40-bt3-ramp-ode45`). Runs that differ only in
 /// those last were given the same name when it took three parameters only.
 pub(crate) fn file_stem(params: &Params, config: &SimConfig, preset: Preset) -> String {
-    let mut stem = format!("forcetrack-{}", preset.name());
+    // Pushed piece by piece, no `format!`: the page's wasm is near its budget.
+    let mut stem = String::from("forcetrack-");
+    stem.push_str(preset.name());
     let differing = differing(params, preset);
     let total = differing.len();
     for (written, (name, value)) in differing.into_iter().enumerate() {
         if stem.len() >= STEM_CHARS {
-            stem.push_str(&format!("-and{}more", total - written));
+            stem.push_str("-and");
+            stem.push_str(&(total - written).to_string());
+            stem.push_str("more");
             break;
         }
-        let value: String = shortest(value)
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        stem.push_str(&format!("-{}{value}", name.replace('_', "")));
+        stem.push('-');
+        stem.extend(name.chars().filter(|&c| c != '_'));
+        stem.extend(shortest(value).chars().map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        }));
     }
-    for (_, shape) in chosen_shapes(params) {
-        stem.push_str(&format!("-{shape}"));
-    }
-    if config.tolerance != Tolerance::Accurate {
-        stem.push_str(&format!("-{}", integrator_name(config.tolerance)));
-    }
-    if config.controller != ControllerKind::Adaptive {
-        stem.push_str(&format!("-{}", controller_name(config.controller)));
+    let settings = [
+        (config.tolerance != Tolerance::Accurate).then(|| integrator_name(config.tolerance)),
+        (config.controller != ControllerKind::Adaptive).then(|| controller_name(config.controller)),
+    ];
+    for token in chosen_shapes(params)
+        .map(|(_, shape)| shape)
+        .chain(settings.into_iter().flatten())
+    {
+        stem.push('-');
+        stem.push_str(token);
     }
     stem
 }
