@@ -680,6 +680,24 @@ try {
     assert(k === cell.x && bt === cell.y, `Enter loaded K = ${k}, B_t = ${bt}; the cell's ${cell.x}, ${cell.y}`);
   });
 
+  await check("gain map: an empty range box is said as such (not as the link's NAME:LO:HI), the map kept", async () => {
+    const generation = await mapGeneration();
+    const before = await page.inputValue("#map-x-lo");
+    await page.fill("#map-x-lo", "");
+    await page.press("#map-x-lo", "Enter");
+    await page.locator("#map-x-lo").blur();
+    await page.waitForSelector("#map-axis-error:not([hidden])", { timeout: 5_000 });
+    const message = await page.textContent("#map-axis-error");
+    assert(message.startsWith("map x axis, k: its LO box holds no number") && message.includes("allowed") && !message.includes("k::"),
+      `message: ${message}`);
+    assert((await mapFollowed()) === generation, "an empty box restarted the map");
+    await page.fill("#map-x-lo", before);
+    await page.press("#map-x-lo", "Enter");
+    await page.locator("#map-x-lo").blur();
+    await page.waitForSelector("#map-axis-error", { state: "hidden", timeout: 5_000 });
+    await finalMap(generation); // the same range given explicitly: a new map, the same cells
+  });
+
   await check("gain map: another metric or a log colour scale repaints without recomputing", async () => {
     const generation = await mapGeneration();
     const hash = await mapHash();

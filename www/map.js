@@ -343,6 +343,16 @@ export class GainMapPanel {
       const inputs = this.rangeInputs[which];
       const apply = () => {
         const name = which === "x" ? this.x : this.y;
+        // An empty box (or one holding no number a double can: 1e400) is
+        // said as such, not as the link's NAME:LO:HI syntax it would make.
+        const empty = [["LO", inputs.lo], ["HI", inputs.hi]].find(([, box]) => box.value.trim() === "");
+        if (empty) {
+          const spec = this.specs.get(name);
+          const unit = spec?.unit ? ` ${spec.unit}` : "";
+          this.showAxisError(`map ${which} axis, ${name}: its ${empty[0]} box holds no number ` +
+            `(empty, or beyond what a double holds); allowed ${spec?.min} to ${spec?.max}${unit}`);
+          return;
+        }
         const text = `${name}:${inputs.lo.value.trim()}:${inputs.hi.value.trim()}:${inputs.spacing.value}`;
         const why = this.setAxis(which, text);
         this.showAxisError(why);
