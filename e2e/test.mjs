@@ -287,7 +287,7 @@ try {
       expected: window.forcetrack.model.cli_command(),
     }));
     assert(!cli.shown.includes("alpha"), `the plots' command names the failed α: ${cli.shown}`);
-    assert(!cli.nowHidden && cli.now === cli.expected && cli.now.includes("--set alpha=1e-12"), `the values set now: ${JSON.stringify(cli)}`);
+    assert(!cli.nowHidden && cli.now.startsWith(cli.expected) && cli.now.includes("--set alpha=1e-12"), `the values set now: ${JSON.stringify(cli)}`);
     assert(cli.why.startsWith("The values set now, whose run") && cli.why.includes("the command above is the plots' run"), `its note: ${cli.why}`);
     // A saved file of the plots says it is the last good run.
     const [saved] = await Promise.all([page.waitForEvent("download"), page.click("#export-csv")]);
@@ -1558,8 +1558,17 @@ try {
     assert(state.stale?.startsWith("Nothing is plotted") && state.marked, `banner: ${state.stale}, marked ${state.marked}`);
     assert(state.disabled.every(Boolean), `buttons enabled: ${state.disabled}`);
     assert(state.cliHidden, "the plots' CLI line shown without a run");
-    assert(state.now?.includes("budget of 50,000 steps") && state.now.includes("the CLI's is 200,000") &&
-      state.now.includes("forcetrack simulate --preset trial-b --set ke=0.5 --dt 1e-3"), `the link's command: ${state.now}`);
+    assert(state.now?.includes("budget of 50,000 steps") && state.now.includes("without --max-steps the CLI's is 200,000") &&
+      state.now.endsWith("forcetrack simulate --preset trial-b --set ke=0.5 --dt 1e-3 --max-steps 50000"), `the link's command: ${state.now}`);
+    // That command fails in the CLI as in the page, with the same message.
+    const cli = process.env.FORCETRACK_CLI;
+    assert(cli, "FORCETRACK_CLI (the forcetrack binary) is not set: cargo xtask test sets it");
+    const { spawnSync } = await import("node:child_process");
+    const command = state.now.slice(state.now.indexOf("forcetrack simulate"));
+    const ran = spawnSync(cli, command.split(" ").slice(1), { encoding: "utf8", maxBuffer: 1 << 26 });
+    const pageWhy = state.error.replace("This run failed, and no run has succeeded yet, so nothing is plotted: ", "")
+      .replace("choose the ode45 integrator (rtol 1e-3)", "raise rtol (now 1e-9)");
+    assert(ran.status === 1 && ran.stderr.trim() === `error: ${pageWhy}`, `the CLI: exit ${ran.status}, ${ran.stderr.trim()}; the page: ${pageWhy}`);
     const box = 'input[type=number][data-param="ke"]';
     await first.fill(box, "50");
     await first.press(box, "Enter");

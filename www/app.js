@@ -358,9 +358,11 @@ async function start() {
       const how = budget === undefined
         ? "whose run failed"
         : `whose run stopped at the page's budget of ${budget.toLocaleString("en")} steps ` +
-          `(the CLI's is ${model.cli_step_budget().toLocaleString("en")}: there it may finish)`;
+          `(without --max-steps the CLI's is ${model.cli_step_budget().toLocaleString("en")}: there it may finish)`;
       setText(cliNowWhy, `The values set now, ${how}${nothing ? "" : "; the command above is the plots' run"}:`);
-      setText(cliCommandNow, model.cli_command());
+      // With the page's budget, the CLI fails as the page did; another
+      // failure (a divergence) does not depend on the budget.
+      setText(cliCommandNow, `${model.cli_command()}${budget === undefined ? "" : ` --max-steps ${budget}`}`);
     }
   }
 

@@ -178,6 +178,10 @@ pub(crate) struct RunArgs {
     /// Seed of the measurement noise (the same as --set seed=N).
     #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<u32>(0, u32::MAX.into()))]
     seed: Option<u32>,
+    /// Step budget, accepted + rejected steps, before the run fails (1 to
+    /// 10⁸; default the larger of 200,000 and 100 per simulated second).
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = whole_number::<usize>(1, forcetrack_core::driver::BUDGET_MAX_STEPS as u64))]
+    max_steps: Option<usize>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -322,7 +326,7 @@ impl RunArgs {
                 TissueArg::HuntCrossley => TissueKind::HuntCrossley,
                 TissueArg::KelvinVoigt => TissueKind::KelvinVoigt,
             },
-            max_steps: None,
+            max_steps: self.max_steps,
         };
         // Checked here, before any output is opened or header written (the
         // run checks again, once per command: negligible).

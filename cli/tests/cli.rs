@@ -717,3 +717,38 @@ fn a_derived_bound_accepts_and_shows_its_rounded_value() {
         "k_hat_max = 0.2309 N/mⁿ is out of range: allowed 0.231 to 1e9 N/mⁿ",
     );
 }
+
+#[test]
+fn max_steps_sets_the_step_budget_within_its_range() {
+    // k_e = 0.5 N/mⁿ needs more than 50,000 steps at rtol 1e-9 (the page's
+    // budget) and fewer than the CLI's default 200,000.
+    let base = ["metrics", "--set", "ke=0.5"];
+    let finished = forcetrack(&base);
+    assert!(finished.status.success(), "{}", stderr(&finished));
+    let steps: usize = stdout(&finished)
+        .lines()
+        .find_map(|line| line.strip_prefix("steps="))
+        .and_then(|n| n.parse().ok())
+        .expect("steps= line");
+    let rejected: usize = stdout(&finished)
+        .lines()
+        .find_map(|line| line.strip_prefix("rejected_steps="))
+        .and_then(|n| n.parse().ok())
+        .expect("rejected_steps= line");
+    assert!(steps + rejected > 50_000, "{steps} + {rejected} steps");
+    let short = forcetrack(&[&base[..], &["--max-steps", "50000"]].concat());
+    assert_eq!(short.status.code(), Some(1), "{}", stdout(&short));
+    assert!(
+        stderr(&short).starts_with("error: step budget of 50000 steps exhausted at t = "),
+        "{}",
+        stderr(&short)
+    );
+    for bad in ["0", "100000001"] {
+        let refused = forcetrack(&["metrics", "--max-steps", bad]);
+        assert_eq!(refused.status.code(), Some(2), "--max-steps {bad}");
+        assert_eq!(
+            stderr(&refused).trim(),
+            format!("error: max_steps = {bad} is out of range: allowed 1 to 100000000")
+        );
+    }
+}

@@ -222,8 +222,9 @@ impl Model {
 
     /// The `forcetrack simulate` command of the current inputs, as a run
     /// of them would give it ([`Run::cli_command`]): what the page offers
-    /// when the values set now did not make the run on screen (refused or
-    /// failed), so that the failure can be reproduced from the CLI.
+    /// when the values set now did not make the run on screen, so that the
+    /// failure can be run in the CLI (the page adds `--max-steps` when the
+    /// run ran out of its budget: [`Model::exhausted_step_budget`]).
     pub fn cli_command(&self) -> String {
         let config = page_config(self.settings, self.params.t_end);
         crate::state::cli_command(&self.params, &config, self.preset)
