@@ -552,6 +552,7 @@ fn report(message: &str) {
 }
 
 fn main() -> ExitCode {
+    output::remove_temporary_on_interrupt();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {

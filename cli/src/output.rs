@@ -19,10 +19,15 @@
 //!   a failed run wrote stays, as on stdout. A `/proc` link is opened for
 //!   appending, so `> out.csv 2>&1` keeps stderr's lines too;
 //! - a directory, or a path ending in `/`: refused (bad input), naming it.
+//!
+//! Interrupted (Ctrl-C, SIGTERM), the command removes the temporary of a
+//! file being written before it ends ([`remove_temporary_on_interrupt`]):
+//! a long run stopped by hand left a hidden file of hundreds of MB.
 
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// An output failure, already worded for the one line on stderr; `None`
 /// when stdout's reader went away (not an error).
@@ -61,6 +66,32 @@ pub enum Output {
         /// The path as given, for messages.
         given: PathBuf,
     },
+}
+
+/// The temporary file being written, if any: what an interrupt removes.
+static TEMPORARY: Mutex<Option<PathBuf>> = Mutex::new(None);
+
+/// Notes `path` as the temporary being written (`None`: none any more).
+fn note_temporary(path: Option<&Path>) {
+    if let Ok(mut temporary) = TEMPORARY.lock() {
+        *temporary = path.map(Path::to_path_buf);
+    }
+}
+
+/// Installs the handler of Ctrl-C and SIGTERM: it removes the temporary
+/// of an `--output` file being written, then ends the process with exit
+/// code 130 (the shell's code for a run stopped by Ctrl-C). Called once, at
+/// the start of `main`; where no handler can be installed, the command
+/// runs without one.
+pub fn remove_temporary_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        if let Ok(temporary) = TEMPORARY.lock() {
+            if let Some(path) = temporary.as_ref() {
+                let _ = fs::remove_file(path);
+            }
+        }
+        std::process::exit(130);
+    });
 }
 
 /// Most symbolic links followed from `--output` to a file: Linux's own
@@ -190,6 +221,7 @@ impl Output {
         let temporary = target.with_file_name(temporary_name);
         let file = File::create(&temporary)
             .map_err(|e| refuse(format!("cannot create a file there: {e}")))?;
+        note_temporary(Some(&temporary));
         Ok(Output::File {
             writer: BufWriter::with_capacity(1 << 16, file),
             temporary,
@@ -230,6 +262,7 @@ impl Output {
                     drop(file);
                     fs::rename(&temporary, &target)
                 })();
+                note_temporary(None);
                 result.map_err(|e| {
                     let _ = fs::remove_file(&temporary);
                     OutputError(Some(format!("writing to {name}: {e}")))
@@ -246,6 +279,7 @@ impl Output {
         {
             drop(writer.into_parts());
             let _ = fs::remove_file(&temporary);
+            note_temporary(None);
         }
     }
 }

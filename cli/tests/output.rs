@@ -196,3 +196,55 @@ fn a_directory_output_is_refused_before_any_work() {
     assert_eq!(entries(&dir), ["fig.svg", "file.csv", "out", "to-dir.csv"]);
     assert!(entries(&csv_dir).is_empty() && entries(&svg_dir).is_empty());
 }
+
+/// Stopped by SIGINT (Ctrl-C) or SIGTERM while it writes `--output`, a run
+/// removes its temporary and exits 130; the target is not created.
+#[test]
+fn an_interrupted_run_leaves_no_temporary() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    for signal in ["INT", "TERM"] {
+        let dir = scratch_dir(&format!("interrupt-{signal}"));
+        let target = dir.join("long.csv");
+        // 9·10⁷ rows: minutes of writing, so the signal comes mid-run.
+        let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))
+            .args(["simulate", "--t-end", "900", "--dt", "1e-5", "--output"])
+            .arg(&target)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start forcetrack");
+        // Wait until the temporary exists and has grown (the run is writing).
+        let started = Instant::now();
+        let temporary = loop {
+            let written = std::fs::read_dir(&*dir)
+                .expect("read the scratch directory")
+                .filter_map(Result::ok)
+                .find(|entry| entry.metadata().is_ok_and(|meta| meta.len() > 1 << 20));
+            if let Some(entry) = written {
+                break entry.path();
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(30),
+                "no temporary grew in 30 s: {:?}",
+                entries(&dir)
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert!(temporary
+            .file_name()
+            .is_some_and(|name| name.to_string_lossy().ends_with(".tmp")));
+        let killed = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .expect("run kill");
+        assert!(killed.success());
+        let status = child.wait().expect("wait for forcetrack");
+        assert_eq!(status.code(), Some(130), "SIG{signal}: {status:?}");
+        assert!(
+            entries(&dir).is_empty(),
+            "SIG{signal} left {:?}",
+            entries(&dir)
+        );
+    }
+}
