@@ -5,6 +5,8 @@ use std::process::Command;
 
 use forcetrack_tests::{Table, COLUMNS};
 
+// Not every helper is used here.
+#[allow(dead_code)]
 mod common;
 
 use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};

@@ -7,50 +7,9 @@
 mod common;
 
 use std::os::unix::fs::symlink;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::{forcetrack, stderr, stdout};
-
-/// A fresh directory for one test's files, removed when the test ends
-/// (passed or failed).
-struct Scratch(PathBuf);
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch_dir(name: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("forcetrack-output-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch directory");
-    Scratch(dir)
-}
-
-/// The names in `dir`, sorted.
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("read dir")
-        .map(|entry| {
-            entry
-                .expect("entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .collect();
-    names.sort();
-    names
-}
+use common::{entries, forcetrack, scratch_dir, stderr, stdout};
 
 /// `path`'s text, for an argument.
 fn arg(path: &Path) -> &str {
@@ -66,7 +25,7 @@ fn assert_link(path: &Path, to: &str) {
 
 #[test]
 fn a_symlinked_output_writes_its_target_and_stays_a_link() {
-    let dir = scratch_dir("link");
+    let dir = scratch_dir("output-link");
     let (real, link) = (dir.join("real.csv"), dir.join("link.csv"));
     std::fs::write(&real, "old\n").unwrap();
     symlink("real.csv", &link).unwrap();
@@ -95,7 +54,7 @@ fn a_symlinked_output_writes_its_target_and_stays_a_link() {
 
 #[test]
 fn a_dangling_link_gets_its_target_created() {
-    let dir = scratch_dir("dangling");
+    let dir = scratch_dir("output-dangling");
     let link = dir.join("new.csv");
     symlink("made.csv", &link).unwrap();
     let output = forcetrack(&[
@@ -127,7 +86,7 @@ fn a_dangling_link_gets_its_target_created() {
 /// created.
 #[test]
 fn a_directory_output_is_refused_before_any_work() {
-    let dir = scratch_dir("directory");
+    let dir = scratch_dir("output-directory");
     let csv_dir = dir.join("out");
     let svg_dir = dir.join("fig.svg");
     std::fs::create_dir(&csv_dir).unwrap();
@@ -204,7 +163,7 @@ fn an_interrupted_run_leaves_no_temporary() {
     use std::process::{Command, Stdio};
     use std::time::{Duration, Instant};
     for signal in ["INT", "TERM"] {
-        let dir = scratch_dir(&format!("interrupt-{signal}"));
+        let dir = scratch_dir(&format!("output-interrupt-{signal}"));
         let target = dir.join("long.csv");
         // 9·10⁷ rows: minutes of writing, so the signal comes mid-run.
         let mut child = Command::new(env!("CARGO_BIN_EXE_forcetrack"))

@@ -1,51 +1,15 @@
 //! `forcetrack plot`: the run's panels as SVG and PNG files, drawn by the
 //! page's drawing code; bad input refused in one line, nothing left behind.
 
+// Not every helper is used here.
+#[allow(dead_code)]
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
-
-/// A fresh directory for one test's files, removed when the test ends
-/// (passed or failed): the tests leave nothing behind either.
-struct Scratch(PathBuf);
-
-impl std::ops::Deref for Scratch {
-    type Target = Path;
-
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch_dir(name: &str) -> Scratch {
-    let dir = std::env::temp_dir().join(format!("forcetrack-plot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch directory");
-    Scratch(dir)
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .expect("read dir")
-        .map(|entry| {
-            entry
-                .expect("entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .collect();
-    names.sort();
-    names
-}
+use common::{
+    entries, forcetrack, scratch_dir, stderr, stdout, with_closed_stdout, with_full_stdout,
+};
 
 /// Decodes a PNG: (width, height, RGB bytes).
 fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
@@ -70,7 +34,7 @@ fn pixels_near(pixels: &[u8], colour: [u8; 3]) -> usize {
 
 #[test]
 fn an_svg_holds_all_five_panels_with_their_captions_and_legends() {
-    let dir = scratch_dir("svg");
+    let dir = scratch_dir("plot-svg");
     let path = dir.join("fig.svg");
     let output = forcetrack(&["plot", "--output", path.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -106,7 +70,7 @@ fn an_svg_holds_all_five_panels_with_their_captions_and_legends() {
 
 #[test]
 fn a_png_is_drawn_at_twice_the_size_with_the_runs_curves_and_one_panel_on_request() {
-    let dir = scratch_dir("png");
+    let dir = scratch_dir("plot-png");
     let all = dir.join("all.png");
     let output = forcetrack(&["plot", "--output", all.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -145,7 +109,7 @@ fn a_png_is_drawn_at_twice_the_size_with_the_runs_curves_and_one_panel_on_reques
 
 #[test]
 fn saturation_and_sampling_show_their_marks() {
-    let dir = scratch_dir("marks");
+    let dir = scratch_dir("plot-marks");
     let (plain, marked) = (dir.join("plain.svg"), dir.join("marked.svg"));
     let output = forcetrack(&["plot", "--output", plain.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -175,7 +139,7 @@ fn saturation_and_sampling_show_their_marks() {
 
 #[test]
 fn bad_input_is_one_line_naming_the_value_and_leaves_no_file() {
-    let dir = scratch_dir("bad");
+    let dir = scratch_dir("plot-bad");
     let file = |name: &str| dir.join(name).to_string_lossy().into_owned();
     for (args, expected) in [
         (vec!["plot", "--output", &file("fig.pdf")], ".svg or .png"),
@@ -267,7 +231,7 @@ fn an_output_that_is_not_a_regular_file_is_written_to_not_replaced() {
 /// `plot` writes nothing to stdout: a closed or a full one changes nothing.
 #[test]
 fn a_closed_or_full_stdout_still_draws_the_figure() {
-    let dir = scratch_dir("streams");
+    let dir = scratch_dir("plot-streams");
     let path = dir.join("fig.svg");
     let args = [
         "plot",

@@ -2,6 +2,8 @@
 //! and shards change no byte, bad axes are one line and exit 2, closed and
 //! full outputs are handled.
 
+// Not every helper is used here.
+#[allow(dead_code)]
 mod common;
 
 use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};

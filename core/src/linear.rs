@@ -9,7 +9,7 @@
 //! final value, and the Jacobian has the eigenvalue 0 that belongs to it
 //! (MODEL.md, "Linearised at the equilibrium").
 
-use nalgebra::{Matrix2, Matrix3, Matrix4, Vector2, Vector3};
+use nalgebra::{Const, DimMin, Matrix2, Matrix4, SMatrix, SVector};
 
 use crate::controller::ControllerKind;
 use crate::driver::{run, SimConfig};
@@ -200,82 +200,69 @@ const NEWTON_ITERATIONS: usize = 50;
 /// The equilibrium near `from` of `system`, whose set-point must be
 /// constant: Newton on `(ẋ, ẍ, k̂̇_e) = 0` in `(x, ẋ, k̂_e)` with
 /// `b̂_e` held (the rest line), using the analytic Jacobian. For the
-/// frozen-estimate controller (`robot_equilibrium`) `k̂_e` is held too.
-/// Returns it and the iterations taken.
+/// frozen-estimate controller `k̂_e` is held too (its row of the Jacobian
+/// is zero, so the 3 × 3 block would be singular by construction) and
+/// Newton runs on `(ẋ, ẍ) = 0` in `(x, ẋ)`. Returns it and the iterations
+/// taken.
 pub fn equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
     if system.controller.adaptation().is_none() {
-        return robot_equilibrium(system, from);
+        newton::<2>(system, from, "the robot's Jacobian")
+    } else {
+        newton::<3>(system, from, "the Jacobian")
     }
+}
+
+/// [`equilibrium`]'s Newton iteration in the first `N` of `(x, ẋ, k̂_e)`
+/// (`jacobian_name` for its message).
+fn newton<const N: usize>(
+    system: &ClosedLoop,
+    from: &State,
+    jacobian_name: &str,
+) -> Result<(State, usize), Error>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
     let mut state = *from;
     let scale = [from.x.abs().max(1e-3), 1e-3, from.k_hat.abs().max(1e-6)];
     for iteration in 1..=NEWTON_ITERATIONS {
         let (rate, _) = system.rates(0.0, &state);
-        let residual = Vector3::new(rate.x, rate.v, rate.k_hat);
+        let rates = [rate.x, rate.v, rate.k_hat];
+        let residual = SVector::<f64, N>::from_fn(|i, _| rates[i]);
         let full = jacobian(system, &state)?;
-        let block = Matrix3::from_fn(|i, j| full[i][j]);
+        let block = SMatrix::<f64, N, N>::from_fn(|i, j| full[i][j]);
         let step = block.lu().solve(&residual).ok_or_else(|| {
             Error::from(ParamError::Inconsistent {
                 what: format!(
-                    "no equilibrium found near the final state: the Jacobian is singular at x = {} m",
+                    "no equilibrium found near the final state: {jacobian_name} is singular at x = {} m",
                     rounded(state.x)
                 ),
             })
         })?;
-        state.x -= step[0];
-        state.v -= step[1];
-        state.k_hat -= step[2];
-        let converged = (step[0] / scale[0]).abs() < 1e-13
-            && (step[1] / scale[1]).abs() < 1e-13
-            && (step[2] / scale[2]).abs() < 1e-13;
-        if converged {
+        for (i, value) in [&mut state.x, &mut state.v, &mut state.k_hat]
+            .into_iter()
+            .take(N)
+            .enumerate()
+        {
+            *value -= step[i];
+        }
+        if (0..N).all(|i| (step[i] / scale[i]).abs() < 1e-13) {
             return Ok((state, iteration));
         }
-        if !(state.x.is_finite() && state.v.is_finite() && state.k_hat.is_finite()) {
+        if ![state.x, state.v, state.k_hat][..N]
+            .iter()
+            .all(|v| v.is_finite())
+        {
             break;
         }
     }
+    let estimate = if N == 3 {
+        format!(", k̂_e = {} N/mⁿ", rounded(from.k_hat))
+    } else {
+        String::new()
+    };
     Err(ParamError::Inconsistent {
         what: format!(
-            "no equilibrium found near the final state (x = {} m, k̂_e = {} N/mⁿ) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
-            rounded(from.x),
-            rounded(from.k_hat)
-        ),
-    }
-    .into())
-}
-
-/// [`equilibrium`] for the frozen-estimate controller: `k̂_e` and `b̂_e`
-/// are constants there (their rows of the Jacobian are zero, so the 3 × 3
-/// block of the adaptive case is singular by construction), and Newton runs
-/// on `(ẋ, ẍ) = 0` in `(x, ẋ)` alone.
-fn robot_equilibrium(system: &ClosedLoop, from: &State) -> Result<(State, usize), Error> {
-    let mut state = *from;
-    let scale = [from.x.abs().max(1e-3), 1e-3];
-    for iteration in 1..=NEWTON_ITERATIONS {
-        let (rate, _) = system.rates(0.0, &state);
-        let residual = Vector2::new(rate.x, rate.v);
-        let full = jacobian(system, &state)?;
-        let block = Matrix2::from_fn(|i, j| full[i][j]);
-        let step = block.lu().solve(&residual).ok_or_else(|| {
-            Error::from(ParamError::Inconsistent {
-                what: format!(
-                    "no equilibrium found near the final state: the robot's Jacobian is singular at x = {} m",
-                    rounded(state.x)
-                ),
-            })
-        })?;
-        state.x -= step[0];
-        state.v -= step[1];
-        if (step[0] / scale[0]).abs() < 1e-13 && (step[1] / scale[1]).abs() < 1e-13 {
-            return Ok((state, iteration));
-        }
-        if !(state.x.is_finite() && state.v.is_finite()) {
-            break;
-        }
-    }
-    Err(ParamError::Inconsistent {
-        what: format!(
-            "no equilibrium found near the final state (x = {} m) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
+            "no equilibrium found near the final state (x = {} m{estimate}) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
             rounded(from.x)
         ),
     }
