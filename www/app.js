@@ -308,12 +308,13 @@ async function start() {
 
   /**
    * The inputs of the run on screen that differ from the controls': the
-   * Model's values that did not make a run (it failed), and the values in
-   * use where a control shows a refused one. Empty when they agree.
+   * Model's values that did not make a run (it failed; also `difference`),
+   * and the values in use where a control shows a refused one. Empty when
+   * they agree.
    */
   function staleParts() {
     const parts = [];
-    if (shown.is_empty()) return parts;
+    if (shown.is_empty()) return { parts, difference: "" };
     const difference = shown.describe_difference(model);
     if (difference) parts.push(difference);
     // A refused value left the Model as it was: the control shows what
@@ -323,18 +324,18 @@ async function start() {
         parts.push(shown.describe_param(name));
       }
     }
-    return parts;
+    return { parts, difference };
   }
 
   /** Said after a saved file's name: whether it holds other inputs than the controls'. */
   function savedNote() {
-    const parts = staleParts();
+    const { parts } = staleParts();
     return parts.length === 0 ? "" : ` (the last good run, made with ${parts.join(", ")}: not the values set now)`;
   }
 
   /** Says so over the plots (and by the CLI command) whenever they show other inputs than the controls'. */
   function showStale() {
-    const parts = staleParts();
+    const { parts, difference } = staleParts();
     const nothing = shown.is_empty();
     setText(staleBox, nothing
       ? "Nothing is plotted: no run has succeeded yet with the values set now (the message by the controls says why)."
@@ -350,7 +351,7 @@ async function start() {
     if (cliRow.hidden !== nothing) cliRow.hidden = nothing;
     // The Model's own command where its inputs did not make the run on
     // screen, so that the failure can be run in the CLI too.
-    const failed = errors.has("run") && (nothing || shown.describe_difference(model) !== "");
+    const failed = errors.has("run") && (nothing || difference !== "");
     if (cliNowRow.hidden === failed) cliNowRow.hidden = !failed;
     if (failed) {
       // A run out of the page's step budget may finish in the CLI, whose budget is larger.

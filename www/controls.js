@@ -59,8 +59,8 @@ export class Controls {
 
   /**
    * `value` to the digits its box shows (3 significant on a log slider, 5
-   * otherwise): what a slider or a map cell loads, so that what the box shows
-   * is the value in use (a log slider's 10^-6.35 was 4.466835921509635e-7 in
+   * otherwise): what a slider loads, so that what the box shows is the
+   * value in use (a log slider's 10^-6.35 was 4.466835921509635e-7 in
    * the Model and the link while the box read 4.47e-7).
    */
   rounded(name, value) {

@@ -58,7 +58,7 @@ export class PinnedRuns {
    */
   constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange, onDownload }) {
     Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange, onDownload });
-    /** Oldest first: `{ run, slot, metrics, label, title, nodes }`. */
+    /** Oldest first: `{ run, slot, metrics, floors, label, title, nodes }` (`floors`: noiseFloors of the run). */
     this.pins = [];
     /** The Run the pins are drawn over and named against (the one on screen). */
     this.current = null;
@@ -83,7 +83,7 @@ export class PinnedRuns {
     const slot = [...Array(this.slots).keys()].find((s) => !taken.has(s));
     const copy = run.copy();
     this.figure.set_overlay(slot, copy);
-    this.pins.push({ run: copy, slot, metrics: copy.metrics(), label: "", title: "", nodes: null });
+    this.pins.push({ run: copy, slot, metrics: copy.metrics(), floors: noiseFloors(copy), label: "", title: "", nodes: null });
     this.changed();
   }
 
@@ -170,7 +170,7 @@ export class PinnedRuns {
       name.append(...this.labelOf(spec.name));
       if (spec.unit) name.append(document.createTextNode(` (${spec.unit})`));
       row.append(name, this.valueCell(spec, "current", null));
-      for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name], noiseFloors(pin.run)));
+      for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name], pin.floors));
       return row;
     });
     this.table.tHead.replaceChildren(head);

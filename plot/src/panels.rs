@@ -385,6 +385,7 @@ fn header<DB: DrawingBackend>(
     let (mut x, mut y) = (margin + caption_width + 2 * spacing, caption_row / 2);
     let mut bottom = caption_row;
     for key in keys {
+        // Where the label starts after the entry's swatch (none for text).
         let mark = if matches!(key.swatch, Swatch::Text) {
             0
         } else {
@@ -399,7 +400,7 @@ fn header<DB: DrawingBackend>(
                 y + row
             };
         }
-        places.push((x, y));
+        places.push((x, y, mark));
         bottom = bottom.max(y + row / 2 + look.ipx(2.0));
         x += entry + spacing;
     }
@@ -410,12 +411,7 @@ fn header<DB: DrawingBackend>(
         &caption_font,
         look.hand_marks,
     )?;
-    for (key, &(x, y)) in keys.iter().zip(&places) {
-        let mark = if matches!(key.swatch, Swatch::Text) {
-            0
-        } else {
-            swatch + gap
-        };
+    for (key, &(x, y, mark)) in keys.iter().zip(&places) {
         draw_swatch(root, look, key.swatch, (x, y), swatch)?;
         text::draw(
             root,

@@ -184,12 +184,7 @@ impl Figure {
             .ok_or_else(|| JsError::new("the canvas has no 2D context to measure text"))?;
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(1.0, self.theme);
-        // Above an export's panels: the command that makes the run (exact,
-        // and already in the wasm) and the overlays' names.
-        let header = plot::ExportHeader {
-            caption: run.cli_command(),
-            labels: &self.overlay_labels,
-        };
+        let header = export_header(run, &self.overlay_labels);
         plot::draw_stacked(
             backend,
             &panels,
@@ -229,12 +224,7 @@ impl Figure {
         canvas.set_height(pixels_high);
         let frame = frame_of(&self.overlays, run);
         let look = Look::new(scale, self.theme);
-        // Above an export's panels: the command that makes the run (exact,
-        // and already in the wasm) and the overlays' names.
-        let header = plot::ExportHeader {
-            caption: run.cli_command(),
-            labels: &self.overlay_labels,
-        };
+        let header = export_header(run, &self.overlay_labels);
         plot::draw_on_canvas(
             canvas,
             &self.text,
@@ -327,6 +317,15 @@ impl Figure {
         } else {
             Err(JsError::new("nothing to draw: the run holds no result"))
         }
+    }
+}
+
+/// What an export says above its panels: the command that makes `run`
+/// (exact, and already in the wasm) and the overlays' names.
+fn export_header<'a>(run: &Run, labels: &'a [String]) -> plot::ExportHeader<'a> {
+    plot::ExportHeader {
+        caption: run.cli_command(),
+        labels,
     }
 }
 

@@ -238,8 +238,8 @@ impl Model {
         self.exhausted_budget
     }
 
-    /// The CLI's smallest step budget (`forcetrack simulate` has no option
-    /// for it), for the page's note beside [`Model::exhausted_step_budget`].
+    /// The CLI's step budget for these inputs when `--max-steps` is not
+    /// given, for the page's note beside [`Model::exhausted_step_budget`].
     pub fn cli_step_budget(&self) -> usize {
         proportional_budget(self.params.t_end, forcetrack_core::driver::BUDGET_MIN_STEPS)
     }
@@ -364,7 +364,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_run_out_of_the_pages_budget_is_said_so() {
+    fn the_pages_budget_runs_out_where_the_clis_finishes() {
         // k_e = 0.5 N/mⁿ: the page's 50,000 steps run out (the CLI's 200,000
         // finish it); www/app.js reads the budget, and replaces the advice to
         // raise rtol (no such control in the page) by the ode45 integrator.

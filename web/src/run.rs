@@ -66,56 +66,45 @@ impl Run {
     }
 
     fn difference_in(&self, params: &Params, settings: &SimConfig, units: Units) -> String {
-        difference_between((&self.params, &self.config), (params, settings), units)
-    }
-}
-
-/// The inputs of `ours` that differ from `theirs` (parameters by schema,
-/// then the integrator, the shapes and the controller), as `ours`' values,
-/// comma separated; with units or not.
-fn difference_between(
-    (params_ours, config_ours): (&Params, &SimConfig),
-    (params, settings): (&Params, &SimConfig),
-    units: Units,
-) -> String {
-    let mut parts = Vec::new();
-    for spec in PARAMS {
-        let (Ok(ours), Ok(theirs)) = (params_ours.get(spec.name), params.get(spec.name)) else {
-            continue;
-        };
-        // Both follow other parameters: any difference shows there.
-        if ours.is_derived() && theirs.is_derived() {
-            continue;
+        let mut parts = Vec::new();
+        for spec in PARAMS {
+            let (Ok(ours), Ok(theirs)) = (self.params.get(spec.name), params.get(spec.name)) else {
+                continue;
+            };
+            // Both follow other parameters: any difference shows there.
+            if ours.is_derived() && theirs.is_derived() {
+                continue;
+            }
+            if ours.value() != theirs.value() {
+                parts.push(match units {
+                    Units::Shown => describe(spec, ours.value()),
+                    Units::Left => format!("{} = {}", spec.symbol, significant(ours.value())),
+                });
+            }
         }
-        if ours.value() != theirs.value() {
-            parts.push(match units {
-                Units::Shown => describe(spec, ours.value()),
-                Units::Left => format!("{} = {}", spec.symbol, significant(ours.value())),
-            });
+        if integrator_name(self.config.tolerance) != integrator_name(settings.tolerance) {
+            parts.push(format!(
+                "{} integrator",
+                integrator_name(self.config.tolerance)
+            ));
         }
+        if self.params.setpoint.shape != params.setpoint.shape {
+            parts.push(format!("{} set-point", self.params.setpoint.shape.name()));
+        }
+        if self.params.implementation.velocity != params.implementation.velocity {
+            parts.push(format!(
+                "velocity by {}",
+                self.params.implementation.velocity.name()
+            ));
+        }
+        if self.config.controller != settings.controller {
+            parts.push(format!(
+                "{} controller",
+                controller_name(self.config.controller)
+            ));
+        }
+        parts.join(", ")
     }
-    if integrator_name(config_ours.tolerance) != integrator_name(settings.tolerance) {
-        parts.push(format!(
-            "{} integrator",
-            integrator_name(config_ours.tolerance)
-        ));
-    }
-    if params_ours.setpoint.shape != params.setpoint.shape {
-        parts.push(format!("{} set-point", params_ours.setpoint.shape.name()));
-    }
-    if params_ours.implementation.velocity != params.implementation.velocity {
-        parts.push(format!(
-            "velocity by {}",
-            params_ours.implementation.velocity.name()
-        ));
-    }
-    if config_ours.controller != settings.controller {
-        parts.push(format!(
-            "{} controller",
-            controller_name(config_ours.controller)
-        ));
-    }
-    parts.join(", ")
 }
 
 /// Whether a difference names the units (a banner) or not (a legend entry).
