@@ -166,3 +166,91 @@ fn a_stable_sampled_run_does_not_depend_on_the_tolerance() {
         assert!(gap <= 1e-7, "{name}: {gap:e}");
     }
 }
+
+/// Does a run sampled at `ts` (s), started a micrometre from the
+/// equilibrium `rest` of `params`, move away from it? The largest `|x − x*|`
+/// over the last tenth of the run against the tenth before it and against
+/// the micrometre, the run 2,000 periods long and at least 4 s (the slowest
+/// mode, x following x_r at B_t/M_t = 2/s, has died out by then). A run
+/// that diverges, or settles into a cycle (contact lost and regained), does.
+fn grows_from_rest(params: &Params, rest: &forcetrack_core::State, ts: f64) -> bool {
+    let offset = 1e-6;
+    let mut near = params.clone();
+    for (name, value) in [
+        ("ts", ts),
+        ("t_end", (2000.0 * ts).max(4.0)),
+        ("x0", rest.x + offset),
+        ("v0", 0.0),
+        ("k_hat0", rest.k_hat),
+        ("b_hat0", rest.b_hat),
+    ] {
+        near.set(name, value).unwrap();
+    }
+    let config = SimConfig {
+        dt: ts / 2.0,
+        ..SimConfig::default()
+    };
+    let Ok(result) = forcetrack_core::simulate(&near, &config) else {
+        return true;
+    };
+    let trace = result.trace;
+    let window = |from: f64, to: f64| {
+        trace
+            .t
+            .iter()
+            .zip(&trace.x)
+            .filter(|(t, _)| (from * near.t_end..to * near.t_end).contains(*t))
+            .map(|(_, x)| (x - rest.x).abs())
+            .fold(0.0, f64::max)
+    };
+    let last = window(0.9, 1.01);
+    last > window(0.8, 0.9) || last > offset
+}
+
+/// The stability limit found by simulation alone: geometric bisection of
+/// `ts` between 0.5 and 20 ms on [`grows_from_rest`], to 1 %.
+fn simulated_limit(params: &Params, rest: &forcetrack_core::State) -> f64 {
+    let (mut low, mut high) = (5e-4, 2e-2);
+    assert!(!grows_from_rest(params, rest, low), "stable at {low} s");
+    assert!(grows_from_rest(params, rest, high), "unstable at {high} s");
+    while high / low > 1.01 {
+        let middle = (low * high).sqrt();
+        if grows_from_rest(params, rest, middle) {
+            high = middle;
+        } else {
+            low = middle;
+        }
+    }
+    (low * high).sqrt()
+}
+
+#[test]
+fn the_predicted_sampled_stability_limit_is_the_simulated_one_within_5_percent() {
+    let config = SimConfig::default();
+    let trial_b = Params::preset(Preset::TrialB);
+    let mut alpha_doubled = trial_b.clone();
+    alpha_doubled.set("alpha", 2e-7).unwrap();
+    let mut f_d_2 = trial_b.clone();
+    f_d_2.set("fd", 2.0).unwrap();
+    let mut delayed = trial_b.clone();
+    delayed.set("delay_samples", 1.0).unwrap();
+    let mut differenced = trial_b.clone();
+    differenced.implementation.velocity = forcetrack_core::implementation::Velocity::Difference;
+    for (name, params) in [
+        ("trial B", trial_b),
+        ("α doubled", alpha_doubled),
+        ("F_d = 2 N", f_d_2),
+        ("one-sample delay", delayed),
+        ("velocity by backward difference", differenced),
+    ] {
+        let (found, _) =
+            forcetrack_core::sampled_linear::sampled_stability(&params, &config).unwrap();
+        let predicted = found.limit.value().expect("a limit below 1 s");
+        let simulated = simulated_limit(&params, &found.linearisation.equilibrium);
+        println!("{name}: predicted {predicted} s, simulated {simulated} s");
+        assert!(
+            (simulated / predicted - 1.0).abs() < 0.05,
+            "{name}: predicted {predicted} s, simulated {simulated} s"
+        );
+    }
+}

@@ -20,7 +20,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::implementation::Velocity;
-use forcetrack_core::linear::linearise;
+use forcetrack_core::sampled_linear::{sampled_stability, StabilityLimit};
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
     push_csv_line, run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink,
@@ -82,7 +82,11 @@ enum Command {
     },
     /// Linearise the closed loop at the equilibrium the run approaches:
     /// `name=value` lines (the equilibrium, the predicted and measured
-    /// settling times), then one eigenvalue a line as `re,im` (1/s).
+    /// settling times, the sampled loop's stability limit
+    /// `ts_stability_limit` and its map's `spectral_radius` at the run's
+    /// `ts`), then one eigenvalue a line as `re,im` (1/s). All but the
+    /// last two are the continuous controller's (its run, `ts` set to 0):
+    /// the sampled loop rests where it does.
     Poles(RunArgs),
     /// Draw the run's panels (position, stiffness estimate, contact force,
     /// actuator force, Lyapunov function with σ) into an SVG or PNG file, with
@@ -438,7 +442,8 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
 
 fn poles(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
-    let (found, metrics) = linearise(&params, &config)?;
+    let (sampled, metrics) = sampled_stability(&params, &config)?;
+    let found = &sampled.linearisation;
     // The zero pole is ~1e-35: `float` gives it an exponent.
     let optional = |value: Option<f64>| value.map_or("none".to_string(), float);
     let state = found.equilibrium;
@@ -453,6 +458,21 @@ fn poles(args: &RunArgs) -> Result<(), Failure> {
         optional(found.predicted_settling_time()),
         optional(metrics.settling_time),
     );
+    text.push_str(&format!(
+        "ts_stability_limit={}\nspectral_radius={}\n",
+        optional(sampled.limit.value()),
+        optional(sampled.spectral_radius),
+    ));
+    match sampled.limit {
+        StabilityLimit::At(_) => {}
+        StabilityLimit::Always(longest) => note(&format!(
+            "the sampled loop is stable at every ts allowed, up to {} s: ts_stability_limit=none",
+            float(longest)
+        )),
+        StabilityLimit::Never => note(
+            "the sampled loop is unstable even at the shortest ts allowed: ts_stability_limit=none",
+        ),
+    }
     for pole in &found.poles {
         text.push_str(&format!("{},{}\n", float(pole.re), float(pole.im)));
     }
@@ -544,6 +564,12 @@ pub(crate) fn float(value: f64) -> String {
     } else {
         format!("{value}")
     }
+}
+
+/// One note on stderr (the output is unchanged); a closed stderr is not
+/// worth a panic.
+pub(crate) fn note(message: &str) {
+    let _ = writeln!(io::stderr(), "note: {message}");
 }
 
 /// One line on stderr; a closed stderr is not worth a panic.

@@ -567,6 +567,41 @@ fn bench_prints_no_nan_off_the_paper_case() {
     }
 }
 
+/// `poles` gives the sampled loop's stability limit and its map's spectral
+/// radius at the run's `ts`: trial B is stable sampled at 2.8 ms, not at
+/// 2.9 ms (as simulation finds, tests/sampled.rs).
+#[test]
+fn poles_give_the_sampled_stability_limit_and_the_spectral_radius_at_ts() {
+    let named = |args: &[&str]| -> Vec<(String, String)> {
+        let output = forcetrack(args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        stdout(&output)
+            .lines()
+            .filter_map(|l| l.split_once('='))
+            .map(|(n, v)| (n.to_string(), v.to_string()))
+            .collect()
+    };
+    let value = |lines: &[(String, String)], name: &str| -> String {
+        lines
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("no {name} in {lines:?}"))
+            .1
+            .clone()
+    };
+    let continuous = named(&["poles"]);
+    assert_eq!(value(&continuous, "spectral_radius"), "none");
+    let limit: f64 = value(&continuous, "ts_stability_limit").parse().unwrap();
+    assert!((0.0028..0.0029).contains(&limit), "{limit}");
+    for (ts, stable) in [("0.0028", true), ("0.0029", false)] {
+        let sampled = named(&["poles", "--set", &format!("ts={ts}")]);
+        // The same limit: the sampled loop rests where the continuous one does.
+        assert_eq!(value(&sampled, "ts_stability_limit"), limit.to_string());
+        let radius: f64 = value(&sampled, "spectral_radius").parse().unwrap();
+        assert_eq!(radius < 1.0, stable, "ts = {ts}: spectral radius {radius}");
+    }
+}
+
 /// The frozen-estimate controller has poles too: its estimates are
 /// constants, so only the robot's two states are linearised, at the rest
 /// point the run reaches.

@@ -53,6 +53,7 @@ pub mod params;
 pub mod plant;
 pub mod power;
 mod rodas;
+pub mod sampled_linear;
 pub mod sampling;
 pub mod schema;
 pub mod setpoint;
