@@ -254,3 +254,96 @@ fn the_predicted_sampled_stability_limit_is_the_simulated_one_within_5_percent()
         );
     }
 }
+
+/// Checks at each accepted step's end of a continuous run that, where the
+/// actuator is at its limit, the estimates do not move.
+struct FrozenWhileSaturated {
+    f_max: f64,
+    saturated_points: usize,
+    moving: Vec<String>,
+}
+
+impl forcetrack_core::Observer for FrozenWhileSaturated {
+    fn start(
+        &mut self,
+        _: &forcetrack_core::ClosedLoop,
+        _: &forcetrack_core::Point,
+    ) -> std::ops::ControlFlow<()> {
+        std::ops::ControlFlow::Continue(())
+    }
+    fn step(&mut self, step: &forcetrack_core::StepView) -> std::ops::ControlFlow<()> {
+        let end = step.end;
+        if end.eval.control.f_in.abs() >= self.f_max {
+            self.saturated_points += 1;
+            if end.rate[2] != 0.0 || end.rate[3] != 0.0 {
+                self.moving
+                    .push(format!("t = {}: rates {:?}", end.t, end.rate));
+            }
+        }
+        std::ops::ControlFlow::Continue(())
+    }
+    fn finish(
+        &mut self,
+        _: &forcetrack_core::ClosedLoop,
+        _: &forcetrack_core::Point,
+    ) -> std::ops::ControlFlow<()> {
+        std::ops::ControlFlow::Continue(())
+    }
+}
+
+fn saturated(ts: f64, anti_windup: f64) -> Params {
+    let mut params = sampled(ts);
+    params.set("f_max", 0.5).unwrap();
+    params.set("anti_windup", anti_windup).unwrap();
+    params.set("t_end", 10.0).unwrap();
+    params
+}
+
+/// With `anti_windup = 1` the estimates stand still while `|F_in|` is at
+/// `f_max`, continuous and sampled, and `k̂_e` peaks far lower than without
+/// (139 against 275 N/mⁿ, k_e = 50). Not at the truth: where the
+/// adaptation itself brings the law's force back under the limit, the loop
+/// slides along it and `k̂_e` creeps up until it no longer can (F_d = 1 N
+/// needs more than 0.5 N).
+#[test]
+fn with_anti_windup_the_estimates_stand_still_while_the_actuator_saturates() {
+    let config = SimConfig::default();
+    let mut check = FrozenWhileSaturated {
+        f_max: 0.5,
+        saturated_points: 0,
+        moving: Vec::new(),
+    };
+    forcetrack_core::run(&saturated(0.0, 1.0), &config, &mut [&mut check]).unwrap();
+    assert!(check.saturated_points > 100, "{}", check.saturated_points);
+    assert!(
+        check.moving.is_empty(),
+        "{:?}",
+        &check.moving[..5.min(check.moving.len())]
+    );
+    // Sampled: a row in the middle of each period; where the force held
+    // over period j is at the limit, period j + 1 has the same estimates.
+    let ts = 0.001;
+    let rows = run(
+        &saturated(ts, 1.0),
+        &SimConfig {
+            dt: ts / 2.0,
+            ..SimConfig::default()
+        },
+    )
+    .trace;
+    let mut frozen_periods = 0;
+    for j in (1..rows.len() - 2).step_by(2) {
+        if rows.f_in[j].abs() >= 0.5 {
+            frozen_periods += 1;
+            assert_eq!(rows.k_hat[j + 2], rows.k_hat[j], "t = {}", rows.t[j]);
+            assert_eq!(rows.b_hat[j + 2], rows.b_hat[j], "t = {}", rows.t[j]);
+        }
+    }
+    assert!(frozen_periods > 100, "{frozen_periods}");
+    for ts in [0.0, 0.001] {
+        let peak = |anti_windup| max_abs(&run(&saturated(ts, anti_windup), &config).trace.k_hat);
+        let (without, with) = (peak(0.0), peak(1.0));
+        println!("ts {ts}: peak k̂_e {without} without anti-windup, {with} with");
+        assert!(with < 0.6 * without, "ts {ts}: {with} against {without}");
+    }
+}

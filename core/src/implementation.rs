@@ -47,6 +47,8 @@ pub struct Implementation {
     pub seed: f64,
     /// Actuator saturation `|F_in| ≤ f_max`, N (`None`: unbounded).
     pub f_max: Option<f64>,
+    /// 1: the adaptation is frozen while `|F_in|` is at `f_max`; 0: not.
+    pub anti_windup: f64,
     /// Velocity sensor or backward difference.
     pub velocity: Velocity,
 }
@@ -60,6 +62,7 @@ impl Default for Implementation {
             noise_v: 0.0,
             seed: 1.0,
             f_max: None,
+            anti_windup: 0.0,
             velocity: Velocity::Measured,
         }
     }
@@ -77,8 +80,48 @@ impl Implementation {
         self.f_max.unwrap_or(f64::INFINITY)
     }
 
+    /// True when the adaptation is frozen while the actuator saturates.
+    pub fn freezes_when_saturated(&self) -> bool {
+        self.anti_windup >= 1.0
+    }
+
     /// Sampled-data (`ts > 0`) rather than continuous.
     pub fn is_sampled(&self) -> bool {
         self.ts > 0.0
+    }
+}
+
+/// The part of the adaptation's rates the anti-windup lets through at an
+/// actuator force `magnitude` (|F_in| as the law computes it, N, before
+/// saturation) under the limit `f_max` (N): 0 at the limit and beyond, 1
+/// below `(1 − ANTI_WINDUP_RAMP) f_max`, linear between. A switch at
+/// `f_max` would make the right-hand side jump where the adaptation itself
+/// brings the law's force back under the limit, and the loop then slides
+/// along it (Filippov's sliding mode), which the integrator can only
+/// chatter through; the ramp is that sliding's continuous approximation.
+#[inline]
+pub fn anti_windup_share(magnitude: f64, f_max: f64) -> f64 {
+    // An unbounded actuator (f_max = ∞) never saturates: all of it.
+    if magnitude <= (1.0 - ANTI_WINDUP_RAMP) * f_max {
+        1.0
+    } else {
+        ((f_max - magnitude) / (ANTI_WINDUP_RAMP * f_max)).clamp(0.0, 1.0)
+    }
+}
+
+/// The width of [`anti_windup_share`]'s ramp, as a fraction of `f_max`.
+pub const ANTI_WINDUP_RAMP: f64 = 0.01;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_anti_windup_passes_all_below_its_ramp_and_nothing_at_the_limit() {
+        assert_eq!(anti_windup_share(0.98, 1.0), 1.0);
+        assert_eq!(anti_windup_share(1.0, 1.0), 0.0);
+        assert_eq!(anti_windup_share(7.0, 1.0), 0.0);
+        assert!((anti_windup_share(0.995, 1.0) - 0.5).abs() < 1e-9);
+        assert_eq!(anti_windup_share(1e300, f64::INFINITY), 1.0);
     }
 }

@@ -31,7 +31,8 @@
 //! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
 //!
 //! Modules, each importing only those listed after it: `sweep` (a grid of
-//! runs over two parameters), `linear` (equilibrium, Jacobian, poles),
+//! runs over two parameters), `sampled_linear` (the sampled loop linearised:
+//! its spectral radius and stability limit), `linear` (equilibrium, Jacobian, poles),
 //! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
 //! `plant`, `sampling` (the sampled controller), `controller`, `params`,

@@ -308,6 +308,7 @@ impl Params {
             "noise_x" => self.implementation.noise_x = value,
             "noise_v" => self.implementation.noise_v = value,
             "seed" => self.implementation.seed = value,
+            "anti_windup" => self.implementation.anti_windup = value,
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
             "k_hat0_pct" => {
@@ -377,6 +378,7 @@ impl Params {
             "noise_v" => Explicit(self.implementation.noise_v),
             "seed" => Explicit(self.implementation.seed),
             "f_max" => explicit_or(self.implementation.f_max, f64::INFINITY),
+            "anti_windup" => Explicit(self.implementation.anti_windup),
             "k_hat_min" => explicit_or(self.k_hat_min, self.k_hat_bounds().0),
             "k_hat_max" => explicit_or(self.k_hat_max, f64::INFINITY),
             "x0" => Explicit(self.x0),

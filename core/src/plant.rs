@@ -7,6 +7,7 @@ use crate::controller::{
     LawConstants, Measurement,
 };
 use crate::error::SimError;
+use crate::implementation::anti_windup_share;
 use crate::integrator::OdeSystem;
 use crate::params::Params;
 use crate::power::{AnchoredPower, Raise};
@@ -129,6 +130,8 @@ pub struct ClosedLoop {
 pub struct Actuator {
     /// `|F_in| ≤ f_max`, N (∞: an ideal actuator).
     pub f_max: f64,
+    /// The adaptation is frozen while `|F_in|` is at `f_max` (anti-windup).
+    pub anti_windup: bool,
     /// `Some(F_in)` (N) while a sampled controller holds it (zero-order
     /// hold; the estimates then do not move between samples); `None`: the
     /// continuous controller acts at every instant.
@@ -142,6 +145,7 @@ impl ClosedLoop {
         let plant = Plant::from_params(params, tissue);
         let mut system = ClosedLoop::from_parts(&config, plant);
         system.actuator.f_max = params.implementation.saturation();
+        system.actuator.anti_windup = params.implementation.freezes_when_saturated();
         system
     }
 
@@ -160,6 +164,7 @@ impl ClosedLoop {
             constant_targets: None,
             actuator: Actuator {
                 f_max: f64::INFINITY,
+                anti_windup: false,
                 held: None,
             },
         };
@@ -481,6 +486,14 @@ impl Case for AnyCase {
                 if control.f_in.abs() > f_max {
                     control.f_in = f_max.copysign(control.f_in);
                 }
+                // Anti-windup: while the robot gets f_max, not the law's
+                // force, the laws (22), (23) would adapt to a force error
+                // the estimates did not make; they are frozen.
+                if actuator.anti_windup {
+                    let share = anti_windup_share(control.f_in.abs(), f_max);
+                    control.k_hat_rate *= share;
+                    control.b_hat_rate *= share;
+                }
                 (control.k_hat_rate, control.b_hat_rate)
             }
         }
@@ -494,7 +507,8 @@ impl Case for AnyCase {
 
 /// The paper's case ([`ClosedLoop::paper_case`]): the continuous
 /// controller's force reaches the robot unchanged (`|F_in| > ∞` never
-/// holds, so [`AnyCase`] would not change it either) and `F_d` is the
+/// holds, so [`AnyCase`] would not change it either, nor freeze the
+/// adaptation for anti-windup, which needs `|F_in| ≥ f_max`) and `F_d` is the
 /// constant `f_d` (`Ḟ_d/F_d = 0`, as [`Setpoint::value_and_relative_rate`]
 /// gives): the same numbers with no branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -582,6 +596,7 @@ impl RowPowers {
 /// [`ClosedLoop::sample_near`] (eqs. 2, 6, 9, 13, 22, 28, 29 in the same
 /// order, so the same bits), written without branches so that the rows of
 /// a chunk are evaluated a column at a time, two to a vector register.
+/// (The paper's case has no saturation, so no anti-windup freeze either.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RowLaw {
     law: LawConstants,

@@ -9,7 +9,10 @@
 //! over the period by forward Euler, `θ_k = θ_{k−1} + T_s θ̇(meas_k, θ_{k−1})`
 //! (`k̂_e` then projected), computes `F_in` (6) from the measurement and
 //! `θ_k`, saturates it, and holds it until the next instant (or applies it
-//! one sample later with `delay_samples = 1`; 0 N before the first).
+//! one sample later with `delay_samples = 1`; 0 N before the first). With
+//! `anti_windup = 1` the update is skipped when the force the robot got
+//! over the period just ended was at `f_max` (the continuous loop's freeze,
+//! [`anti_windup_share`], of that force).
 //!
 //! The noise is drawn from ChaCha8 seeded by `seed` (`rand_chacha`, whose
 //! stream is specified and the same on every platform) through
@@ -22,7 +25,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::controller::{AdaptiveImpedance, Estimates, Measurement};
-use crate::implementation::{Implementation, Velocity};
+use crate::implementation::{anti_windup_share, Implementation, Velocity};
 
 /// The sampled controller's memory between instants.
 #[derive(Debug, Clone)]
@@ -33,11 +36,14 @@ pub struct Sampler {
     noise_v: f64,
     velocity: Velocity,
     f_max: f64,
+    anti_windup: bool,
     rng: ChaCha8Rng,
     /// The last measured position (backward difference), m.
     previous_x: Option<f64>,
     /// The force computed at the last instant, applied at this one (delay), N.
     pending: f64,
+    /// The force applied since the last instant, N.
+    applied: f64,
 }
 
 impl Sampler {
@@ -50,9 +56,11 @@ impl Sampler {
             noise_v: implementation.noise_v,
             velocity: implementation.velocity,
             f_max: implementation.saturation(),
+            anti_windup: implementation.freezes_when_saturated(),
             rng: ChaCha8Rng::seed_from_u64(implementation.seed as u64),
             previous_x: None,
             pending: 0.0,
+            applied: 0.0,
         })
     }
 
@@ -75,8 +83,16 @@ impl Sampler {
         };
         self.previous_x = Some(x);
         let measurement = Measurement { t, x, v };
-        // The first instant has no past period to integrate over.
-        if t > 0.0 {
+        // The first instant has no past period to integrate over. With
+        // anti-windup a period spent at the actuator's limit is not
+        // integrated (the continuous loop's share of the rates, of the
+        // force the robot got over it).
+        let share = if self.anti_windup {
+            anti_windup_share(self.applied.abs(), self.f_max)
+        } else {
+            1.0
+        };
+        if t > 0.0 && share > 0.0 {
             let law = controller.control(
                 &measurement,
                 &Estimates {
@@ -84,8 +100,8 @@ impl Sampler {
                     b_hat: y[3],
                 },
             );
-            y[2] = controller.project(y[2] + self.ts * law.k_hat_rate);
-            y[3] += self.ts * law.b_hat_rate;
+            y[2] = controller.project(y[2] + self.ts * share * law.k_hat_rate);
+            y[3] += self.ts * share * law.b_hat_rate;
         }
         let computed = controller
             .control(
@@ -97,10 +113,11 @@ impl Sampler {
             )
             .f_in
             .clamp(-self.f_max, self.f_max);
-        if self.delayed {
+        self.applied = if self.delayed {
             std::mem::replace(&mut self.pending, computed)
         } else {
             computed
-        }
+        };
+        self.applied
     }
 }

@@ -563,6 +563,19 @@ pub static PARAMS: &[ParamSpec] = &[
         whole: false,
     },
     ParamSpec {
+        name: "anti_windup",
+        symbol: "anti-windup",
+        unit: "",
+        meaning: "1: the adaptation (22), (23) is frozen while |F_in| is at f_max (it would adapt to a force the robot never got); 0: it is not",
+        min: 0.0,
+        max: 1.0,
+        // No slider: a switch, not a dimension of the gain map.
+        slider: None,
+        default: Default::Value(0.0),
+        group: Group::Implementation,
+        whole: true,
+    },
+    ParamSpec {
         name: "t_end",
         symbol: "T",
         unit: "s",
