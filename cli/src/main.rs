@@ -20,11 +20,12 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::implementation::Velocity;
+use forcetrack_core::plausibility::{warnings, Outcome, OutcomeRecorder};
 use forcetrack_core::sampled_linear::{sampled_stability, StabilityLimit};
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    push_csv_line, run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink,
-    Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
+    push_csv_line, run, ControllerKind, Error, GridSampler, MetricsRecorder, Params, Preset,
+    RowSink, Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
 use output::{Output, OutputError};
@@ -403,10 +404,15 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
             error: None,
         },
     );
-    let result = run(&params, &config, &mut [&mut rows]);
+    let mut outcome = OutcomeRecorder::default();
+    let result = run(&params, &config, &mut [&mut rows, &mut outcome]);
     let write_error = rows.into_sink().error;
     match (result, write_error) {
-        (Ok(_), _) => Ok(out.commit()?),
+        (Ok(_), _) => {
+            out.commit()?;
+            note_absurd(&params, &config, &outcome.outcome());
+            Ok(())
+        }
         (Err(_), Some(error)) => {
             out.discard();
             Err(OutputError::from_io(&error, &name).into())
@@ -422,7 +428,10 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
 
 fn metrics(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
-    let (metrics, stats) = run_metrics(&params, &config)?;
+    let mut recorder = MetricsRecorder::new();
+    let mut outcome = OutcomeRecorder::default();
+    let stats = run(&params, &config, &mut [&mut recorder, &mut outcome])?;
+    let metrics = recorder.metrics();
     let mut out = Output::open(None).map_err(Failure::Input)?;
     let mut text = String::new();
     for (name, value) in metrics.entries() {
@@ -437,7 +446,26 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     ));
     out.write_all(text.as_bytes())
         .map_err(|e| OutputError::from_io(&e, "stdout"))?;
-    Ok(out.commit()?)
+    out.commit()?;
+    note_absurd(&params, &config, &outcome.outcome());
+    Ok(())
+}
+
+/// A note on stderr for each thing physically absurd about a run of
+/// `params` that did `outcome` (the output is unchanged). The sampled
+/// loop's limit takes a continuous run to find, made only for a sampled
+/// run; where it has none (the continuous run does not settle) the limit
+/// is not judged.
+fn note_absurd(params: &Params, config: &SimConfig, outcome: &Outcome) {
+    let limit = params
+        .implementation
+        .is_sampled()
+        .then(|| sampled_stability(params, config).ok())
+        .flatten()
+        .map(|(stability, _)| stability.limit);
+    for warning in warnings(params, outcome, limit) {
+        note(&format!("{warning}"));
+    }
 }
 
 fn poles(args: &RunArgs) -> Result<(), Failure> {

@@ -602,6 +602,32 @@ fn poles_give_the_sampled_stability_limit_and_the_spectral_radius_at_ts() {
     }
 }
 
+/// A run that no robot could make says so on stderr, its output unchanged:
+/// 50 ms sampling (past trial B's limit; F_in at 2e5 N) and F_d = 1000 N
+/// (F_in near 1 MN, the robot 3.85 m deep). Trial B says nothing.
+#[test]
+fn physically_absurd_runs_say_so_on_stderr() {
+    for command in ["simulate", "metrics"] {
+        let output = forcetrack(&[command, "--dt", "0.01"]);
+        assert!(output.status.success());
+        assert_eq!(stderr(&output), "", "{command}");
+        let slow = forcetrack(&[command, "--dt", "0.01", "--set", "ts=0.05"]);
+        assert!(slow.status.success(), "{}", stderr(&slow));
+        let notes = stderr(&slow);
+        assert!(
+            notes.contains(
+                "note: T_s = 0.05 s is past the sampled loop's stability limit, 0.002805 s"
+            ),
+            "{notes}"
+        );
+        assert!(notes.contains("note: |F_in| reaches 204815 N"), "{notes}");
+        let hard = forcetrack(&[command, "--dt", "0.01", "--set", "fd=1000"]);
+        let notes = stderr(&hard);
+        assert!(notes.contains("over 100 times F_d = 1000 N"), "{notes}");
+        assert!(notes.contains("the robot ends 3.85 m deep"), "{notes}");
+    }
+}
+
 /// The frozen-estimate controller has poles too: its estimates are
 /// constants, so only the robot's two states are linearised, at the rest
 /// point the run reaches.

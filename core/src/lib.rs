@@ -31,7 +31,8 @@
 //! | (29) | reference rate `ẋ_r` | [`controller::AdaptiveImpedance::control_with`] |
 //!
 //! Modules, each importing only those listed after it: `sweep` (a grid of
-//! runs over two parameters), `sampled_linear` (the sampled loop linearised:
+//! runs over two parameters), `plausibility` (what makes a run physically
+//! absurd), `sampled_linear` (the sampled loop linearised:
 //! its spectral radius and stability limit), `linear` (equilibrium, Jacobian, poles),
 //! `timing` (the benchmarks' loop), `driver` (the
 //! stepping loop, [`simulate`], [`run`]), `metrics`, `trace`, `observer`,
@@ -52,6 +53,7 @@ pub mod metrics;
 pub mod observer;
 pub mod params;
 pub mod plant;
+pub mod plausibility;
 pub mod power;
 mod rodas;
 pub mod sampled_linear;

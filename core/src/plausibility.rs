@@ -1,0 +1,212 @@
+//! Runs the inputs allow that no real robot would make: a sampled loop past
+//! its stability limit, an actuator force a hundred times the set-point, a
+//! robot that ends a metre from the tissue. The run is still computed and
+//! shown (it is what the model does); these say that it is absurd, as data
+//! the CLI prints on stderr and the page shows over its plots.
+
+use std::fmt;
+use std::ops::ControlFlow;
+
+use crate::error::rounded;
+use crate::observer::{Observer, Point, StepView};
+use crate::params::Params;
+use crate::plant::ClosedLoop;
+use crate::sampled_linear::StabilityLimit;
+use crate::setpoint::{Setpoint, Shape};
+
+/// `|F_in|` beyond this many times the largest `F_d` is called absurd.
+pub const FORCE_RATIO: f64 = 100.0;
+
+/// A robot ending farther than this from the tissue's boundary, m.
+pub const FAR_FROM_TISSUE: f64 = 1.0;
+
+/// What a run did that [`warnings`] judges.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Largest `|F_in|` at the integrator's step ends, N (the metric
+    /// `peak_abs_f_in`).
+    pub peak_abs_f_in: f64,
+    /// Position at the end of the run, m.
+    pub final_x: f64,
+}
+
+/// One reason a run is physically absurd.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Warning {
+    /// The sampled loop is unstable at its `ts` (s): the limit, s.
+    PastSampledLimit { ts: f64, limit: StabilityLimit },
+    /// `|F_in|` reached `peak` (N), more than [`FORCE_RATIO`] × `f_d` (N).
+    HugeActuatorForce { peak: f64, f_d: f64 },
+    /// The robot ends `distance` (m) from the tissue's boundary `x_e`,
+    /// beyond [`FAR_FROM_TISSUE`]; `behind` when on the robot's side.
+    FarFromTissue { distance: f64, behind: bool },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Warning::PastSampledLimit { ts, limit } => match limit {
+                StabilityLimit::At(limit) => write!(
+                    f,
+                    "T_s = {} s is past the sampled loop's stability limit, {} s: the run grows away from F_d",
+                    rounded(ts),
+                    rounded(limit)
+                ),
+                _ => write!(
+                    f,
+                    "T_s = {} s: the sampled loop is unstable at every sample period",
+                    rounded(ts)
+                ),
+            },
+            Warning::HugeActuatorForce { peak, f_d } => write!(
+                f,
+                "|F_in| reaches {} N, over {} times F_d = {} N: no actuator on tissue gives that",
+                rounded(peak),
+                FORCE_RATIO,
+                rounded(f_d)
+            ),
+            Warning::FarFromTissue { distance, behind } => write!(
+                f,
+                "the robot ends {} m {} x_e, more than {} m from the tissue's surface",
+                rounded(distance),
+                if behind { "back from" } else { "deep, past" },
+                FAR_FROM_TISSUE
+            ),
+        }
+    }
+}
+
+/// The largest `F_d(t)` the set-point takes, N.
+fn largest_setpoint(setpoint: &Setpoint) -> f64 {
+    match setpoint.shape {
+        Shape::Constant => setpoint.level(),
+        Shape::Step | Shape::Ramp => setpoint.level().max(setpoint.final_level()),
+        Shape::Sine => setpoint.level() + setpoint.sine_amplitude().abs(),
+    }
+}
+
+/// What is absurd about a run of `params` that did `outcome`; `limit` is
+/// the sampled loop's stability limit when known (`None`: not judged).
+pub fn warnings(params: &Params, outcome: &Outcome, limit: Option<StabilityLimit>) -> Vec<Warning> {
+    let mut found = Vec::new();
+    let ts = params.implementation.ts;
+    if let Some(limit) = limit {
+        if params.implementation.is_sampled() && !limit.allows(ts) {
+            found.push(Warning::PastSampledLimit { ts, limit });
+        }
+    }
+    let f_d = largest_setpoint(&params.setpoint);
+    if outcome.peak_abs_f_in > FORCE_RATIO * f_d {
+        found.push(Warning::HugeActuatorForce {
+            peak: outcome.peak_abs_f_in,
+            f_d,
+        });
+    }
+    let offset = outcome.final_x - params.x_e;
+    if offset.abs() > FAR_FROM_TISSUE {
+        found.push(Warning::FarFromTissue {
+            distance: offset.abs(),
+            behind: offset < 0.0,
+        });
+    }
+    found
+}
+
+/// Records a run's [`Outcome`] as it is integrated (an observer): `|F_in|`
+/// at the step ends, as the metrics do, and the last position.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OutcomeRecorder {
+    peak_abs_f_in: f64,
+    final_x: f64,
+}
+
+impl OutcomeRecorder {
+    /// What the run did.
+    pub fn outcome(&self) -> Outcome {
+        Outcome {
+            peak_abs_f_in: self.peak_abs_f_in,
+            final_x: self.final_x,
+        }
+    }
+
+    fn record(&mut self, point: &Point) {
+        self.peak_abs_f_in = self.peak_abs_f_in.max(point.eval.control.f_in.abs());
+        self.final_x = point.y[0];
+    }
+}
+
+impl Observer for OutcomeRecorder {
+    fn start(&mut self, _system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
+        self.record(first);
+        ControlFlow::Continue(())
+    }
+    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
+        self.record(step.end);
+        ControlFlow::Continue(())
+    }
+    fn finish(&mut self, _system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
+        self.record(last);
+        ControlFlow::Continue(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::driver::{run, SimConfig};
+    use crate::metrics::MetricsRecorder;
+    use crate::params::Preset;
+    use crate::sampled_linear::sampled_stability;
+
+    fn judged(changes: &[(&str, f64)]) -> Vec<Warning> {
+        let mut params = Params::preset(Preset::TrialB);
+        for &(name, value) in changes {
+            params.set(name, value).unwrap();
+        }
+        let config = SimConfig::default();
+        let mut outcome = OutcomeRecorder::default();
+        let mut metrics = MetricsRecorder::new();
+        run(&params, &config, &mut [&mut outcome, &mut metrics]).unwrap();
+        // The recorder's peak is the metric's.
+        assert_eq!(
+            outcome.outcome().peak_abs_f_in,
+            metrics.metrics().peak_abs_f_in
+        );
+        let (stability, _) = sampled_stability(&params, &config).unwrap();
+        warnings(&params, &outcome.outcome(), Some(stability.limit))
+    }
+
+    #[test]
+    fn the_paper_trial_and_a_stable_sampled_run_are_not_absurd() {
+        assert!(judged(&[]).is_empty());
+        assert!(judged(&[("ts", 0.002)]).is_empty());
+    }
+
+    #[test]
+    fn a_long_sample_period_and_a_huge_set_point_are() {
+        // 50 ms: the robot ends behind the tissue (−300 m on the way) with
+        // F_in at 2e5 N.
+        let slow = judged(&[("ts", 0.05)]);
+        assert!(
+            matches!(slow[0], Warning::PastSampledLimit { .. }),
+            "{slow:?}"
+        );
+        assert!(
+            matches!(slow[1], Warning::HugeActuatorForce { .. }),
+            "{slow:?}"
+        );
+        // 1000 N: F_in peaks near 1 MN, and the robot ends 3.85 m deep.
+        let hard = judged(&[("fd", 1000.0)]);
+        assert!(
+            matches!(hard[0], Warning::HugeActuatorForce { .. }),
+            "{hard:?}"
+        );
+        assert!(
+            matches!(hard[1], Warning::FarFromTissue { behind: false, .. }),
+            "{hard:?}"
+        );
+        for warning in slow.iter().chain(&hard) {
+            println!("{warning}");
+        }
+    }
+}
