@@ -30,7 +30,7 @@
 //! The state is `(x, ẋ)`, then `k̂_e` (adaptive), `x_{k−1}` (backward
 //! difference), `u_{k−1}` (delay).
 
-use nalgebra::{DMatrix, Matrix3};
+use nalgebra::{Complex, Matrix3, SMatrix};
 
 use crate::driver::SimConfig;
 use crate::error::{rounded, Error};
@@ -42,6 +42,9 @@ use crate::plant::{ClosedLoop, State};
 use crate::schema;
 use crate::setpoint::{Setpoint, Shape};
 use crate::tissue::{Tissue, TissueKind};
+
+/// The largest state of the map: `(x, ẋ, k̂_e, x_{k−1}, u_{k−1})`.
+pub const MAX_STATE: usize = 5;
 
 /// The partials at the equilibrium that the map is made of.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,30 +123,35 @@ impl SampledLoop {
         )
     }
 
+    /// The size of the map's state (2 to [`MAX_STATE`]).
+    fn size(&self) -> usize {
+        2 + usize::from(self.adaptation.is_some())
+            + usize::from(self.velocity == Velocity::Difference)
+            + usize::from(self.delayed)
+    }
+
     /// The map `z_{k+1} = M z_k` from just before one instant to just
     /// before the next, sample period `ts` (s), with the state `z` of the
-    /// module's documentation.
-    pub fn map(&self, ts: f64) -> DMatrix<f64> {
+    /// module's documentation; rows and columns past its size are 0.
+    pub fn map(&self, ts: f64) -> SMatrix<f64, MAX_STATE, MAX_STATE> {
+        type Row = [f64; MAX_STATE];
         let adaptive = self.adaptation.is_some();
         let difference = self.velocity == Velocity::Difference;
         let k_at = 2;
         let previous_x_at = k_at + usize::from(adaptive);
         let previous_u_at = previous_x_at + usize::from(difference);
-        let size = previous_u_at + usize::from(self.delayed);
         let unit = |i: usize| {
-            let mut row = vec![0.0; size];
+            let mut row = [0.0; MAX_STATE];
             row[i] = 1.0;
             row
         };
-        let combine = |terms: &[(f64, &[f64])]| -> Vec<f64> {
-            (0..size)
-                .map(|j| terms.iter().map(|(c, row)| c * row[j]).sum())
-                .collect()
+        let combine = |terms: &[(f64, Row)]| -> Row {
+            std::array::from_fn(|j| terms.iter().map(|(c, row)| c * row[j]).sum())
         };
         // What the controller measures at the instant, as rows over z.
         let x = unit(0);
         let v = if difference {
-            combine(&[(1.0 / ts, &x), (-1.0 / ts, &unit(previous_x_at))])
+            combine(&[(1.0 / ts, x), (-1.0 / ts, unit(previous_x_at))])
         } else {
             unit(1)
         };
@@ -152,43 +160,61 @@ impl SampledLoop {
             Some([r_x, r_v, r_k]) => {
                 let before = unit(k_at);
                 combine(&[
-                    (1.0, &before),
-                    (ts * r_x, &x),
-                    (ts * r_v, &v),
-                    (ts * r_k, &before),
+                    (1.0, before),
+                    (ts * r_x, x),
+                    (ts * r_v, v),
+                    (ts * r_k, before),
                 ])
             }
-            None => vec![0.0; size],
+            None => [0.0; MAX_STATE],
         };
         let [f_x, f_v, f_k] = self.force;
-        let u = combine(&[(f_x, &x), (f_v, &v), (f_k, &k_hat)]);
-        let applied = if self.delayed {
-            unit(previous_u_at)
-        } else {
-            u.clone()
-        };
+        let u = combine(&[(f_x, x), (f_v, v), (f_k, k_hat)]);
+        let applied = if self.delayed { unit(previous_u_at) } else { u };
         let (phi, gamma) = self.hold(ts);
-        let mut rows = vec![
-            combine(&[(phi[0][0], &x), (phi[0][1], &unit(1)), (gamma[0], &applied)]),
-            combine(&[(phi[1][0], &x), (phi[1][1], &unit(1)), (gamma[1], &applied)]),
-        ];
+        let mut rows = [[0.0; MAX_STATE]; MAX_STATE];
+        rows[0] = combine(&[(phi[0][0], x), (phi[0][1], unit(1)), (gamma[0], applied)]);
+        rows[1] = combine(&[(phi[1][0], x), (phi[1][1], unit(1)), (gamma[1], applied)]);
         if adaptive {
-            rows.push(k_hat);
+            rows[k_at] = k_hat;
         }
         if difference {
-            rows.push(x);
+            rows[previous_x_at] = x;
         }
         if self.delayed {
-            rows.push(u);
+            rows[previous_u_at] = u;
         }
-        DMatrix::from_fn(size, size, |i, j| rows[i][j])
+        SMatrix::from_fn(|i, j| rows[i][j])
+    }
+
+    /// The eigenvalues of [`Self::map`] at `ts` (s), of its state's size.
+    pub fn eigenvalues(&self, ts: f64) -> Vec<Complex<f64>> {
+        let map = self.map(ts);
+        // Fixed sizes: no allocation in the Schur decomposition.
+        match self.size() {
+            2 => map
+                .fixed_view::<2, 2>(0, 0)
+                .complex_eigenvalues()
+                .as_slice()
+                .to_vec(),
+            3 => map
+                .fixed_view::<3, 3>(0, 0)
+                .complex_eigenvalues()
+                .as_slice()
+                .to_vec(),
+            4 => map
+                .fixed_view::<4, 4>(0, 0)
+                .complex_eigenvalues()
+                .as_slice()
+                .to_vec(),
+            _ => map.complex_eigenvalues().as_slice().to_vec(),
+        }
     }
 
     /// Largest eigenvalue magnitude of [`Self::map`] at `ts` (s): below 1
     /// the sampled loop is locally stable.
     pub fn spectral_radius(&self, ts: f64) -> f64 {
-        self.map(ts)
-            .complex_eigenvalues()
+        self.eigenvalues(ts)
             .iter()
             .map(|z| z.norm())
             .fold(0.0, f64::max)
@@ -197,7 +223,8 @@ impl SampledLoop {
     /// The longest sample period from [`Implementation::MIN_TS`] up to
     /// `ts` allowed (the schema's 1 s) at which the map is still stable:
     /// the first crossing of a spectral radius of 1, bracketed on a
-    /// geometric grid of 5 % steps and bisected to 1e-9 relative.
+    /// geometric grid of [`SCAN_STEP`] and bisected to 1e-6 relative (an
+    /// unstable window narrower than one grid step could be missed).
     pub fn stability_limit(&self) -> StabilityLimit {
         let stable = |ts: f64| self.spectral_radius(ts) < 1.0;
         let mut low = Implementation::MIN_TS;
@@ -207,7 +234,7 @@ impl SampledLoop {
         let longest = schema::spec("ts").map_or(1.0, |spec| spec.max);
         let mut high = low;
         loop {
-            high = (high * 1.05).min(longest);
+            high = (high * SCAN_STEP).min(longest);
             if !stable(high) {
                 break;
             }
@@ -216,7 +243,7 @@ impl SampledLoop {
             }
             low = high;
         }
-        while high - low > 1e-9 * high {
+        while high - low > 1e-6 * high {
             let middle = 0.5 * (low + high);
             if stable(middle) {
                 low = middle;
@@ -227,6 +254,11 @@ impl SampledLoop {
         StabilityLimit::At(low)
     }
 }
+
+/// The ratio of one sample period to the next when [`SampledLoop::stability_limit`]
+/// looks for the first unstable one: 29 steps from 1e-5 to 1 s, then 20
+/// of bisection, 4 µs each (the page finds the limit at each input).
+pub const SCAN_STEP: f64 = 1.5;
 
 /// Where the sampled loop stops being stable.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -349,8 +381,7 @@ mod tests {
         let (sampled, found) = trial_b();
         let ts = 1e-8;
         let mut discrete: Vec<(f64, f64)> = sampled
-            .map(ts)
-            .complex_eigenvalues()
+            .eigenvalues(ts)
             .iter()
             .map(|z| (z.ln().re / ts, z.ln().im / ts))
             .collect();
