@@ -24,6 +24,8 @@ function setText(element, text) {
 const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
 const staleBox = document.getElementById("stale");
+const absurdBox = document.getElementById("absurd");
+const tsLimit = document.getElementById("ts-limit");
 const teachStale = document.getElementById("teach-stale");
 const plotsBox = document.querySelector(".plots");
 const frameStats = document.getElementById("frame-stats");
@@ -262,6 +264,15 @@ async function start() {
     cli.changed();
   }
 
+  /** The sampled loop's limit beside T_s, and what makes the run on screen physically absurd over the plots. */
+  function showAbsurd() {
+    const stability = shown.ts_stability();
+    setText(tsLimit, stability.beyond ? `${stability.text}: T_s is past it, the loop is unstable` : stability.text);
+    if (tsLimit.classList.contains("beyond") !== stability.beyond) tsLimit.classList.toggle("beyond", stability.beyond);
+    const warnings = shown.warnings();
+    setText(absurdBox, warnings.length === 0 ? "" : `No real robot does this: ${warnings.join("; ")}.`);
+  }
+
   /** Draws `shown` (never simulates); returns what the frame showed. */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
@@ -277,6 +288,7 @@ async function start() {
       plotsSize = plotsSizeNow();
     }
     const drawMs = figure.draw(shown);
+    showAbsurd();
     // Later, the strip's new text after the canvases: changed text makes
     // Chromium recompute styles at the first font a canvas is given.
     if (!first) metrics.show(values);

@@ -248,3 +248,35 @@ fn a_closed_or_full_stdout_still_draws_the_figure() {
         std::fs::remove_file(&path).expect("remove the SVG");
     }
 }
+
+/// A run whose |F_in| is absurd (T_s = 50 ms: 2e5 N for F_d = 1 N) keeps
+/// F_d readable on the force axis: what lies beyond ±5 F_d is drawn on the
+/// edge, and the key says so. Trial B's axis is whole.
+#[test]
+fn the_force_axis_of_an_absurd_run_keeps_f_d_readable() {
+    let dir = scratch_dir("plot-absurd");
+    let (plain, absurd) = (dir.join("plain.svg"), dir.join("absurd.svg"));
+    for (path, extra) in [(&plain, None), (&absurd, Some("ts=0.05"))] {
+        let mut args = vec![
+            "plot",
+            "--panel",
+            "force",
+            "--output",
+            path.to_str().unwrap(),
+        ];
+        if let Some(set) = extra {
+            args.extend(["--set", set]);
+        }
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+    }
+    let plain = std::fs::read_to_string(&plain).expect("the SVG");
+    let absurd = std::fs::read_to_string(&absurd).expect("the SVG");
+    assert!(!plain.contains("drawn on the edge"));
+    assert!(absurd.contains("drawn on the edge"), "the key says so");
+    // No tick of the axis beyond ±10 N (F̂_e reached 1.26e6 N).
+    assert!(
+        !absurd.contains("\n1e6\n") && !absurd.contains("200000"),
+        "the ticks stay near F_d"
+    );
+}

@@ -35,7 +35,7 @@ use nalgebra::{Complex, Matrix3, SMatrix};
 use crate::driver::SimConfig;
 use crate::error::{rounded, Error};
 use crate::implementation::{Implementation, Velocity};
-use crate::linear::{jacobian, linearise, Linearisation};
+use crate::linear::{self, jacobian, linearise, Linearisation};
 use crate::metrics::Metrics;
 use crate::params::Params;
 use crate::plant::{ClosedLoop, State};
@@ -330,6 +330,21 @@ pub fn sampled_stability(
         },
         metrics,
     ))
+}
+
+/// The sampled loop's stability limit of `params` (its `ts` aside) at the
+/// equilibrium near `final_state`, where a continuous run of it ends, for
+/// the set-point `f_d` (N) held ([`linear::linearise_at`]): what the page
+/// finds from the run it shows when that run is continuous.
+pub fn stability_limit_near(
+    params: &Params,
+    config: &SimConfig,
+    final_state: State,
+    f_d: f64,
+) -> Result<StabilityLimit, Error> {
+    let continuous = continuous(params);
+    let linearisation = linear::linearise_at(&continuous, config, final_state, f_d)?;
+    Ok(sampled_loop_at(&continuous, config, &linearisation)?.stability_limit())
 }
 
 /// The sampled loop of `params` (its implementation's velocity source and

@@ -4,6 +4,7 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
+use forcetrack_core::plausibility::FORCE_RATIO;
 use forcetrack_core::{Params, SimResult};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -910,6 +911,36 @@ fn draw_stiffness<DB: DrawingBackend, D: Dasher>(
     )
 }
 
+/// How far the force axis reaches, in multiples of the largest `F_d`, when
+/// the run's `|F_in|` is absurd (beyond [`FORCE_RATIO`] × `F_d`): F_d stays
+/// readable (about a tenth of the axis or more) and what lies beyond is drawn on
+/// the axis's edge.
+const FORCE_AXIS_REACH: f64 = 5.0;
+
+/// The force panel's axis: the padded range of `columns` (and 0), or, when
+/// `|F_in|` reached `peak_abs_f_in` (N) over [`FORCE_RATIO`] × the largest
+/// `F_d` (N) `f_d_peak` and the columns reach beyond ±[`FORCE_AXIS_REACH`]
+/// × `f_d_peak`, the padded range of the columns clamped there, with that
+/// bound (N): the run is absurd, and `F̂_e` (1e6 N at T_s = 50 ms) would
+/// leave `F_d` a flat line on the floor.
+fn force_axis(columns: &[&[f64]], f_d_peak: f64, peak_abs_f_in: f64) -> (Range<f64>, Option<f64>) {
+    let full = padded_range(columns.iter().copied().chain([&[0.0][..]]));
+    let bound = FORCE_AXIS_REACH * f_d_peak;
+    let absurd = f_d_peak > 0.0 && peak_abs_f_in > FORCE_RATIO * f_d_peak;
+    if !absurd || (full.start >= -bound && full.end <= bound) {
+        return (full, None);
+    }
+    let clamped: Vec<f64> = columns
+        .iter()
+        .copied()
+        .flatten()
+        .filter(|v| v.is_finite())
+        .map(|v| v.clamp(-bound, bound))
+        .chain([0.0])
+        .collect();
+    (padded_range([&clamped[..]]), Some(bound))
+}
+
 /// Panel 3: tissue force, its estimate and the set-point; F̂_e and F_d are
 /// drawn over F_e, thinner, since they coincide with it once settled.
 fn draw_force<DB: DrawingBackend, D: Dasher>(
@@ -926,38 +957,59 @@ fn draw_force<DB: DrawingBackend, D: Dasher>(
         look.medium(theme.green),
         look.thin(theme.ink),
     );
-    let keys = [
+    let columns: Vec<&[f64]> = [&trace.f_e[..], &trace.f_e_hat[..], &trace.f_d[..]]
+        .into_iter()
+        .chain(frame.overlay_columns(|o| &o.f_e))
+        .collect();
+    let f_d_peak = trace.f_d.iter().copied().fold(0.0, f64::max);
+    let (y_range, bound) = force_axis(&columns, f_d_peak, frame.result.metrics.peak_abs_f_in);
+    let mut keys = vec![
         key("F_e  tissue force", force),
         key("F̂_e  estimated force", estimate),
         dashed_key("F_d  desired force", desired),
     ];
+    if let Some(bound) = bound {
+        keys.push(band_key(
+            format!(
+                "beyond ±{} N ({FORCE_AXIS_REACH} F_d) drawn on the edge",
+                short(bound)
+            ),
+            theme.grid_bold,
+        ));
+    }
     let body = header(root, look, "Contact force", &keys)?;
-    let y_range = padded_range(
-        [
-            &trace.f_e[..],
-            &trace.f_e_hat[..],
-            &trace.f_d[..],
-            &[0.0][..],
-        ]
-        .into_iter()
-        .chain(frame.overlay_columns(|o| &o.f_e)),
-    );
     let chart = linear_chart(&body, look, "force (N)", frame.t_end, y_range)?;
+    let edge = bound.unwrap_or(f64::INFINITY);
+    let on_axis = |v: f64| v.clamp(-edge, edge);
+    let (f_e, f_e_hat): (Cow<'_, [f64]>, Cow<'_, [f64]>) = if bound.is_some() {
+        let clamped = |column: &[f64]| column.iter().map(|&v| on_axis(v)).collect();
+        (
+            Cow::Owned(clamped(&trace.f_e)),
+            Cow::Owned(clamped(&trace.f_e_hat)),
+        )
+    } else {
+        (
+            Cow::Borrowed(&trace.f_e[..]),
+            Cow::Borrowed(&trace.f_e_hat[..]),
+        )
+    };
     let curves = [
-        (&trace.f_e[..], force, &[][..]),
-        (&trace.f_e_hat[..], estimate, &[][..]),
+        (&f_e[..], force, &[][..]),
+        (&f_e_hat[..], estimate, &[][..]),
         (&trace.f_d[..], desired, &CURVE_DASH[..]),
     ];
     stroke_columns(root, &chart, dasher, look, &trace.t, &curves, scratch)?;
-    finish_linear(
+    let area = chart.plotting_area();
+    draw_overlays(
         root,
-        &chart,
+        area,
         look,
         frame,
-        (|o| &o.f_e, None),
+        (|o| &o.f_e, &on_axis, None),
         scratch,
         dasher,
-    )
+    )?;
+    Ok(area.get_pixel_range())
 }
 
 /// Panel 4: the actuator force F_in, eq. (6), and the saturation limits
@@ -1217,6 +1269,29 @@ mod tests {
         assert_eq!(pieces[2], vec![(24.0, 0.0), (30.0, 0.0), (30.0, 2.0)]);
         assert_eq!(dashes(&path, &[0.0, 0.0]), vec![path.to_vec()]);
         assert!(dashes(&path[..1], &[1.0, 1.0]).is_empty());
+    }
+
+    #[test]
+    fn the_force_axis_keeps_f_d_readable_when_f_in_is_absurd() {
+        // T_s = 50 ms: F̂_e reaches 1.26e6 N and F_in 2e5 N for F_d = 1 N.
+        let (f_e, f_e_hat, f_d) = ([0.0, 23.4, 0.5], [-1.45e5, 1.26e6, 0.8], [1.0; 3]);
+        let columns = [&f_e[..], &f_e_hat[..], &f_d[..]];
+        let (range, bound) = force_axis(&columns, 1.0, 2.05e5);
+        assert_eq!(bound, Some(FORCE_AXIS_REACH));
+        assert!(range.start >= -1.15 * FORCE_AXIS_REACH && range.end <= 1.15 * FORCE_AXIS_REACH);
+        // F_d about a tenth of the axis or more (the range is padded by 6 %).
+        assert!(1.0 / (range.end - range.start) >= 0.085, "{range:?}");
+        // The same columns with a plausible F_in keep their whole range, as
+        // does an absurd F_in whose forces stay within reach (F_d = 1000 N).
+        assert_eq!(
+            force_axis(&columns, 1.0, 50.0),
+            (
+                padded_range(columns.iter().copied().chain([&[0.0][..]])),
+                None
+            )
+        );
+        let hard = [&[0.0, 594.0][..], &[-364.0, 594.0][..], &[1000.0; 2][..]];
+        assert_eq!(force_axis(&hard, 1000.0, 9.8e5).1, None);
     }
 
     #[test]

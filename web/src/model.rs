@@ -3,9 +3,11 @@
 
 use forcetrack_core::driver::proportional_budget;
 use forcetrack_core::implementation::Velocity;
+use forcetrack_core::sampled_linear::{sampled_stability, stability_limit_near, StabilityLimit};
 use forcetrack_core::schema::{Default as SchemaDefault, PARAMS};
 use forcetrack_core::{
-    simulate_into, ControllerKind, Error, Params, Preset, Shape, SimConfig, SimError, Tolerance,
+    simulate_into, ControllerKind, Error, Params, Preset, Shape, SimConfig, SimError, SimResult,
+    State, Tolerance,
 };
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
@@ -85,6 +87,10 @@ pub struct Model {
     /// it (the page's budget is smaller than the CLI's, so the CLI may
     /// finish what the page did not).
     exhausted_budget: Option<usize>,
+    /// The sampled loop's stability limit last found, and the inputs
+    /// (`ts` set to 0: it does not depend on it) and settings it is for:
+    /// dragging T_s does not look for it again.
+    limit_found: Option<(Params, SimConfig, Option<StabilityLimit>)>,
 }
 
 impl Default for Model {
@@ -95,6 +101,7 @@ impl Default for Model {
             preset: Preset::TrialB,
             simulations: 0,
             exhausted_budget: None,
+            limit_found: None,
         }
     }
 }
@@ -209,7 +216,9 @@ impl Model {
     /// ([`Run::is_empty`]): keep the last good Run in another handle.
     pub fn simulate_into(&mut self, run: &mut Run) -> Result<(), JsError> {
         let config = page_config(self.settings, self.params.t_end);
-        self.fill(run, config)
+        self.fill(run, config)?;
+        run.limit = self.stability_limit(&config, &run.result);
+        Ok(())
     }
 
     /// Simulates the frozen-estimate baseline of the current inputs into
@@ -343,6 +352,42 @@ impl Model {
 }
 
 impl Model {
+    /// The sampled loop's stability limit of the current inputs, `None`
+    /// where it has none (the continuous run does not settle in contact).
+    /// A continuous run (`result`, just simulated) is linearised where it
+    /// ends; for a sampled one the continuous run is made first. Kept for
+    /// the next run with the same inputs but `ts`.
+    fn stability_limit(
+        &mut self,
+        config: &SimConfig,
+        result: &SimResult,
+    ) -> Option<StabilityLimit> {
+        let mut key = self.params.clone();
+        key.implementation.ts = 0.0;
+        if let Some((params, settings, limit)) = &self.limit_found {
+            if *params == key && settings == config {
+                return *limit;
+            }
+        }
+        let limit = if self.params.implementation.is_sampled() {
+            sampled_stability(&self.params, config)
+                .ok()
+                .map(|(found, _)| found.limit)
+        } else {
+            let trace = &result.trace;
+            let last = trace.len().checked_sub(1)?;
+            let final_state = State {
+                x: trace.x[last],
+                v: trace.v[last],
+                k_hat: trace.k_hat[last],
+                b_hat: trace.b_hat[last],
+            };
+            stability_limit_near(&self.params, config, final_state, trace.f_d[last]).ok()
+        };
+        self.limit_found = Some((key, *config, limit));
+        limit
+    }
+
     fn fill(&mut self, run: &mut Run, config: SimConfig) -> Result<(), JsError> {
         self.simulations += 1;
         let started = now_ms();
@@ -362,6 +407,7 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use forcetrack_core::sampled_linear::StabilityLimit;
 
     #[test]
     fn the_pages_budget_runs_out_where_the_clis_finishes() {
@@ -387,6 +433,34 @@ mod tests {
         assert!(simulate_into(&model.params, &cli, &mut run.result).is_ok());
         // (The Model's own bookkeeping goes through a JsError, which exists
         // only in wasm: e2e/test.mjs checks the page's note.)
+    }
+
+    #[test]
+    fn the_sampled_limit_is_found_once_for_every_sample_period() {
+        // Trial B: stable sampled up to 2.80 ms, whether the run on screen
+        // is continuous (linearised where it ends) or sampled (the
+        // continuous run made first); T_s alone does not look again.
+        let mut model = Model::new();
+        let mut run = Run::default();
+        let mut limits = Vec::new();
+        for ts in [0.0, 0.004, 0.002] {
+            model.set_param("ts", ts).expect("T_s");
+            model.simulate_into(&mut run).expect("a run");
+            limits.push(run.limit);
+        }
+        let Some(StabilityLimit::At(limit)) = limits[0] else {
+            panic!("{limits:?}")
+        };
+        assert!((0.0028..0.0029).contains(&limit), "{limit}");
+        assert_eq!(limits[1], limits[0]);
+        assert_eq!(limits[2], limits[0]);
+        // Another gain is another limit (α doubled: 5.6 ms).
+        model.set_param("alpha", 2e-7).expect("α");
+        model.simulate_into(&mut run).expect("a run");
+        let Some(StabilityLimit::At(doubled)) = run.limit else {
+            panic!("{:?}", run.limit)
+        };
+        assert!((0.0055..0.0057).contains(&doubled), "{doubled}");
     }
 
     #[test]

@@ -3,6 +3,8 @@
 //! pinned run); their traces stay in wasm memory and only small numbers and
 //! strings cross the boundary. No DOM here.
 
+use forcetrack_core::plausibility::{warnings, Outcome};
+use forcetrack_core::sampled_linear::StabilityLimit;
 use forcetrack_core::schema::{self, ParamSpec, PARAMS};
 use forcetrack_core::{Params, Preset, SimConfig, SimResult, METRICS};
 use js_sys::{Array, Object};
@@ -24,6 +26,9 @@ pub struct Run {
     pub(crate) preset: Preset,
     filled: bool,
     sim_ms: f64,
+    /// The sampled loop's stability limit for these inputs, when found
+    /// ([`Model::simulate_into`] finds it; other runs leave it unknown).
+    pub(crate) limit: Option<StabilityLimit>,
 }
 
 impl Default for Run {
@@ -35,6 +40,7 @@ impl Default for Run {
             preset: Preset::TrialB,
             filled: false,
             sim_ms: 0.0,
+            limit: None,
         }
     }
 }
@@ -43,6 +49,7 @@ impl Run {
     /// Marks the Run empty before its buffers are refilled.
     pub(crate) fn clear(&mut self) {
         self.filled = false;
+        self.limit = None;
     }
 
     /// Records the inputs of the result just simulated into it.
@@ -124,6 +131,21 @@ pub(crate) fn describe(spec: &ParamSpec, value: f64) -> String {
     }
 }
 
+/// `value` to `digits` significant digits, trailing zeros dropped (`2.8`,
+/// `0.952`), for a figure read at a glance.
+pub(crate) fn significant_digits(value: f64, digits: i32) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return significant(value);
+    }
+    let decimals = (digits - 1 - value.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{value:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        text
+    }
+}
+
 /// Six significant digits, trailing zeros dropped; an exponent below 1e-4 and
 /// from 1e6 (`1e-7`, `0.0375`, `25`, `∞`).
 pub(crate) fn significant(value: f64) -> String {
@@ -184,6 +206,65 @@ impl Run {
             put(&object, name, optional(value.filter(|_| self.filled)));
         }
         object
+    }
+
+    /// The sampled loop's stability limit for this run's inputs, as the
+    /// page shows it beside T_s: `{limit}` (s, `null` when there is none
+    /// in the allowed range or it is not known), `text` ("stable up to
+    /// T_s ≈ 2.8 ms"; empty when not known) and `beyond` (this run's T_s
+    /// is past it).
+    pub fn ts_stability(&self) -> Object {
+        let object = Object::new();
+        let limit = self.limit.filter(|_| self.filled);
+        let ts = self.params.implementation.ts;
+        let text = match limit {
+            Some(StabilityLimit::At(limit)) => format!(
+                "stable up to T_s ≈ {} ms",
+                significant_digits(limit * 1e3, 3)
+            ),
+            Some(StabilityLimit::Always(longest)) => {
+                format!("stable at every T_s up to {} s", significant(longest))
+            }
+            Some(StabilityLimit::Never) => "unstable at every T_s".to_owned(),
+            None => String::new(),
+        };
+        put(
+            &object,
+            "limit",
+            optional(limit.and_then(StabilityLimit::value)),
+        );
+        put(&object, "text", text.into());
+        put(
+            &object,
+            "beyond",
+            limit
+                .is_some_and(|limit| ts > 0.0 && !limit.allows(ts))
+                .into(),
+        );
+        object
+    }
+
+    /// What makes this run physically absurd, one sentence each (empty for
+    /// a plausible run): a sampled loop past its limit, |F_in| over 100 ×
+    /// F_d, the robot ending over 1 m from the tissue.
+    pub fn warnings(&self) -> Array {
+        if !self.filled {
+            return Array::new();
+        }
+        let outcome = Outcome {
+            peak_abs_f_in: self.result.metrics.peak_abs_f_in,
+            final_x: self
+                .result
+                .trace
+                .x
+                .last()
+                .copied()
+                .unwrap_or(self.params.x0),
+        };
+        warnings(&self.params, &outcome, self.limit)
+            .iter()
+            .map(|warning| JsValue::from(warning.to_string()))
+            .collect()
     }
 
     /// The last row, as a plain object: `t`, `x`, `f_e`, `k_hat`, `b_hat`,
@@ -358,6 +439,14 @@ mod tests {
             run.difference(&now, &SimConfig::default()),
             "k̂_e(0) = 37.5 N/mⁿ"
         );
+    }
+
+    #[test]
+    fn a_glance_figure_has_the_digits_asked_for() {
+        assert_eq!(significant_digits(2.804_68, 3), "2.8");
+        assert_eq!(significant_digits(0.951_778, 3), "0.952");
+        assert_eq!(significant_digits(5.627_11, 3), "5.63");
+        assert_eq!(significant_digits(123.4, 3), "123");
     }
 
     #[test]
