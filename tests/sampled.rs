@@ -33,8 +33,8 @@ fn sampling_converges_to_the_continuous_controller_in_proportion_to_ts() {
     println!("F_e gap to the continuous run at ts = 4, 2, 1, 0.5 ms: {gaps:?}");
     // Halving ts from 2 ms halves the error (first order, as forward Euler
     // and the zero-order hold are). From 4 ms it shrinks faster: 4 ms is
-    // near the sampled loop's stability limit for trial B (K = 25 and the
-    // 62 rad/s adaptation ringing).
+    // past the sampled loop's stability limit for trial B, 2.80 ms (K = 25
+    // and the 62 rad/s adaptation ringing; the test below).
     assert!(gaps[0] > 2.0 * gaps[1], "{gaps:?}");
     for pair in gaps[1..].windows(2) {
         let ratio = pair[0] / pair[1];
