@@ -123,13 +123,6 @@ impl SampledLoop {
         )
     }
 
-    /// The size of the map's state (2 to [`MAX_STATE`]).
-    fn size(&self) -> usize {
-        2 + usize::from(self.adaptation.is_some())
-            + usize::from(self.velocity == Velocity::Difference)
-            + usize::from(self.delayed)
-    }
-
     /// The map `z_{k+1} = M z_k` from just before one instant to just
     /// before the next, sample period `ts` (s), with the state `z` of the
     /// module's documentation; rows and columns past its size are 0.
@@ -187,28 +180,12 @@ impl SampledLoop {
         SMatrix::from_fn(|i, j| rows[i][j])
     }
 
-    /// The eigenvalues of [`Self::map`] at `ts` (s), of its state's size.
-    pub fn eigenvalues(&self, ts: f64) -> Vec<Complex<f64>> {
-        let map = self.map(ts);
-        // Fixed sizes: no allocation in the Schur decomposition.
-        match self.size() {
-            2 => map
-                .fixed_view::<2, 2>(0, 0)
-                .complex_eigenvalues()
-                .as_slice()
-                .to_vec(),
-            3 => map
-                .fixed_view::<3, 3>(0, 0)
-                .complex_eigenvalues()
-                .as_slice()
-                .to_vec(),
-            4 => map
-                .fixed_view::<4, 4>(0, 0)
-                .complex_eigenvalues()
-                .as_slice()
-                .to_vec(),
-            _ => map.complex_eigenvalues().as_slice().to_vec(),
-        }
+    /// The eigenvalues of [`Self::map`] at `ts` (s); past the state's
+    /// size they are 0 (its rows and columns there are). One size of
+    /// matrix for every state: the page's wasm holds one Schur
+    /// decomposition for it.
+    pub fn eigenvalues(&self, ts: f64) -> [Complex<f64>; MAX_STATE] {
+        self.map(ts).complex_eigenvalues().into()
     }
 
     /// Largest eigenvalue magnitude of [`Self::map`] at `ts` (s): below 1
@@ -398,6 +375,8 @@ mod tests {
         let mut discrete: Vec<(f64, f64)> = sampled
             .eigenvalues(ts)
             .iter()
+            // The padding past (x, ẋ, k̂_e) is 0; these are near 1.
+            .filter(|z| z.norm() > 0.5)
             .map(|z| (z.ln().re / ts, z.ln().im / ts))
             .collect();
         discrete.sort_by(|a, b| b.0.total_cmp(&a.0).then(b.1.total_cmp(&a.1)));
