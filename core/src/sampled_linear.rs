@@ -15,10 +15,15 @@
 //!   holds `u_{k−1}`;
 //! - the robot and tissue (2), (3) move under the held force: linearised,
 //!   `ṗ = A p + B u` with `p = (x, ẋ)`, whose exact flow over one period is
-//!   the zero-order hold `p_{k+1} = Φ p_k + Γ a_k`, `[Φ Γ; 0 1] =
-//!   exp([A B; 0 0] T_s)` (nalgebra's matrix exponential, Padé with
-//!   scaling and squaring: exact to rounding, where integrating the linear
-//!   ODE would add its own truncation error to the limit found).
+//!   the zero-order hold `p_{k+1} = Φ p_k + Γ a_k`, `Φ = exp(A T_s)`,
+//!   `Γ = A⁻¹(Φ − I)B`: the matrix exponential, exact to rounding, where
+//!   integrating the linear ODE would add its own truncation error to the
+//!   limit found. In closed form for the 2 × 2 `A` (`exp_2x2`, checked
+//!   against nalgebra's Padé `exp()` by the tests): nalgebra's, with an
+//!   eigenvalue solver for the radius, cost the page's wasm 31 KB more.
+//!
+//! The spectral radius is Gelfand's `lim ‖Mᵏ‖^(1/k)` by repeated squaring
+//! (checked against the eigenvalues by the tests).
 //!
 //! The partials of (6) and (22) are the analytic ones of
 //! [`crate::linear::jacobian`] (the controller's row of `ẍ` less the
@@ -30,10 +35,10 @@
 //! The state is `(x, ẋ)`, then `k̂_e` (adaptive), `x_{k−1}` (backward
 //! difference), `u_{k−1}` (delay).
 
-use nalgebra::{Complex, Matrix3, SMatrix};
+use nalgebra::SMatrix;
 
 use crate::driver::SimConfig;
-use crate::error::{rounded, Error};
+use crate::error::Error;
 use crate::implementation::{Implementation, Velocity};
 use crate::linear::{self, jacobian, linearise, Linearisation};
 use crate::metrics::Metrics;
@@ -43,8 +48,14 @@ use crate::schema;
 use crate::setpoint::{Setpoint, Shape};
 use crate::tissue::{Tissue, TissueKind};
 
+/// Squarings in [`SampledLoop::spectral_radius`]: `‖M^(2⁴⁰)‖`.
+const SQUARINGS: i32 = 40;
+
 /// The largest state of the map: `(x, ẋ, k̂_e, x_{k−1}, u_{k−1})`.
 pub const MAX_STATE: usize = 5;
+
+/// A map of the state.
+pub type Square = SMatrix<f64, MAX_STATE, MAX_STATE>;
 
 /// The partials at the equilibrium that the map is made of.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,6 +84,36 @@ fn contact_partials(tissue: &Tissue, x: f64, v: f64) -> (f64, f64) {
         ),
         TissueKind::KelvinVoigt => (tissue.k_e, tissue.b_e),
     }
+}
+
+/// `exp(A t)` of a real 2 × 2 matrix in closed form (Cayley–Hamilton):
+/// `e^{τt} (c I + s (A − τ I))` with `τ = tr A / 2`, `q = τ² − det A` and
+/// `c, s = cosh(√q t), sinh(√q t)/√q` (`cos`, `sin` of `√−q` for `q < 0`;
+/// `sinh x / x`'s series near 0). Exact to rounding, as nalgebra's Padé
+/// `exp()` is (the tests compare them), and a few lines where that cost
+/// the page's wasm tens of KB.
+fn exp_2x2(a: [[f64; 2]; 2], t: f64) -> [[f64; 2]; 2] {
+    let tau = 0.5 * (a[0][0] + a[1][1]);
+    let q = tau * tau - (a[0][0] * a[1][1] - a[0][1] * a[1][0]);
+    let root = q.abs().sqrt();
+    let x = root * t;
+    // sinh(x)/x or sin(x)/x, by its series where dividing loses digits.
+    let (c, s_over_t) = if x < 1e-4 {
+        let sign = q.signum();
+        (1.0 + sign * x * x / 2.0, 1.0 + sign * x * x / 6.0)
+    } else if q > 0.0 {
+        // cosh and sinh by exp: the page's wasm has exp already.
+        let (up, down) = (x.exp(), (-x).exp());
+        (0.5 * (up + down), 0.5 * (up - down) / x)
+    } else {
+        (x.cos(), x.sin() / x)
+    };
+    let s = s_over_t * t;
+    let scale = (tau * t).exp();
+    [
+        [scale * (c + s * (a[0][0] - tau)), scale * s * a[0][1]],
+        [scale * s * a[1][0], scale * (c + s * (a[1][1] - tau))],
+    ]
 }
 
 impl SampledLoop {
@@ -108,25 +149,26 @@ impl SampledLoop {
         })
     }
 
-    /// `(Φ, Γ)` of the zero-order hold over `ts` (s): `exp([A B; 0 0] ts)`.
+    /// `(Φ, Γ)` of the zero-order hold over `ts` (s): `Φ = exp(A ts)`,
+    /// `Γ = ∫₀^ts exp(A s) ds B = A⁻¹ (Φ − I) B` (A is invertible in
+    /// contact: `det A = ∂F_e/∂x / m > 0`).
     fn hold(&self, ts: f64) -> ([[f64; 2]; 2], [f64; 2]) {
         let a = self.plant;
-        let augmented = Matrix3::new(
-            a[0][0], a[0][1], 0.0, //
-            a[1][0], a[1][1], self.input, //
-            0.0, 0.0, 0.0,
-        ) * ts;
-        let e = augmented.exp();
-        (
-            [[e[(0, 0)], e[(0, 1)]], [e[(1, 0)], e[(1, 1)]]],
-            [e[(0, 2)], e[(1, 2)]],
-        )
+        let phi = exp_2x2(a, ts);
+        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        // (Φ − I) B with B = (0, input), then A⁻¹ by the adjugate.
+        let (p, q) = (phi[0][1] * self.input, (phi[1][1] - 1.0) * self.input);
+        let gamma = [
+            (a[1][1] * p - a[0][1] * q) / det,
+            (-a[1][0] * p + a[0][0] * q) / det,
+        ];
+        (phi, gamma)
     }
 
     /// The map `z_{k+1} = M z_k` from just before one instant to just
     /// before the next, sample period `ts` (s), with the state `z` of the
     /// module's documentation; rows and columns past its size are 0.
-    pub fn map(&self, ts: f64) -> SMatrix<f64, MAX_STATE, MAX_STATE> {
+    pub fn map(&self, ts: f64) -> Square {
         type Row = [f64; MAX_STATE];
         let adaptive = self.adaptation.is_some();
         let difference = self.velocity == Velocity::Difference;
@@ -181,20 +223,37 @@ impl SampledLoop {
     }
 
     /// The eigenvalues of [`Self::map`] at `ts` (s); past the state's
-    /// size they are 0 (its rows and columns there are). One size of
-    /// matrix for every state: the page's wasm holds one Schur
-    /// decomposition for it.
-    pub fn eigenvalues(&self, ts: f64) -> [Complex<f64>; MAX_STATE] {
+    /// size they are 0 (its rows and columns there are). For the tests:
+    /// [`Self::spectral_radius`] needs no Schur decomposition.
+    #[cfg(test)]
+    fn eigenvalues(&self, ts: f64) -> [nalgebra::Complex<f64>; MAX_STATE] {
         self.map(ts).complex_eigenvalues().into()
     }
 
-    /// Largest eigenvalue magnitude of [`Self::map`] at `ts` (s): below 1
-    /// the sampled loop is locally stable.
+    /// Largest eigenvalue magnitude of [`Self::map`] at `ts` (s), below 1
+    /// where the sampled loop is locally stable: Gelfand's formula,
+    /// `ρ = lim ‖Mᵏ‖^(1/k)`, at `k = 2⁴⁰` by squaring (rescaled at each
+    /// square; the `k`-th root of the constant in `‖Mᵏ‖ ≈ C ρᵏ` is within
+    /// 1e-10 of 1 there). A few multiplications of 5 × 5 matrices, where an
+    /// eigenvalue solver cost the page's wasm a Schur decomposition.
     pub fn spectral_radius(&self, ts: f64) -> f64 {
-        self.eigenvalues(ts)
-            .iter()
-            .map(|z| z.norm())
-            .fold(0.0, f64::max)
+        let mut power = self.map(ts);
+        // ln of what was divided out of M^(2^j) so far.
+        let mut log_scale = 0.0;
+        for _ in 0..SQUARINGS {
+            let norm = power.norm();
+            if norm == 0.0 {
+                return 0.0;
+            }
+            log_scale = 2.0 * (log_scale + norm.ln());
+            power /= norm;
+            power = power * power;
+        }
+        let norm = power.norm();
+        if norm == 0.0 {
+            return 0.0;
+        }
+        ((log_scale + norm.ln()) / 2f64.powi(SQUARINGS)).exp()
     }
 
     /// The longest sample period from [`Implementation::MIN_TS`] up to
@@ -341,15 +400,6 @@ pub fn sampled_loop_at(
     SampledLoop::at(&system, &linearisation.equilibrium, &params.implementation)
 }
 
-/// The sample period past the limit as a message's phrase.
-pub fn describe_limit(limit: StabilityLimit) -> String {
-    match limit {
-        StabilityLimit::At(ts) => format!("{} s", rounded(ts)),
-        StabilityLimit::Always(ts) => format!("beyond {} s", rounded(ts)),
-        StabilityLimit::Never => "below the shortest sample period allowed".into(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -391,6 +441,55 @@ mod tests {
                 (re - pole.re).abs() < 1e-3 * scale && (im - pole.im).abs() < 1e-3 * scale,
                 "discrete {re} + {im}i, continuous {pole:?}"
             );
+        }
+    }
+
+    #[test]
+    fn the_closed_form_exponential_is_nalgebras() {
+        // Real, complex and nearly repeated eigenvalues, short and long t.
+        for (a, t) in [
+            ([[0.0, 1.0], [-961.5, -2.1]], 3e-3),
+            ([[0.0, 1.0], [-4.0, -5.0]], 0.7),
+            ([[0.0, 1.0], [-1.0, -2.0 - 1e-9]], 2.0),
+            ([[0.0, 1.0], [-961.5, -2.1]], 1e-9),
+        ] {
+            let ours = exp_2x2(a, t);
+            let theirs = (nalgebra::Matrix2::new(a[0][0], a[0][1], a[1][0], a[1][1]) * t).exp();
+            for i in 0..2 {
+                for j in 0..2 {
+                    let scale = theirs.norm();
+                    assert!(
+                        (ours[i][j] - theirs[(i, j)]).abs() <= 1e-12 * scale,
+                        "{a:?} at {t}: {ours:?} against {theirs}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn gelfands_radius_is_the_largest_eigenvalue_magnitude() {
+        let (sampled, _) = trial_b();
+        for variant in [
+            sampled,
+            SampledLoop {
+                delayed: true,
+                velocity: Velocity::Difference,
+                ..sampled
+            },
+        ] {
+            for ts in [1e-4, 1e-3, 2.8e-3, 2.9e-3, 1e-2] {
+                let largest = variant
+                    .eigenvalues(ts)
+                    .iter()
+                    .map(|z| z.norm())
+                    .fold(0.0, f64::max);
+                let radius = variant.spectral_radius(ts);
+                assert!(
+                    (radius - largest).abs() <= 1e-9 * largest,
+                    "ts {ts}: {radius} against {largest}"
+                );
+            }
         }
     }
 
