@@ -1275,6 +1275,22 @@ try {
     await loadAndWaitForFirstPlot(page, url);
   });
 
+  await check("the sampled loop's limit shows beside T_s, and a physically absurd run says so over the plots", async () => {
+    const shown = () => page.evaluate(() => ({
+      limit: document.getElementById("ts-limit").textContent,
+      beyond: document.getElementById("ts-limit").classList.contains("beyond"),
+      absurd: document.getElementById("absurd").hidden ? null : document.getElementById("absurd").textContent,
+    }));
+    let now = await shown();
+    assert(now.limit === "stable up to T_s ≈ 2.8 ms" && !now.beyond && now.absurd === null, JSON.stringify(now));
+    await loadAndWaitForFirstPlot(page, `${url}?ts=0.05`);
+    now = await shown();
+    assert(now.beyond && now.limit.startsWith("stable up to T_s ≈ 2.8 ms"), JSON.stringify(now));
+    assert(now.absurd?.includes("past the sampled loop's stability limit") && now.absurd.includes("|F_in| reaches"), JSON.stringify(now));
+    await loadAndWaitForFirstPlot(page, url);
+    assert((await shown()).absurd === null, "the banner stays for trial B");
+  });
+
   await check("dark and projector views render (panels, page colours, text ≥ 16 px)", async () => {
     const light = await panelHashes(page);
     let before = await frames(page);

@@ -217,7 +217,7 @@ impl Model {
     pub fn simulate_into(&mut self, run: &mut Run) -> Result<(), JsError> {
         let config = page_config(self.settings, self.params.t_end);
         self.fill(run, config)?;
-        run.limit = self.stability_limit(&config, &run.result);
+        run.limit = Some(self.stability_limit(&config, &run.result));
         Ok(())
     }
 
@@ -448,7 +448,7 @@ mod tests {
             model.simulate_into(&mut run).expect("a run");
             limits.push(run.limit);
         }
-        let Some(StabilityLimit::At(limit)) = limits[0] else {
+        let Some(Some(StabilityLimit::At(limit))) = limits[0] else {
             panic!("{limits:?}")
         };
         assert!((0.0028..0.0029).contains(&limit), "{limit}");
@@ -457,7 +457,7 @@ mod tests {
         // Another gain is another limit (α doubled: 5.6 ms).
         model.set_param("alpha", 2e-7).expect("α");
         model.simulate_into(&mut run).expect("a run");
-        let Some(StabilityLimit::At(doubled)) = run.limit else {
+        let Some(Some(StabilityLimit::At(doubled))) = run.limit else {
             panic!("{:?}", run.limit)
         };
         assert!((0.0055..0.0057).contains(&doubled), "{doubled}");

@@ -26,9 +26,10 @@ pub struct Run {
     pub(crate) preset: Preset,
     filled: bool,
     sim_ms: f64,
-    /// The sampled loop's stability limit for these inputs, when found
-    /// ([`Model::simulate_into`] finds it; other runs leave it unknown).
-    pub(crate) limit: Option<StabilityLimit>,
+    /// The sampled loop's stability limit for these inputs: `None` when not
+    /// looked for (only [`Model::simulate_into`] looks), `Some(None)` when
+    /// there is none (the continuous run does not come to rest in contact).
+    pub(crate) limit: Option<Option<StabilityLimit>>,
 }
 
 impl Default for Run {
@@ -215,17 +216,25 @@ impl Run {
     /// is past it).
     pub fn ts_stability(&self) -> Object {
         let object = Object::new();
-        let limit = self.limit.filter(|_| self.filled);
+        let looked = self.limit.filter(|_| self.filled);
+        let limit = looked.flatten();
         let ts = self.params.implementation.ts;
-        let text = match limit {
-            Some(StabilityLimit::At(limit)) => format!(
+        let text = match looked {
+            Some(Some(StabilityLimit::At(limit))) => format!(
                 "stable up to T_s ≈ {} ms",
                 significant_digits(limit * 1e3, 3)
             ),
-            Some(StabilityLimit::Always(longest)) => {
+            Some(Some(StabilityLimit::Always(longest))) => {
                 format!("stable at every T_s up to {} s", significant(longest))
             }
-            Some(StabilityLimit::Never) => "unstable at every T_s".to_owned(),
+            Some(Some(StabilityLimit::Never)) => format!(
+                "unstable sampled at every T_s allowed (from {} s)",
+                significant(forcetrack_core::implementation::Implementation::MIN_TS)
+            ),
+            Some(None) => {
+                "no stability limit for T_s: the continuous run does not come to rest in contact"
+                    .to_owned()
+            }
             None => String::new(),
         };
         put(
@@ -261,7 +270,7 @@ impl Run {
                 .copied()
                 .unwrap_or(self.params.x0),
         };
-        warnings(&self.params, &outcome, self.limit)
+        warnings(&self.params, &outcome, self.limit.flatten())
             .iter()
             .map(|warning| JsValue::from(warning.to_string()))
             .collect()
