@@ -1283,12 +1283,14 @@ try {
     }));
     let now = await shown();
     assert(now.limit === "stable up to T_s ≈ 2.8 ms" && !now.beyond && now.absurd === null, JSON.stringify(now));
-    await loadAndWaitForFirstPlot(page, `${url}?ts=0.05`);
+    // By the box, not a link: leaving the page would abort its workers' fetches.
+    await setNumber(page, "ts", 0.05);
     now = await shown();
     assert(now.beyond && now.limit.startsWith("stable up to T_s ≈ 2.8 ms"), JSON.stringify(now));
     assert(now.absurd?.includes("past the sampled loop's stability limit") && now.absurd.includes("|F_in| reaches"), JSON.stringify(now));
-    await loadAndWaitForFirstPlot(page, url);
-    assert((await shown()).absurd === null, "the banner stays for trial B");
+    await setNumber(page, "ts", 0);
+    now = await shown();
+    assert(now.absurd === null && !now.beyond, `back at T_s = 0: ${JSON.stringify(now)}`);
   });
 
   await check("dark and projector views render (panels, page colours, text ≥ 16 px)", async () => {

@@ -359,6 +359,11 @@ impl RunArgs {
             sampled_only.push("--velocity difference".to_string());
         }
         note_sampled_only(&sampled_only, &params);
+        if self.set_names().any(|name| name == "anti_windup")
+            && params.implementation.f_max.is_none()
+        {
+            note("--set anti_windup takes effect only with an actuator limit (--set f_max=…); without one it changes nothing");
+        }
         Ok((params, config))
     }
 }

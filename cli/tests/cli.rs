@@ -628,6 +628,21 @@ fn physically_absurd_runs_say_so_on_stderr() {
     }
 }
 
+/// `anti_windup` without an actuator limit changes nothing: a note says so.
+#[test]
+fn anti_windup_without_an_actuator_limit_is_noted() {
+    let alone = forcetrack(&["metrics", "--set", "anti_windup=1"]);
+    assert!(alone.status.success());
+    assert!(
+        stderr(&alone).contains("note: --set anti_windup takes effect only with an actuator limit"),
+        "{}",
+        stderr(&alone)
+    );
+    assert_eq!(stdout(&alone), stdout(&forcetrack(&["metrics"])));
+    let limited = forcetrack(&["metrics", "--set", "anti_windup=1", "--set", "f_max=5"]);
+    assert_eq!(stderr(&limited), "");
+}
+
 /// The frozen-estimate controller has poles too: its estimates are
 /// constants, so only the robot's two states are linearised, at the rest
 /// point the run reaches.
