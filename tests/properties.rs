@@ -41,15 +41,12 @@ fn any_value(spec: &'static ParamSpec) -> BoxedStrategy<Option<f64>> {
 }
 
 /// One value per name of [`PARAMS`] (the horizon from `horizon`), set in
-/// the schema's order except `k_hat0_pct` first (setting it forgets explicit
-/// estimates).
+/// the schema's order (any order gives the same state).
 fn params_from(horizon: BoxedStrategy<f64>) -> impl Strategy<Value = Params> {
     let values: Vec<_> = PARAMS.iter().map(any_value).collect();
     (values, horizon).prop_map(|(values, t_end)| {
         let mut params = Params::default();
-        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
-        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
-        for (spec, value) in assignments {
+        for (spec, value) in PARAMS.iter().zip(values) {
             if let Some(value) = value {
                 params
                     .set(spec.name, value)
@@ -189,6 +186,43 @@ fn any_allowed_input_gives_finite_values_or_a_typed_error() {
                 }
                 Err(other) => prop_assert!(false, "unexpected error {other}"),
             }
+            Ok(true)
+        },
+    );
+}
+
+/// The order of the settings never changes the state: any subset of the
+/// schema's parameters (always with `k_hat0_pct` and an explicit `k_hat0`
+/// or `b_hat0`, the pair that once depended on order), set in any order,
+/// gives the state of setting them in the schema's order.
+#[test]
+fn every_order_of_the_settings_gives_the_same_state() {
+    let values: Vec<_> = PARAMS.iter().map(any_value).collect();
+    let estimates = (in_range(1e-6, 1e4), in_range(-1e5, 1e5), in_range(1.0, 500.0));
+    let strategy = (values, estimates).prop_flat_map(|(values, (k_hat0, b_hat0, pct))| {
+        let mut assignments: Vec<(&'static str, f64)> = PARAMS
+            .iter()
+            .zip(values)
+            .filter_map(|(spec, value)| value.map(|v| (spec.name, v)))
+            .filter(|(name, _)| !matches!(*name, "k_hat0" | "b_hat0" | "k_hat0_pct"))
+            .collect();
+        assignments.extend([("k_hat0", k_hat0), ("b_hat0", b_hat0), ("k_hat0_pct", pct)]);
+        let in_order = assignments.clone();
+        (Just(in_order), Just(assignments).prop_shuffle())
+    });
+    property(
+        "every order of the settings",
+        500,
+        strategy,
+        |(in_order, shuffled)| {
+            let state = |assignments: &[(&str, f64)]| {
+                let mut params = Params::default();
+                for &(name, value) in assignments {
+                    params.set(name, value).expect("in range by construction");
+                }
+                params
+            };
+            prop_assert_eq!(state(&in_order), state(&shuffled));
             Ok(true)
         },
     );
@@ -341,9 +375,7 @@ fn explorable_params() -> impl Strategy<Value = Params> {
         .collect();
     sliders.prop_map(|values| {
         let mut params = Params::default();
-        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
-        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
-        for (spec, value) in assignments {
+        for (spec, value) in PARAMS.iter().zip(values) {
             if spec.slider.is_some() && spec.group != schema::Group::Implementation {
                 params
                     .set(spec.name, value)
@@ -551,7 +583,7 @@ fn unknown_parameter_names_are_listed() {
     }
 }
 
-/// `k_hat0_pct` re-derives both estimates after an explicit `k_hat0`; the
+/// An explicit `k_hat0` beats `k_hat0_pct` whichever is set first; the
 /// default estimates follow `ke`/`be` (75 % of truth); `get` says which is
 /// which, so a get → set round trip is visible.
 #[test]
@@ -568,8 +600,10 @@ fn initial_estimates_follow_the_truth_unless_given() {
     assert_eq!(params.get("k_hat0").unwrap(), Explicit(10.0));
     assert_eq!(params.get("k_hat_min").unwrap(), Derived(1.0));
     params.set("k_hat0_pct", 50.0).unwrap();
-    assert_eq!(params.get("k_hat0").unwrap(), Derived(50.0));
+    assert_eq!(params.get("k_hat0").unwrap(), Explicit(10.0));
     assert_eq!(params.get("b_hat0").unwrap(), Derived(2.0));
+    params.unset("k_hat0").unwrap();
+    assert_eq!(params.get("k_hat0").unwrap(), Derived(50.0));
     // The model follows the plant until set, and again after unset.
     assert_eq!(params.get("m_model").unwrap(), Derived(1.0));
     params.set("m", 2.0).unwrap();

@@ -408,6 +408,9 @@ async function start() {
     for (const [name, value] of pendingParams) {
       try {
         model.set_param(name, value);
+        // Moving this slider asks for estimates in % of the truth: an
+        // explicit k̂_e(0) or b̂_e(0) (from a link) would beat it.
+        if (name === "k_hat0_pct") for (const estimate of ["k_hat0", "b_hat0"]) model.unset_param(estimate);
         errors.delete(name);
         changed = true;
       } catch (error) {
@@ -650,15 +653,15 @@ async function start() {
     pendingParams.clear();
     for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
     const { notes, pinCodes } = readUrlState(query, {
-      model, schema, map,
-      selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
+      model, map,
       refuse: (name, message) => errors.set(name, message),
       label: (name) => controls.label(name),
     });
-    model.set_integrator(integrator.value);
-    model.set_controller(controller.value);
-    model.set_setpoint(setpointShape.value);
-    model.set_velocity(velocitySource.value);
+    const chosen = model.settings();
+    integrator.value = chosen.integrator;
+    controller.value = chosen.controller;
+    setpointShape.value = chosen.setpoint;
+    velocitySource.value = chosen.velocity;
     // The link's pinned runs, each made again from its code (over the link's preset).
     const pinModel = new Model();
     pinCodes.forEach((code, i) => {

@@ -16,29 +16,30 @@
 // lossless. Read once at load, hostile input made harmless: at most 2,000
 // characters read, unknown keys ignored and listed, each bad value refused
 // with the message a slider would get while the rest apply, nothing of the
-// URL ever reaching innerHTML or a style. Written back with
+// URL ever reaching innerHTML or a style. The Model's part is read and
+// written by the core's one codec (`read_link`, `state_query`). Written back with
 // history.replaceState at most four times a second.
 
 /** Characters of the query that are read at all. */
 export const MAX_QUERY_LENGTH = 2000;
 const WRITE_INTERVAL_MS = 250;
 
-/** The selects the URL may set, by key. */
-const SELECT_KEYS = ["integrator", "controller", "setpoint", "velocity"];
 /** The gain map's keys (handed to its panel). */
 const MAP_KEYS = ["map_x", "map_y", "map_points", "map_metric", "map_colour"];
 /** Most pinned runs (the page's overlay slots for pins). */
 export const MAX_PINS = 5;
 
 /**
- * Applies the URL's query to the Model, the selects and the gain map
- * (`map.applyLinkState`). `refuse(name, message)` records a refused
- * parameter as a slider's refusal is recorded. Returns `{notes, pinCodes}`:
- * notes for the page (unknown keys, repeated keys, a cut query, refused
- * selects and map keys) and the pinned runs' codes, for the caller to run
- * once the Model is set.
+ * Applies the URL's query to the Model (the core's codec,
+ * `Model.read_link`: the same one `state_query` writes), then the page's
+ * own keys to the gain map (`map.applyLinkState`). `refuse(name, message)`
+ * records a refused parameter as a slider's refusal is recorded. Returns
+ * `{notes, pinCodes}`: notes for the page (unknown and repeated keys, a cut
+ * query, refused selections and map keys) and the pinned runs' codes, for
+ * the caller to run once the Model is set. The selects are the caller's to
+ * set from `model.settings()`.
  */
-export function readUrlState(query, { model, schema, selects, map, refuse, label }) {
+export function readUrlState(query, { model, map, refuse, label }) {
   const notes = [];
   const result = { notes, pinCodes: [] };
   let text = query.startsWith("?") ? query.slice(1) : query;
@@ -46,72 +47,20 @@ export function readUrlState(query, { model, schema, selects, map, refuse, label
     notes.push(`the link's query was cut to its first ${MAX_QUERY_LENGTH} characters`);
     text = text.slice(0, MAX_QUERY_LENGTH);
   }
-  let pairs;
-  try {
-    pairs = [...new URLSearchParams(text)];
-  } catch {
-    notes.push("the link's query could not be read");
-    return result;
-  }
-  const names = new Set(schema.map((spec) => spec.name));
-  const seen = new Set();
-  const unknown = [];
-  const repeated = [];
-  const first = new Map();
-  for (const [key, value] of pairs) {
-    if (seen.has(key)) {
-      if (!repeated.includes(key)) repeated.push(key);
-      continue;
-    }
-    seen.add(key);
-    first.set(key, value);
-  }
-  if (first.has("preset")) {
-    try {
-      model.load_preset(first.get("preset"));
-    } catch (error) {
-      notes.push(`preset: ${error instanceof Error ? error.message : String(error)}`);
-    }
-  }
+  const reading = model.read_link(text, ["pins", ...MAP_KEYS]);
+  for (const [name, message] of reading.refused) refuse(name, `${label(name)}: ${message}`);
   const mapKeys = new Map();
-  for (const [key, value] of first) {
-    if (key === "preset") continue;
-    if (key === "pins") {
-      const codes = value.split(";");
-      if (codes.length > MAX_PINS) notes.push(`pins: ${codes.length} given, only the first ${MAX_PINS} are kept`);
-      result.pinCodes = codes.slice(0, MAX_PINS);
-      continue;
-    }
-    if (MAP_KEYS.includes(key)) {
+  for (const [key, value] of reading.page) {
+    if (key !== "pins") {
       mapKeys.set(key, value);
       continue;
     }
-    if (SELECT_KEYS.includes(key)) {
-      const select = selects[key];
-      if ([...select.options].some((option) => option.value === value)) select.value = value;
-      else notes.push(`${key}: '${value.slice(0, 40)}' is not one of ${[...select.options].map((o) => o.value).join(", ")}`);
-      continue;
-    }
-    if (!names.has(key)) {
-      unknown.push(key.slice(0, 40));
-      continue;
-    }
-    // Only plain decimal numbers: Number() alone would take "0x10", " 5 ", "Infinity".
-    const decimal = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/.test(value);
-    const number = decimal ? Number(value) : NaN;
-    if (!decimal) {
-      refuse(key, `${label(key)}: '${value.slice(0, 40)}' from the link is not a number`);
-      continue;
-    }
-    try {
-      model.set_param(key, number);
-    } catch (error) {
-      refuse(key, `${label(key)}: ${error instanceof Error ? error.message : String(error)}`);
-    }
+    const codes = value.split(";");
+    if (codes.length > MAX_PINS) notes.push(`pins: ${codes.length} given, only the first ${MAX_PINS} are kept`);
+    result.pinCodes = codes.slice(0, MAX_PINS);
   }
   if (mapKeys.size > 0) notes.push(...map.applyLinkState(mapKeys));
-  if (unknown.length > 0) notes.push(`ignored unknown keys: ${unknown.slice(0, 10).join(", ")}${unknown.length > 10 ? ", …" : ""}`);
-  if (repeated.length > 0) notes.push(`given twice, the first used: ${repeated.slice(0, 10).join(", ")}`);
+  notes.push(...reading.notes);
   return result;
 }
 

@@ -754,3 +754,30 @@ fn max_steps_sets_the_step_budget_within_its_range() {
         );
     }
 }
+
+#[test]
+fn the_order_of_the_sets_never_changes_the_run() {
+    let sets = [
+        ["--set", "k_hat0=30"],
+        ["--set", "k_hat0_pct=50"],
+        ["--set", "b_hat0=2"],
+    ];
+    let mut outputs = Vec::new();
+    for order in [[0, 1, 2], [1, 0, 2], [2, 1, 0], [1, 2, 0]] {
+        let mut args = vec!["metrics", "--t-end", "0.5"];
+        for i in order {
+            args.extend(sets[i]);
+        }
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        outputs.push(stdout(&output));
+    }
+    assert!(outputs.iter().all(|o| o == &outputs[0]), "{outputs:?}");
+    // The explicit estimate beats the fraction: k̂_e(0) = 30, not 50 % of 50.
+    let output = forcetrack(&[
+        "simulate", "--t-end", "0.01", "--dt", "0.01", "--set", "k_hat0_pct=50", "--set",
+        "k_hat0=30",
+    ]);
+    let table = Table::parse(&stdout(&output));
+    assert_eq!(table.column("k_hat")[0], 30.0);
+}

@@ -336,12 +336,20 @@ pub struct TimeEvent {
 impl TimeEvents {
     /// The times strictly inside `(0, t_end)`, sorted, duplicates removed,
     /// and, with `period = Some(T_s)`, every `k·T_s` (k ≥ 1) inside it.
+    ///
+    /// `k·T_s` is a rounded product (`10000 × 0.0006 = 5.999999999999999`):
+    /// an instant within a few ulps of `t_end` or of a breakpoint *is* that
+    /// time, so no step of a few ulps is ever asked for. The same holds for
+    /// a breakpoint within a few ulps of `t_end`.
     pub fn new(times: &[f64], t_end: f64, period: Option<f64>) -> Self {
         // Each inserted in order (a set-point has at most two breakpoints):
         // with the benchmarks' median a selection, no sort is compiled into
         // the page's wasm (1.6 KB).
         let mut sorted: Vec<f64> = Vec::with_capacity(times.len());
-        for &t in times.iter().filter(|&&t| t > 0.0 && t < t_end) {
+        for &t in times
+            .iter()
+            .filter(|&&t| t > 0.0 && t < t_end && !same_instant(t, t_end))
+        {
             let at = sorted.partition_point(|&earlier| earlier < t);
             if sorted.get(at) != Some(&t) {
                 sorted.insert(at, t);
@@ -359,12 +367,14 @@ impl TimeEvents {
     fn next_sample(&self) -> Option<f64> {
         self.period
             .map(|(ts, k)| k as f64 * ts)
-            .filter(|&t| t < self.t_end)
+            .filter(|&t| t < self.t_end && !same_instant(t, self.t_end))
     }
 
-    /// The next time event, if any is left.
+    /// The next time event, if any is left. A sample instant within a few
+    /// ulps of a breakpoint is reported at the breakpoint.
     pub fn peek(&self) -> Option<f64> {
         match (self.times.get(self.next).copied(), self.next_sample()) {
+            (Some(a), Some(b)) if same_instant(a, b) => Some(a),
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         }
@@ -383,7 +393,7 @@ impl TimeEvents {
         if breakpoint {
             self.next += 1;
         }
-        let sample = self.next_sample() == Some(t);
+        let sample = self.next_sample().is_some_and(|s| same_instant(s, t));
         if let (true, Some((_, k))) = (sample, self.period.as_mut()) {
             *k += 1;
         }
@@ -391,18 +401,57 @@ impl TimeEvents {
     }
 }
 
+/// Two times a few rounding errors apart: `k·T_s` is one rounded product
+/// of a rounded `T_s`, and a breakpoint or `t_end` is a rounded decimal,
+/// so 4 ulps of the larger covers what separates equal instants.
+fn same_instant(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn breakpoints_and_sample_instants_merge_in_order() {
-        let mut events = TimeEvents::new(&[0.25, 0.1, 0.25, 2.0], 0.45, Some(0.1));
+    /// Every event time of `events`, in order, with its kinds.
+    fn drain(mut events: TimeEvents) -> Vec<(f64, bool, bool)> {
         let mut seen = Vec::new();
         while let Some(t) = events.peek() {
             let kind = events.pop();
             seen.push((t, kind.breakpoint, kind.sample));
         }
+        seen
+    }
+
+    #[test]
+    fn an_instant_a_few_ulps_before_the_end_is_the_end() {
+        // 10000 × 0.0006 = 5.999999999999999, one ulp before t_end = 6.
+        let seen = drain(TimeEvents::new(&[], 6.0, Some(0.0006)));
+        assert_eq!(seen.len(), 9999);
+        let last = seen.last().unwrap().0;
+        assert!(6.0 - last > 5e-4, "last instant {last}");
+        // 3000 × 0.0045 = 13.499999999999998.
+        let seen = drain(TimeEvents::new(&[], 13.5, Some(0.0045)));
+        assert_eq!(seen.len(), 2999);
+        // A breakpoint an ulp before t_end is t_end too.
+        let seen = drain(TimeEvents::new(&[5.999999999999999], 6.0, None));
+        assert!(seen.is_empty(), "{seen:?}");
+    }
+
+    #[test]
+    fn an_instant_a_few_ulps_from_a_breakpoint_is_the_breakpoint() {
+        // 12000 × 0.0003 = 3.5999999999999996, an ulp before fd_t1 = 3.6.
+        assert_ne!(12000.0 * 0.0003, 3.6);
+        let seen = drain(TimeEvents::new(&[3.6], 5.0, Some(0.0003)));
+        let at = seen.iter().position(|e| e.0 == 3.6).unwrap();
+        assert_eq!(seen[at], (3.6, true, true));
+        assert!(seen.iter().all(|e| e.0 != 12000.0 * 0.0003));
+        assert_eq!(seen.len(), 16666);
+        assert!(seen.windows(2).all(|w| w[1].0 - w[0].0 > 1e-4));
+    }
+
+    #[test]
+    fn breakpoints_and_sample_instants_merge_in_order() {
+        let seen = drain(TimeEvents::new(&[0.25, 0.1, 0.25, 2.0], 0.45, Some(0.1)));
         let expected = [
             (0.1, true, true),
             (0.2, false, true),

@@ -276,9 +276,10 @@ impl Params {
     /// its range. Nothing changes on error. A derived parameter becomes
     /// explicit.
     ///
-    /// `k_hat0_pct` sets the fraction of the truth used for both initial
-    /// estimates and forgets explicit `k_hat0`/`b_hat0`, so they follow
-    /// `k_e`/`b_e` again.
+    /// `k_hat0_pct` sets the fraction of the truth used for the initial
+    /// estimates that are not given: an explicit `k_hat0`/`b_hat0` always
+    /// beats it, so the order of two settings never changes the result
+    /// ([`Self::unset`] makes an estimate follow the fraction again).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
         let spec = schema::spec(name)?;
         let value = check(spec, value)?;
@@ -310,11 +311,7 @@ impl Params {
             "seed" => self.implementation.seed = value,
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
-            "k_hat0_pct" => {
-                self.initial_estimate_fraction = value / 100.0;
-                self.k_hat0 = None;
-                self.b_hat0 = None;
-            }
+            "k_hat0_pct" => self.initial_estimate_fraction = value / 100.0,
             "t_end" => self.t_end = value,
             other => unreachable_name(other),
         }

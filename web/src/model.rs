@@ -187,10 +187,11 @@ impl Model {
     }
 
     /// The settings as a plain object: `integrator` (`accurate`/`ode45`),
-    /// `controller` (`adaptive`/`frozen`) and `preset` (the one last loaded,
-    /// `trial-b` at first).
+    /// `controller` (`adaptive`/`frozen`), `setpoint` (the shape's name),
+    /// `velocity` (`measured`/`difference`) and `preset` (the one last
+    /// loaded, `trial-b` at first).
     pub fn settings(&self) -> Object {
-        settings_object(&self.settings, self.preset)
+        settings_object(&self.settings, &self.params, self.preset)
     }
 
     /// Simulates the current inputs into a new [`Run`]. Throws an `Error`
@@ -289,8 +290,8 @@ impl Model {
     }
 }
 
-/// `{integrator, controller, preset}` of a Model or a Run.
-pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
+/// `{integrator, controller, setpoint, velocity, preset}` of a Model or a Run.
+pub(crate) fn settings_object(settings: &SimConfig, params: &Params, preset: Preset) -> Object {
     let object = Object::new();
     put(
         &object,
@@ -301,6 +302,12 @@ pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
         &object,
         "controller",
         controller_name(settings.controller).into(),
+    );
+    put(&object, "setpoint", params.setpoint.shape.name().into());
+    put(
+        &object,
+        "velocity",
+        params.implementation.velocity.name().into(),
     );
     put(&object, "preset", preset.name().into());
     object

@@ -265,9 +265,10 @@ impl Run {
     }
 
     /// The settings the run was made with, as a plain object: `integrator`,
-    /// `controller` and `preset` (the one its parameters started from).
+    /// `controller`, `setpoint`, `velocity` and `preset` (the one its
+    /// parameters started from).
     pub fn settings(&self) -> Object {
-        settings_object(&self.config, self.preset)
+        settings_object(&self.config, &self.params, self.preset)
     }
 
     /// Name, unit and meaning of every metric, in the order of

@@ -11,13 +11,15 @@
 //! `measured`). [`parse`] of [`query`] gives back the same state, bit for bit.
 
 use forcetrack_core::implementation::Velocity;
-use forcetrack_core::schema::PARAMS;
+use forcetrack_core::schema::{self, PARAMS};
 use forcetrack_core::{
     ControllerKind, ParamError, ParamValue, Params, Preset, Shape, SimConfig, Tolerance,
 };
 use wasm_bindgen::prelude::*;
 
-use crate::js::js_error;
+use js_sys::{Array, Object};
+
+use crate::js::{js_error, put};
 use crate::model::{controller_name, integrator_name, Model};
 use crate::run::Run;
 
@@ -226,76 +228,160 @@ pub(crate) fn pin_code(
         .join(",")
 }
 
+/// What a key of a link asked that was not done (the rest of the link
+/// still applies, see [`read_pairs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Problem {
+    /// The key, at most 40 characters of it.
+    pub key: String,
+    /// What kind of problem it is.
+    pub kind: ProblemKind,
+    /// Why, in the words a strict reading fails with.
+    pub error: ParamError,
+}
+
+/// The kinds of [`Problem`], each said in its own way on the page.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ProblemKind {
+    /// No parameter, selection or page key has this name.
+    Unknown,
+    /// Given again: the first value is used.
+    Repeated,
+    /// A parameter's value is not a number or outside its range.
+    Refused,
+    /// A preset or selection that is not one of its names.
+    Choice,
+}
+
+/// A link read as far as it goes: the state of its pairs (see
+/// [`read_pairs`]), the page's own keys it holds and what was not done.
+#[derive(Debug, Clone)]
+pub(crate) struct Reading {
+    pub params: Params,
+    pub settings: SimConfig,
+    pub preset: Preset,
+    /// The pairs whose keys are in `page_keys`, in the link's order.
+    pub page: Vec<(String, String)>,
+    pub problems: Vec<Problem>,
+}
+
 /// The state of `pairs` over `preset` (or their own `preset` key, else
-/// trial B), as [`parse`] describes.
+/// trial B), as [`parse`] describes, read as far as it goes: each key
+/// that cannot be applied is a [`Problem`] and the others still apply;
+/// a repeated key's first value is used. Keys in `page_keys` are handed
+/// back untouched. The order of the pairs never matters: each names
+/// one value, and an explicit value beats a derived one
+/// ([`Params::set`]).
+pub(crate) fn read_pairs(
+    pairs: &[(&str, &str)],
+    preset: Option<Preset>,
+    settings: SimConfig,
+    page_keys: &[&str],
+) -> Reading {
+    let bad = |what: String| ParamError::Inconsistent { what };
+    let mut problems = Vec::new();
+    let mut problem = |key: &str, kind, error| {
+        problems.push(Problem {
+            key: clip(key),
+            kind,
+            error,
+        })
+    };
+    let mut first: Vec<(&str, &str)> = Vec::with_capacity(pairs.len());
+    for &(key, value) in pairs {
+        if key.chars().count() > 40 {
+            let error = bad(format!("state: unknown key '{}'", clip(key)));
+            problem(key, ProblemKind::Unknown, error);
+        } else if first.iter().any(|(seen, _)| *seen == key) {
+            let error = bad(format!("state: '{}' is given twice", clip(key)));
+            problem(key, ProblemKind::Repeated, error);
+        } else {
+            first.push((key, value));
+        }
+    }
+    let named = first.iter().find(|(key, _)| *key == "preset");
+    let preset = match named.map(|(_, name)| Preset::from_name(name)) {
+        Some(Ok(named)) => named,
+        Some(Err(error)) => {
+            problem("preset", ProblemKind::Choice, error);
+            preset.unwrap_or(Preset::TrialB)
+        }
+        None => preset.unwrap_or(Preset::TrialB),
+    };
+    let mut reading = Reading {
+        params: Params::preset(preset),
+        settings: SimConfig {
+            tolerance: Tolerance::Accurate,
+            controller: ControllerKind::Adaptive,
+            ..settings
+        },
+        preset,
+        page: Vec::new(),
+        problems: Vec::new(),
+    };
+    for &(key, value) in &first {
+        if key == "preset" {
+            continue;
+        }
+        if page_keys.contains(&key) {
+            reading.page.push((key.to_string(), value.to_string()));
+            continue;
+        }
+        let (kind, result) = match apply_choice(&mut reading, key, value) {
+            Some(result) => (ProblemKind::Choice, result),
+            None => match (schema::spec(key), parse_number(value)) {
+                (Err(error), _) => (ProblemKind::Unknown, Err(error)),
+                (Ok(_), None) => (
+                    ProblemKind::Refused,
+                    Err(bad(format!("state: {key} = '{}' is not a number", clip(value)))),
+                ),
+                (Ok(_), Some(number)) => (ProblemKind::Refused, reading.params.set(key, number)),
+            },
+        };
+        if let Err(error) = result {
+            problem(key, kind, error);
+        }
+    }
+    reading.problems = problems;
+    reading
+}
+
+/// Applies `key=value` when `key` chooses a setting by name (integrator,
+/// controller, set-point shape, velocity source); `None` for other keys.
+fn apply_choice(reading: &mut Reading, key: &str, value: &str) -> Option<Result<(), ParamError>> {
+    let unknown = |what: &str, known: &str| ParamError::Inconsistent {
+        what: format!("unknown {what} '{}': known names are {known}", clip(value)),
+    };
+    let result = match key {
+        "integrator" => match value {
+            "accurate" => Ok(Tolerance::Accurate),
+            "ode45" => Ok(Tolerance::Ode45),
+            _ => Err(unknown("integrator", "accurate ode45")),
+        }
+        .map(|tolerance| reading.settings.tolerance = tolerance),
+        "controller" => ControllerKind::from_name(value)
+            .ok_or_else(|| unknown("controller", "adaptive frozen"))
+            .map(|kind| reading.settings.controller = kind),
+        "setpoint" => Shape::from_name(value).map(|shape| reading.params.setpoint.shape = shape),
+        "velocity" => Velocity::from_name(value)
+            .ok_or_else(|| unknown("velocity source", "measured difference"))
+            .map(|velocity| reading.params.implementation.velocity = velocity),
+        _ => return None,
+    };
+    Some(result)
+}
+
+/// The state of `pairs` read strictly: the first [`Problem`] is the error.
 fn parse_pairs(
     pairs: &[(&str, &str)],
     preset: Option<Preset>,
     settings: SimConfig,
 ) -> Result<(Params, SimConfig, Preset), ParamError> {
-    let bad = |what: String| ParamError::Inconsistent { what };
-    for (i, (key, _)) in pairs.iter().enumerate() {
-        if key.chars().count() > 40 {
-            return Err(bad(format!("state: unknown key '{}'", clip(key))));
-        }
-        if pairs[..i].iter().any(|(seen, _)| seen == key) {
-            return Err(bad(format!("state: '{}' is given twice", clip(key))));
-        }
+    let reading = read_pairs(pairs, preset, settings, &[]);
+    match reading.problems.into_iter().next() {
+        Some(problem) => Err(problem.error),
+        None => Ok((reading.params, reading.settings, reading.preset)),
     }
-    let preset = match pairs.iter().find(|(key, _)| *key == "preset") {
-        Some((_, name)) => Preset::from_name(name)?,
-        None => preset.unwrap_or(Preset::TrialB),
-    };
-    let mut params = Params::preset(preset);
-    let mut settings = SimConfig {
-        tolerance: Tolerance::Accurate,
-        controller: ControllerKind::Adaptive,
-        ..settings
-    };
-    // `k_hat0_pct` makes `k_hat0`/`b_hat0` follow again: set it first, so an
-    // explicit `k_hat0` in the same query stays.
-    let pct_first = pairs
-        .iter()
-        .filter(|(key, _)| *key == "k_hat0_pct")
-        .chain(pairs.iter().filter(|(key, _)| *key != "k_hat0_pct"));
-    for &(key, value) in pct_first {
-        match key {
-            "preset" => {}
-            "integrator" => {
-                settings.tolerance = match value {
-                    "accurate" => Tolerance::Accurate,
-                    "ode45" => Tolerance::Ode45,
-                    other => {
-                        return Err(bad(format!(
-                            "unknown integrator '{other}': known names are accurate ode45"
-                        )))
-                    }
-                }
-            }
-            "controller" => {
-                settings.controller = ControllerKind::from_name(value).ok_or_else(|| {
-                    bad(format!(
-                        "unknown controller '{value}': known names are adaptive frozen"
-                    ))
-                })?
-            }
-            "setpoint" => params.setpoint.shape = Shape::from_name(value)?,
-            "velocity" => {
-                params.implementation.velocity = Velocity::from_name(value).ok_or_else(|| {
-                    bad(format!(
-                        "unknown velocity source '{value}': known names are measured difference"
-                    ))
-                })?
-            }
-            name => {
-                let number = parse_number(value).ok_or_else(|| {
-                    bad(format!("state: {name} = '{}' is not a number", clip(value)))
-                })?;
-                params.set(name, number)?;
-            }
-        }
-    }
-    Ok((params, settings, preset))
 }
 
 /// A decimal number (`25`, `-1.5e-7`), or `None`. In wasm it is
@@ -352,6 +438,31 @@ impl Model {
         Ok(())
     }
 
+    /// Replaces the whole state by the one a link's query describes (a
+    /// page's URL, `application/x-www-form-urlencoded`), read as far as it
+    /// goes: a key that cannot be applied is reported and the rest apply
+    /// ([`read_pairs`]). Returns `{notes, refused, page}`: notes for the
+    /// page (unknown and repeated keys, a preset or selection that is not
+    /// one of its names), `[[name, message], …]` for refused parameter
+    /// values, and `[[key, value], …]` for the keys of `page_keys` (the
+    /// page's own: pins, the map's axes), in the link's order.
+    pub fn read_link(&mut self, query: &str, page_keys: Vec<String>) -> Object {
+        let decoded: Vec<(String, String)> =
+            form_urlencoded::parse(query.trim_start_matches('?').as_bytes())
+                .map(|(key, value)| (key.into_owned(), value.into_owned()))
+                .collect();
+        let pairs: Vec<(&str, &str)> = decoded
+            .iter()
+            .map(|(key, value)| (key.as_str(), value.as_str()))
+            .collect();
+        let page_keys: Vec<&str> = page_keys.iter().map(String::as_str).collect();
+        let reading = read_pairs(&pairs, None, self.settings, &page_keys);
+        self.params = reading.params;
+        self.settings = reading.settings;
+        self.preset = reading.preset;
+        link_report(&reading.problems, &reading.page)
+    }
+
     /// Replaces the whole state by a pinned run's, from its code in the
     /// link (`k:40,bt:3`, over `page_preset` unless it names its own; see
     /// [`Run::pin_code`]). On error nothing changes and the message names
@@ -372,6 +483,53 @@ impl Model {
     pub fn unset_param(&mut self, name: &str) -> Result<(), JsError> {
         self.params.unset(name).map_err(js_error)
     }
+}
+
+/// [`Model::read_link`]'s answer for the page, the notes in the page's words.
+fn link_report(problems: &[Problem], page: &[(String, String)]) -> Object {
+    let pair = |a: &str, b: &str| Array::of2(&a.into(), &b.into());
+    let keys_of = |kind| -> Vec<&str> {
+        problems
+            .iter()
+            .filter(|p| p.kind == kind)
+            .map(|p| p.key.as_str())
+            .collect()
+    };
+    let listed = |keys: Vec<&str>| {
+        let mut text = keys[..keys.len().min(10)].join(", ");
+        if keys.len() > 10 {
+            text.push_str(", …");
+        }
+        text
+    };
+    let notes = Array::new();
+    for problem in problems.iter().filter(|p| p.kind == ProblemKind::Choice) {
+        notes.push(&format!("{}: {}", problem.key, problem.error).into());
+    }
+    let unknown = keys_of(ProblemKind::Unknown);
+    if !unknown.is_empty() {
+        notes.push(&format!("ignored unknown keys: {}", listed(unknown)).into());
+    }
+    let mut repeated: Vec<&str> = Vec::new();
+    for key in keys_of(ProblemKind::Repeated) {
+        if !repeated.contains(&key) {
+            repeated.push(key);
+        }
+    }
+    if !repeated.is_empty() {
+        notes.push(&format!("given twice, the first used: {}", listed(repeated)).into());
+    }
+    let refused: Array = problems
+        .iter()
+        .filter(|p| p.kind == ProblemKind::Refused)
+        .map(|p| pair(&p.key, &p.error.to_string()))
+        .collect();
+    let report = Object::new();
+    put(&report, "notes", notes.into());
+    put(&report, "refused", refused.into());
+    let page: Array = page.iter().map(|(key, value)| pair(key, value)).collect();
+    put(&report, "page", page.into());
+    report
 }
 
 #[wasm_bindgen]
@@ -435,7 +593,7 @@ mod tests {
     }
 
     #[test]
-    fn derived_values_are_written_only_when_pinned_and_survive_k_hat0_pct() {
+    fn derived_values_are_written_only_when_pinned_and_beat_k_hat0_pct() {
         let mut params = Params::preset(Preset::TrialB);
         params.set("k_hat0_pct", 80.0).unwrap();
         params.set("k_hat0", 37.5).unwrap(); // equal to the derived value, but pinned
@@ -462,6 +620,83 @@ mod tests {
             text,
             "preset=trial-b&fd2=1.5&ts=2e-3&seed=7&setpoint=ramp&velocity=difference"
         );
+    }
+
+    /// Every order of `keys` (all permutations, by swapping).
+    fn permutations<'a>(keys: &mut Vec<&'a str>, k: usize, out: &mut Vec<Vec<&'a str>>) {
+        if k == keys.len() {
+            out.push(keys.clone());
+            return;
+        }
+        for i in k..keys.len() {
+            keys.swap(k, i);
+            permutations(keys, k + 1, out);
+            keys.swap(k, i);
+        }
+    }
+
+    #[test]
+    fn every_order_of_a_links_keys_gives_the_same_state() {
+        let mut pairs = vec![
+            "k_hat0_pct=50",
+            "k_hat0=30",
+            "b_hat0=2",
+            "preset=trial-a",
+            "integrator=ode45",
+            "k=12",
+        ];
+        let mut orders = Vec::new();
+        permutations(&mut pairs, 0, &mut orders);
+        assert_eq!(orders.len(), 720);
+        let first = parse(&orders[0].join("&"), SimConfig::default()).unwrap();
+        assert_eq!(first.0.get("k_hat0").unwrap(), ParamValue::Explicit(30.0));
+        for order in &orders {
+            let text = order.join("&");
+            let state = parse(&text, SimConfig::default()).unwrap();
+            assert_eq!(state.0, first.0, "{text}");
+            assert_eq!(state.1.tolerance, first.1.tolerance, "{text}");
+            assert_eq!(state.2, first.2, "{text}");
+            // What is written reads back as the same state.
+            let written = query(&state.0, &state.1, state.2);
+            assert_eq!(parse(&written, SimConfig::default()).unwrap().0, state.0);
+        }
+    }
+
+    #[test]
+    fn a_link_is_read_as_far_as_it_goes() {
+        let pairs = [
+            ("k", "abc"),
+            ("bt", "3"),
+            ("q", "1"),
+            ("bt", "4"),
+            ("integrator", "rk4"),
+            ("pins", "k:40"),
+            ("alpha", "1e9"),
+            ("controller", "frozen"),
+        ];
+        let reading = read_pairs(&pairs, None, SimConfig::default(), &["pins"]);
+        assert_eq!(reading.params.b_t, 3.0);
+        assert_eq!(reading.params.k, Params::preset(Preset::TrialB).k);
+        assert_eq!(reading.settings.controller, ControllerKind::Fixed);
+        assert_eq!(reading.settings.tolerance, Tolerance::Accurate);
+        assert_eq!(reading.page, [("pins".to_string(), "k:40".to_string())]);
+        let kinds: Vec<(&str, ProblemKind)> = reading
+            .problems
+            .iter()
+            .map(|p| (p.key.as_str(), p.kind))
+            .collect();
+        assert_eq!(
+            kinds,
+            [
+                ("bt", ProblemKind::Repeated),
+                ("k", ProblemKind::Refused),
+                ("q", ProblemKind::Unknown),
+                ("integrator", ProblemKind::Choice),
+                ("alpha", ProblemKind::Refused),
+            ]
+        );
+        assert!(reading.problems[1].error.to_string().contains("'abc' is not a number"));
+        assert!(reading.problems[4].error.to_string().contains("allowed"));
     }
 
     #[test]
