@@ -451,3 +451,39 @@ fn the_pages_gain_plane_completes() {
         assert!(failed.len() <= 2, "{tolerance:?}: {failed:#?}");
     }
 }
+
+/// Sample periods and horizons whose last instant `k·T_s` is a rounded
+/// product a few ulps before `t_end` (`10000 × 0.0006 = 5.999999999999999`)
+/// or before a breakpoint: each run completes, its last row at `t_end`.
+#[test]
+fn sampled_runs_end_at_t_end_whatever_the_rounding_of_k_ts() {
+    let mut cases = vec![(0.0006, 6.0, false), (0.0045, 13.5, false), (0.0003, 5.0, true)];
+    // A grid of the slider's periods against whole and half horizons, 20 in all.
+    for ts in [0.0007, 0.0011, 0.0013, 0.0017, 0.0021] {
+        for t_end in [1.5, 2.0, 3.0, 4.5] {
+            cases.push((ts, t_end, false));
+        }
+    }
+    let mut rounded = 0;
+    for (ts, t_end, step) in cases {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("ts", ts).unwrap();
+        params.set("t_end", t_end).unwrap();
+        if step {
+            params.setpoint.shape = forcetrack_core::Shape::Step;
+            params.set("fd_t1", 3.6).unwrap();
+        }
+        let instants = (t_end / ts).round();
+        if instants * ts != t_end {
+            rounded += 1;
+        }
+        let config = SimConfig {
+            dt: 0.5,
+            ..SimConfig::default()
+        };
+        let result = simulate(&params, &config)
+            .unwrap_or_else(|e| panic!("ts = {ts}, t_end = {t_end}: {e}"));
+        assert_eq!(result.trace.t.last(), Some(&t_end), "ts = {ts}");
+    }
+    assert!(rounded >= 5, "only {rounded} cases with a rounded last instant");
+}
