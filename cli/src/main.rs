@@ -428,6 +428,14 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
         }
     }
     text.push_str(&format!(
+        "k_hat_at_bound={}\n",
+        metrics.k_hat_at_bound.name()
+    ));
+    let bounds = params.k_hat_bounds();
+    if let Some(note) = metrics.k_hat_at_bound.note(bounds) {
+        eprintln!("note: {note}");
+    }
+    text.push_str(&format!(
         "steps={}\nrejected_steps={}\nrhs_evals={}\n",
         stats.steps, stats.rejected_steps, stats.rhs_evals
     ));

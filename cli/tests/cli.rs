@@ -781,3 +781,27 @@ fn the_order_of_the_sets_never_changes_the_run() {
     let table = Table::parse(&stdout(&output));
     assert_eq!(table.column("k_hat")[0], 30.0);
 }
+
+#[test]
+fn metrics_say_when_k_hat_ends_held_at_a_bound() {
+    let held = |args: &[&str]| {
+        let output = forcetrack(&[&["metrics"], args].concat());
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = stdout(&output);
+        let line = text
+            .lines()
+            .find_map(|l| l.strip_prefix("k_hat_at_bound="))
+            .unwrap_or_else(|| panic!("no k_hat_at_bound in {text}"))
+            .to_string();
+        (line, stderr(&output))
+    };
+    // k̂_e(0) = 1000: the default floor is 100 > k_e = 50, and k̂_e stays there.
+    let (at, note) = held(&["--set", "k_hat0=1000", "--t-end", "20"]);
+    assert_eq!(at, "floor");
+    assert!(note.contains("k_hat_min") && note.contains("floor"), "{note}");
+    let (at, _) = held(&["--set", "k_hat0=20", "--set", "k_hat_max=30", "--t-end", "5"]);
+    assert_eq!(at, "ceiling");
+    let (at, note) = held(&[]);
+    assert_eq!(at, "none");
+    assert!(!note.contains("floor"), "{note}");
+}

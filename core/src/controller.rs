@@ -322,6 +322,11 @@ impl AdaptiveImpedance {
         self.setpoint.lock(t);
     }
 
+    /// True when the estimates adapt (eqs. 22, 23); false when frozen.
+    pub fn adapts(&self) -> bool {
+        self.adaptation.is_some()
+    }
+
     /// Projection interval `[k_min, k_max]` of `k̂_e`, N/mⁿ.
     pub fn k_hat_bounds(&self) -> (f64, f64) {
         (self.k_min, self.k_max)

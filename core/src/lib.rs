@@ -70,7 +70,7 @@ pub use driver::{
 pub use error::{Error, ParamError, SimError};
 pub use events::{Event, EventKind};
 pub use integrator::SolverStats;
-pub use metrics::{Metrics, MetricsRecorder, METRICS};
+pub use metrics::{HeldAt, Metrics, MetricsRecorder, METRICS};
 pub use observer::{Observer, Point, StepView};
 pub use params::{ParamValue, Params, Preset};
 pub use plant::{ClosedLoop, Plant, Sample, State};

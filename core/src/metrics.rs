@@ -83,6 +83,47 @@ pub struct Metrics {
     pub iae: f64,
     /// Largest actuator force `|F_in|` at the step ends, N.
     pub peak_abs_f_in: f64,
+    /// Whether `k̂_e` ends held at a bound of its projection interval: a run
+    /// that does settles where that bound puts it, not at `F_d`.
+    pub k_hat_at_bound: HeldAt,
+}
+
+/// Where the projection holds `k̂_e` at the end of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HeldAt {
+    /// Inside the interval (or not adapted at all: the frozen controller).
+    #[default]
+    None,
+    /// At the floor `k_hat_min`.
+    Floor,
+    /// At the ceiling `k_hat_max`.
+    Ceiling,
+}
+
+impl HeldAt {
+    /// `none`, `floor` or `ceiling`, as `forcetrack metrics` prints it.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeldAt::None => "none",
+            HeldAt::Floor => "floor",
+            HeldAt::Ceiling => "ceiling",
+        }
+    }
+
+    /// What a run that ends held at a bound means, for a note beside its
+    /// results (`bound`: the floor and ceiling in use, N/mⁿ); `None` inside.
+    pub fn note(self, (floor, ceiling): (f64, f64)) -> Option<String> {
+        let (name, value, remedy) = match self {
+            HeldAt::None => return None,
+            HeldAt::Floor => ("floor k_hat_min", floor, "lower k_hat_min"),
+            HeldAt::Ceiling => ("ceiling k_hat_max", ceiling, "raise k_hat_max"),
+        };
+        Some(format!(
+            "k̂_e ends held at its {name} = {} N/mⁿ by the projection: the force settles where \
+             that bound puts it, not at F_d ({remedy}, or start k̂_e(0) nearer k_e)",
+            crate::error::number(value)
+        ))
+    }
 }
 
 impl Metrics {
@@ -260,9 +301,17 @@ impl Observer for MetricsRecorder {
     fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
         let f_d = last.eval.control.f_d;
         self.metrics.final_force_error = last.eval.f_e - f_d;
-        self.metrics.final_k_hat_error = system
-            .identifiable_stiffness(f_d)
-            .map(|k| system.controller.project(last.y[2]) - k);
+        let k_hat = system.controller.project(last.y[2]);
+        self.metrics.final_k_hat_error = system.identifiable_stiffness(f_d).map(|k| k_hat - k);
+        let (floor, ceiling) = system.controller.k_hat_bounds();
+        let adapts = system.controller.adapts();
+        self.metrics.k_hat_at_bound = if adapts && k_hat <= floor {
+            HeldAt::Floor
+        } else if adapts && k_hat >= ceiling {
+            HeldAt::Ceiling
+        } else {
+            HeldAt::None
+        };
         self.metrics.settling_time = self.settled_since;
         self.finished = true;
         ControlFlow::Continue(())
