@@ -382,3 +382,29 @@ fn contact_onset_is_located_as_an_event() {
     assert!(trace.x[row] <= params.x_e && trace.x[row + 1] > params.x_e);
     assert_eq!(trace.f_e[row], 0.0);
 }
+
+/// b̂_e converges with excitation and a small β (the page's note says so):
+/// trial B with a ±0.8 N, 2 Hz sine set-point; with the paper's β it
+/// barely leaves its initial 7.5 in 20 s while k̂_e swings about k_e.
+#[test]
+fn b_hat_converges_with_excitation_and_a_small_beta() {
+    let b_hat_at = |beta: f64| {
+        let mut params = Params::preset(Preset::TrialB);
+        params.setpoint.shape = Shape::Sine;
+        params.set("fd_amplitude", 0.8).unwrap();
+        params.set("fd_frequency", 2.0).unwrap();
+        params.set("beta", beta).unwrap();
+        params.set("t_end", 20.0).unwrap();
+        let trace = run(&params, &accurate(1.0)).trace;
+        (trace.b_hat.clone(), trace.k_hat.clone())
+    };
+    let (small, _) = b_hat_at(1e-9);
+    // Rows at t = 0, 1, …, 20 s.
+    for (t, expected) in [(1, 41.93), (4, 16.70), (10, 10.37), (20, 10.003)] {
+        assert!((small[t] - expected).abs() < 0.01, "b̂_e({t}) = {}", small[t]);
+    }
+    let (paper, k_hat) = b_hat_at(1e-5);
+    assert!((paper[20] - 7.5).abs() < 0.1, "b̂_e(20) = {}", paper[20]);
+    let swing = k_hat[10..].iter().fold(0.0f64, |m, k| m.max((k - 50.0).abs()));
+    assert!(swing > 0.01 && swing < 1.0, "k̂_e swings by {swing}");
+}

@@ -155,10 +155,11 @@ export class Teach {
     this.cursor.step = "any";
     if (Number(this.cursor.value) > geometry.t_end) this.cursor.value = String(geometry.t_end);
     const measured = run.metrics().settling_time;
+    const { f_e: finalForce } = run.finals();
     try {
-      this.poles = { ...run.poles(), error: null, measured };
+      this.poles = { ...run.poles(), error: null, measured, finalForce };
     } catch (error) {
-      this.poles = { poles: [], error: error instanceof Error ? error.message : String(error), measured };
+      this.poles = { poles: [], error: error instanceof Error ? error.message : String(error), measured, finalForce };
     }
     this.show();
     this.drawPoles();
@@ -369,7 +370,7 @@ export class Teach {
     // b̂_e with its subscript, as the controls write it.
     const note =
       `Poles at rest: ${list.join(", ")}. Predicted settling 4/|Re λ| of the slowest: ` +
-      `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? "not settled" : `${formatNumber(measured)} s`}. ` +
+      `${predicted == null ? "—" : `${formatNumber(predicted)} s`}; measured: ${measured == null ? `never within 2 % of F_d by T (F_e ends at ${formatNumber(this.poles.finalForce)} N)` : `${formatNumber(measured)} s`}. ` +
       (list.includes("0")
         ? "The pole at 0 is b̂_e's: at rest δ̇ = 0, so nothing drives its law, and b̂_e stays where it stopped."
         : poles.length === 2
