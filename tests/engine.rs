@@ -348,8 +348,13 @@ fn the_reach_of_f_in_holds_its_peak_between_rows() {
         }
         let reached = max_abs(&reach.low).max(max_abs(&reach.high));
         let peak = result.metrics.peak_abs_f_in;
-        // Every point the metric saw is in the reach; beyond it, only rows.
-        assert_eq!(reached, peak.max(max_abs(&trace.f_in)), "dt = {dt}");
+        // The reach holds the integrator's points and the rows; the metric
+        // also locates peaks between points, so it is at least the reach.
+        assert!(reached <= peak, "dt = {dt}: reach {reached} above {peak}");
+        assert!(
+            peak - reached <= 1e-6 * peak,
+            "dt = {dt}: {peak} vs {reached}"
+        );
         let rows_alone = max_abs(&trace.f_in);
         assert_eq!(
             peak > 10.0 * rows_alone,
@@ -457,7 +462,11 @@ fn the_pages_gain_plane_completes() {
 /// or before a breakpoint: each run completes, its last row at `t_end`.
 #[test]
 fn sampled_runs_end_at_t_end_whatever_the_rounding_of_k_ts() {
-    let mut cases = vec![(0.0006, 6.0, false), (0.0045, 13.5, false), (0.0003, 5.0, true)];
+    let mut cases = vec![
+        (0.0006, 6.0, false),
+        (0.0045, 13.5, false),
+        (0.0003, 5.0, true),
+    ];
     // A grid of the slider's periods against whole and half horizons, 20 in all.
     for ts in [0.0007, 0.0011, 0.0013, 0.0017, 0.0021] {
         for t_end in [1.5, 2.0, 3.0, 4.5] {
@@ -485,5 +494,31 @@ fn sampled_runs_end_at_t_end_whatever_the_rounding_of_k_ts() {
             .unwrap_or_else(|e| panic!("ts = {ts}, t_end = {t_end}: {e}"));
         assert_eq!(result.trace.t.last(), Some(&t_end), "ts = {ts}");
     }
-    assert!(rounded >= 5, "only {rounded} cases with a rounded last instant");
+    assert!(
+        rounded >= 5,
+        "only {rounded} cases with a rounded last instant"
+    );
+}
+
+/// The run from the report: under ode45 the rows' `|F_in|` reached 241.6 N
+/// at contact onset, between step ends whose largest was 208.3 N.
+#[test]
+fn peak_abs_f_in_is_located_between_step_ends() {
+    let mut params = Params::preset(Preset::TrialB);
+    params.set("be", 2908.56478429369).unwrap();
+    params.set("mt", 0.6137296714501125).unwrap();
+    params.set("k_hat0_pct", 2.08850573351739).unwrap();
+    let config = SimConfig {
+        tolerance: Tolerance::Ode45,
+        ..SimConfig::default()
+    };
+    let result = simulate_ok(&params, &config);
+    let rows = max_abs(&result.trace.f_in);
+    let peak = result.metrics.peak_abs_f_in;
+    assert!(rows > 241.0, "rows reach {rows} N");
+    assert!(peak >= rows, "metric {peak} N below the rows' {rows} N");
+    assert!(
+        peak < 1.1 * rows,
+        "metric {peak} N far above the rows' {rows} N"
+    );
 }

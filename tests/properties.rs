@@ -191,6 +191,56 @@ fn any_allowed_input_gives_finite_values_or_a_typed_error() {
     );
 }
 
+/// The metric `peak_abs_f_in` bounds `|F_in|` at every row of the same
+/// run's trace, as `peak_force` bounds `F_e`: both are located on the
+/// interpolant, between the integrator's points (under ode45 a spike at
+/// contact onset rose 14 % above every step end).
+#[test]
+fn peak_metrics_bound_every_row() {
+    // Trial B with its tissue, gains and initial estimates drawn over their
+    // sliders' ranges (the report's 314 random runs were of this kind).
+    let varied = ["ke", "be", "mt", "bt", "k", "alpha", "k_hat0_pct", "fd"];
+    let sliders: Vec<_> = varied
+        .iter()
+        .map(|name| {
+            let slider = schema::spec(name).unwrap().slider.unwrap();
+            in_range(slider.min, slider.max)
+        })
+        .collect();
+    let strategy = (
+        sliders.prop_map(move |values| {
+            let mut params = Params::default();
+            for (name, value) in varied.iter().zip(values) {
+                params.set(name, value).expect("a slider's value");
+            }
+            params
+        }),
+        prop_oneof![Just(Tolerance::Accurate), Just(Tolerance::Ode45)],
+    );
+    property(
+        "peak metrics bound every row",
+        400,
+        strategy,
+        |(params, tolerance)| {
+            let config = SimConfig {
+                tolerance,
+                dt: 1e-3,
+                ..SimConfig::default()
+            };
+            let Ok(result) = simulate(&params, &config) else {
+                return Ok(false);
+            };
+            let rows = result.trace.f_in.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+            let peak = result.metrics.peak_abs_f_in;
+            prop_assert!(
+                rows <= peak * (1.0 + 1e-9),
+                "rows reach {rows} N, the metric {peak} N"
+            );
+            Ok(true)
+        },
+    );
+}
+
 /// The order of the settings never changes the state: any subset of the
 /// schema's parameters (always with `k_hat0_pct` and an explicit `k_hat0`
 /// or `b_hat0`, the pair that once depended on order), set in any order,
@@ -198,7 +248,11 @@ fn any_allowed_input_gives_finite_values_or_a_typed_error() {
 #[test]
 fn every_order_of_the_settings_gives_the_same_state() {
     let values: Vec<_> = PARAMS.iter().map(any_value).collect();
-    let estimates = (in_range(1e-6, 1e4), in_range(-1e5, 1e5), in_range(1.0, 500.0));
+    let estimates = (
+        in_range(1e-6, 1e4),
+        in_range(-1e5, 1e5),
+        in_range(1.0, 500.0),
+    );
     let strategy = (values, estimates).prop_flat_map(|(values, (k_hat0, b_hat0, pct))| {
         let mut assignments: Vec<(&'static str, f64)> = PARAMS
             .iter()

@@ -401,10 +401,16 @@ fn b_hat_converges_with_excitation_and_a_small_beta() {
     let (small, _) = b_hat_at(1e-9);
     // Rows at t = 0, 1, …, 20 s.
     for (t, expected) in [(1, 41.93), (4, 16.70), (10, 10.37), (20, 10.003)] {
-        assert!((small[t] - expected).abs() < 0.01, "b̂_e({t}) = {}", small[t]);
+        assert!(
+            (small[t] - expected).abs() < 0.01,
+            "b̂_e({t}) = {}",
+            small[t]
+        );
     }
     let (paper, k_hat) = b_hat_at(1e-5);
     assert!((paper[20] - 7.5).abs() < 0.1, "b̂_e(20) = {}", paper[20]);
-    let swing = k_hat[10..].iter().fold(0.0f64, |m, k| m.max((k - 50.0).abs()));
+    let swing = k_hat[10..]
+        .iter()
+        .fold(0.0f64, |m, k| m.max((k - 50.0).abs()));
     assert!(swing > 0.01 && swing < 1.0, "k̂_e swings by {swing}");
 }

@@ -775,7 +775,14 @@ fn the_order_of_the_sets_never_changes_the_run() {
     assert!(outputs.iter().all(|o| o == &outputs[0]), "{outputs:?}");
     // The explicit estimate beats the fraction: k̂_e(0) = 30, not 50 % of 50.
     let output = forcetrack(&[
-        "simulate", "--t-end", "0.01", "--dt", "0.01", "--set", "k_hat0_pct=50", "--set",
+        "simulate",
+        "--t-end",
+        "0.01",
+        "--dt",
+        "0.01",
+        "--set",
+        "k_hat0_pct=50",
+        "--set",
         "k_hat0=30",
     ]);
     let table = Table::parse(&stdout(&output));
@@ -798,8 +805,18 @@ fn metrics_say_when_k_hat_ends_held_at_a_bound() {
     // k̂_e(0) = 1000: the default floor is 100 > k_e = 50, and k̂_e stays there.
     let (at, note) = held(&["--set", "k_hat0=1000", "--t-end", "20"]);
     assert_eq!(at, "floor");
-    assert!(note.contains("k_hat_min") && note.contains("floor"), "{note}");
-    let (at, _) = held(&["--set", "k_hat0=20", "--set", "k_hat_max=30", "--t-end", "5"]);
+    assert!(
+        note.contains("k_hat_min") && note.contains("floor"),
+        "{note}"
+    );
+    let (at, _) = held(&[
+        "--set",
+        "k_hat0=20",
+        "--set",
+        "k_hat_max=30",
+        "--t-end",
+        "5",
+    ]);
     assert_eq!(at, "ceiling");
     let (at, note) = held(&[]);
     assert_eq!(at, "none");

@@ -81,7 +81,9 @@ pub struct Metrics {
     pub final_k_hat_error: Option<f64>,
     /// Integral of absolute error `∫₀ᵀ |F_e − F_d| dt`, N·s.
     pub iae: f64,
-    /// Largest actuator force `|F_in|` at the step ends, N.
+    /// Largest actuator force `|F_in|`, N: at the step ends, and located on
+    /// the interpolant inside a step where it may be larger (so it bounds
+    /// every row of the run's trace).
     pub peak_abs_f_in: f64,
     /// Whether `k̂_e` ends held at a bound of its projection interval: a run
     /// that does settles where that bound puts it, not at `F_d`.
@@ -255,6 +257,7 @@ impl Observer for MetricsRecorder {
         if h <= 0.0 {
             return ControlFlow::Continue(());
         }
+        self.note_f_in_inside(step, &a, &b);
         let constant_target = a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d;
         // A bound decides whether the step needs the fine look: the cubic
         // stays within D = h/4 · max|slope − chord slope| of its chord, so
@@ -414,6 +417,92 @@ impl MetricsRecorder {
         self.note_point(step.end);
         ControlFlow::Continue(())
     }
+}
+
+impl MetricsRecorder {
+    /// Folds in the largest `|F_in|` inside the step where it may exceed
+    /// both ends: the rows of a trace are the law on the interpolant, and a
+    /// spike of eq. (6) between two ends of a coarse step (contact onset
+    /// under ode45) reached 241.6 N where the ends gave 208.3 N.
+    ///
+    /// Two looks, each cheap where it finds nothing:
+    /// - a spike: the force the robot feels, `m·ẍ + b·ẋ + F_e` (eq. 3), on
+    ///   the cubic Hermite interpolants of `ẋ` and `F_e` from the ends'
+    ///   values and slopes, at the 7 inner eighths (no evaluation of the
+    ///   law). Where it rises above both ends and half the peak so far, the
+    ///   law is evaluated at those eighths;
+    /// - a gentle hump near the peak: where an end is within 0.1 % of the
+    ///   peak so far, the law's slope at each end (its value just inside):
+    ///   rising from the higher end, or falling into it, it has a maximum
+    ///   above both inside.
+    ///
+    /// Where either shows a maximum inside above the ends, it is located on
+    /// the law along the integrator's interpolant by golden-section search.
+    /// A sampled controller holds `F_in` over the step: its ends are all.
+    fn note_f_in_inside(&mut self, step: &StepView, a: &ForceTerms, b: &ForceTerms) {
+        if step.system.actuator.held.is_some() {
+            return;
+        }
+        let (start, end) = (step.start, step.end);
+        let h = b.t - a.t;
+        let (f0, f1) = (start.eval.control.f_in.abs(), end.eval.control.f_in.abs());
+        let ends = f0.max(f1);
+        let law = |t: f64| step.sample_at(t).control.f_in.abs();
+        let at = |theta: f64| a.t + h * theta;
+        let eighth = |k: usize| at(k as f64 / SUBSTEPS as f64);
+        let spike = (felt_peak(step, a, b) > ends.max(0.5 * self.metrics.peak_abs_f_in))
+            .then(|| {
+                (1..SUBSTEPS).map(|k| (k, law(eighth(k)))).fold(
+                    (0, f64::NEG_INFINITY),
+                    |m, (k, v)| if v > m.1 { (k, v) } else { m },
+                )
+            })
+            .filter(|&(_, value)| value > ends)
+            .map(|(best, _)| (eighth(best - 1), eighth(best + 1)));
+        let hump = || {
+            if ends < (1.0 - 1e-3) * self.metrics.peak_abs_f_in {
+                return None;
+            }
+            // The law's slope at each end, by its value just inside: a rise
+            // from the higher end (or a fall into it) puts a maximum above
+            // both ends inside the step.
+            let near = 1e-6;
+            let rounding = 8.0 * f64::EPSILON * ends;
+            let rises = law(at(near)) - f0 > rounding;
+            let falls = f1 - law(at(1.0 - near)) < -rounding;
+            ((rises && (f0 >= f1 || falls)) || (falls && f1 >= f0)).then_some((a.t, b.t))
+        };
+        let bracket = spike.or_else(hump);
+        if let Some((lo, hi)) = bracket {
+            let (_, peak) = maximise(law, lo, hi);
+            if peak > self.metrics.peak_abs_f_in {
+                self.metrics.peak_abs_f_in = peak;
+            }
+        }
+    }
+}
+
+/// The largest `|m·ẍ + b·ẋ + F_e|` at the 7 inner eighths of a step, on
+/// the cubic Hermite interpolants of `ẋ` (slopes `ẍ`) and `F_e` from the
+/// ends: the force the robot feels (eq. 3), without evaluating the law.
+fn felt_peak(step: &StepView, a: &ForceTerms, b: &ForceTerms) -> f64 {
+    let (start, end) = (step.start, step.end);
+    let h = b.t - a.t;
+    let (m, damping) = (step.system.plant.m, step.system.plant.b);
+    let (v0, a0, v1, a1) = (start.y[1], start.rate[1], end.y[1], end.rate[1]);
+    let felt = |theta: f64| {
+        let t2 = theta * theta;
+        // The derivative of the Hermite cubic of ẋ.
+        let acceleration = (6.0 * t2 - 6.0 * theta) * (v0 - v1) / h
+            + (3.0 * t2 - 4.0 * theta + 1.0) * a0
+            + (3.0 * t2 - 2.0 * theta) * a1;
+        let velocity = hermite(theta, h, v0, a0, v1, a1);
+        let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate).max(0.0);
+        (m * acceleration + damping * velocity + f_e).abs()
+    };
+    (1..SUBSTEPS)
+        .map(|k| felt(k as f64 / SUBSTEPS as f64))
+        .fold(0.0, f64::max)
 }
 
 /// Maximum of `f` on `[a, b]` by golden-section search, to ~1e-9 of the

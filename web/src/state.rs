@@ -333,7 +333,10 @@ pub(crate) fn read_pairs(
                 (Err(error), _) => (ProblemKind::Unknown, Err(error)),
                 (Ok(_), None) => (
                     ProblemKind::Refused,
-                    Err(bad(format!("state: {key} = '{}' is not a number", clip(value)))),
+                    Err(bad(format!(
+                        "state: {key} = '{}' is not a number",
+                        clip(value)
+                    ))),
                 ),
                 (Ok(_), Some(number)) => (ProblemKind::Refused, reading.params.set(key, number)),
             },
@@ -695,7 +698,10 @@ mod tests {
                 ("alpha", ProblemKind::Refused),
             ]
         );
-        assert!(reading.problems[1].error.to_string().contains("'abc' is not a number"));
+        assert!(reading.problems[1]
+            .error
+            .to_string()
+            .contains("'abc' is not a number"));
         assert!(reading.problems[4].error.to_string().contains("allowed"));
     }
 
