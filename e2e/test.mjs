@@ -1553,8 +1553,10 @@ try {
     }));
     assert(state.empty, "a run is shown");
     assert(state.error.startsWith("This run failed, and no run has succeeded yet, so nothing is plotted:") && !state.error.includes("last good"), `message: ${state.error}`);
-    // The page's own way to a larger rtol, not the CLI's option.
-    assert(state.error.includes("try: choose the ode45 integrator (rtol 1e-3)") && !state.error.includes("raise rtol"), `advice: ${state.error}`);
+    // Only remedies that were tried and complete the run: a larger budget
+    // (ode45 fails too here), in the page's words.
+    const budgetAdvice = state.error.match(/tried, it completes with (\d+) steps, more than the page's 50000: run the command below with --max-steps (\d+)$/);
+    assert(budgetAdvice && budgetAdvice[1] === budgetAdvice[2] && !state.error.includes("ode45") && !state.error.includes("raise rtol"), `advice: ${state.error}`);
     assert(state.stale?.startsWith("Nothing is plotted") && state.marked, `banner: ${state.stale}, marked ${state.marked}`);
     assert(state.disabled.every(Boolean), `buttons enabled: ${state.disabled}`);
     assert(state.cliHidden, "the plots' CLI line shown without a run");
@@ -1567,7 +1569,7 @@ try {
     const command = state.now.slice(state.now.indexOf("forcetrack simulate"));
     const ran = spawnSync(cli, command.split(" ").slice(1), { encoding: "utf8", maxBuffer: 1 << 26 });
     const pageWhy = state.error.replace("This run failed, and no run has succeeded yet, so nothing is plotted: ", "")
-      .replace("choose the ode45 integrator (rtol 1e-3)", "raise rtol (now 1e-9)");
+      .replace(/tried, it completes with .*$/, `tried, it completes with --max-steps ${budgetAdvice[1]}`);
     assert(ran.status === 1 && ran.stderr.trim() === `error: ${pageWhy}`, `the CLI: exit ${ran.status}, ${ran.stderr.trim()}; the page: ${pageWhy}`);
     const box = 'input[type=number][data-param="ke"]';
     await first.fill(box, "50");

@@ -224,9 +224,7 @@ async function start() {
     try {
       model.simulate_into(next);
     } catch (error) {
-      // The core's advice to raise rtol names what the CLI has; the page's
-      // own way to a larger rtol is its ode45 integrator.
-      const why = messageOf(error).replace(/raise rtol \(now [^)]*\)/, "choose the ode45 integrator (rtol 1e-3)");
+      const why = messageOf(error) + remedyAdvice();
       errors.set("run", shown.is_empty()
         ? `This run failed, and no run has succeeded yet, so nothing is plotted: ${why}`
         : `This run failed, the plots show the last good one: ${why}`);
@@ -246,6 +244,15 @@ async function start() {
     if (!baselineShown) figure.clear_overlay(baselineSlot);
     lastSimMs = performance.now() - started;
     return true;
+  }
+
+  /** What was tried and completes a failed run, in the page's words (the core tries each). */
+  function remedyAdvice() {
+    const { found, budget } = model.remedies();
+    const words = found.map((remedy) => remedy.kind === "ode45"
+      ? "choosing the ode45 integrator"
+      : `${remedy.steps} steps, more than the page's ${budget}: run the command below with --max-steps ${remedy.steps}`);
+    return words.length > 0 ? `; tried, it completes with ${words.join(", or with ")}` : "";
   }
 
   let framesDrawn = 0;

@@ -21,6 +21,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::implementation::Velocity;
 use forcetrack_core::linear::linearise;
+use forcetrack_core::remedy::{working_remedies, Remedy};
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
     push_csv_line, run, run_metrics, ControllerKind, Error, GridSampler, Params, Preset, RowSink,
@@ -207,6 +208,27 @@ impl From<Error> for Failure {
             other => Failure::Run(other.to_string()),
         }
     }
+}
+
+/// A failed run's failure, with the numerical remedies that were tried and
+/// complete it ([`working_remedies`]) in this CLI's options.
+fn failed_run(error: Error, params: &Params, config: &SimConfig) -> Failure {
+    let Error::Sim(sim) = &error else {
+        return error.into();
+    };
+    let remedies: Vec<String> = working_remedies(params, config, sim)
+        .into_iter()
+        .map(|remedy| match remedy {
+            Remedy::MaxSteps(steps) => format!("--max-steps {steps}"),
+            Remedy::Ode45 => "--ode45".to_string(),
+        })
+        .collect();
+    let mut message = error.to_string();
+    if !remedies.is_empty() {
+        message.push_str("; tried, it completes with ");
+        message.push_str(&remedies.join(", or with "));
+    }
+    Failure::Run(message)
 }
 
 impl From<OutputError> for Failure {
@@ -411,14 +433,15 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
             // On stdout the rows so far stay (they were streamed); a file is removed.
             let _ = out.flush();
             out.discard();
-            Err(error.into())
+            Err(failed_run(error, &params, &config))
         }
     }
 }
 
 fn metrics(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
-    let (metrics, stats) = run_metrics(&params, &config)?;
+    let (metrics, stats) =
+        run_metrics(&params, &config).map_err(|error| failed_run(error, &params, &config))?;
     let mut out = Output::open(None).map_err(Failure::Input)?;
     let mut text = String::new();
     for (name, value) in metrics.entries() {

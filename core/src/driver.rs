@@ -312,7 +312,7 @@ fn run_validated(
             ),
             None => solver.step(&system, t_stop),
         }
-        .map_err(|error| diagnose(error, &system, &solver, rtol, params))?;
+        .map_err(|error| diagnose(error, &system, &solver, params))?;
         check_state(solver.t(), solver.y())?;
         let Some(dense) = solver.dense_step() else {
             unreachable!("an accepted step always leaves its dense output")
@@ -427,7 +427,6 @@ fn diagnose(
     error: SimError,
     system: &ClosedLoop,
     solver: &Dopri5<4, Evaluation>,
-    rtol: f64,
     params: &Params,
 ) -> SimError {
     let y = solver.y();
@@ -483,11 +482,8 @@ fn diagnose(
     if params.k > slider("k").1 {
         remedies.push(format!("lower K (now {} 1/s)", rounded(params.k)));
     }
-    if let SimError::StepBudget { .. } = error {
-        if rtol < 1e-3 {
-            remedies.push(format!("raise rtol (now {})", rounded(rtol)));
-        }
-    }
+    // Numerical remedies (a larger budget, a looser tolerance) are advised
+    // only once tried: [`crate::remedy::working_remedies`].
     let advice = if remedies.is_empty() {
         String::new()
     } else {

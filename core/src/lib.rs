@@ -52,6 +52,7 @@ pub mod observer;
 pub mod params;
 pub mod plant;
 pub mod power;
+pub mod remedy;
 mod rodas;
 pub mod sampling;
 pub mod schema;

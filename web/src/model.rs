@@ -213,6 +213,41 @@ impl Model {
         self.fill(run, config)
     }
 
+    /// After a failed run of the current inputs: the numerical remedies
+    /// that were tried and complete it under the page's settings
+    /// ([`forcetrack_core::remedy::working_remedies`]), as
+    /// `[{kind: "max_steps", steps}, {kind: "ode45"}]`, and the page's own
+    /// budget as `budget`; empty when the run completes or only the physics
+    /// can be changed.
+    pub fn remedies(&self) -> Object {
+        use forcetrack_core::remedy::{working_remedies, Remedy};
+        let config = page_config(self.settings, self.params.t_end);
+        let found = Array::new();
+        if let Err(forcetrack_core::Error::Sim(error)) =
+            forcetrack_core::run_metrics(&self.params, &config)
+        {
+            for remedy in working_remedies(&self.params, &config, &error) {
+                let entry = Object::new();
+                match remedy {
+                    Remedy::MaxSteps(steps) => {
+                        put(&entry, "kind", "max_steps".into());
+                        put(&entry, "steps", (steps as f64).into());
+                    }
+                    Remedy::Ode45 => put(&entry, "kind", "ode45".into()),
+                }
+                found.push(&entry);
+            }
+        }
+        let answer = Object::new();
+        put(&answer, "found", found.into());
+        put(
+            &answer,
+            "budget",
+            (config.step_budget(self.params.t_end) as f64).into(),
+        );
+        answer
+    }
+
     /// Simulates the frozen-estimate baseline of the current inputs into
     /// `run` (the same parameters and integrator, no adaptation, 1,001
     /// rows): the overlay of the force panel.
