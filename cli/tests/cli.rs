@@ -822,3 +822,22 @@ fn metrics_say_when_k_hat_ends_held_at_a_bound() {
     assert_eq!(at, "none");
     assert!(!note.contains("floor"), "{note}");
 }
+
+#[test]
+fn a_failed_run_advises_only_what_was_tried_and_completes_it() {
+    let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", "50000"]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = stderr(&output);
+    let steps = message
+        .split("tried, it completes with --max-steps ")
+        .nth(1)
+        .and_then(|rest| rest.split(|c: char| !c.is_ascii_digit()).next())
+        .unwrap_or_else(|| panic!("no budget advised: {message}"));
+    assert!(!message.contains("raise rtol"), "{message}");
+    let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", steps]);
+    assert!(output.status.success(), "--max-steps {steps}: {}", stderr(&output));
+    if message.contains("--ode45") {
+        let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", "50000", "--ode45"]);
+        assert!(output.status.success(), "{}", stderr(&output));
+    }
+}
