@@ -247,6 +247,29 @@ impl RunArgs {
             .filter_map(|assignment| assignment.split_once('=').map(|(name, _)| name.trim()))
     }
 
+    /// The first `--set` assignment of `name`, as written.
+    fn assignment_of(&self, name: &str) -> Option<&String> {
+        self.set.iter().find(|assignment| {
+            assignment
+                .split_once('=')
+                .is_some_and(|(n, _)| n.trim() == name)
+        })
+    }
+
+    /// The option that sets parameter `name`, as written (`--set k=50`,
+    /// `--t-end 3`, `--seed 7`), if one does: a sweep's axis of it would
+    /// override it.
+    pub(crate) fn option_setting(&self, name: &str) -> Option<String> {
+        if let Some(assignment) = self.assignment_of(name) {
+            return Some(format!("--set {assignment}"));
+        }
+        match name {
+            "t_end" => self.t_end.map(|t_end| format!("--t-end {}", number(t_end))),
+            "seed" => self.seed.map(|seed| format!("--seed {seed}")),
+            _ => None,
+        }
+    }
+
     /// The run's parameters and settings from the options, checked; bad
     /// input is `Failure::Input`, naming the option, value and range.
     fn build(&self) -> Result<(Params, SimConfig), Failure> {
@@ -255,12 +278,7 @@ impl RunArgs {
             ("--t-end", self.t_end.map(number), "t_end"),
             ("--seed", self.seed.map(|seed| seed.to_string()), "seed"),
         ] {
-            let assigned = self.set.iter().find(|assignment| {
-                assignment
-                    .split_once('=')
-                    .is_some_and(|(n, _)| n.trim() == name)
-            });
-            if let (Some(value), Some(assignment)) = (given, assigned) {
+            if let (Some(value), Some(assignment)) = (given, self.assignment_of(name)) {
                 return Err(Failure::Input(format!(
                     "{option} {value} and --set {assignment} both set {name}: give one of them"
                 )));
@@ -282,6 +300,15 @@ impl RunArgs {
             let (name, value) = (name.trim(), value.trim());
             // The name first, so an unknown one is reported as such.
             schema::spec(name).map_err(|e| Failure::Input(e.to_string()))?;
+            // The same name twice: as with two options, neither value wins.
+            if let Some(first) = self
+                .assignment_of(name)
+                .filter(|first| !std::ptr::eq(*first, assignment))
+            {
+                return Err(Failure::Input(format!(
+                    "--set {first} and --set {assignment} both set {name}: give one of them"
+                )));
+            }
             let value: f64 = value.parse().map_err(|_| {
                 Failure::Input(format!("--set {name}={value}: '{value}' is not a number"))
             })?;
@@ -497,12 +524,17 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             output,
         } => {
             let (params, config) = run.build()?;
+            let set_by_options = schema::PARAMS
+                .iter()
+                .filter_map(|spec| run.option_setting(spec.name).map(|o| (spec.name, o)))
+                .collect();
             let args = sweep::SweepArgs {
                 x,
                 y,
                 threads,
                 shard,
                 output,
+                set_by_options,
             };
             sweep::sweep(&args, params, config)
         }

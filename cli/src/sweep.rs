@@ -42,6 +42,9 @@ pub struct SweepArgs {
     pub shard: Option<String>,
     /// Write to this file (atomically) instead of stdout.
     pub output: Option<PathBuf>,
+    /// The parameters the run options set, each with the option as
+    /// written (`("k", "--set k=50")`): an axis may not override one.
+    pub set_by_options: Vec<(&'static str, String)>,
 }
 
 /// Parses `I/N` with `1 ≤ I ≤ N`.
@@ -129,6 +132,15 @@ pub fn sweep(args: &SweepArgs, base: Params, config: SimConfig) -> Result<(), Fa
     let y = Axis::parse(&args.y).map_err(|e| input(&format!("--y: {e}")))?;
     check_whole_values("--x", &args.x, &x)?;
     check_whole_values("--y", &args.y, &y)?;
+    // An axis replaces the value an option gave: which was meant is a guess.
+    for (flag, text, axis) in [("--x", &args.x, &x), ("--y", &args.y, &y)] {
+        if let Some((_, option)) = args.set_by_options.iter().find(|(n, _)| *n == axis.name) {
+            return Err(Failure::Input(format!(
+                "{option} and {flag} {text} both set {}: give one of them (the axis gives every value)",
+                axis.name
+            )));
+        }
+    }
     // An axis of noise, delay or seed changes nothing unless the controller
     // is sampled, in the base or on the other axis.
     if x.name != "ts" && y.name != "ts" {

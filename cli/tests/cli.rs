@@ -9,7 +9,7 @@ use forcetrack_tests::{Table, COLUMNS};
 #[allow(dead_code)]
 mod common;
 
-use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
+use common::{forcetrack, scratch_dir, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 #[test]
 fn simulate_writes_the_header_and_one_row_per_output_time() {
@@ -657,6 +657,49 @@ fn an_option_and_set_of_the_same_parameter_are_refused() {
             "--seed 5 and --set seed=7 both set seed: give one of them",
         );
     }
+}
+
+/// One name given twice to `--set` is refused (the last used to win,
+/// silently), for every command that takes `--set`, naming both.
+#[test]
+fn a_repeated_set_of_one_name_is_refused() {
+    let figure = scratch_dir("repeated-set").join("never.svg");
+    let plot = ["plot", "--output", figure.to_str().unwrap()];
+    for command in [
+        &["simulate"][..],
+        &["metrics"],
+        &["poles"],
+        &plot,
+        &["bench"],
+    ] {
+        assert_bad_input(
+            &[
+                command,
+                &["--set", "k=10", "--set", "bt=3", "--set", "k=20"],
+            ]
+            .concat(),
+            "--set k=10 and --set k=20 both set k: give one of them",
+        );
+        assert_bad_input(
+            &[command, &["--set", "k=10", "--set", " k = 10"]].concat(),
+            "--set k=10 and --set  k = 10 both set k",
+        );
+    }
+    assert!(!figure.exists());
+    assert_bad_input(
+        &[
+            "sweep",
+            "--x",
+            "bt=1:2:2",
+            "--y",
+            "alpha=1e-9:1e-8:2",
+            "--set",
+            "k=10",
+            "--set",
+            "k=20",
+        ],
+        "--set k=10 and --set k=20 both set k",
+    );
 }
 
 /// Noise, delay, seed and the velocity source change nothing without a

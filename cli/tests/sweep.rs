@@ -141,6 +141,32 @@ fn bad_axes_threads_and_shards_exit_2_with_one_line() {
         ),
         (&["--x", "k=5:1e9:3", "--y", "bt=1:2:3"], "k = 1e9"),
         (&["--x", "k=5:10:3"], "--y"),
+        // An axis of a parameter an option sets would drop the option's value.
+        (
+            &["--x", "k=5:10:3", "--y", "bt=1:2:3", "--set", "k=50"],
+            "--set k=50 and --x k=5:10:3 both set k: give one of them",
+        ),
+        (
+            &["--x", "k=5:10:3", "--y", "bt=1:2:3", "--set", "bt=4"],
+            "--set bt=4 and --y bt=1:2:3 both set bt",
+        ),
+        (
+            &["--x", "t_end=1:2:2", "--y", "bt=1:2:3", "--t-end", "3"],
+            "--t-end 3 and --x t_end=1:2:2 both set t_end",
+        ),
+        (
+            &[
+                "--x",
+                "k=5:10:3",
+                "--y",
+                "seed=1:2:2",
+                "--seed",
+                "4",
+                "--set",
+                "ts=0.001",
+            ],
+            "--seed 4 and --y seed=1:2:2 both set seed",
+        ),
     ] {
         let output = forcetrack(&[&["sweep"][..], args].concat());
         let message = stderr(&output);
