@@ -3,6 +3,7 @@
 
 use std::process::Command;
 
+use forcetrack_core::error::rounded;
 use forcetrack_tests::{Table, COLUMNS};
 
 // Not every helper is used here.
@@ -608,14 +609,28 @@ fn poles_of_the_fixed_controller_are_the_robots_two() {
     assert!(value("predicted_settling_time") > 0.0);
 }
 
-/// A Newton iterate outside the projection interval is said to be outside
-/// it (not "on a bound"), with ∞ for no upper bound.
+/// A run that has not settled, from whose end Newton's steps leave the
+/// projection interval: the message names the state the run reached (its
+/// last row), not Newton's iterate (it said "k̂_e = -15791 N/mⁿ" for
+/// `b_hat0=-100000`, a value the run never had), and the interval, with ∞
+/// for no upper bound, as "outside" it (not "on a bound").
 #[test]
-fn poles_outside_the_projection_interval_say_so() {
-    assert_bad_input(
-        &["poles", "--set", "ke=0.01"],
-        "outside its projection interval [0.00075, ∞] N/mⁿ",
-    );
+fn poles_blame_the_state_the_run_reached_not_newtons_iterate() {
+    for (set, interval) in [("b_hat0=-100000", "[3.75, ∞]"), ("ke=0.01", "[0.00075, ∞]")] {
+        let run = Table::parse(&stdout(&forcetrack(&[
+            "simulate", "--set", set, "--dt", "1",
+        ])));
+        let last = |column: &str| rounded(*run.column(column).last().unwrap());
+        assert_bad_input(
+            &["poles", "--set", set],
+            &format!(
+                "no equilibrium found near the final state (x = {} m, k̂_e = {} N/mⁿ): Newton's steps from it took k̂_e outside its projection interval {interval} N/mⁿ",
+                last("x"),
+                last("k_hat")
+            ),
+        );
+    }
+    assert!(!stderr(&forcetrack(&["poles", "--set", "b_hat0=-100000"])).contains("15791"));
 }
 
 /// `metrics` and `poles` print the shortest text that reads back, with an

@@ -19,7 +19,7 @@ use crate::observer::{Observer, Point, StepView};
 use crate::params::Params;
 use crate::plant::{ClosedLoop, State};
 use crate::setpoint::{Setpoint, Shape};
-use crate::tissue::TissueKind;
+use crate::tissue::{Tissue, TissueKind};
 
 /// One eigenvalue `re + i·im`, 1/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,49 +80,107 @@ fn bound(value: f64) -> String {
     }
 }
 
-/// The analytic Jacobian `∂f/∂y` of the closed loop's right-hand side at
-/// `state`, rows and columns `[x, ẋ, k̂_e, b̂_e]`, for a system with a
-/// constant set-point and a state in contact with both the tissue and the
-/// controller's model of it, `k̂_e` inside its projection interval (for
-/// the adaptive controller) and `F_e > 0` (where the right-hand side is
-/// smooth). For the frozen-estimate controller the rows of `k̂_e` and `b̂_e`
-/// are zero.
-pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Error> {
+/// Where the closed loop's right-hand side is not smooth, so that it has
+/// no Jacobian: see [`kink`].
+enum Kink {
+    /// Out of contact with the tissue or the controller's model of it.
+    OutOfContact { x_e: f64 },
+    /// `k̂_e` on a bound of its projection interval (`on_bound`) or outside it.
+    Projection {
+        on_bound: bool,
+        k_min: f64,
+        k_max: f64,
+    },
+    /// The contact law gives `F_e ≤ 0` (this value, N): clamped at 0.
+    NoForce { f_e: f64 },
+}
+
+impl Kink {
+    /// The message for a linearisation asked for at `state`.
+    fn at(&self, state: &State) -> String {
+        match self {
+            Kink::OutOfContact { .. } => {
+                format!(
+                    "no linearisation at x = {} m: {}",
+                    rounded(state.x),
+                    self.place()
+                )
+            }
+            Kink::Projection { .. } => format!(
+                "no linearisation at k̂_e = {} N/mⁿ: {}",
+                rounded(state.k_hat),
+                self.place()
+            ),
+            Kink::NoForce { f_e } => format!(
+                "no linearisation where F_e = {} N: {}",
+                rounded(*f_e),
+                self.place()
+            ),
+        }
+    }
+
+    /// What a Newton step that reached the kink did, without the iterate's
+    /// value (it says nothing about the run).
+    fn reached(&self) -> String {
+        match self {
+            Kink::OutOfContact { .. } => format!("took x {}", self.place()),
+            Kink::Projection { .. } => format!("took k̂_e {}", self.place()),
+            Kink::NoForce { .. } => format!("reached F_e ≤ 0 N, where {}", self.place()),
+        }
+    }
+
+    /// Where the kink is.
+    fn place(&self) -> String {
+        match self {
+            Kink::OutOfContact { x_e } => format!(
+                "out of contact (x_e = {} m), where the right-hand side has a kink",
+                rounded(*x_e)
+            ),
+            Kink::Projection {
+                on_bound,
+                k_min,
+                k_max,
+            } => format!(
+                "{} its projection interval [{}, {}] N/mⁿ, where the adaptation law has a kink",
+                if *on_bound {
+                    "on a bound of"
+                } else {
+                    "outside"
+                },
+                bound(*k_min),
+                bound(*k_max)
+            ),
+            Kink::NoForce { .. } => "the contact force is clamped at 0 there".to_string(),
+        }
+    }
+}
+
+/// The kink of the right-hand side at `state`, if it has one there.
+fn kink(system: &ClosedLoop, state: &State) -> Option<Kink> {
     let controller = &system.controller;
     let tissue = &system.plant.tissue;
-    let State { x, v, k_hat, b_hat } = *state;
-    let outside = |what: String| Err(Error::from(ParamError::Inconsistent { what }));
-    let Some(f_d) = controller.setpoint().constant_value() else {
-        return outside(
-            "no linearisation with a time-varying set-point: it has no equilibrium".into(),
-        );
-    };
-    let (k_min, k_max) = controller.k_hat_bounds();
-    if x <= tissue.x_e || x <= controller.x_e() {
-        return outside(format!(
-            "no linearisation at x = {} m: out of contact (x_e = {} m), where the right-hand side has a kink",
-            rounded(x),
-            rounded(tissue.x_e)
-        ));
+    if state.x <= tissue.x_e || state.x <= controller.x_e() {
+        return Some(Kink::OutOfContact { x_e: tissue.x_e });
     }
     // The projection's kink matters only where k̂_e moves: frozen, it is a constant.
-    let adaptive = controller.adaptation().is_some();
-    if adaptive && !(k_min < k_hat && k_hat < k_max) {
-        let place = if k_hat == k_min || k_hat == k_max {
-            "on a bound of"
-        } else {
-            "outside"
-        };
-        return outside(format!(
-            "no linearisation at k̂_e = {} N/mⁿ: {place} its projection interval [{}, {}] N/mⁿ, where the adaptation law has a kink",
-            rounded(k_hat),
-            bound(k_min),
-            bound(k_max)
-        ));
+    let (k_min, k_max) = controller.k_hat_bounds();
+    let k_hat = state.k_hat;
+    if controller.adaptation().is_some() && !(k_min < k_hat && k_hat < k_max) {
+        return Some(Kink::Projection {
+            on_bound: k_hat == k_min || k_hat == k_max,
+            k_min,
+            k_max,
+        });
     }
-    // Plant, eqs. (2)/(4) or (1): F_e and its partials in x and ẋ.
-    let depth = x - tissue.x_e;
-    let (f_e, f_e_x, f_e_v) = match tissue.kind {
+    let (f_e, _, _) = contact_force(tissue, state);
+    (f_e <= 0.0).then_some(Kink::NoForce { f_e })
+}
+
+/// The plant's contact law, eqs. (2)/(4) or (1), in contact and before its
+/// clamp: `F_e` and its partials in `x` and `ẋ`.
+fn contact_force(tissue: &Tissue, state: &State) -> (f64, f64, f64) {
+    let (depth, v) = (state.x - tissue.x_e, state.v);
+    match tissue.kind {
         TissueKind::HuntCrossley => {
             let p = depth.powf(tissue.n);
             let p_x = tissue.n * depth.powf(tissue.n - 1.0);
@@ -133,13 +191,29 @@ pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Err
             )
         }
         TissueKind::KelvinVoigt => (tissue.k_e * depth + tissue.b_e * v, tissue.k_e, tissue.b_e),
-    };
-    if f_e <= 0.0 {
-        return outside(format!(
-            "no linearisation where F_e = {} N: the contact force is clamped at 0 there",
-            rounded(f_e)
-        ));
     }
+}
+
+/// The analytic Jacobian `∂f/∂y` of the closed loop's right-hand side at
+/// `state`, rows and columns `[x, ẋ, k̂_e, b̂_e]`, for a system with a
+/// constant set-point and a state in contact with both the tissue and the
+/// controller's model of it, `k̂_e` inside its projection interval (for
+/// the adaptive controller) and `F_e > 0` (where the right-hand side is
+/// smooth). For the frozen-estimate controller the rows of `k̂_e` and `b̂_e`
+/// are zero.
+pub fn jacobian(system: &ClosedLoop, state: &State) -> Result<[[f64; 4]; 4], Error> {
+    let controller = &system.controller;
+    let State { x, v, k_hat, b_hat } = *state;
+    let outside = |what: String| Err(Error::from(ParamError::Inconsistent { what }));
+    let Some(f_d) = controller.setpoint().constant_value() else {
+        return outside(
+            "no linearisation with a time-varying set-point: it has no equilibrium".into(),
+        );
+    };
+    if let Some(kink) = kink(system, state) {
+        return outside(kink.at(state));
+    }
+    let (_, f_e_x, f_e_v) = contact_force(&system.plant.tissue, state);
     // Controller's model: δ_c = x − x_ec, p = δ_cⁿ (eq. 5), F̂_e = p(k̂ + b̂ẋ).
     let n = controller.n();
     let depth_c = x - controller.x_e();
@@ -222,21 +296,41 @@ fn newton<const N: usize>(
 where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
+    // Every failure names the state the run reached (not an iterate of
+    // Newton's, which may be far from anything the run did).
+    let estimate = if N == 3 {
+        format!(", k̂_e = {} N/mⁿ", rounded(from.k_hat))
+    } else {
+        String::new()
+    };
+    let near = format!(
+        "no equilibrium found near the final state (x = {} m{estimate})",
+        rounded(from.x)
+    );
+    let fail = |why: String| Error::from(ParamError::Inconsistent { what: why });
     let mut state = *from;
     let scale = [from.x.abs().max(1e-3), 1e-3, from.k_hat.abs().max(1e-6)];
     for iteration in 1..=NEWTON_ITERATIONS {
+        if iteration > 1 {
+            if let Some(kink) = kink(system, &state) {
+                return Err(fail(format!(
+                    "{near}: Newton's steps from it {}: has the run settled? (try a longer t_end)",
+                    kink.reached()
+                )));
+            }
+        }
         let (rate, _) = system.rates(0.0, &state);
         let rates = [rate.x, rate.v, rate.k_hat];
         let residual = SVector::<f64, N>::from_fn(|i, _| rates[i]);
         let full = jacobian(system, &state)?;
         let block = SMatrix::<f64, N, N>::from_fn(|i, j| full[i][j]);
         let step = block.lu().solve(&residual).ok_or_else(|| {
-            Error::from(ParamError::Inconsistent {
-                what: format!(
-                    "no equilibrium found near the final state: {jacobian_name} is singular at x = {} m",
-                    rounded(state.x)
-                ),
-            })
+            let at = if iteration == 1 {
+                "there"
+            } else {
+                "at a Newton step from it"
+            };
+            fail(format!("{near}: {jacobian_name} is singular {at}"))
         })?;
         for (i, value) in [&mut state.x, &mut state.v, &mut state.k_hat]
             .into_iter()
@@ -255,18 +349,9 @@ where
             break;
         }
     }
-    let estimate = if N == 3 {
-        format!(", k̂_e = {} N/mⁿ", rounded(from.k_hat))
-    } else {
-        String::new()
-    };
-    Err(ParamError::Inconsistent {
-        what: format!(
-            "no equilibrium found near the final state (x = {} m{estimate}) in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)",
-            rounded(from.x)
-        ),
-    }
-    .into())
+    Err(fail(format!(
+        "{near} in {NEWTON_ITERATIONS} Newton steps: has the run settled? (try a longer t_end)"
+    )))
 }
 
 /// Eigenvalues of the robot's 2 × 2 block `[x, ẋ]` of a Jacobian, sorted
