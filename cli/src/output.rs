@@ -3,11 +3,27 @@
 //! temporary file beside it, renamed into place only when the command
 //! succeeded, removed otherwise).
 //!
+//! The temporary is created exclusively under a random name (tempfile):
+//! nothing planted at a name it could have is followed or shared, and two
+//! runs writing one file never write one temporary (a predictable name
+//! with the PID was both). Its name says what it is,
+//! `.NAME.forcetrack-XXXXXX.tmp` (NAME shortened to keep it within 255
+//! bytes), for the one a SIGKILL leaves behind.
+//!
 //! What `--output PATH` is decides how it is written, all checked when the
 //! output is opened, before any work:
 //!
-//! - a regular file, or nothing yet in an existing directory: atomically,
-//!   as above;
+//! - nothing yet in an existing directory: atomically, as above, the new
+//!   file's mode as any new file's (0666 less the umask);
+//! - a regular file: atomically, the new file keeping the replaced one's
+//!   mode, and its owner and group where the user may give them (root; a
+//!   group the user is in); where the group could not be kept it gets no
+//!   group permissions;
+//! - a regular file with other hard links: a rename would split them (the
+//!   name given would get the new content, the other names keep the old),
+//!   so the finished temporary is copied into the file itself, which every
+//!   link then shows. A failed run still leaves the file as it was, but the
+//!   copy at the end is not atomic (a reader meanwhile sees part of it);
 //! - a symbolic link: never replaced. Its chain of links is followed to
 //!   the end and that end is written atomically when it is a regular file
 //!   or does not exist yet (the link then points at the new file); a link
@@ -22,12 +38,16 @@
 //!
 //! Interrupted (Ctrl-C, SIGTERM), the command removes the temporary of a
 //! file being written before it ends ([`remove_temporary_on_interrupt`]):
-//! a long run stopped by hand left a hidden file of hundreds of MB.
+//! a long run stopped by hand left a hidden file of hundreds of MB. A
+//! SIGKILL cannot be caught: its temporary stays, named as above.
 
+use std::ffi::OsStr;
 use std::fs::{self, File};
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+
+use tempfile::NamedTempFile;
 
 /// An output failure, already worded for the one line on stderr; `None`
 /// when stdout's reader went away (not an error).
@@ -57,12 +77,12 @@ pub enum Output {
     },
     /// A temporary file that becomes `target` on [`Output::commit`].
     File {
-        /// The temporary file being written.
-        writer: BufWriter<File>,
-        /// Its path.
-        temporary: PathBuf,
+        /// The temporary file being written (removed when dropped).
+        writer: BufWriter<NamedTempFile>,
         /// Where it goes when complete (the end of `given`'s links).
         target: PathBuf,
+        /// `target` has other hard links: copied into, not renamed onto.
+        in_place: bool,
         /// The path as given, for messages.
         given: PathBuf,
     },
@@ -78,20 +98,150 @@ fn note_temporary(path: Option<&Path>) {
     }
 }
 
-/// Installs the handler of Ctrl-C and SIGTERM: it removes the temporary
-/// of an `--output` file being written, then ends the process with exit
-/// code 130 (the shell's code for a run stopped by Ctrl-C). Called once, at
-/// the start of `main`; where no handler can be installed, the command
-/// runs without one.
+/// Installs the handler of SIGINT (Ctrl-C) and SIGTERM: it removes the
+/// temporary of an `--output` file being written, then ends the process
+/// with the shell's code for the signal, 128 + its number (130, 143).
+/// Called once, at the start of `main`; where no handler can be installed,
+/// the command runs without one.
 pub fn remove_temporary_on_interrupt() {
-    let _ = ctrlc::set_handler(|| {
-        if let Ok(temporary) = TEMPORARY.lock() {
-            if let Some(path) = temporary.as_ref() {
-                let _ = fs::remove_file(path);
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+            return;
+        };
+        std::thread::spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                if let Ok(temporary) = TEMPORARY.lock() {
+                    if let Some(path) = temporary.as_ref() {
+                        let _ = fs::remove_file(path);
+                    }
+                }
+                std::process::exit(128 + signal);
             }
+        });
+    }
+}
+
+/// The longest file name most file systems take (Linux's `NAME_MAX`), bytes.
+const NAME_MAX: usize = 255;
+
+/// Around the target's name in its temporary's, and the random part's length.
+const TEMPORARY_PREFIX: &str = ".";
+const TEMPORARY_MARK: &str = ".forcetrack-";
+const TEMPORARY_SUFFIX: &str = ".tmp";
+const TEMPORARY_RANDOM: usize = 6;
+
+/// The start of the temporary's name for a target called `name`:
+/// `.NAME.forcetrack-`, NAME cut (at a character) so that the whole name,
+/// random part and suffix included, stays within [`NAME_MAX`] bytes.
+fn temporary_prefix(name: &OsStr) -> String {
+    let room = NAME_MAX
+        - TEMPORARY_PREFIX.len()
+        - TEMPORARY_MARK.len()
+        - TEMPORARY_RANDOM
+        - TEMPORARY_SUFFIX.len();
+    let name = name.to_string_lossy();
+    let mut end = name.len().min(room);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{TEMPORARY_PREFIX}{}{TEMPORARY_MARK}", &name[..end])
+}
+
+/// An I/O error's own text, without the ` at path "…"` tempfile appends
+/// (the temporary's random name: the message names the path given).
+fn reason(error: &io::Error) -> String {
+    let text = error.to_string();
+    match (error.get_ref(), text.split_once(" at path \"")) {
+        (Some(_), Some((reason, _))) => reason.to_string(),
+        _ => text,
+    }
+}
+
+/// Gives `file`, which replaces a file with metadata `replaced`, that
+/// file's owner, group and mode as far as the user may (see the module's
+/// docs): a rewrite does not make a 0600 file 0644.
+#[cfg(unix)]
+fn keep_owner_and_mode(file: &File, replaced: &fs::Metadata) -> io::Result<()> {
+    use std::os::unix::fs::{fchown, MetadataExt, PermissionsExt};
+    // One at a time: a user who may not give the file away may still set
+    // its group. Neither is an error: the run is what was asked for.
+    let _ = fchown(file, Some(replaced.uid()), None);
+    let _ = fchown(file, None, Some(replaced.gid()));
+    let mut mode = replaced.mode() & 0o777;
+    if file.metadata()?.gid() != replaced.gid() {
+        // Another group must not get the replaced group's access.
+        mode &= !0o070;
+    }
+    file.set_permissions(fs::Permissions::from_mode(mode))
+}
+
+#[cfg(not(unix))]
+fn keep_owner_and_mode(file: &File, replaced: &fs::Metadata) -> io::Result<()> {
+    file.set_permissions(replaced.permissions())
+}
+
+/// The temporary for `target`, created exclusively beside it, with the
+/// mode (and owner) the finished file should have; and whether `target`
+/// is to be copied into (it has other hard links).
+fn create_temporary(target: &Path, name: &OsStr) -> io::Result<(NamedTempFile, bool)> {
+    let directory = match target.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    let prefix = temporary_prefix(name);
+    let mut builder = tempfile::Builder::new();
+    builder
+        .prefix(&prefix)
+        .suffix(TEMPORARY_SUFFIX)
+        .rand_bytes(TEMPORARY_RANDOM);
+    let replaced = match fs::symlink_metadata(target) {
+        Ok(meta) => Some(meta),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => None,
+        Err(e) => return Err(e),
+    };
+    let in_place = replaced.as_ref().is_some_and(has_other_links);
+    if replaced.is_none() {
+        // As `File::create` would: 0666 less the umask.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(fs::Permissions::from_mode(0o666));
         }
-        std::process::exit(130);
-    });
+    }
+    let temporary = builder.tempfile_in(directory)?;
+    if let (Some(replaced), false) = (&replaced, in_place) {
+        keep_owner_and_mode(temporary.as_file(), replaced)?;
+    }
+    Ok((temporary, in_place))
+}
+
+/// True when the file of `meta` has more names than one.
+fn has_other_links(meta: &fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        meta.nlink() > 1
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        false
+    }
+}
+
+/// Copies the finished `temporary` into `target` (a file with other hard
+/// links, which a rename would split), then syncs it.
+fn copy_into(temporary: &mut NamedTempFile, target: &Path) -> io::Result<()> {
+    let file = temporary.as_file_mut();
+    file.rewind()?;
+    let mut destination = fs::OpenOptions::new()
+        .write(true)
+        .truncate(true)
+        .open(target)?;
+    io::copy(file, &mut destination)?;
+    destination.sync_all()
 }
 
 /// Most symbolic links followed from `--output` to a file: Linux's own
@@ -215,17 +365,13 @@ impl Output {
         let name = target
             .file_name()
             .ok_or_else(|| refuse("not a file name".to_string()))?;
-        let mut temporary_name = std::ffi::OsString::from(".");
-        temporary_name.push(name);
-        temporary_name.push(format!(".{}.tmp", std::process::id()));
-        let temporary = target.with_file_name(temporary_name);
-        let file = File::create(&temporary)
-            .map_err(|e| refuse(format!("cannot create a file there: {e}")))?;
-        note_temporary(Some(&temporary));
+        let (temporary, in_place) = create_temporary(&target, name)
+            .map_err(|e| refuse(format!("cannot create a file there: {}", reason(&e))))?;
+        note_temporary(Some(temporary.path()));
         Ok(Output::File {
-            writer: BufWriter::with_capacity(1 << 16, file),
-            temporary,
+            writer: BufWriter::with_capacity(1 << 16, temporary),
             target,
+            in_place,
             given: given.to_path_buf(),
         })
     }
@@ -252,33 +398,35 @@ impl Output {
             }
             Output::File {
                 writer,
-                temporary,
                 target,
+                in_place,
                 ..
             } => {
-                let result = (|| {
-                    let file = writer.into_inner().map_err(|e| e.into_error())?;
-                    file.sync_all()?;
-                    drop(file);
-                    fs::rename(&temporary, &target)
-                })();
+                // The temporary is removed when dropped, on every path that
+                // does not rename it.
+                let result =
+                    writer
+                        .into_inner()
+                        .map_err(|e| e.into_error())
+                        .and_then(|mut temporary| {
+                            temporary.as_file().sync_all()?;
+                            if in_place {
+                                copy_into(&mut temporary, &target)
+                            } else {
+                                temporary.persist(&target).map(drop).map_err(|e| e.error)
+                            }
+                        });
                 note_temporary(None);
-                result.map_err(|e| {
-                    let _ = fs::remove_file(&temporary);
-                    OutputError(Some(format!("writing to {name}: {e}")))
-                })
+                result.map_err(|e| OutputError(Some(format!("writing to {name}: {}", reason(&e)))))
             }
         }
     }
 
     /// Gives up: a file's temporary is removed, stdout keeps what it got.
     pub fn discard(self) {
-        if let Output::File {
-            writer, temporary, ..
-        } = self
-        {
+        if let Output::File { writer, .. } = self {
+            // Not flushed: dropped, the temporary is removed.
             drop(writer.into_parts());
-            let _ = fs::remove_file(&temporary);
             note_temporary(None);
         }
     }
@@ -288,14 +436,16 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
             Output::Stdout(writer) => writer.write(buf),
-            Output::File { writer, .. } | Output::Device { writer, .. } => writer.write(buf),
+            Output::File { writer, .. } => writer.write(buf),
+            Output::Device { writer, .. } => writer.write(buf),
         }
     }
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
             Output::Stdout(writer) => writer.flush(),
-            Output::File { writer, .. } | Output::Device { writer, .. } => writer.flush(),
+            Output::File { writer, .. } => writer.flush(),
+            Output::Device { writer, .. } => writer.flush(),
         }
     }
 }
