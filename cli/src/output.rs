@@ -81,8 +81,9 @@ pub enum Output {
         writer: BufWriter<NamedTempFile>,
         /// Where it goes when complete (the end of `given`'s links).
         target: PathBuf,
-        /// `target` has other hard links: copied into, not renamed onto.
-        in_place: bool,
+        /// `target` opened for writing, when it has other hard links: copied
+        /// into, not renamed onto.
+        linked: Option<File>,
         /// The path as given, for messages.
         given: PathBuf,
     },
@@ -183,9 +184,10 @@ fn keep_owner_and_mode(file: &File, replaced: &fs::Metadata) -> io::Result<()> {
 }
 
 /// The temporary for `target`, created exclusively beside it, with the
-/// mode (and owner) the finished file should have; and whether `target`
-/// is to be copied into (it has other hard links).
-fn create_temporary(target: &Path, name: &OsStr) -> io::Result<(NamedTempFile, bool)> {
+/// mode (and owner) the finished file should have; and `target` itself,
+/// opened for writing (not truncated), when it is to be copied into (it
+/// has other hard links): a file that cannot be written fails now.
+fn create_temporary(target: &Path, name: &OsStr) -> io::Result<(NamedTempFile, Option<File>)> {
     let directory = match target.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent,
         _ => Path::new("."),
@@ -201,7 +203,12 @@ fn create_temporary(target: &Path, name: &OsStr) -> io::Result<(NamedTempFile, b
         Err(e) if e.kind() == io::ErrorKind::NotFound => None,
         Err(e) => return Err(e),
     };
-    let in_place = replaced.as_ref().is_some_and(has_other_links);
+    let linked = match &replaced {
+        Some(meta) if has_other_links(meta) => {
+            Some(fs::OpenOptions::new().write(true).open(target)?)
+        }
+        _ => None,
+    };
     if replaced.is_none() {
         // As `File::create` would: 0666 less the umask.
         #[cfg(unix)]
@@ -211,10 +218,10 @@ fn create_temporary(target: &Path, name: &OsStr) -> io::Result<(NamedTempFile, b
         }
     }
     let temporary = builder.tempfile_in(directory)?;
-    if let (Some(replaced), false) = (&replaced, in_place) {
+    if let (Some(replaced), None) = (&replaced, &linked) {
         keep_owner_and_mode(temporary.as_file(), replaced)?;
     }
-    Ok((temporary, in_place))
+    Ok((temporary, linked))
 }
 
 /// True when the file of `meta` has more names than one.
@@ -233,15 +240,12 @@ fn has_other_links(meta: &fs::Metadata) -> bool {
 
 /// Copies the finished `temporary` into `target` (a file with other hard
 /// links, which a rename would split), then syncs it.
-fn copy_into(temporary: &mut NamedTempFile, target: &Path) -> io::Result<()> {
+fn copy_into(temporary: &mut NamedTempFile, mut target: File) -> io::Result<()> {
     let file = temporary.as_file_mut();
     file.rewind()?;
-    let mut destination = fs::OpenOptions::new()
-        .write(true)
-        .truncate(true)
-        .open(target)?;
-    io::copy(file, &mut destination)?;
-    destination.sync_all()
+    target.set_len(0)?;
+    io::copy(file, &mut target)?;
+    target.sync_all()
 }
 
 /// Most symbolic links followed from `--output` to a file: Linux's own
@@ -365,13 +369,13 @@ impl Output {
         let name = target
             .file_name()
             .ok_or_else(|| refuse("not a file name".to_string()))?;
-        let (temporary, in_place) = create_temporary(&target, name)
+        let (temporary, linked) = create_temporary(&target, name)
             .map_err(|e| refuse(format!("cannot create a file there: {}", reason(&e))))?;
         note_temporary(Some(temporary.path()));
         Ok(Output::File {
             writer: BufWriter::with_capacity(1 << 16, temporary),
             target,
-            in_place,
+            linked,
             given: given.to_path_buf(),
         })
     }
@@ -399,7 +403,7 @@ impl Output {
             Output::File {
                 writer,
                 target,
-                in_place,
+                linked,
                 ..
             } => {
                 // The temporary is removed when dropped, on every path that
@@ -408,11 +412,10 @@ impl Output {
                     writer
                         .into_inner()
                         .map_err(|e| e.into_error())
-                        .and_then(|mut temporary| {
-                            temporary.as_file().sync_all()?;
-                            if in_place {
-                                copy_into(&mut temporary, &target)
-                            } else {
+                        .and_then(|mut temporary| match linked {
+                            Some(file) => copy_into(&mut temporary, file),
+                            None => {
+                                temporary.as_file().sync_all()?;
                                 temporary.persist(&target).map(drop).map_err(|e| e.error)
                             }
                         });
