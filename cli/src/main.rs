@@ -5,7 +5,9 @@
 //! Exit codes: 0 success (also when stdout's reader closes early), 2 bad
 //! input (one line on stderr naming what was wrong, the value and the
 //! allowed range), 1 a simulation that failed (its reason and the time
-//! reached) or an output that could not be written. No command panics.
+//! reached) or an output that could not be written; 130 or 143 stopped by
+//! SIGINT or SIGTERM (an `--output` file's temporary removed). No command
+//! panics.
 
 mod bench;
 mod output;
