@@ -5,7 +5,9 @@
 //! Exit codes: 0 success (also when stdout's reader closes early), 2 bad
 //! input (one line on stderr naming what was wrong, the value and the
 //! allowed range), 1 a simulation that failed (its reason and the time
-//! reached) or an output that could not be written. No command panics.
+//! reached) or an output that could not be written; 130 or 143 stopped by
+//! SIGINT or SIGTERM (an `--output` file's temporary removed). No command
+//! panics.
 
 mod bench;
 mod output;
@@ -269,6 +271,29 @@ impl RunArgs {
             .filter_map(|assignment| assignment.split_once('=').map(|(name, _)| name.trim()))
     }
 
+    /// The first `--set` assignment of `name`, as written.
+    fn assignment_of(&self, name: &str) -> Option<&String> {
+        self.set.iter().find(|assignment| {
+            assignment
+                .split_once('=')
+                .is_some_and(|(n, _)| n.trim() == name)
+        })
+    }
+
+    /// The option that sets parameter `name`, as written (`--set k=50`,
+    /// `--t-end 3`, `--seed 7`), if one does: a sweep's axis of it would
+    /// override it.
+    pub(crate) fn option_setting(&self, name: &str) -> Option<String> {
+        if let Some(assignment) = self.assignment_of(name) {
+            return Some(format!("--set {assignment}"));
+        }
+        match name {
+            "t_end" => self.t_end.map(|t_end| format!("--t-end {}", number(t_end))),
+            "seed" => self.seed.map(|seed| format!("--seed {seed}")),
+            _ => None,
+        }
+    }
+
     /// The run's parameters and settings from the options, checked; bad
     /// input is `Failure::Input`, naming the option, value and range.
     fn build(&self) -> Result<(Params, SimConfig), Failure> {
@@ -277,12 +302,7 @@ impl RunArgs {
             ("--t-end", self.t_end.map(number), "t_end"),
             ("--seed", self.seed.map(|seed| seed.to_string()), "seed"),
         ] {
-            let assigned = self.set.iter().find(|assignment| {
-                assignment
-                    .split_once('=')
-                    .is_some_and(|(n, _)| n.trim() == name)
-            });
-            if let (Some(value), Some(assignment)) = (given, assigned) {
+            if let (Some(value), Some(assignment)) = (given, self.assignment_of(name)) {
                 return Err(Failure::Input(format!(
                     "{option} {value} and --set {assignment} both set {name}: give one of them"
                 )));
@@ -304,6 +324,15 @@ impl RunArgs {
             let (name, value) = (name.trim(), value.trim());
             // The name first, so an unknown one is reported as such.
             schema::spec(name).map_err(|e| Failure::Input(e.to_string()))?;
+            // The same name twice: as with two options, neither value wins.
+            if let Some(first) = self
+                .assignment_of(name)
+                .filter(|first| !std::ptr::eq(*first, assignment))
+            {
+                return Err(Failure::Input(format!(
+                    "--set {first} and --set {assignment} both set {name}: give one of them"
+                )));
+            }
             let value: f64 = value.parse().map_err(|_| {
                 Failure::Input(format!("--set {name}={value}: '{value}' is not a number"))
             })?;
@@ -528,12 +557,17 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             output,
         } => {
             let (params, config) = run.build()?;
+            let set_by_options = schema::PARAMS
+                .iter()
+                .filter_map(|spec| run.option_setting(spec.name).map(|o| (spec.name, o)))
+                .collect();
             let args = sweep::SweepArgs {
                 x,
                 y,
                 threads,
                 shard,
                 output,
+                set_by_options,
             };
             sweep::sweep(&args, params, config)
         }

@@ -3,13 +3,14 @@
 
 use std::process::Command;
 
+use forcetrack_core::error::rounded;
 use forcetrack_tests::{Table, COLUMNS};
 
 // Not every helper is used here.
 #[allow(dead_code)]
 mod common;
 
-use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
+use common::{forcetrack, scratch_dir, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 #[test]
 fn simulate_writes_the_header_and_one_row_per_output_time() {
@@ -608,14 +609,28 @@ fn poles_of_the_fixed_controller_are_the_robots_two() {
     assert!(value("predicted_settling_time") > 0.0);
 }
 
-/// A Newton iterate outside the projection interval is said to be outside
-/// it (not "on a bound"), with ∞ for no upper bound.
+/// A run that has not settled, from whose end Newton's steps leave the
+/// projection interval: the message names the state the run reached (its
+/// last row), not Newton's iterate (it said "k̂_e = -15791 N/mⁿ" for
+/// `b_hat0=-100000`, a value the run never had), and the interval, with ∞
+/// for no upper bound, as "outside" it (not "on a bound").
 #[test]
-fn poles_outside_the_projection_interval_say_so() {
-    assert_bad_input(
-        &["poles", "--set", "ke=0.01"],
-        "outside its projection interval [0.00075, ∞] N/mⁿ",
-    );
+fn poles_blame_the_state_the_run_reached_not_newtons_iterate() {
+    for (set, interval) in [("b_hat0=-100000", "[3.75, ∞]"), ("ke=0.01", "[0.00075, ∞]")] {
+        let run = Table::parse(&stdout(&forcetrack(&[
+            "simulate", "--set", set, "--dt", "1",
+        ])));
+        let last = |column: &str| rounded(*run.column(column).last().unwrap());
+        assert_bad_input(
+            &["poles", "--set", set],
+            &format!(
+                "no equilibrium found near the final state (x = {} m, k̂_e = {} N/mⁿ): Newton's steps from it took k̂_e outside its projection interval {interval} N/mⁿ",
+                last("x"),
+                last("k_hat")
+            ),
+        );
+    }
+    assert!(!stderr(&forcetrack(&["poles", "--set", "b_hat0=-100000"])).contains("15791"));
 }
 
 /// `metrics` and `poles` print the shortest text that reads back, with an
@@ -657,6 +672,49 @@ fn an_option_and_set_of_the_same_parameter_are_refused() {
             "--seed 5 and --set seed=7 both set seed: give one of them",
         );
     }
+}
+
+/// One name given twice to `--set` is refused (the last used to win,
+/// silently), for every command that takes `--set`, naming both.
+#[test]
+fn a_repeated_set_of_one_name_is_refused() {
+    let figure = scratch_dir("repeated-set").join("never.svg");
+    let plot = ["plot", "--output", figure.to_str().unwrap()];
+    for command in [
+        &["simulate"][..],
+        &["metrics"],
+        &["poles"],
+        &plot,
+        &["bench"],
+    ] {
+        assert_bad_input(
+            &[
+                command,
+                &["--set", "k=10", "--set", "bt=3", "--set", "k=20"],
+            ]
+            .concat(),
+            "--set k=10 and --set k=20 both set k: give one of them",
+        );
+        assert_bad_input(
+            &[command, &["--set", "k=10", "--set", " k = 10"]].concat(),
+            "--set k=10 and --set  k = 10 both set k",
+        );
+    }
+    assert!(!figure.exists());
+    assert_bad_input(
+        &[
+            "sweep",
+            "--x",
+            "bt=1:2:2",
+            "--y",
+            "alpha=1e-9:1e-8:2",
+            "--set",
+            "k=10",
+            "--set",
+            "k=20",
+        ],
+        "--set k=10 and --set k=20 both set k",
+    );
 }
 
 /// Noise, delay, seed and the velocity source change nothing without a
