@@ -1177,7 +1177,7 @@ try {
     await page.waitForFunction(() => document.getElementById("map-stats").dataset.mapCells === "4096", null, { timeout: 30_000 });
     const csv = await page.evaluate(() => window.forcetrack.map.csv());
     const lines = csv.trim().split("\n");
-    assert(lines[0] === "k,bt,status,contact_time,settling_time,peak_force,overshoot_pct,final_force_error,final_k_hat_error,iae,peak_abs_f_in", `header ${lines[0]}`);
+    assert(lines[0] === "k,bt,status,contact_time,settling_time,peak_force,overshoot_pct,final_force_error,final_k_hat_error,iae,peak_abs_f_in,tracking_rms,tracking_max", `header ${lines[0]}`);
     assert(lines.length === 4097, `${lines.length - 1} rows`);
     // Row-major, y outer: the first 64 rows share B_t, and K runs over the slider's range.
     const first = lines[1].split(",");

@@ -522,3 +522,44 @@ fn peak_abs_f_in_is_located_between_step_ends() {
         "metric {peak} N far above the rows' {rows} N"
     );
 }
+
+/// Against a moving set-point the tracking metrics are the RMS and the
+/// largest `|F_e − F_d|` after a sine's first period or a ramp's end, as a
+/// fine trace gives them; a constant set-point has none.
+#[test]
+fn tracking_metrics_agree_with_a_fine_trace() {
+    let dt = 1e-4;
+    for (shape, from) in [
+        (forcetrack_core::Shape::Sine, 0.5),
+        (forcetrack_core::Shape::Ramp, 2.0),
+    ] {
+        let mut params = Params::preset(Preset::TrialB);
+        params.setpoint.shape = shape;
+        params.set("fd_frequency", 2.0).unwrap();
+        params.set("fd_amplitude", 0.3).unwrap();
+        params.set("fd_t1", 1.0).unwrap();
+        params.set("fd_rise", 1.0).unwrap();
+        params.set("fd2", 1.5).unwrap();
+        let result = simulate_ok(&params, &fine(dt));
+        let trace = &result.trace;
+        let first = trace.t.iter().position(|&t| t >= from - 1e-12).unwrap();
+        let errors: Vec<f64> = (first..trace.len())
+            .map(|i| trace.f_e[i] - trace.f_d[i])
+            .collect();
+        let squares: Vec<f64> = errors.iter().map(|e| e * e).collect();
+        let rms = (forcetrack_tests::simpson(&squares, dt) / (5.0 - from)).sqrt();
+        let largest = max_abs(&errors);
+        let metrics = result.metrics;
+        let (got_rms, got_max) = (metrics.tracking_rms.unwrap(), metrics.tracking_max.unwrap());
+        assert!(
+            (got_rms - rms).abs() < 1e-3 * rms,
+            "{shape:?}: RMS {got_rms} vs {rms}"
+        );
+        assert!(
+            got_max <= largest * (1.0 + 1e-6) && got_max > largest * 0.999,
+            "{shape:?}: max {got_max} vs {largest}"
+        );
+    }
+    let constant = simulate_ok(&Params::preset(Preset::TrialB), &fine(0.01)).metrics;
+    assert_eq!((constant.tracking_rms, constant.tracking_max), (None, None));
+}

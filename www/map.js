@@ -51,6 +51,8 @@ const METRIC_LABELS = {
   final_k_hat_error: "final k̂_e − k_e",
   iae: "IAE ∫|F_e − F_d| dt",
   peak_abs_f_in: "peak |F_in|",
+  tracking_rms: "tracking RMS F_e − F_d",
+  tracking_max: "largest |F_e − F_d| tracking",
 };
 
 /** What a missing value means, per metric. */
@@ -58,6 +60,8 @@ const NO_VALUE = {
   contact_time: "no contact",
   settling_time: "not settled within T",
   final_k_hat_error: "no identifiable stiffness",
+  tracking_rms: "F_d does not move, or T ends first",
+  tracking_max: "F_d does not move, or T ends first",
 };
 
 /**

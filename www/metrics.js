@@ -40,6 +40,8 @@ const DIGITS = {
   final_k_hat_error: 3,
   iae: 4,
   peak_abs_f_in: 3,
+  tracking_rms: 4,
+  tracking_max: 4,
   final_b_hat: 3,
   baseline_final_force: 4,
 };
@@ -47,6 +49,8 @@ const MISSING = {
   contact_time: "never",
   settling_time: "not within T",
   final_k_hat_error: "none identifiable",
+  tracking_rms: "T ends first",
+  tracking_max: "T ends first",
   baseline_final_force: "off",
 };
 
@@ -90,6 +94,9 @@ export class MetricsStrip {
   static values(run, baseline) {
     return {
       ...run.metrics(),
+      // Against a moving F_d(t) the overshoot and the settling time measure
+      // the lag: the tracking metrics are shown instead.
+      moving: ["sine", "ramp"].includes(run.settings().setpoint),
       final_b_hat: run.finals().b_hat,
       baseline_final_force: baseline ? baseline.finals().f_e : null,
       floors: noiseFloors(run),
@@ -98,6 +105,8 @@ export class MetricsStrip {
 
   show(values) {
     for (const cell of this.cells) {
+      const shownFor = cell.parentElement.dataset.shownFor;
+      if (shownFor) cell.parentElement.hidden = shownFor !== (values.moving ? "moving" : "fixed");
       const key = cell.dataset.metric;
       const text = formatMetric(key, values[key] ?? null, this.units[key], values.floors);
       if (cell.textContent !== text) cell.textContent = text;

@@ -893,9 +893,20 @@ fn a_failed_run_advises_only_what_was_tried_and_completes_it() {
         .unwrap_or_else(|| panic!("no budget advised: {message}"));
     assert!(!message.contains("raise rtol"), "{message}");
     let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", steps]);
-    assert!(output.status.success(), "--max-steps {steps}: {}", stderr(&output));
+    assert!(
+        output.status.success(),
+        "--max-steps {steps}: {}",
+        stderr(&output)
+    );
     if message.contains("--ode45") {
-        let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", "50000", "--ode45"]);
+        let output = forcetrack(&[
+            "metrics",
+            "--set",
+            "ke=0.5",
+            "--max-steps",
+            "50000",
+            "--ode45",
+        ]);
         assert!(output.status.success(), "{}", stderr(&output));
     }
 }

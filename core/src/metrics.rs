@@ -23,6 +23,7 @@ use std::ops::ControlFlow;
 use crate::events::{locate_root, Event, EventKind};
 use crate::observer::{Observer, Point, StepView};
 use crate::plant::ClosedLoop;
+use crate::setpoint::{Setpoint, Shape};
 
 /// Band of the settling time: `|F_e − F_d| ≤ 2 % of F_d`.
 pub const SETTLING_BAND: f64 = 0.02;
@@ -31,7 +32,7 @@ pub const SETTLING_BAND: f64 = 0.02;
 const SUBSTEPS: usize = 8;
 
 /// Name, unit and meaning of each metric, in the order of [`Metrics::entries`].
-pub const METRICS: [(&str, &str, &str); 8] = [
+pub const METRICS: [(&str, &str, &str); 10] = [
     (
         "contact_time",
         "s",
@@ -56,6 +57,16 @@ pub const METRICS: [(&str, &str, &str); 8] = [
     ),
     ("iae", "N·s", "integral of |F_e − F_d| over the run"),
     ("peak_abs_f_in", "N", "largest actuator force |F_in|"),
+    (
+        "tracking_rms",
+        "N",
+        "RMS of F_e − F_d after a sine's first period or a ramp's end (none for a constant or step F_d)",
+    ),
+    (
+        "tracking_max",
+        "N",
+        "largest |F_e − F_d| after a sine's first period or a ramp's end (none for a constant or step F_d)",
+    ),
 ];
 
 /// Summary numbers of one run.
@@ -85,6 +96,14 @@ pub struct Metrics {
     /// the interpolant inside a step where it may be larger (so it bounds
     /// every row of the run's trace).
     pub peak_abs_f_in: f64,
+    /// For a moving set-point (a sine after its first period, a ramp after
+    /// its end): the RMS of `F_e − F_d` over the rest of the run, N. Against
+    /// a moving `F_d(t)` the overshoot and the settling time measure the
+    /// lag, not the tracking. `None` for a constant or step set-point, or
+    /// when the run ends before.
+    pub tracking_rms: Option<f64>,
+    /// The largest `|F_e − F_d|` over the same time, N.
+    pub tracking_max: Option<f64>,
     /// Whether `k̂_e` ends held at a bound of its projection interval: a run
     /// that does settles where that bound puts it, not at `F_d`.
     pub k_hat_at_bound: HeldAt,
@@ -131,7 +150,7 @@ impl HeldAt {
 impl Metrics {
     /// `(name, value)` pairs in the order of [`METRICS`], `NaN`-free: a
     /// missing value is `None`.
-    pub fn entries(&self) -> [(&'static str, Option<f64>); 8] {
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 10] {
         let values = [
             self.contact_time,
             self.settling_time,
@@ -141,8 +160,10 @@ impl Metrics {
             self.final_k_hat_error,
             Some(self.iae),
             Some(self.peak_abs_f_in),
+            self.tracking_rms,
+            self.tracking_max,
         ];
-        let mut out = [("", None); 8];
+        let mut out = [("", None); 10];
         for (slot, ((name, _, _), value)) in out.iter_mut().zip(METRICS.iter().zip(values)) {
             *slot = (*name, value);
         }
@@ -195,6 +216,12 @@ pub struct MetricsRecorder {
     settled_since: Option<f64>,
     /// The run reached its end.
     finished: bool,
+    /// Tracking of a moving set-point from this time on, s (`None`: it
+    /// does not move).
+    tracking_from: Option<f64>,
+    /// `∫(F_e − F_d)² dt` and the largest `|F_e − F_d|` since then.
+    tracking_square: f64,
+    tracking_largest: f64,
 }
 
 impl MetricsRecorder {
@@ -227,6 +254,39 @@ impl MetricsRecorder {
     }
 }
 
+/// When the tracking of a moving set-point is measured from, s: after a
+/// sine's first period, after a ramp's end; `None` for a constant or step.
+fn tracking_start(setpoint: &Setpoint) -> Option<f64> {
+    match setpoint.shape {
+        Shape::Sine => Some(1.0 / setpoint.frequency),
+        Shape::Ramp => Some(setpoint.t1 + setpoint.rise),
+        Shape::Constant | Shape::Step => None,
+    }
+}
+
+impl MetricsRecorder {
+    /// Folds `F_e − F_d` (`errors`, at increasing `times` of one step) into
+    /// the tracking metrics: trapezoids of its square, its largest
+    /// magnitude, from `tracking_from` on (an interval across it is cut there).
+    fn note_tracking(&mut self, times: &[f64], errors: &[f64]) {
+        let Some(from) = self.tracking_from else {
+            return;
+        };
+        for i in 0..times.len() - 1 {
+            let (mut t0, t1, mut e0, e1) = (times[i], times[i + 1], errors[i], errors[i + 1]);
+            if t1 <= from {
+                continue;
+            }
+            if t0 < from {
+                e0 += (e1 - e0) * (from - t0) / (t1 - t0);
+                t0 = from;
+            }
+            self.tracking_square += 0.5 * (e0 * e0 + e1 * e1) * (t1 - t0);
+            self.tracking_largest = self.tracking_largest.max(e0.abs()).max(e1.abs());
+        }
+    }
+}
+
 /// `|F_e − F_d| − 2 % |F_d|`: positive outside the settling band.
 #[inline]
 fn band_excess(error: f64, f_d: f64) -> f64 {
@@ -235,7 +295,10 @@ fn band_excess(error: f64, f_d: f64) -> f64 {
 
 impl Observer for MetricsRecorder {
     fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
-        *self = MetricsRecorder::default();
+        *self = MetricsRecorder {
+            tracking_from: tracking_start(system.controller.setpoint()),
+            ..MetricsRecorder::default()
+        };
         if first.y[0] > system.plant.tissue.x_e {
             self.metrics.contact_time = Some(first.t);
         }
@@ -287,6 +350,11 @@ impl Observer for MetricsRecorder {
             } else if self.settled_since.is_none() {
                 self.settled_since = Some(a.t);
             }
+            if self.tracking_from.is_some() {
+                let middle = hermite(0.5, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate) - a.f_d;
+                let mid_t = a.t + 0.5 * h;
+                self.note_tracking(&[a.t, mid_t, b.t], &[e0, middle, e1]);
+            }
             self.note_point(step.end);
             return ControlFlow::Continue(());
         }
@@ -316,6 +384,10 @@ impl Observer for MetricsRecorder {
             HeldAt::None
         };
         self.metrics.settling_time = self.settled_since;
+        if let Some(from) = self.tracking_from.filter(|&from| from < last.t) {
+            self.metrics.tracking_rms = Some((self.tracking_square / (last.t - from)).sqrt());
+            self.metrics.tracking_max = Some(self.tracking_largest);
+        }
         self.finished = true;
         ControlFlow::Continue(())
     }
@@ -371,6 +443,14 @@ impl MetricsRecorder {
                 let root = e0 / (e0 - e1);
                 0.5 * (e0.abs() * root + e1.abs() * (1.0 - root)) * width
             };
+        }
+
+        if self.tracking_from.is_some() {
+            let mut errors = [0.0; SUBSTEPS + 1];
+            for k in 0..=SUBSTEPS {
+                errors[k] = forces[k] - targets[k];
+            }
+            self.note_tracking(&times, &errors);
         }
 
         // Peak force: refine on the interpolant where the cubic peaks inside.

@@ -62,7 +62,7 @@ fn a_gain_map_cell_in_a_worker_is_the_cores_run_cell_for_its_values() {
     };
     for index in [0_u32, 63, 64 * 20 + 40, 4095] {
         let (x, y) = (map.x_of(index), map.y_of(index));
-        let mut cell = [f64::NAN; 8];
+        let mut cell = [f64::NAN; forcetrack_core::METRICS.len()];
         let failure = map
             .run_cell(index, &mut cell)
             .unwrap_or_else(|_| panic!("cell {index}"));
