@@ -926,6 +926,37 @@ try {
     let dimmed = await inert();
     assert(dimmed.dimmed === "delay_samples fd2 fd_amplitude fd_frequency fd_rise fd_t1 noise_v noise_x seed velocity" &&
       dimmed.shapeNote && dimmed.sampledNote, `at the defaults: ${JSON.stringify(dimmed)}`);
+    // Dimmed text keeps a contrast of at least 4.5:1 (WCAG AA) against what is behind it.
+    const contrasts = await page.evaluate(() => {
+      const rgba = (text) => text.match(/[\d.]+/g).map(Number);
+      const luminance = ([r, g, b]) => {
+        const channel = (c) => ((c /= 255) <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4);
+        return 0.2126 * channel(r) + 0.7152 * channel(g) + 0.0722 * channel(b);
+      };
+      const backdrop = (element) => {
+        for (let node = element; node; node = node.parentElement) {
+          const colour = rgba(getComputedStyle(node).backgroundColor);
+          if (colour.length < 4 || colour[3] > 0) return colour.slice(0, 3);
+        }
+        return [255, 255, 255];
+      };
+      const opacity = (element) => {
+        let product = 1;
+        for (let node = element; node; node = node.parentElement) product *= Number(getComputedStyle(node).opacity);
+        return product;
+      };
+      const texts = [...document.querySelectorAll("[data-acts-with].inert")].flatMap((control) =>
+        [...control.querySelectorAll("label, span, p, var, sub, input[type=number], select")]);
+      return texts.map((element) => {
+        const back = backdrop(element);
+        const alpha = opacity(element);
+        const ink = rgba(getComputedStyle(element).color).slice(0, 3).map((c, i) => alpha * c + (1 - alpha) * back[i]);
+        const [a, b] = [luminance(ink), luminance(back)].sort((x, y) => y - x);
+        return { text: (element.textContent || element.value || "").trim().slice(0, 30), ratio: (a + 0.05) / (b + 0.05) };
+      });
+    });
+    const low = contrasts.filter(({ ratio }) => ratio < 4.5);
+    assert(contrasts.length > 20 && low.length === 0, `dimmed text below 4.5:1: ${JSON.stringify(low.slice(0, 5))}`);
     let before = await frames(page);
     const plain = await panelHashes(page);
     await page.selectOption("#setpoint", "step");

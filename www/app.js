@@ -163,6 +163,18 @@ async function start() {
   const baselineSlot = Figure.overlay_slots() - 1;
   const baselineKey = document.getElementById("baseline-key");
   baselineKey.prepend(overlaySwatch(overlayStyles[baselineSlot]));
+  // Its chip does what a pin's does: × takes the overlay away (the checkbox
+  // in the controls brings it back).
+  const hideBaseline = document.createElement("button");
+  hideBaseline.type = "button";
+  hideBaseline.className = "unpin";
+  hideBaseline.textContent = "×";
+  hideBaseline.setAttribute("aria-label", "hide the frozen-estimate overlay");
+  hideBaseline.addEventListener("click", () => {
+    baselineBox.checked = false;
+    baselineBox.dispatchEvent(new Event("change"));
+  });
+  baselineKey.append(hideBaseline);
   const pins = new PinnedRuns({
     list: document.getElementById("pinned"),
     pinButton: document.getElementById("pin"),
