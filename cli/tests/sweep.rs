@@ -73,6 +73,9 @@ fn every_cell_equals_forcetrack_metrics_for_its_two_values() {
             assert!(!single.status.success());
             let reason = stderr(&single);
             let reason = reason.trim().strip_prefix("error: ").unwrap();
+            // A single run also tries the numerical remedies and says which
+            // complete it; a sweep's cell gives the failure alone.
+            let reason = reason.split("; tried, it completes with").next().unwrap();
             assert!(rest.contains(reason), "{rest} vs {reason}");
             assert!(rest.ends_with(&",".repeat(header.len() - 3)));
         }
