@@ -1,6 +1,7 @@
 //! Agreement with the independent reference trajectories
 //! (`tests/data/README.md` says how they were made): at rtol 1e-9, every
-//! column within 1e-5 of that column's largest magnitude.
+//! column within 1e-7 of that column's largest magnitude (the worst
+//! measured is 4.7e-9: the bound leaves the two solvers' rounding 20× room).
 
 use forcetrack_core::{Params, Preset, SimConfig, Tolerance};
 use forcetrack_tests::{max_abs, run, Table, REFERENCE_COLUMNS};
@@ -32,8 +33,8 @@ fn check_against_reference(preset: Preset) {
             worst / scale
         );
         assert!(
-            worst <= 1e-5 * scale,
-            "{}: column {name} differs by {worst:e}, more than 1e-5 × {scale:e}",
+            worst <= 1e-7 * scale,
+            "{}: column {name} differs by {worst:e}, more than 1e-7 × {scale:e}",
             preset.name()
         );
     }
