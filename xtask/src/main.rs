@@ -7,6 +7,9 @@
 //!   minima of medians (`bench_page.rs`); then the gain map once
 //!   (request→coarse/final map, input→frame while mapping).
 //! - `build-web`: only build `www/pkg` (wasm + JS glue).
+//! - `dist`: `dist/`, the page as any static server hosts it (`dist.rs`).
+//! - `docs`: regenerate `docs/cli.md` and `docs/parameters.md` from the
+//!   CLI (`docs.rs`); `test` fails when they are stale.
 //! - `bench-core [--rounds N]`: scipy and forcetrack interleaved, minima of
 //!   medians (`bench_core.rs`).
 //! - `bench-sweep [--rounds N]`: `forcetrack sweep` on 1 and 2 threads beside
@@ -22,6 +25,8 @@
 mod bench_core;
 mod bench_page;
 mod bench_sweep;
+mod dist;
+mod docs;
 mod server;
 mod tools;
 
@@ -50,13 +55,18 @@ usage: cargo xtask <task>
 tasks:
   serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
   test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
-                     wasm-bindgen tests in headless Chromium, end-to-end test
+                     generated docs current, wasm-bindgen tests in headless Chromium,
+                     end-to-end test against dist/ (python3 -m http.server), monkey, links
   bench-page [--rounds N]
                      build, serve on a free port and run the browser benchmarks:
                      the page at 1366x768@1 and 1920x1080@2 in turn, N rounds
                      (default 5; minima of medians, spreads, rounds that met each
                      of issue 9's targets), then the gain map once
   build-web          build www/pkg (release wasm + wasm-bindgen JS glue)
+  dist               build dist/: the page, its modules, the release wasm and its glue,
+                     for any static web server (GitHub Pages, a course page)
+  docs [--check]     regenerate docs/cli.md (the CLI's help) and docs/parameters.md
+                     (its parameter table), or only check them; `test` fails when stale
   bench-core [--rounds N]
                      scipy, native forcetrack and the page's wasm (headless Chromium)
                      on trial B, interleaved N rounds (default 5): minima of medians,
@@ -82,6 +92,8 @@ fn main() -> ExitCode {
             bench_core::parse_rounds(&args[1..], "bench-sweep").and_then(bench_sweep::bench_sweep)
         }
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
+        Some("dist") => no_arguments(&args[1..], "dist").and_then(|()| dist::dist()),
+        Some("docs") => docs::docs(&args[1..]),
         Some("help" | "--help" | "-h") | None => {
             print!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -124,6 +136,13 @@ pub(crate) fn option_value<'a>(
         );
     }
     Ok(found)
+}
+
+fn no_arguments(args: &[String], task: &str) -> TaskResult {
+    match args.first() {
+        Some(arg) => Err(format!("unknown argument `{arg}` for `{task}`")),
+        None => Ok(()),
+    }
 }
 
 fn parse_port(args: &[String]) -> TaskResult<u16> {
@@ -207,6 +226,11 @@ fn test_all() -> TaskResult {
             &["test", "-p", "forcetrack-tests", "--", "--nocapture"],
         ),
     )?;
+    // The native tests above built the CLI (debug profile): the generated
+    // pages must be what it prints, and the e2e test runs the page's "Run
+    // this in the CLI" command with it.
+    let cli = tools.target_dir().join("debug").join("forcetrack");
+    docs::check(&cli)?;
     let mut doc = cargo_cmd(
         &cargo,
         &[
@@ -247,10 +271,19 @@ fn test_all() -> TaskResult {
     step("wasm-bindgen tests in headless Chromium", wasm_tests)?;
 
     tools.npm_packages()?;
-    // The native tests above built the CLI (debug profile): the e2e test
-    // runs the page's "Run this in the CLI" command with it.
-    let cli = tools.target_dir().join("debug").join("forcetrack");
-    let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli.into())])?;
+    // The end-to-end test runs against dist/, the copy a lecturer hosts,
+    // served by a server that knows nothing of the project; the monkey and
+    // the link storm below run against www/ as `cargo xtask serve` serves it.
+    let dist_dir = dist::assemble()?;
+    dist::check(&dist_dir)?;
+    let python = dist::PythonServer::start(&dist_dir)?;
+    let summary = run_page_script_at(
+        &browser,
+        "test.mjs",
+        &python.url,
+        &[("FORCETRACK_CLI", cli.into())],
+    )?;
+    drop(python);
     require_all_passed(&summary, "end-to-end test")?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
     // presets, pins, map clicks, the cursor, resizes, hostile URLs).
@@ -348,18 +381,27 @@ pub(crate) fn run_page_script_with(
     script: &str,
     env: &[(&str, OsString)],
 ) -> TaskResult<String> {
-    let root = repo_root();
     let server = server::bind(0)?;
     let addr: SocketAddr = server::local_addr(&server)?;
-    let www = root.join("www");
+    let www = repo_root().join("www");
     std::thread::spawn(move || server::serve_forever(server, www));
-    let url = format!("http://{addr}/");
+    run_page_script_at(browser, script, &format!("http://{addr}/"), env)
+}
 
+/// Runs `e2e/<script>` with node against the page served at `url`. Streams
+/// the script's output and returns it.
+pub(crate) fn run_page_script_at(
+    browser: &tools::Browser,
+    script: &str,
+    url: &str,
+    env: &[(&str, OsString)],
+) -> TaskResult<String> {
+    let root = repo_root();
     println!("\n==> e2e/{script} against {url}");
     let mut child = Command::new("node")
         .arg(root.join("e2e").join(script))
         .current_dir(root.join("e2e"))
-        .env("FORCETRACK_URL", &url)
+        .env("FORCETRACK_URL", url)
         .env("CHROMIUM_PATH", &browser.chromium)
         .env(
             "FORCETRACK_WASM",
