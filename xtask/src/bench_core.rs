@@ -256,7 +256,36 @@ pub fn bench_core(rounds: usize) -> TaskResult {
         metrics / solve,
         wasm_per_run / per_run
     );
-    Ok(())
+    let evals = seen.rhs_evals;
+    crate::bench_doc::write_table(
+        "bench-core",
+        &[
+            (
+                "trial B at ode45's tolerances: scipy's `solve_ivp` RK45 ÷ forcetrack, no event / contact event".into(),
+                "≥ 150×".into(),
+                format!(
+                    "{:.0}× / {:.0}× (scipy {scipy_plain:.0} / {scipy_event:.0} µs, forcetrack {per_run:.1} µs)",
+                    scipy_plain / per_run,
+                    scipy_event / per_run
+                ),
+            ),
+            (
+                "overhead: a run ÷ (its evaluations × one right-hand side)".into(),
+                "≤ 1.3".into(),
+                format!("{overhead:.2} ({evals} × {rhs:.1} ns; the bare solve alone {:.2})", solve * 1e3 / (evals * rhs)),
+            ),
+            (
+                "metrics observer: metrics only ÷ bare solve".into(),
+                "≤ 1.2".into(),
+                format!("{:.3} ({metrics:.1} against {solve:.1} µs)", metrics / solve),
+            ),
+            (
+                "the page's wasm in headless Chromium ÷ native, a run".into(),
+                "≤ 2".into(),
+                format!("{:.2} (wasm {wasm_per_run:.1} µs)", wasm_per_run / per_run),
+            ),
+        ],
+    )
 }
 
 #[cfg(test)]

@@ -153,14 +153,37 @@ pub fn bench_page(rounds: usize) -> TaskResult {
         }
     }
     println!("\nissue 9's targets over {rounds} interleaved rounds (the minimum of the rounds' medians, the spread over rounds, rounds that met it):");
+    let mut rows = Vec::new();
     for target in &TARGETS {
         let values = reports[target.size]
             .iter()
             .map(|report| figure_of(report, target.figure))
             .collect::<TaskResult<Vec<f64>>>()?;
         println!("{}", summary_line(target, &values));
+        rows.push(table_row(target, &values));
     }
+    crate::bench_doc::write_table("bench-page", &rows)?;
     run_page_script(&browser, "bench-map.mjs").map(drop)
+}
+
+/// A target's row in docs/benchmarks.md: what, the bound, the minimum of
+/// the rounds' medians with their spread and the rounds that met it.
+fn table_row(target: &Target, values: &[f64]) -> crate::bench_doc::Row {
+    let (lo, hi, met) = summary(values, target.at_most);
+    let digits = if target.unit == " ms" && lo >= 20.0 {
+        0
+    } else {
+        2
+    };
+    let unit = target.unit;
+    (
+        target.what.to_owned(),
+        format!("≤ {}{unit}", target.at_most),
+        format!(
+            "{lo:.digits$}{unit} ({lo:.digits$}–{hi:.digits$}), {met} of {} rounds",
+            values.len()
+        ),
+    )
 }
 
 #[cfg(test)]

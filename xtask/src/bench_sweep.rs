@@ -104,5 +104,30 @@ pub fn bench_sweep(rounds: usize) -> TaskResult {
         "  a Python loop over solve_ivp, ~4,096 × 11 ms ≈ 45 s (the issue's estimate): {:.0}× the 2-thread sweep",
         45.0 / p2
     );
-    Ok(())
+    crate::bench_doc::write_table(
+        "bench-sweep",
+        &[
+            (
+                format!(
+                    "`forcetrack sweep {}`, 1 thread / 2 threads",
+                    PLANE.join(" ")
+                ),
+                String::new(),
+                format!("{p1:.3} s / {p2:.3} s"),
+            ),
+            (
+                "speed-up of 2 threads over 1".into(),
+                "≥ 1.7×".into(),
+                format!("{:.2}×", p1 / p2),
+            ),
+            (
+                "a sweep cell at trial B's setting ÷ one run of `forcetrack bench --dt 5`".into(),
+                "≤ 1.2×".into(),
+                format!(
+                    "{:.2}× ({at_b_cell_us:.1} against {single_us:.1} µs)",
+                    at_b_cell_us / single_us
+                ),
+            ),
+        ],
+    )
 }

@@ -23,6 +23,7 @@
 //! target directory (`cargo metadata`), so `CARGO_TARGET_DIR` is honoured.
 
 mod bench_core;
+mod bench_doc;
 mod bench_page;
 mod bench_sweep;
 mod dist;
