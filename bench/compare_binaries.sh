@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Two forcetrack binaries side by side in one run, alternated, as the README's
-# "the engine against the previous one" table was measured:
+# Two forcetrack binaries side by side in one run, alternated
+# (docs/benchmarks.md, "Other tools"):
 #   bench/compare_binaries.sh OLD_BINARY NEW_BINARY [ROUNDS]
 # e.g. build the old one from a worktree of the older commit. Prints, per
 # kind of run, each binary's minimum over rounds of its median per run, with

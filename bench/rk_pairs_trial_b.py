@@ -1,9 +1,9 @@
 """Evaluations three embedded Runge-Kutta pairs take on trial B, with the
 same step-size control as core/src/integrator.rs (Hairer's PI control,
 SAFETY 0.9, factors clamped to [0.2, 10], the HINIT first step, the error
-norm of HNW eq. II.4.11): the measurement behind DESIGN.md's "Issue 10,
-fifth round" answer to the issue's question whether a higher-order pair
-would take fewer evaluations. Not part of the build or the tests; needs
+norm of HNW eq. II.4.11): the measurement behind docs/design.md's answer
+("Tried and not kept") to whether a higher-order pair would take fewer
+evaluations. Not part of the build or the tests; needs
 numpy (the venv `cargo xtask bench-core` makes has it).
 
     python3 bench/rk_pairs_trial_b.py

@@ -1,10 +1,10 @@
 """Trial B with scipy's solve_ivp (RK45 = Dormand-Prince 5(4)) at ode45's
-defaults, timed: the notebook baseline the README compares `forcetrack bench`
-with. Not part of the build or the tests; needs numpy and scipy.
+defaults, timed: the notebook baseline `cargo xtask bench-core` compares
+`forcetrack bench` with (docs/benchmarks.md). Not part of the build or the tests; needs numpy and scipy.
 
     python3 bench/scipy_trial_b.py [runs]
 
-Same model as core/ (MODEL.md): state x, v, k_hat, b_hat; timed with the
+Same model as core/ (docs/model.md): state x, v, k_hat, b_hat; timed with the
 contact onset located as an event (as forcetrack does) and without.
 """
 import sys

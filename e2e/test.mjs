@@ -868,7 +868,7 @@ try {
     assert(answer.cell.every((v, i) => Object.is(v, answer.here[i])), `worker ${answer.cell} vs page ${answer.here}`);
   });
 
-  await check("the time cursor reads out the trace at t (trial B at 1 s as MODEL.md) and the keyboard steps it", async () => {
+  await check("the time cursor reads out the trace at t (trial B at 1 s as docs/model.md) and the keyboard steps it", async () => {
     await page.click("#reset");
     await page.locator("#cursor-time").evaluate((el) => { el.value = "1"; el.dispatchEvent(new Event("input")); });
     const read = () => page.evaluate(() => Object.fromEntries(
@@ -898,7 +898,7 @@ try {
     assert(await simulations(page) === before, "playing re-simulated");
   });
 
-  await check("the poles of trial B are MODEL.md's and move with K", async () => {
+  await check("the poles of trial B are docs/model.md's and move with K", async () => {
     const poles = () => page.evaluate(() => JSON.parse(document.getElementById("pole-plot").dataset.values ?? "[]"));
     const trialB = await poles();
     // b̂_e's pole is 0 up to the eigenvalue solver's rounding: the note says 0, with real minus signs.

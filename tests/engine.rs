@@ -138,7 +138,7 @@ fn contact_loss_and_onset_are_events() {
     }
 }
 
-/// With `K = 1`, trial B's `k̂_e` falls towards 0 (MODEL.md); the floor at a
+/// With `K = 1`, trial B's `k̂_e` falls towards 0 (docs/model.md); the floor at a
 /// tenth of `k̂_e(0)` holds it (located events, reached then released),
 /// `V` keeps falling, and the run converges.
 #[test]

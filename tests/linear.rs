@@ -1,6 +1,6 @@
 //! The linearised closed loop: the analytic Jacobian against central
 //! differences of the right-hand side itself, the equilibrium, and the poles
-//! MODEL.md lists (computed there independently, by finite differences of
+//! docs/model.md lists (computed independently of this code, by finite differences of
 //! the reference's right-hand side).
 
 use forcetrack_core::linear::{equilibrium, jacobian, linearise, poles, Pole};

@@ -325,7 +325,7 @@ fn worst_relative_difference(a: &SimResult, b: &SimResult) -> (f64, &'static str
 /// 20 % off) `k̂_e` can enter a limit cycle that bounces off its floor ~80
 /// times a second; such runs are integrated to tolerance between events but
 /// differ by up to 1e-3 of a column between rtol 1e-9 and 1e-11 (README,
-/// "Known limits").
+/// "Known limits"; docs/research.md).
 fn explorable_params() -> impl Strategy<Value = Params> {
     let sliders: Vec<_> = PARAMS
         .iter()
@@ -372,10 +372,10 @@ const STIFF_STEPS: usize = 20_000;
 /// that the clamp `F_e ≥ 0` holds the force at 0. There the robot can
 /// graze the tissue on and off every few milliseconds, and the outputs
 /// near those instants move with the last bits of the step sequence: in the
-/// draw found (DESIGN.md, "Issue 10, fourth round"), `F_in` at one row
+/// draw found, `F_in` at one row
 /// differed from rtol 1e-11 by 2.5e-5 of its magnitude at rtol 1e-9, 1.4e-4
-/// at 1.1e-9 and 1.9e-7 at 1.001e-9, with the integrator of 15 Dec 2026
-/// before that round. The tolerance property does not check such runs
+/// at 1.1e-9 and 1.9e-7 at 1.001e-9 (locating the clamp's start and stop
+/// as events did not change that row). The tolerance property does not check such runs
 /// (3 of 221 draws); it counts them.
 #[derive(Default)]
 struct LetsGo(bool);

@@ -49,7 +49,7 @@ fn trial_a_matches_reference_at_rtol_1e_9() {
     check_against_reference(Preset::TrialA);
 }
 
-/// The selected values MODEL.md quotes, from the default (accurate) run.
+/// The selected values docs/model.md quotes, from the default (accurate) run.
 #[test]
 fn trial_b_selected_values_from_model_md() {
     let result = run(&Params::preset(Preset::TrialB), &SimConfig::default());

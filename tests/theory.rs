@@ -1,4 +1,4 @@
-//! What the theory promises (MODEL.md), checked on simulations.
+//! What the theory promises (docs/model.md), checked on simulations.
 
 use forcetrack_core::{
     ClosedLoop, ControllerConfig, ControllerKind, Params, Preset, Setpoint, Shape, SimConfig,
@@ -46,7 +46,7 @@ fn energy_balance_v0_minus_vt_equals_integral_of_k_sigma_squared() {
     let dissipated = simpson(&k_sigma2, dt);
     let drop = trace.lyapunov[0] - trace.lyapunov[trace.len() - 1];
     let mismatch = (drop - dissipated).abs();
-    // The reference meets this to 1e-7 (MODEL.md).
+    // The reference meets this to 1e-7 (docs/model.md).
     assert!(
         mismatch < 1e-7 * trace.lyapunov[0],
         "V(0) − V(T) = {drop:e}, ∫Kσ² = {dissipated:e}, mismatch {mismatch:e}"
@@ -72,7 +72,7 @@ fn tracking_converges_x_to_x_r_k_hat_to_k_e_force_to_f_d() {
         );
         assert!((trace.f_e[last] - f_d).abs() < 1e-3 * f_d, "{name}: F_e");
         assert!(trace.sigma[last].abs() < 1e-6, "{name}: σ");
-        // b̂_e stays bounded but does not converge (MODEL.md: trial B ends at 7.52).
+        // b̂_e stays bounded but does not converge (docs/model.md: trial B ends at 7.52).
         let b_hat_max = max_abs(&trace.b_hat);
         assert!(b_hat_max < 2.0 * params.b_e, "{name}: b̂_e bounded");
         assert!(
@@ -173,7 +173,7 @@ fn target_stiffness_cancels_in_the_control_law_itself() {
     }
 }
 
-/// The frozen-estimate steady state from MODEL.md's algebra, solved by
+/// The frozen-estimate steady state from docs/model.md's algebra, solved by
 /// bisection: `K B_t (x − x_r) + (M_t/m)(k_e − k̂_e0)(x − x_e)ⁿ = 0`, `x_r` from
 /// the guess. Returns `F_e = k_e (x − x_e)ⁿ`.
 fn frozen_steady_force(p: &Params) -> f64 {
@@ -228,7 +228,7 @@ fn frozen_estimates_settle_where_the_algebra_says() {
 
 #[test]
 fn time_varying_setpoint_keeps_lyapunov_decreasing() {
-    // MODEL.md's check: F_d = 1 + 0.3 sin(πt) on trial B.
+    // docs/model.md's check: F_d = 1 + 0.3 sin(πt) on trial B.
     let mut params = Params::preset(Preset::TrialB);
     params.setpoint = Setpoint {
         shape: Shape::Sine,
@@ -346,7 +346,7 @@ fn ode45_defaults_show_the_wiggles_the_accurate_run_does_not() {
         .zip(&fine.k_hat)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
-    // MODEL.md: ±1 in k̂_e around t = 0.6–1.4 s at ode45's defaults.
+    // docs/model.md: ±1 in k̂_e around t = 0.6–1.4 s at ode45's defaults.
     assert!(worst > 0.1 && worst < 5.0, "k̂_e deviation {worst}");
 }
 

@@ -19,7 +19,7 @@
 //! of the steps.
 //!
 //! # Why hand-written
-//! `../shared/TOOLCHAIN.md` measured the crates on this very problem:
+//! The crates were measured on this very problem (`docs/design.md`):
 //! `ode_solvers` 0.6 returns a wrong value at `t_end` in its dense mode, has no
 //! event location, allocates per solve and pins nalgebra 0.34; `diffsol` has
 //! events but pulls in 88 crates and costs 2.3× the right-hand side. A plain
@@ -384,7 +384,7 @@ fn stage<const N: usize>(
 
 /// `Σ v_i²`, summed in pairs. (Written to shorten the chain from a step's
 /// last evaluation to the next step size; that chain was later measured not
-/// to limit the step: DESIGN.md, "Issue 10, fifth round". Kept, as changing
+/// to limit the step (20 extra multiplies on it changed nothing). Kept, as changing
 /// the order of the sum would change every step size's last bits.)
 #[inline(always)]
 fn sum_of_squares<const N: usize>(v: &[f64; N]) -> f64 {

@@ -7,7 +7,7 @@
 //! Dormand–Prince 5(4) integrator (switching to Rodas4 where the
 //! adaptation loop's ringing holds its steps) with events, observers that make traces and
 //! metrics, and the one parameter table. Pure Rust; no browser dependency.
-//! The model is `shared/MODEL.md`.
+//! The model, in the project's words: `docs/model.md`.
 //!
 //! ```
 //! use forcetrack_core::{simulate, Params, Preset, SimConfig};
