@@ -167,16 +167,16 @@ fn references(text: &str) -> Vec<&str> {
     // Every piece between two quotes of one kind, not only alternate ones:
     // an apostrophe in a comment would shift the pairs. A piece outside
     // quotes is prose or code, never only path characters.
+    // A string followed by `:` is an object's key, not a file (the glue's
+    // import object names its module "./forcetrack_web_bg.js").
     let mut found = Vec::new();
     for quote in ['"', '\''] {
         let pieces: Vec<&str> = text.split(quote).collect();
-        let inner = pieces.len().saturating_sub(1);
-        found.extend(
-            pieces[..inner]
-                .iter()
-                .skip(1)
-                .filter(|piece| is_relative_file(piece)),
-        );
+        for pair in pieces.windows(2).skip(1) {
+            if is_relative_file(pair[0]) && !pair[1].starts_with(':') {
+                found.push(pair[0]);
+            }
+        }
     }
     found
 }
@@ -273,7 +273,8 @@ mod tests {
     #[test]
     fn references_are_relative_files_in_quotes() {
         let js = r#"import { A } from "./map-draw.js"; new URL('forcetrack_web_bg.wasm', import.meta.url);
-            fetch("https://example.org/x.js"); const s = "/abs.js"; // "a b.js" "name.csv""#;
+            fetch("https://example.org/x.js"); const s = "/abs.js"; // "a b.js" "name.csv"
+            const imports = { "./forcetrack_web_bg.js": import0 };"#;
         assert_eq!(references(js), ["./map-draw.js", "forcetrack_web_bg.wasm"]);
         let html = r#"<link rel="stylesheet" href="style.css"><script type="module" src="app.js"></script>"#;
         assert_eq!(references(html), ["style.css", "app.js"]);
