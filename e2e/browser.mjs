@@ -95,7 +95,14 @@ export async function openPage(url, { viewport = { width: 1366, height: 768 }, d
   page.on("response", (response) => {
     if (response.status() >= 400) problems.push(`HTTP ${response.status()} for ${response.url()}`);
   });
-  page.on("requestfailed", (request) => problems.push(`request failed: ${request.url()} (${request.failure()?.errorText})`));
+  page.on("requestfailed", (request) => {
+    const error = request.failure()?.errorText;
+    // Cut short by the test's own next navigation (the page's module
+    // preloads and its map worker still loading): not a failure of the
+    // page. Error responses and every other network error still count.
+    if (error === "net::ERR_ABORTED") return;
+    problems.push(`request failed: ${request.url()} (${error})`);
+  });
   const close = async () => {
     await context.close();
     rmSync(profile, { recursive: true, force: true });
