@@ -84,6 +84,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_page_has_a_table_for_each_bench_task() {
+        let text = fs::read_to_string(repo_root().join(BENCHMARKS_DOC)).unwrap();
+        for task in ["bench-core", "bench-page", "bench-sweep"] {
+            assert!(
+                replace_between(&text, &begin_marker(task), &end_marker(task), "").is_some(),
+                "{BENCHMARKS_DOC} has no table for {task}"
+            );
+        }
+    }
+
+    #[test]
     fn only_the_named_table_is_replaced() {
         let (b, e) = (begin_marker("bench-x"), end_marker("bench-x"));
         let text = format!("intro\n{b}\nold table\n{e}\nafter\n");
