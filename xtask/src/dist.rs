@@ -217,6 +217,9 @@ pub struct PythonServer {
 
 impl PythonServer {
     pub fn start(dir: &Path) -> TaskResult<Self> {
+        if crate::tools::find_on_path("python3").is_none() {
+            crate::tools::apt_install(&["python3"])?;
+        }
         // A free port: bound by us, released, then given to Python.
         let port = TcpListener::bind((Ipv4Addr::LOCALHOST, 0))
             .and_then(|l| l.local_addr())

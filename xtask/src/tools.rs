@@ -222,7 +222,7 @@ impl Tools {
 }
 
 /// `apt-get update && apt-get install -y <packages>`, through sudo when not root.
-fn apt_install(packages: &[&str]) -> TaskResult {
+pub(crate) fn apt_install(packages: &[&str]) -> TaskResult {
     let is_root = capture(Command::new("id").arg("-u")).is_ok_and(|uid| uid.trim() == "0");
     let apt = |args: &[&str]| {
         let mut command = if is_root {
