@@ -86,7 +86,12 @@ mod tests {
     #[test]
     fn the_page_has_a_table_for_each_bench_task() {
         let text = fs::read_to_string(repo_root().join(BENCHMARKS_DOC)).unwrap();
-        for task in ["bench-core", "bench-page", "bench-sweep"] {
+        for task in [
+            "bench-core",
+            "bench-page",
+            "bench-page, its gain map",
+            "bench-sweep",
+        ] {
             assert!(
                 replace_between(&text, &begin_marker(task), &end_marker(task), "").is_some(),
                 "{BENCHMARKS_DOC} has no table for {task}"

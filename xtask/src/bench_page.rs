@@ -163,7 +163,54 @@ pub fn bench_page(rounds: usize) -> TaskResult {
         rows.push(table_row(target, &values));
     }
     crate::bench_doc::write_table("bench-page", &rows)?;
-    run_page_script(&browser, "bench-map.mjs").map(drop)
+    let map = report_of(&run_page_script(&browser, "bench-map.mjs")?)?;
+    crate::bench_doc::write_table(MAP_TABLE, &map_rows(&map)?)
+}
+
+/// The gain map's table in docs/benchmarks.md (its markers' name).
+const MAP_TABLE: &str = "bench-page, its gain map";
+
+/// The rows of `e2e/bench-map.mjs`'s report.
+fn map_rows(report: &Value) -> TaskResult<Vec<crate::bench_doc::Row>> {
+    let number = |path: &[&str]| {
+        path.iter()
+            .fold(report, |value, key| &value[*key])
+            .as_f64()
+            .ok_or_else(|| {
+                format!(
+                    "e2e/bench-map.mjs's report has no number `{}`",
+                    path.join(".")
+                )
+            })
+    };
+    Ok(vec![
+        (
+            "request → 64 × 64 map, rtol 1e-9 (min of 3)".into(),
+            "< 1 s".into(),
+            format!("{:.0} ms", number(&["map_accurate", "min_ms"])?),
+        ),
+        (
+            "the same at ode45's tolerances".into(),
+            String::new(),
+            format!("{:.0} ms", number(&["map_ode45", "min_ms"])?),
+        ),
+        (
+            "request → first 8 × 8".into(),
+            "< 150 ms".into(),
+            format!("{:.1} ms", number(&["map_accurate", "first_min_ms"])?),
+        ),
+        (
+            "input → frame while mapping, median (p90): K (an axis) / F_d".into(),
+            "< 16 ms".into(),
+            format!(
+                "{:.1} ({:.1}) / {:.1} ({:.1}) ms",
+                number(&["input_to_frame_axis_slider_median_ms"])?,
+                number(&["input_to_frame_axis_slider_p90_ms"])?,
+                number(&["input_to_frame_other_slider_median_ms"])?,
+                number(&["input_to_frame_other_slider_p90_ms"])?
+            ),
+        ),
+    ])
 }
 
 /// A target's row in docs/benchmarks.md: what, the bound, the minimum of
@@ -219,6 +266,24 @@ mod tests {
             line.ends_with(": 1.71× (1.71–2.59); ≤ 2× in 1 of 2 rounds"),
             "{line}"
         );
+    }
+
+    #[test]
+    fn the_map_rows_read_bench_map_s_report() {
+        let report: Value = serde_json::from_str(
+            r#"{"map_accurate": {"min_ms": 586.2, "first_min_ms": 17.94}, "map_ode45": {"min_ms": 954},
+                "input_to_frame_axis_slider_median_ms": 1.7, "input_to_frame_axis_slider_p90_ms": 6.4,
+                "input_to_frame_other_slider_median_ms": 1.5, "input_to_frame_other_slider_p90_ms": 2.1}"#,
+        )
+        .unwrap();
+        let rows = map_rows(&report).unwrap();
+        let measured: Vec<&str> = rows.iter().map(|row| row.2.as_str()).collect();
+        assert_eq!(
+            measured,
+            ["586 ms", "954 ms", "17.9 ms", "1.7 (6.4) / 1.5 (2.1) ms"]
+        );
+        let missing = map_rows(&serde_json::json!({"map_accurate": {}})).unwrap_err();
+        assert!(missing.contains("map_accurate.min_ms"), "{missing}");
     }
 
     #[test]
