@@ -117,15 +117,20 @@ fn summary(values: &[f64], at_most: f64) -> (f64, f64, usize) {
     (lo, hi, values.iter().filter(|&&v| v <= at_most).count())
 }
 
-/// One line of the closing table.
-fn summary_line(target: &Target, values: &[f64]) -> String {
-    let (lo, hi, met) = summary(values, target.at_most);
-    // Whole milliseconds from 20 ms on (the first plot's hundreds).
-    let digits = if target.unit == " ms" && lo >= 20.0 {
+/// Decimals of a figure: whole milliseconds from 20 ms on (the first
+/// plot's hundreds), else two.
+fn digits(target: &Target, lo: f64) -> usize {
+    if target.unit == " ms" && lo >= 20.0 {
         0
     } else {
         2
-    };
+    }
+}
+
+/// One line of the closing table.
+fn summary_line(target: &Target, values: &[f64]) -> String {
+    let (lo, hi, met) = summary(values, target.at_most);
+    let digits = digits(target, lo);
     let unit = target.unit;
     format!(
         "  {}: {lo:.digits$}{unit} ({lo:.digits$}–{hi:.digits$}); ≤ {}{unit} in {met} of {} rounds",
