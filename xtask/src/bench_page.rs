@@ -222,11 +222,7 @@ fn map_rows(report: &Value) -> TaskResult<Vec<crate::bench_doc::Row>> {
 /// the rounds' medians with their spread and the rounds that met it.
 fn table_row(target: &Target, values: &[f64]) -> crate::bench_doc::Row {
     let (lo, hi, met) = summary(values, target.at_most);
-    let digits = if target.unit == " ms" && lo >= 20.0 {
-        0
-    } else {
-        2
-    };
+    let digits = digits(target, lo);
     let unit = target.unit;
     (
         target.what.to_owned(),
