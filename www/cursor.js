@@ -7,8 +7,8 @@
 // The line is not drawn on the layer: a full-size transparent canvas over
 // each panel is composited in every frame the panels change, and without a
 // GPU that blending was about a third of the compositor's frame at 1920 ×
-// 1080 at 2× (9.3–10.0 → 5.6–6.6 ms: DESIGN.md, "Issue 9 on a third
-// machine").
+// 1080 at 2× (docs/design.md,
+// "A redraw at once").
 
 import { formatNumber, labelRuns } from "./map-draw.js";
 

@@ -20,7 +20,7 @@ pub enum ControllerKind {
     #[default]
     Adaptive,
     /// The same impedance law with `k̂_e`, `b̂_e` frozen at their initial
-    /// values: the baseline that misses `F_d` (MODEL.md).
+    /// values: the baseline that misses `F_d` (docs/model.md).
     Fixed,
 }
 
@@ -333,7 +333,7 @@ impl AdaptiveImpedance {
     }
 
     /// `k̂_e` projected onto `[k_min, k_max]` (the projection operator of
-    /// robust adaptive control; MODEL.md): trial stages of an explicit
+    /// robust adaptive control; docs/model.md): trial stages of an explicit
     /// integrator, and the interpolant between two projected steps, may
     /// leave the interval, where eq. (28) is undefined or far off.
     #[inline]
@@ -378,7 +378,7 @@ impl AdaptiveImpedance {
     ///   the true `k_e` lies in `[k_min, k_max]` (at the floor the law is
     ///   held only while it pushes down, i.e. while `σδⁿ > 0`, and then
     ///   `α k̃_e k̂̇_e ≤ 0` is dropped from V̇ with `k̃_e = k_e − k_min ≥ 0`).
-    /// - Reference rate, eq. (29) generalised to `F_d(t)` (MODEL.md):
+    /// - Reference rate, eq. (29) generalised to `F_d(t)` (docs/model.md):
     ///   `ẋ_r = (1/n)(F_d/k̂_e)^(1/n−1)(Ḟ_d k̂_e − F_d k̂̇_e)/k̂_e²`; `ė = ẋ − ẋ_r`.
     /// - Control input (6) with γ of eq. (12), `γ = −Kσ + K_t e`:
     ///   `F_in = (m/M_t)(−B_t ė − K_t e + γ) + F̂_e + b ẋ`. Written with `K_t`

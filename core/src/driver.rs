@@ -33,7 +33,7 @@ pub enum Tolerance {
     #[default]
     Accurate,
     /// MATLAB ode45's defaults, rtol 1e-3, atol 1e-6, with which the paper's
-    /// figures were made (and their spurious ±1 wiggles in `k̂_e`, MODEL.md).
+    /// figures were made (and their spurious ±1 wiggles in `k̂_e`, docs/model.md).
     Ode45,
     /// Any other pair.
     Custom {
@@ -63,7 +63,7 @@ pub const MAX_STREAMED_ROWS: u64 = 100_000_000;
 
 /// Steps per simulated second the default budget allows beyond its floor:
 /// near rest the adaptation's ringing mode caps an explicit method's step at
-/// about 22 steps per second at rtol 1e-9 (MODEL.md), so 100 leaves room.
+/// about 22 steps per second at rtol 1e-9 (docs/model.md), so 100 leaves room.
 pub const BUDGET_STEPS_PER_SECOND: f64 = 100.0;
 
 /// The budget's floor: far above the ~300 steps of the paper's trials, small
@@ -334,7 +334,7 @@ fn run_validated(
                     let at_time_event = outcome == StepOutcome::StopReached && solver.t() < t_end;
                     let mut y = *solver.y();
                     let projected = system.controller.project(y[2]);
-                    // Projection of k̂_e (MODEL.md): an accepted step may overshoot
+                    // Projection of k̂_e (docs/model.md): an accepted step may overshoot
                     // the bound by its local error; put it back.
                     let mut restart = (at_time_event || projected != y[2]).then(|| {
                         y[2] = projected;

@@ -7,7 +7,7 @@
 //! The equilibrium is not a point but a line: at rest `δ̇ = 0`, so the law
 //! (23) of `b̂_e` is not excited and any `b̂_e` rests. `b̂_e` is held at its
 //! final value, and the Jacobian has the eigenvalue 0 that belongs to it
-//! (MODEL.md, "Linearised at the equilibrium").
+//! (docs/model.md, "Linearised at the equilibrium").
 
 use nalgebra::{Const, DimMin, Matrix2, Matrix4, SMatrix, SVector};
 

@@ -10,7 +10,7 @@ use crate::setpoint::Setpoint;
 
 /// Default floor of the `k̂_e` projection, as a fraction of `k̂_e(0)`: a
 /// known lower bound of `k_e` when the initial guess is within 10× of the
-/// truth (MODEL.md checked 3.75 = a tenth of trial B's `k̂_e(0)`).
+/// truth (docs/model.md checked 3.75 = a tenth of trial B's `k̂_e(0)`).
 pub const DEFAULT_FLOOR_FRACTION: f64 = 0.1;
 
 /// Every parameter of one simulated trial.
@@ -49,7 +49,7 @@ pub struct Params {
     /// Target damping `B_t`, N·s/m, eqs. (6), (9).
     pub b_t: f64,
     /// Target stiffness `K_t`, N/m, eqs. (6), (12). It cancels exactly in the
-    /// closed loop (MODEL.md): kept so that the page can show that it does.
+    /// closed loop (docs/model.md): kept so that the page can show that it does.
     pub k_t: f64,
     /// Sliding-surface gain `K`, 1/s, eq. (12): `σ̇ = −Kσ − (M_t/m)F̃_e`.
     pub k: f64,
@@ -85,7 +85,7 @@ pub struct Params {
     pub t_end: f64,
 }
 
-/// The paper's two simulated trials (Table II, MODEL.md).
+/// The paper's two simulated trials (Table II, docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
     /// Softer "kidney" trial: `k_e = 40`, `F_d = 0.25`. A **reconstruction**:
@@ -165,7 +165,7 @@ fn explicit_or(value: Option<f64>, derived: f64) -> ParamValue {
 }
 
 impl Params {
-    /// The values of one of the paper's trials (MODEL.md, Table II).
+    /// The values of one of the paper's trials (docs/model.md, Table II).
     pub fn preset(preset: Preset) -> Self {
         let trial_b = Params {
             m: 1.0,

@@ -1,6 +1,6 @@
 //! The force set-point `F_d(t)`, a function of time: the paper's constant
 //! (eq. 28) and the shapes of its "future work" (a time-varying set-point,
-//! with eq. (29) generalised to `Ḟ_d ≠ 0`, MODEL.md).
+//! with eq. (29) generalised to `Ḟ_d ≠ 0`, docs/model.md).
 
 use crate::error::{number, ParamError};
 

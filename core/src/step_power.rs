@@ -10,12 +10,11 @@
 //! factor they make is a heuristic (a safety factor of 0.9 in front,
 //! clamped to `[0.2, 10]`): a few millionths change the next step size by a
 //! few millionths of itself, and the test that accepts or rejects a step
-//! (`err² ≤ 1`) is exact. Measured on trial B at ode45's tolerances (DESIGN.md,
-//! "Issue 10, fourth round", both in one binary, alternating run by run):
+//! (`err² ≤ 1`) is exact. Measured on trial B at ode45's tolerances (both in one binary,
+//! alternating run by run; docs/benchmarks.md says how):
 //! the bare solve 4.5 % faster, a run with its trace and metrics 8.7 %.
 //! The gain is the work removed, not a shorter wait for the step size: 80
-//! cycles added to that chain later cost nothing (DESIGN.md, "Issue 10,
-//! fifth round").
+//! cycles added to that chain later cost nothing (measured the same way).
 //!
 //! # Algorithm
 //! `x = 2^e m`, `m` in `[1, 2)`, read from the bits. `m` falls in one of 64

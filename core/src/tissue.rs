@@ -40,7 +40,7 @@ impl TissueKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Deformation {
     /// `δ = x − x_e` in contact (`x > x_e`), else 0; m. (The paper prints
-    /// `x > 0`; `x > x_e` is meant, MODEL.md.)
+    /// `x > 0`; `x > x_e` is meant, docs/model.md.)
     pub depth: f64,
     /// `δ̇ = ẋ` in contact, else 0; m/s.
     pub rate: f64,
@@ -143,7 +143,7 @@ impl Tissue {
     /// Never negative: like every trusted contact library (Drake, Simbody,
     /// RigidBodyDynamics.jl, Modelica) the tissue pushes but never pulls. For
     /// Hunt–Crossley the clamp acts only when `δ̇ < −k_e/b_e` (−5 m/s in trial
-    /// B), so it never acts in the paper's trials (MODEL.md).
+    /// B), so it never acts in the paper's trials (docs/model.md).
     #[inline]
     pub fn force(&self, deformation: &Deformation) -> f64 {
         self.unclamped_force(deformation).max(0.0)

@@ -263,7 +263,7 @@ pub struct PageBackend<'a> {
 /// The canvas's 2D context, opaque (`alpha: false`) if this call creates it:
 /// every panel fills its whole canvas with the theme's background first
 /// (`plot::panels`), and without a GPU an opaque canvas is cheaper for the
-/// browser to composite (DESIGN.md, "Issue 9 on a third machine"). A context
+/// browser to composite (docs/design.md, "A redraw at once"). A context
 /// made before (by the page's JS) keeps its own attributes.
 fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
     let options = ContextAttributes2d::new();

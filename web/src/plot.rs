@@ -53,8 +53,8 @@ impl Dasher for PageDasher {
         // The vertices as whole numbers of 1/16 px, through a 1/16 scale: a
         // whole number crosses from wasm to JS as a small integer, a fraction
         // as a new heap number, and these paths' fractions were ~1,700 heap
-        // numbers a frame, half of the page's garbage (DESIGN.md, "Issue 9 on
-        // a third machine"). 1/16 px is finer than the curves' sub-pixel
+        // numbers a frame, half of the page's garbage (docs/design.md,
+        // "A redraw at once"). 1/16 px is finer than the curves' sub-pixel
         // placement needs (thinned within 0.1 px). `restore` gives back the
         // pen's width and the solid line.
         let context = pen.context();

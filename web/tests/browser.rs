@@ -16,7 +16,7 @@ use web_sys::{CanvasRenderingContext2d, DomParser, Element, HtmlCanvasElement, S
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-/// MODEL.md, trial B at t = 5 s (independent 8th-order reference). wasm's
+/// docs/model.md, trial B at t = 5 s (independent 8th-order reference). wasm's
 /// `powf` is not bit-identical to native, so compare with a tolerance.
 const X_AT_5S: f64 = 0.213790;
 const F_E_AT_5S: f64 = 0.999908;
@@ -514,7 +514,7 @@ fn presets_and_settings_change_the_run() {
         .unwrap_or_else(|e| panic!("{}", message(e)));
     assert_eq!(text(&model.settings().into(), "controller"), "frozen");
     let run = simulate_model(&mut model);
-    // MODEL.md: frozen estimates settle at 0.31975 N in trial A, +27.9 %.
+    // docs/model.md: frozen estimates settle at 0.31975 N in trial A, +27.9 %.
     assert!((number(&run.finals().into(), "f_e") - 0.31975).abs() < 1e-3);
     assert_eq!(text(&run.settings().into(), "preset"), "trial-a");
     assert!(model.load_preset("trial-c").is_err());
