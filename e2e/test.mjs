@@ -868,7 +868,7 @@ try {
     assert(answer.cell.every((v, i) => Object.is(v, answer.here[i])), `worker ${answer.cell} vs page ${answer.here}`);
   });
 
-  await check("the time cursor reads out the trace at t (trial B at 1 s as MODEL.md) and the keyboard steps it", async () => {
+  await check("the time cursor reads out the trace at t (trial B at 1 s as docs/model.md) and the keyboard steps it", async () => {
     await page.click("#reset");
     await page.locator("#cursor-time").evaluate((el) => { el.value = "1"; el.dispatchEvent(new Event("input")); });
     const read = () => page.evaluate(() => Object.fromEntries(
@@ -898,7 +898,7 @@ try {
     assert(await simulations(page) === before, "playing re-simulated");
   });
 
-  await check("the poles of trial B are MODEL.md's and move with K", async () => {
+  await check("the poles of trial B are docs/model.md's and move with K", async () => {
     const poles = () => page.evaluate(() => JSON.parse(document.getElementById("pole-plot").dataset.values ?? "[]"));
     const trialB = await poles();
     // b̂_e's pole is 0 up to the eigenvalue solver's rounding: the note says 0, with real minus signs.
@@ -926,6 +926,37 @@ try {
     let dimmed = await inert();
     assert(dimmed.dimmed === "delay_samples fd2 fd_amplitude fd_frequency fd_rise fd_t1 noise_v noise_x seed velocity" &&
       dimmed.shapeNote && dimmed.sampledNote, `at the defaults: ${JSON.stringify(dimmed)}`);
+    // Dimmed text keeps a contrast of at least 4.5:1 (WCAG AA) against what is behind it.
+    const contrasts = await page.evaluate(() => {
+      const rgba = (text) => text.match(/[\d.]+/g).map(Number);
+      const luminance = ([r, g, b]) => {
+        const channel = (c) => ((c /= 255) <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4);
+        return 0.2126 * channel(r) + 0.7152 * channel(g) + 0.0722 * channel(b);
+      };
+      const backdrop = (element) => {
+        for (let node = element; node; node = node.parentElement) {
+          const colour = rgba(getComputedStyle(node).backgroundColor);
+          if (colour.length < 4 || colour[3] > 0) return colour.slice(0, 3);
+        }
+        return [255, 255, 255];
+      };
+      const opacity = (element) => {
+        let product = 1;
+        for (let node = element; node; node = node.parentElement) product *= Number(getComputedStyle(node).opacity);
+        return product;
+      };
+      const texts = [...document.querySelectorAll("[data-acts-with].inert")].flatMap((control) =>
+        [...control.querySelectorAll("label, span, p, var, sub, input[type=number], select")]);
+      return texts.map((element) => {
+        const back = backdrop(element);
+        const alpha = opacity(element);
+        const ink = rgba(getComputedStyle(element).color).slice(0, 3).map((c, i) => alpha * c + (1 - alpha) * back[i]);
+        const [a, b] = [luminance(ink), luminance(back)].sort((x, y) => y - x);
+        return { text: (element.textContent || element.value || "").trim().slice(0, 30), ratio: (a + 0.05) / (b + 0.05) };
+      });
+    });
+    const low = contrasts.filter(({ ratio }) => ratio < 4.5);
+    assert(contrasts.length > 20 && low.length === 0, `dimmed text below 4.5:1: ${JSON.stringify(low.slice(0, 5))}`);
     let before = await frames(page);
     const plain = await panelHashes(page);
     await page.selectOption("#setpoint", "step");
@@ -1177,7 +1208,7 @@ try {
     await page.waitForFunction(() => document.getElementById("map-stats").dataset.mapCells === "4096", null, { timeout: 30_000 });
     const csv = await page.evaluate(() => window.forcetrack.map.csv());
     const lines = csv.trim().split("\n");
-    assert(lines[0] === "k,bt,status,contact_time,settling_time,peak_force,overshoot_pct,final_force_error,final_k_hat_error,iae,peak_abs_f_in", `header ${lines[0]}`);
+    assert(lines[0] === "k,bt,status,contact_time,settling_time,peak_force,overshoot_pct,final_force_error,final_k_hat_error,iae,peak_abs_f_in,tracking_rms,tracking_max", `header ${lines[0]}`);
     assert(lines.length === 4097, `${lines.length - 1} rows`);
     // Row-major, y outer: the first 64 rows share B_t, and K runs over the slider's range.
     const first = lines[1].split(",");
@@ -1571,8 +1602,10 @@ try {
     }));
     assert(state.empty, "a run is shown");
     assert(state.error.startsWith("This run failed, and no run has succeeded yet, so nothing is plotted:") && !state.error.includes("last good"), `message: ${state.error}`);
-    // The page's own way to a larger rtol, not the CLI's option.
-    assert(state.error.includes("try: choose the ode45 integrator (rtol 1e-3)") && !state.error.includes("raise rtol"), `advice: ${state.error}`);
+    // Only remedies that were tried and complete the run: a larger budget
+    // (ode45 fails too here), in the page's words.
+    const budgetAdvice = state.error.match(/tried, it completes with (\d+) steps, more than the page's 50000: run the command below with --max-steps (\d+)$/);
+    assert(budgetAdvice && budgetAdvice[1] === budgetAdvice[2] && !state.error.includes("ode45") && !state.error.includes("raise rtol"), `advice: ${state.error}`);
     assert(state.stale?.startsWith("Nothing is plotted") && state.marked, `banner: ${state.stale}, marked ${state.marked}`);
     assert(state.disabled.every(Boolean), `buttons enabled: ${state.disabled}`);
     assert(state.cliHidden, "the plots' CLI line shown without a run");
@@ -1585,7 +1618,7 @@ try {
     const command = state.now.slice(state.now.indexOf("forcetrack simulate"));
     const ran = spawnSync(cli, command.split(" ").slice(1), { encoding: "utf8", maxBuffer: 1 << 26 });
     const pageWhy = state.error.replace("This run failed, and no run has succeeded yet, so nothing is plotted: ", "")
-      .replace("choose the ode45 integrator (rtol 1e-3)", "raise rtol (now 1e-9)");
+      .replace(/tried, it completes with .*$/, `tried, it completes with --max-steps ${budgetAdvice[1]}`);
     assert(ran.status === 1 && ran.stderr.trim() === `error: ${pageWhy}`, `the CLI: exit ${ran.status}, ${ran.stderr.trim()}; the page: ${pageWhy}`);
     const box = 'input[type=number][data-param="ke"]';
     await first.fill(box, "50");

@@ -138,7 +138,7 @@ fn contact_loss_and_onset_are_events() {
     }
 }
 
-/// With `K = 1`, trial B's `k̂_e` falls towards 0 (MODEL.md); the floor at a
+/// With `K = 1`, trial B's `k̂_e` falls towards 0 (docs/model.md); the floor at a
 /// tenth of `k̂_e(0)` holds it (located events, reached then released),
 /// `V` keeps falling, and the run converges.
 #[test]
@@ -348,8 +348,13 @@ fn the_reach_of_f_in_holds_its_peak_between_rows() {
         }
         let reached = max_abs(&reach.low).max(max_abs(&reach.high));
         let peak = result.metrics.peak_abs_f_in;
-        // Every point the metric saw is in the reach; beyond it, only rows.
-        assert_eq!(reached, peak.max(max_abs(&trace.f_in)), "dt = {dt}");
+        // The reach holds the integrator's points and the rows; the metric
+        // also locates peaks between points, so it is at least the reach.
+        assert!(reached <= peak, "dt = {dt}: reach {reached} above {peak}");
+        assert!(
+            peak - reached <= 1e-6 * peak,
+            "dt = {dt}: {peak} vs {reached}"
+        );
         let rows_alone = max_abs(&trace.f_in);
         assert_eq!(
             peak > 10.0 * rows_alone,
@@ -450,4 +455,111 @@ fn the_pages_gain_plane_completes() {
         );
         assert!(failed.len() <= 2, "{tolerance:?}: {failed:#?}");
     }
+}
+
+/// Sample periods and horizons whose last instant `k·T_s` is a rounded
+/// product a few ulps before `t_end` (`10000 × 0.0006 = 5.999999999999999`)
+/// or before a breakpoint: each run completes, its last row at `t_end`.
+#[test]
+fn sampled_runs_end_at_t_end_whatever_the_rounding_of_k_ts() {
+    let mut cases = vec![
+        (0.0006, 6.0, false),
+        (0.0045, 13.5, false),
+        (0.0003, 5.0, true),
+    ];
+    // A grid of the slider's periods against whole and half horizons, 20 in all.
+    for ts in [0.0007, 0.0011, 0.0013, 0.0017, 0.0021] {
+        for t_end in [1.5, 2.0, 3.0, 4.5] {
+            cases.push((ts, t_end, false));
+        }
+    }
+    let mut rounded = 0;
+    for (ts, t_end, step) in cases {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("ts", ts).unwrap();
+        params.set("t_end", t_end).unwrap();
+        if step {
+            params.setpoint.shape = forcetrack_core::Shape::Step;
+            params.set("fd_t1", 3.6).unwrap();
+        }
+        let instants = (t_end / ts).round();
+        if instants * ts != t_end {
+            rounded += 1;
+        }
+        let config = SimConfig {
+            dt: 0.5,
+            ..SimConfig::default()
+        };
+        let result = simulate(&params, &config)
+            .unwrap_or_else(|e| panic!("ts = {ts}, t_end = {t_end}: {e}"));
+        assert_eq!(result.trace.t.last(), Some(&t_end), "ts = {ts}");
+    }
+    assert!(
+        rounded >= 5,
+        "only {rounded} cases with a rounded last instant"
+    );
+}
+
+/// The run from the report: under ode45 the rows' `|F_in|` reached 241.6 N
+/// at contact onset, between step ends whose largest was 208.3 N.
+#[test]
+fn peak_abs_f_in_is_located_between_step_ends() {
+    let mut params = Params::preset(Preset::TrialB);
+    params.set("be", 2908.56478429369).unwrap();
+    params.set("mt", 0.6137296714501125).unwrap();
+    params.set("k_hat0_pct", 2.08850573351739).unwrap();
+    let config = SimConfig {
+        tolerance: Tolerance::Ode45,
+        ..SimConfig::default()
+    };
+    let result = simulate_ok(&params, &config);
+    let rows = max_abs(&result.trace.f_in);
+    let peak = result.metrics.peak_abs_f_in;
+    assert!(rows > 241.0, "rows reach {rows} N");
+    assert!(peak >= rows, "metric {peak} N below the rows' {rows} N");
+    assert!(
+        peak < 1.1 * rows,
+        "metric {peak} N far above the rows' {rows} N"
+    );
+}
+
+/// Against a moving set-point the tracking metrics are the RMS and the
+/// largest `|F_e − F_d|` after a sine's first period or a ramp's end, as a
+/// fine trace gives them; a constant set-point has none.
+#[test]
+fn tracking_metrics_agree_with_a_fine_trace() {
+    let dt = 1e-4;
+    for (shape, from) in [
+        (forcetrack_core::Shape::Sine, 0.5),
+        (forcetrack_core::Shape::Ramp, 2.0),
+    ] {
+        let mut params = Params::preset(Preset::TrialB);
+        params.setpoint.shape = shape;
+        params.set("fd_frequency", 2.0).unwrap();
+        params.set("fd_amplitude", 0.3).unwrap();
+        params.set("fd_t1", 1.0).unwrap();
+        params.set("fd_rise", 1.0).unwrap();
+        params.set("fd2", 1.5).unwrap();
+        let result = simulate_ok(&params, &fine(dt));
+        let trace = &result.trace;
+        let first = trace.t.iter().position(|&t| t >= from - 1e-12).unwrap();
+        let errors: Vec<f64> = (first..trace.len())
+            .map(|i| trace.f_e[i] - trace.f_d[i])
+            .collect();
+        let squares: Vec<f64> = errors.iter().map(|e| e * e).collect();
+        let rms = (forcetrack_tests::simpson(&squares, dt) / (5.0 - from)).sqrt();
+        let largest = max_abs(&errors);
+        let metrics = result.metrics;
+        let (got_rms, got_max) = (metrics.tracking_rms.unwrap(), metrics.tracking_max.unwrap());
+        assert!(
+            (got_rms - rms).abs() < 1e-3 * rms,
+            "{shape:?}: RMS {got_rms} vs {rms}"
+        );
+        assert!(
+            got_max <= largest * (1.0 + 1e-6) && got_max > largest * 0.999,
+            "{shape:?}: max {got_max} vs {largest}"
+        );
+    }
+    let constant = simulate_ok(&Params::preset(Preset::TrialB), &fine(0.01)).metrics;
+    assert_eq!((constant.tracking_rms, constant.tracking_max), (None, None));
 }

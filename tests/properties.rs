@@ -41,15 +41,12 @@ fn any_value(spec: &'static ParamSpec) -> BoxedStrategy<Option<f64>> {
 }
 
 /// One value per name of [`PARAMS`] (the horizon from `horizon`), set in
-/// the schema's order except `k_hat0_pct` first (setting it forgets explicit
-/// estimates).
+/// the schema's order (any order gives the same state).
 fn params_from(horizon: BoxedStrategy<f64>) -> impl Strategy<Value = Params> {
     let values: Vec<_> = PARAMS.iter().map(any_value).collect();
     (values, horizon).prop_map(|(values, t_end)| {
         let mut params = Params::default();
-        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
-        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
-        for (spec, value) in assignments {
+        for (spec, value) in PARAMS.iter().zip(values) {
             if let Some(value) = value {
                 params
                     .set(spec.name, value)
@@ -194,6 +191,97 @@ fn any_allowed_input_gives_finite_values_or_a_typed_error() {
     );
 }
 
+/// The metric `peak_abs_f_in` bounds `|F_in|` at every row of the same
+/// run's trace, as `peak_force` bounds `F_e`: both are located on the
+/// interpolant, between the integrator's points (under ode45 a spike at
+/// contact onset rose 14 % above every step end).
+#[test]
+fn peak_metrics_bound_every_row() {
+    // Trial B with its tissue, gains and initial estimates drawn over their
+    // sliders' ranges (the report's 314 random runs were of this kind).
+    let varied = ["ke", "be", "mt", "bt", "k", "alpha", "k_hat0_pct", "fd"];
+    let sliders: Vec<_> = varied
+        .iter()
+        .map(|name| {
+            let slider = schema::spec(name).unwrap().slider.unwrap();
+            in_range(slider.min, slider.max)
+        })
+        .collect();
+    let strategy = (
+        sliders.prop_map(move |values| {
+            let mut params = Params::default();
+            for (name, value) in varied.iter().zip(values) {
+                params.set(name, value).expect("a slider's value");
+            }
+            params
+        }),
+        prop_oneof![Just(Tolerance::Accurate), Just(Tolerance::Ode45)],
+    );
+    property(
+        "peak metrics bound every row",
+        400,
+        strategy,
+        |(params, tolerance)| {
+            let config = SimConfig {
+                tolerance,
+                dt: 1e-3,
+                ..SimConfig::default()
+            };
+            let Ok(result) = simulate(&params, &config) else {
+                return Ok(false);
+            };
+            let rows = result.trace.f_in.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+            let peak = result.metrics.peak_abs_f_in;
+            prop_assert!(
+                rows <= peak * (1.0 + 1e-9),
+                "rows reach {rows} N, the metric {peak} N"
+            );
+            Ok(true)
+        },
+    );
+}
+
+/// The order of the settings never changes the state: any subset of the
+/// schema's parameters (always with `k_hat0_pct` and an explicit `k_hat0`
+/// or `b_hat0`, the pair that once depended on order), set in any order,
+/// gives the state of setting them in the schema's order.
+#[test]
+fn every_order_of_the_settings_gives_the_same_state() {
+    let values: Vec<_> = PARAMS.iter().map(any_value).collect();
+    let estimates = (
+        in_range(1e-6, 1e4),
+        in_range(-1e5, 1e5),
+        in_range(1.0, 500.0),
+    );
+    let strategy = (values, estimates).prop_flat_map(|(values, (k_hat0, b_hat0, pct))| {
+        let mut assignments: Vec<(&'static str, f64)> = PARAMS
+            .iter()
+            .zip(values)
+            .filter_map(|(spec, value)| value.map(|v| (spec.name, v)))
+            .filter(|(name, _)| !matches!(*name, "k_hat0" | "b_hat0" | "k_hat0_pct"))
+            .collect();
+        assignments.extend([("k_hat0", k_hat0), ("b_hat0", b_hat0), ("k_hat0_pct", pct)]);
+        let in_order = assignments.clone();
+        (Just(in_order), Just(assignments).prop_shuffle())
+    });
+    property(
+        "every order of the settings",
+        500,
+        strategy,
+        |(in_order, shuffled)| {
+            let state = |assignments: &[(&str, f64)]| {
+                let mut params = Params::default();
+                for &(name, value) in assignments {
+                    params.set(name, value).expect("in range by construction");
+                }
+                params
+            };
+            prop_assert_eq!(state(&in_order), state(&shuffled));
+            Ok(true)
+        },
+    );
+}
+
 /// Out-of-range and non-finite values are refused with the parameter's name
 /// and its allowed range, and leave the parameters unchanged.
 #[test]
@@ -325,7 +413,7 @@ fn worst_relative_difference(a: &SimResult, b: &SimResult) -> (f64, &'static str
 /// 20 % off) `k̂_e` can enter a limit cycle that bounces off its floor ~80
 /// times a second; such runs are integrated to tolerance between events but
 /// differ by up to 1e-3 of a column between rtol 1e-9 and 1e-11 (README,
-/// "Known limits").
+/// "Known limits"; docs/research.md).
 fn explorable_params() -> impl Strategy<Value = Params> {
     let sliders: Vec<_> = PARAMS
         .iter()
@@ -341,9 +429,7 @@ fn explorable_params() -> impl Strategy<Value = Params> {
         .collect();
     sliders.prop_map(|values| {
         let mut params = Params::default();
-        let mut assignments: Vec<_> = PARAMS.iter().zip(values).collect();
-        assignments.sort_by_key(|(spec, _)| spec.name != "k_hat0_pct");
-        for (spec, value) in assignments {
+        for (spec, value) in PARAMS.iter().zip(values) {
             if spec.slider.is_some() && spec.group != schema::Group::Implementation {
                 params
                     .set(spec.name, value)
@@ -372,10 +458,10 @@ const STIFF_STEPS: usize = 20_000;
 /// that the clamp `F_e ≥ 0` holds the force at 0. There the robot can
 /// graze the tissue on and off every few milliseconds, and the outputs
 /// near those instants move with the last bits of the step sequence: in the
-/// draw found (DESIGN.md, "Issue 10, fourth round"), `F_in` at one row
+/// draw found, `F_in` at one row
 /// differed from rtol 1e-11 by 2.5e-5 of its magnitude at rtol 1e-9, 1.4e-4
-/// at 1.1e-9 and 1.9e-7 at 1.001e-9, with the integrator of 15 Dec 2026
-/// before that round. The tolerance property does not check such runs
+/// at 1.1e-9 and 1.9e-7 at 1.001e-9 (locating the clamp's start and stop
+/// as events did not change that row). The tolerance property does not check such runs
 /// (3 of 221 draws); it counts them.
 #[derive(Default)]
 struct LetsGo(bool);
@@ -551,7 +637,7 @@ fn unknown_parameter_names_are_listed() {
     }
 }
 
-/// `k_hat0_pct` re-derives both estimates after an explicit `k_hat0`; the
+/// An explicit `k_hat0` beats `k_hat0_pct` whichever is set first; the
 /// default estimates follow `ke`/`be` (75 % of truth); `get` says which is
 /// which, so a get → set round trip is visible.
 #[test]
@@ -568,8 +654,10 @@ fn initial_estimates_follow_the_truth_unless_given() {
     assert_eq!(params.get("k_hat0").unwrap(), Explicit(10.0));
     assert_eq!(params.get("k_hat_min").unwrap(), Derived(1.0));
     params.set("k_hat0_pct", 50.0).unwrap();
-    assert_eq!(params.get("k_hat0").unwrap(), Derived(50.0));
+    assert_eq!(params.get("k_hat0").unwrap(), Explicit(10.0));
     assert_eq!(params.get("b_hat0").unwrap(), Derived(2.0));
+    params.unset("k_hat0").unwrap();
+    assert_eq!(params.get("k_hat0").unwrap(), Derived(50.0));
     // The model follows the plant until set, and again after unset.
     assert_eq!(params.get("m_model").unwrap(), Derived(1.0));
     params.set("m", 2.0).unwrap();

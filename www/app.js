@@ -165,6 +165,18 @@ async function start() {
   const baselineSlot = Figure.overlay_slots() - 1;
   const baselineKey = document.getElementById("baseline-key");
   baselineKey.prepend(overlaySwatch(overlayStyles[baselineSlot]));
+  // Its chip does what a pin's does: × takes the overlay away (the checkbox
+  // in the controls brings it back).
+  const hideBaseline = document.createElement("button");
+  hideBaseline.type = "button";
+  hideBaseline.className = "unpin";
+  hideBaseline.textContent = "×";
+  hideBaseline.setAttribute("aria-label", "hide the frozen-estimate overlay");
+  hideBaseline.addEventListener("click", () => {
+    baselineBox.checked = false;
+    baselineBox.dispatchEvent(new Event("change"));
+  });
+  baselineKey.append(hideBaseline);
   const pins = new PinnedRuns({
     list: document.getElementById("pinned"),
     pinButton: document.getElementById("pin"),
@@ -226,9 +238,7 @@ async function start() {
     try {
       model.simulate_into(next);
     } catch (error) {
-      // The core's advice to raise rtol names what the CLI has; the page's
-      // own way to a larger rtol is its ode45 integrator.
-      const why = messageOf(error).replace(/raise rtol \(now [^)]*\)/, "choose the ode45 integrator (rtol 1e-3)");
+      const why = messageOf(error) + remedyAdvice();
       errors.set("run", shown.is_empty()
         ? `This run failed, and no run has succeeded yet, so nothing is plotted: ${why}`
         : `This run failed, the plots show the last good one: ${why}`);
@@ -248,6 +258,15 @@ async function start() {
     if (!baselineShown) figure.clear_overlay(baselineSlot);
     lastSimMs = performance.now() - started;
     return true;
+  }
+
+  /** What was tried and completes a failed run, in the page's words (the core tries each). */
+  function remedyAdvice() {
+    const { found, budget } = model.remedies();
+    const words = found.map((remedy) => remedy.kind === "ode45"
+      ? "choosing the ode45 integrator"
+      : `${remedy.steps} steps, more than the page's ${budget}: run the command below with --max-steps ${remedy.steps}`);
+    return words.length > 0 ? `; tried, it completes with ${words.join(", or with ")}` : "";
   }
 
   let framesDrawn = 0;
@@ -420,6 +439,9 @@ async function start() {
     for (const [name, value] of pendingParams) {
       try {
         model.set_param(name, value);
+        // Moving this slider asks for estimates in % of the truth: an
+        // explicit k̂_e(0) or b̂_e(0) (from a link) would beat it.
+        if (name === "k_hat0_pct") for (const estimate of ["k_hat0", "b_hat0"]) model.unset_param(estimate);
         errors.delete(name);
         changed = true;
       } catch (error) {
@@ -662,15 +684,15 @@ async function start() {
     pendingParams.clear();
     for (const name of [...errors.keys()]) if (controls.has(name)) errors.delete(name);
     const { notes, pinCodes } = readUrlState(query, {
-      model, schema, map,
-      selects: { integrator, controller, setpoint: setpointShape, velocity: velocitySource },
+      model, map,
       refuse: (name, message) => errors.set(name, message),
       label: (name) => controls.label(name),
     });
-    model.set_integrator(integrator.value);
-    model.set_controller(controller.value);
-    model.set_setpoint(setpointShape.value);
-    model.set_velocity(velocitySource.value);
+    const chosen = model.settings();
+    integrator.value = chosen.integrator;
+    controller.value = chosen.controller;
+    setpointShape.value = chosen.setpoint;
+    velocitySource.value = chosen.velocity;
     // The link's pinned runs, each made again from its code (over the link's preset).
     const pinModel = new Model();
     pinCodes.forEach((code, i) => {

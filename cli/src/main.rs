@@ -5,7 +5,9 @@
 //! Exit codes: 0 success (also when stdout's reader closes early), 2 bad
 //! input (one line on stderr naming what was wrong, the value and the
 //! allowed range), 1 a simulation that failed (its reason and the time
-//! reached) or an output that could not be written. No command panics.
+//! reached) or an output that could not be written; 130 or 143 stopped by
+//! SIGINT or SIGTERM (an `--output` file's temporary removed). No command
+//! panics.
 
 mod bench;
 mod output;
@@ -21,6 +23,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::implementation::Velocity;
 use forcetrack_core::plausibility::{warnings, Outcome, OutcomeRecorder};
+use forcetrack_core::remedy::{working_remedies, Remedy};
 use forcetrack_core::sampled_linear::{sampled_stability, StabilityLimit};
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
@@ -214,6 +217,27 @@ impl From<Error> for Failure {
     }
 }
 
+/// A failed run's failure, with the numerical remedies that were tried and
+/// complete it ([`working_remedies`]) in this CLI's options.
+fn failed_run(error: Error, params: &Params, config: &SimConfig) -> Failure {
+    let Error::Sim(sim) = &error else {
+        return error.into();
+    };
+    let remedies: Vec<String> = working_remedies(params, config, sim)
+        .into_iter()
+        .map(|remedy| match remedy {
+            Remedy::MaxSteps(steps) => format!("--max-steps {steps}"),
+            Remedy::Ode45 => "--ode45".to_string(),
+        })
+        .collect();
+    let mut message = error.to_string();
+    if !remedies.is_empty() {
+        message.push_str("; tried, it completes with ");
+        message.push_str(&remedies.join(", or with "));
+    }
+    Failure::Run(message)
+}
+
 impl From<OutputError> for Failure {
     fn from(error: OutputError) -> Self {
         match error.0 {
@@ -252,6 +276,29 @@ impl RunArgs {
             .filter_map(|assignment| assignment.split_once('=').map(|(name, _)| name.trim()))
     }
 
+    /// The first `--set` assignment of `name`, as written.
+    fn assignment_of(&self, name: &str) -> Option<&String> {
+        self.set.iter().find(|assignment| {
+            assignment
+                .split_once('=')
+                .is_some_and(|(n, _)| n.trim() == name)
+        })
+    }
+
+    /// The option that sets parameter `name`, as written (`--set k=50`,
+    /// `--t-end 3`, `--seed 7`), if one does: a sweep's axis of it would
+    /// override it.
+    pub(crate) fn option_setting(&self, name: &str) -> Option<String> {
+        if let Some(assignment) = self.assignment_of(name) {
+            return Some(format!("--set {assignment}"));
+        }
+        match name {
+            "t_end" => self.t_end.map(|t_end| format!("--t-end {}", number(t_end))),
+            "seed" => self.seed.map(|seed| format!("--seed {seed}")),
+            _ => None,
+        }
+    }
+
     /// The run's parameters and settings from the options, checked; bad
     /// input is `Failure::Input`, naming the option, value and range.
     fn build(&self) -> Result<(Params, SimConfig), Failure> {
@@ -260,12 +307,7 @@ impl RunArgs {
             ("--t-end", self.t_end.map(number), "t_end"),
             ("--seed", self.seed.map(|seed| seed.to_string()), "seed"),
         ] {
-            let assigned = self.set.iter().find(|assignment| {
-                assignment
-                    .split_once('=')
-                    .is_some_and(|(n, _)| n.trim() == name)
-            });
-            if let (Some(value), Some(assignment)) = (given, assigned) {
+            if let (Some(value), Some(assignment)) = (given, self.assignment_of(name)) {
                 return Err(Failure::Input(format!(
                     "{option} {value} and --set {assignment} both set {name}: give one of them"
                 )));
@@ -287,6 +329,15 @@ impl RunArgs {
             let (name, value) = (name.trim(), value.trim());
             // The name first, so an unknown one is reported as such.
             schema::spec(name).map_err(|e| Failure::Input(e.to_string()))?;
+            // The same name twice: as with two options, neither value wins.
+            if let Some(first) = self
+                .assignment_of(name)
+                .filter(|first| !std::ptr::eq(*first, assignment))
+            {
+                return Err(Failure::Input(format!(
+                    "--set {first} and --set {assignment} both set {name}: give one of them"
+                )));
+            }
             let value: f64 = value.parse().map_err(|_| {
                 Failure::Input(format!("--set {name}={value}: '{value}' is not a number"))
             })?;
@@ -426,7 +477,7 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
             // On stdout the rows so far stay (they were streamed); a file is removed.
             let _ = out.flush();
             out.discard();
-            Err(error.into())
+            Err(failed_run(error, &params, &config))
         }
     }
 }
@@ -435,7 +486,8 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
     let mut recorder = MetricsRecorder::new();
     let mut outcome = OutcomeRecorder::default();
-    let stats = run(&params, &config, &mut [&mut recorder, &mut outcome])?;
+    let stats = run(&params, &config, &mut [&mut recorder, &mut outcome])
+        .map_err(|error| failed_run(error, &params, &config))?;
     let metrics = recorder.metrics();
     let mut out = Output::open(None).map_err(Failure::Input)?;
     let mut text = String::new();
@@ -446,13 +498,26 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
         }
     }
     text.push_str(&format!(
+        "k_hat_at_bound={}\n",
+        metrics.k_hat_at_bound.name()
+    ));
+    let bounds = params.k_hat_bounds();
+    if let Some(note) = metrics.k_hat_at_bound.note(bounds) {
+        eprintln!("note: {note}");
+    }
+    text.push_str(&format!(
         "steps={}\nrejected_steps={}\nrhs_evals={}\n",
         stats.steps, stats.rejected_steps, stats.rhs_evals
     ));
     out.write_all(text.as_bytes())
         .map_err(|e| OutputError::from_io(&e, "stdout"))?;
     out.commit()?;
-    note_absurd(&params, &config, &outcome.outcome());
+    // The peak |F_in| the metrics print, located between step ends.
+    let outcome = Outcome {
+        peak_abs_f_in: metrics.peak_abs_f_in,
+        ..outcome.outcome()
+    };
+    note_absurd(&params, &config, &outcome);
     Ok(())
 }
 
@@ -550,12 +615,17 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             output,
         } => {
             let (params, config) = run.build()?;
+            let set_by_options = schema::PARAMS
+                .iter()
+                .filter_map(|spec| run.option_setting(spec.name).map(|o| (spec.name, o)))
+                .collect();
             let args = sweep::SweepArgs {
                 x,
                 y,
                 threads,
                 shard,
                 output,
+                set_by_options,
             };
             sweep::sweep(&args, params, config)
         }

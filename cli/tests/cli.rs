@@ -3,13 +3,14 @@
 
 use std::process::Command;
 
+use forcetrack_core::error::rounded;
 use forcetrack_tests::{Table, COLUMNS};
 
 // Not every helper is used here.
 #[allow(dead_code)]
 mod common;
 
-use common::{forcetrack, stderr, stdout, with_closed_stdout, with_full_stdout};
+use common::{forcetrack, scratch_dir, stderr, stdout, with_closed_stdout, with_full_stdout};
 
 #[test]
 fn simulate_writes_the_header_and_one_row_per_output_time() {
@@ -684,14 +685,28 @@ fn poles_of_the_fixed_controller_are_the_robots_two() {
     assert!(value("predicted_settling_time") > 0.0);
 }
 
-/// A Newton iterate outside the projection interval is said to be outside
-/// it (not "on a bound"), with ∞ for no upper bound.
+/// A run that has not settled, from whose end Newton's steps leave the
+/// projection interval: the message names the state the run reached (its
+/// last row), not Newton's iterate (it said "k̂_e = -15791 N/mⁿ" for
+/// `b_hat0=-100000`, a value the run never had), and the interval, with ∞
+/// for no upper bound, as "outside" it (not "on a bound").
 #[test]
-fn poles_outside_the_projection_interval_say_so() {
-    assert_bad_input(
-        &["poles", "--set", "ke=0.01"],
-        "outside its projection interval [0.00075, ∞] N/mⁿ",
-    );
+fn poles_blame_the_state_the_run_reached_not_newtons_iterate() {
+    for (set, interval) in [("b_hat0=-100000", "[3.75, ∞]"), ("ke=0.01", "[0.00075, ∞]")] {
+        let run = Table::parse(&stdout(&forcetrack(&[
+            "simulate", "--set", set, "--dt", "1",
+        ])));
+        let last = |column: &str| rounded(*run.column(column).last().unwrap());
+        assert_bad_input(
+            &["poles", "--set", set],
+            &format!(
+                "no equilibrium found near the final state (x = {} m, k̂_e = {} N/mⁿ): Newton's steps from it took k̂_e outside its projection interval {interval} N/mⁿ",
+                last("x"),
+                last("k_hat")
+            ),
+        );
+    }
+    assert!(!stderr(&forcetrack(&["poles", "--set", "b_hat0=-100000"])).contains("15791"));
 }
 
 /// `metrics` and `poles` print the shortest text that reads back, with an
@@ -733,6 +748,49 @@ fn an_option_and_set_of_the_same_parameter_are_refused() {
             "--seed 5 and --set seed=7 both set seed: give one of them",
         );
     }
+}
+
+/// One name given twice to `--set` is refused (the last used to win,
+/// silently), for every command that takes `--set`, naming both.
+#[test]
+fn a_repeated_set_of_one_name_is_refused() {
+    let figure = scratch_dir("repeated-set").join("never.svg");
+    let plot = ["plot", "--output", figure.to_str().unwrap()];
+    for command in [
+        &["simulate"][..],
+        &["metrics"],
+        &["poles"],
+        &plot,
+        &["bench"],
+    ] {
+        assert_bad_input(
+            &[
+                command,
+                &["--set", "k=10", "--set", "bt=3", "--set", "k=20"],
+            ]
+            .concat(),
+            "--set k=10 and --set k=20 both set k: give one of them",
+        );
+        assert_bad_input(
+            &[command, &["--set", "k=10", "--set", " k = 10"]].concat(),
+            "--set k=10 and --set  k = 10 both set k",
+        );
+    }
+    assert!(!figure.exists());
+    assert_bad_input(
+        &[
+            "sweep",
+            "--x",
+            "bt=1:2:2",
+            "--y",
+            "alpha=1e-9:1e-8:2",
+            "--set",
+            "k=10",
+            "--set",
+            "k=20",
+        ],
+        "--set k=10 and --set k=20 both set k",
+    );
 }
 
 /// Noise, delay, seed and the velocity source change nothing without a
@@ -828,5 +886,103 @@ fn max_steps_sets_the_step_budget_within_its_range() {
             stderr(&refused).trim(),
             format!("error: max_steps = {bad} is out of range: allowed 1 to 100000000")
         );
+    }
+}
+
+#[test]
+fn the_order_of_the_sets_never_changes_the_run() {
+    let sets = [
+        ["--set", "k_hat0=30"],
+        ["--set", "k_hat0_pct=50"],
+        ["--set", "b_hat0=2"],
+    ];
+    let mut outputs = Vec::new();
+    for order in [[0, 1, 2], [1, 0, 2], [2, 1, 0], [1, 2, 0]] {
+        let mut args = vec!["metrics", "--t-end", "0.5"];
+        for i in order {
+            args.extend(sets[i]);
+        }
+        let output = forcetrack(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        outputs.push(stdout(&output));
+    }
+    assert!(outputs.iter().all(|o| o == &outputs[0]), "{outputs:?}");
+    // The explicit estimate beats the fraction: k̂_e(0) = 30, not 50 % of 50.
+    let output = forcetrack(&[
+        "simulate",
+        "--t-end",
+        "0.01",
+        "--dt",
+        "0.01",
+        "--set",
+        "k_hat0_pct=50",
+        "--set",
+        "k_hat0=30",
+    ]);
+    let table = Table::parse(&stdout(&output));
+    assert_eq!(table.column("k_hat")[0], 30.0);
+}
+
+#[test]
+fn metrics_say_when_k_hat_ends_held_at_a_bound() {
+    let held = |args: &[&str]| {
+        let output = forcetrack(&[&["metrics"], args].concat());
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = stdout(&output);
+        let line = text
+            .lines()
+            .find_map(|l| l.strip_prefix("k_hat_at_bound="))
+            .unwrap_or_else(|| panic!("no k_hat_at_bound in {text}"))
+            .to_string();
+        (line, stderr(&output))
+    };
+    // k̂_e(0) = 1000: the default floor is 100 > k_e = 50, and k̂_e stays there.
+    let (at, note) = held(&["--set", "k_hat0=1000", "--t-end", "20"]);
+    assert_eq!(at, "floor");
+    assert!(
+        note.contains("k_hat_min") && note.contains("floor"),
+        "{note}"
+    );
+    let (at, _) = held(&[
+        "--set",
+        "k_hat0=20",
+        "--set",
+        "k_hat_max=30",
+        "--t-end",
+        "5",
+    ]);
+    assert_eq!(at, "ceiling");
+    let (at, note) = held(&[]);
+    assert_eq!(at, "none");
+    assert!(!note.contains("floor"), "{note}");
+}
+
+#[test]
+fn a_failed_run_advises_only_what_was_tried_and_completes_it() {
+    let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", "50000"]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = stderr(&output);
+    let steps = message
+        .split("tried, it completes with --max-steps ")
+        .nth(1)
+        .and_then(|rest| rest.split(|c: char| !c.is_ascii_digit()).next())
+        .unwrap_or_else(|| panic!("no budget advised: {message}"));
+    assert!(!message.contains("raise rtol"), "{message}");
+    let output = forcetrack(&["metrics", "--set", "ke=0.5", "--max-steps", steps]);
+    assert!(
+        output.status.success(),
+        "--max-steps {steps}: {}",
+        stderr(&output)
+    );
+    if message.contains("--ode45") {
+        let output = forcetrack(&[
+            "metrics",
+            "--set",
+            "ke=0.5",
+            "--max-steps",
+            "50000",
+            "--ode45",
+        ]);
+        assert!(output.status.success(), "{}", stderr(&output));
     }
 }

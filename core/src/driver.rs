@@ -33,7 +33,7 @@ pub enum Tolerance {
     #[default]
     Accurate,
     /// MATLAB ode45's defaults, rtol 1e-3, atol 1e-6, with which the paper's
-    /// figures were made (and their spurious ±1 wiggles in `k̂_e`, MODEL.md).
+    /// figures were made (and their spurious ±1 wiggles in `k̂_e`, docs/model.md).
     Ode45,
     /// Any other pair.
     Custom {
@@ -63,7 +63,7 @@ pub const MAX_STREAMED_ROWS: u64 = 100_000_000;
 
 /// Steps per simulated second the default budget allows beyond its floor:
 /// near rest the adaptation's ringing mode caps an explicit method's step at
-/// about 22 steps per second at rtol 1e-9 (MODEL.md), so 100 leaves room.
+/// about 22 steps per second at rtol 1e-9 (docs/model.md), so 100 leaves room.
 pub const BUDGET_STEPS_PER_SECOND: f64 = 100.0;
 
 /// The budget's floor: far above the ~300 steps of the paper's trials, small
@@ -312,7 +312,7 @@ fn run_validated(
             ),
             None => solver.step(&system, t_stop),
         }
-        .map_err(|error| diagnose(error, &system, &solver, rtol, params))?;
+        .map_err(|error| diagnose(error, &system, &solver, params))?;
         check_state(solver.t(), solver.y())?;
         let Some(dense) = solver.dense_step() else {
             unreachable!("an accepted step always leaves its dense output")
@@ -334,7 +334,7 @@ fn run_validated(
                     let at_time_event = outcome == StepOutcome::StopReached && solver.t() < t_end;
                     let mut y = *solver.y();
                     let projected = system.controller.project(y[2]);
-                    // Projection of k̂_e (MODEL.md): an accepted step may overshoot
+                    // Projection of k̂_e (docs/model.md): an accepted step may overshoot
                     // the bound by its local error; put it back.
                     let mut restart = (at_time_event || projected != y[2]).then(|| {
                         y[2] = projected;
@@ -427,7 +427,6 @@ fn diagnose(
     error: SimError,
     system: &ClosedLoop,
     solver: &Dopri5<4, Evaluation>,
-    rtol: f64,
     params: &Params,
 ) -> SimError {
     let y = solver.y();
@@ -483,11 +482,8 @@ fn diagnose(
     if params.k > slider("k").1 {
         remedies.push(format!("lower K (now {} 1/s)", rounded(params.k)));
     }
-    if let SimError::StepBudget { .. } = error {
-        if rtol < 1e-3 {
-            remedies.push(format!("raise rtol (now {})", rounded(rtol)));
-        }
-    }
+    // Numerical remedies (a larger budget, a looser tolerance) are advised
+    // only once tried: [`crate::remedy::working_remedies`].
     let advice = if remedies.is_empty() {
         String::new()
     } else {

@@ -7,7 +7,7 @@
 //! Dormand–Prince 5(4) integrator (switching to Rodas4 where the
 //! adaptation loop's ringing holds its steps) with events, observers that make traces and
 //! metrics, and the one parameter table. Pure Rust; no browser dependency.
-//! The model is `shared/MODEL.md`.
+//! The model, in the project's words: `docs/model.md`.
 //!
 //! ```
 //! use forcetrack_core::{simulate, Params, Preset, SimConfig};
@@ -55,6 +55,7 @@ pub mod params;
 pub mod plant;
 pub mod plausibility;
 pub mod power;
+pub mod remedy;
 mod rodas;
 pub mod sampled_linear;
 pub mod sampling;
@@ -74,7 +75,7 @@ pub use driver::{
 pub use error::{Error, ParamError, SimError};
 pub use events::{Event, EventKind};
 pub use integrator::SolverStats;
-pub use metrics::{Metrics, MetricsRecorder, METRICS};
+pub use metrics::{HeldAt, Metrics, MetricsRecorder, METRICS};
 pub use observer::{Observer, Point, StepView};
 pub use params::{ParamValue, Params, Preset};
 pub use plant::{ClosedLoop, Plant, Sample, State};

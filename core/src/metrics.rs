@@ -23,6 +23,7 @@ use std::ops::ControlFlow;
 use crate::events::{locate_root, Event, EventKind};
 use crate::observer::{Observer, Point, StepView};
 use crate::plant::ClosedLoop;
+use crate::setpoint::{Setpoint, Shape};
 
 /// Band of the settling time: `|F_e − F_d| ≤ 2 % of F_d`.
 pub const SETTLING_BAND: f64 = 0.02;
@@ -31,7 +32,7 @@ pub const SETTLING_BAND: f64 = 0.02;
 const SUBSTEPS: usize = 8;
 
 /// Name, unit and meaning of each metric, in the order of [`Metrics::entries`].
-pub const METRICS: [(&str, &str, &str); 8] = [
+pub const METRICS: [(&str, &str, &str); 10] = [
     (
         "contact_time",
         "s",
@@ -56,6 +57,16 @@ pub const METRICS: [(&str, &str, &str); 8] = [
     ),
     ("iae", "N·s", "integral of |F_e − F_d| over the run"),
     ("peak_abs_f_in", "N", "largest actuator force |F_in|"),
+    (
+        "tracking_rms",
+        "N",
+        "RMS of F_e − F_d after a sine's first period or a ramp's end (none for a constant or step F_d)",
+    ),
+    (
+        "tracking_max",
+        "N",
+        "largest |F_e − F_d| after a sine's first period or a ramp's end (none for a constant or step F_d)",
+    ),
 ];
 
 /// Summary numbers of one run.
@@ -81,14 +92,65 @@ pub struct Metrics {
     pub final_k_hat_error: Option<f64>,
     /// Integral of absolute error `∫₀ᵀ |F_e − F_d| dt`, N·s.
     pub iae: f64,
-    /// Largest actuator force `|F_in|` at the step ends, N.
+    /// Largest actuator force `|F_in|`, N: at the step ends, and located on
+    /// the interpolant inside a step where it may be larger (so it bounds
+    /// every row of the run's trace).
     pub peak_abs_f_in: f64,
+    /// For a moving set-point (a sine after its first period, a ramp after
+    /// its end): the RMS of `F_e − F_d` over the rest of the run, N. Against
+    /// a moving `F_d(t)` the overshoot and the settling time measure the
+    /// lag, not the tracking. `None` for a constant or step set-point, or
+    /// when the run ends before.
+    pub tracking_rms: Option<f64>,
+    /// The largest `|F_e − F_d|` over the same time, N.
+    pub tracking_max: Option<f64>,
+    /// Whether `k̂_e` ends held at a bound of its projection interval: a run
+    /// that does settles where that bound puts it, not at `F_d`.
+    pub k_hat_at_bound: HeldAt,
+}
+
+/// Where the projection holds `k̂_e` at the end of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HeldAt {
+    /// Inside the interval (or not adapted at all: the frozen controller).
+    #[default]
+    None,
+    /// At the floor `k_hat_min`.
+    Floor,
+    /// At the ceiling `k_hat_max`.
+    Ceiling,
+}
+
+impl HeldAt {
+    /// `none`, `floor` or `ceiling`, as `forcetrack metrics` prints it.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeldAt::None => "none",
+            HeldAt::Floor => "floor",
+            HeldAt::Ceiling => "ceiling",
+        }
+    }
+
+    /// What a run that ends held at a bound means, for a note beside its
+    /// results (`bound`: the floor and ceiling in use, N/mⁿ); `None` inside.
+    pub fn note(self, (floor, ceiling): (f64, f64)) -> Option<String> {
+        let (name, value, remedy) = match self {
+            HeldAt::None => return None,
+            HeldAt::Floor => ("floor k_hat_min", floor, "lower k_hat_min"),
+            HeldAt::Ceiling => ("ceiling k_hat_max", ceiling, "raise k_hat_max"),
+        };
+        Some(format!(
+            "k̂_e ends held at its {name} = {} N/mⁿ by the projection: the force settles where \
+             that bound puts it, not at F_d ({remedy}, or start k̂_e(0) nearer k_e)",
+            crate::error::number(value)
+        ))
+    }
 }
 
 impl Metrics {
     /// `(name, value)` pairs in the order of [`METRICS`], `NaN`-free: a
     /// missing value is `None`.
-    pub fn entries(&self) -> [(&'static str, Option<f64>); 8] {
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 10] {
         let values = [
             self.contact_time,
             self.settling_time,
@@ -98,8 +160,10 @@ impl Metrics {
             self.final_k_hat_error,
             Some(self.iae),
             Some(self.peak_abs_f_in),
+            self.tracking_rms,
+            self.tracking_max,
         ];
-        let mut out = [("", None); 8];
+        let mut out = [("", None); 10];
         for (slot, ((name, _, _), value)) in out.iter_mut().zip(METRICS.iter().zip(values)) {
             *slot = (*name, value);
         }
@@ -152,6 +216,12 @@ pub struct MetricsRecorder {
     settled_since: Option<f64>,
     /// The run reached its end.
     finished: bool,
+    /// Tracking of a moving set-point from this time on, s (`None`: it
+    /// does not move).
+    tracking_from: Option<f64>,
+    /// `∫(F_e − F_d)² dt` and the largest `|F_e − F_d|` since then.
+    tracking_square: f64,
+    tracking_largest: f64,
 }
 
 impl MetricsRecorder {
@@ -184,6 +254,39 @@ impl MetricsRecorder {
     }
 }
 
+/// When the tracking of a moving set-point is measured from, s: after a
+/// sine's first period, after a ramp's end; `None` for a constant or step.
+fn tracking_start(setpoint: &Setpoint) -> Option<f64> {
+    match setpoint.shape {
+        Shape::Sine => Some(1.0 / setpoint.frequency),
+        Shape::Ramp => Some(setpoint.t1 + setpoint.rise),
+        Shape::Constant | Shape::Step => None,
+    }
+}
+
+impl MetricsRecorder {
+    /// Folds `F_e − F_d` (`errors`, at increasing `times` of one step) into
+    /// the tracking metrics: trapezoids of its square, its largest
+    /// magnitude, from `tracking_from` on (an interval across it is cut there).
+    fn note_tracking(&mut self, times: &[f64], errors: &[f64]) {
+        let Some(from) = self.tracking_from else {
+            return;
+        };
+        for i in 0..times.len() - 1 {
+            let (mut t0, t1, mut e0, e1) = (times[i], times[i + 1], errors[i], errors[i + 1]);
+            if t1 <= from {
+                continue;
+            }
+            if t0 < from {
+                e0 += (e1 - e0) * (from - t0) / (t1 - t0);
+                t0 = from;
+            }
+            self.tracking_square += 0.5 * (e0 * e0 + e1 * e1) * (t1 - t0);
+            self.tracking_largest = self.tracking_largest.max(e0.abs()).max(e1.abs());
+        }
+    }
+}
+
 /// `|F_e − F_d| − 2 % |F_d|`: positive outside the settling band.
 #[inline]
 fn band_excess(error: f64, f_d: f64) -> f64 {
@@ -192,7 +295,10 @@ fn band_excess(error: f64, f_d: f64) -> f64 {
 
 impl Observer for MetricsRecorder {
     fn start(&mut self, system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
-        *self = MetricsRecorder::default();
+        *self = MetricsRecorder {
+            tracking_from: tracking_start(system.controller.setpoint()),
+            ..MetricsRecorder::default()
+        };
         if first.y[0] > system.plant.tissue.x_e {
             self.metrics.contact_time = Some(first.t);
         }
@@ -214,6 +320,7 @@ impl Observer for MetricsRecorder {
         if h <= 0.0 {
             return ControlFlow::Continue(());
         }
+        self.note_f_in_inside(step, &a, &b);
         let constant_target = a.f_d_rate == 0.0 && b.f_d_rate == 0.0 && a.f_d == b.f_d;
         // A bound decides whether the step needs the fine look: the cubic
         // stays within D = h/4 · max|slope − chord slope| of its chord, so
@@ -243,6 +350,11 @@ impl Observer for MetricsRecorder {
             } else if self.settled_since.is_none() {
                 self.settled_since = Some(a.t);
             }
+            if self.tracking_from.is_some() {
+                let middle = hermite(0.5, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate) - a.f_d;
+                let mid_t = a.t + 0.5 * h;
+                self.note_tracking(&[a.t, mid_t, b.t], &[e0, middle, e1]);
+            }
             self.note_point(step.end);
             return ControlFlow::Continue(());
         }
@@ -260,10 +372,22 @@ impl Observer for MetricsRecorder {
     fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
         let f_d = last.eval.control.f_d;
         self.metrics.final_force_error = last.eval.f_e - f_d;
-        self.metrics.final_k_hat_error = system
-            .identifiable_stiffness(f_d)
-            .map(|k| system.controller.project(last.y[2]) - k);
+        let k_hat = system.controller.project(last.y[2]);
+        self.metrics.final_k_hat_error = system.identifiable_stiffness(f_d).map(|k| k_hat - k);
+        let (floor, ceiling) = system.controller.k_hat_bounds();
+        let adapts = system.controller.adapts();
+        self.metrics.k_hat_at_bound = if adapts && k_hat <= floor {
+            HeldAt::Floor
+        } else if adapts && k_hat >= ceiling {
+            HeldAt::Ceiling
+        } else {
+            HeldAt::None
+        };
         self.metrics.settling_time = self.settled_since;
+        if let Some(from) = self.tracking_from.filter(|&from| from < last.t) {
+            self.metrics.tracking_rms = Some((self.tracking_square / (last.t - from)).sqrt());
+            self.metrics.tracking_max = Some(self.tracking_largest);
+        }
         self.finished = true;
         ControlFlow::Continue(())
     }
@@ -321,6 +445,14 @@ impl MetricsRecorder {
             };
         }
 
+        if self.tracking_from.is_some() {
+            let mut errors = [0.0; SUBSTEPS + 1];
+            for k in 0..=SUBSTEPS {
+                errors[k] = forces[k] - targets[k];
+            }
+            self.note_tracking(&times, &errors);
+        }
+
         // Peak force: refine on the interpolant where the cubic peaks inside.
         let (peak_k, peak_sampled) =
             forces[1..SUBSTEPS]
@@ -365,6 +497,92 @@ impl MetricsRecorder {
         self.note_point(step.end);
         ControlFlow::Continue(())
     }
+}
+
+impl MetricsRecorder {
+    /// Folds in the largest `|F_in|` inside the step where it may exceed
+    /// both ends: the rows of a trace are the law on the interpolant, and a
+    /// spike of eq. (6) between two ends of a coarse step (contact onset
+    /// under ode45) reached 241.6 N where the ends gave 208.3 N.
+    ///
+    /// Two looks, each cheap where it finds nothing:
+    /// - a spike: the force the robot feels, `m·ẍ + b·ẋ + F_e` (eq. 3), on
+    ///   the cubic Hermite interpolants of `ẋ` and `F_e` from the ends'
+    ///   values and slopes, at the 7 inner eighths (no evaluation of the
+    ///   law). Where it rises above both ends and half the peak so far, the
+    ///   law is evaluated at those eighths;
+    /// - a gentle hump near the peak: where an end is within 0.1 % of the
+    ///   peak so far, the law's slope at each end (its value just inside):
+    ///   rising from the higher end, or falling into it, it has a maximum
+    ///   above both inside.
+    ///
+    /// Where either shows a maximum inside above the ends, it is located on
+    /// the law along the integrator's interpolant by golden-section search.
+    /// A sampled controller holds `F_in` over the step: its ends are all.
+    fn note_f_in_inside(&mut self, step: &StepView, a: &ForceTerms, b: &ForceTerms) {
+        if step.system.actuator.held.is_some() {
+            return;
+        }
+        let (start, end) = (step.start, step.end);
+        let h = b.t - a.t;
+        let (f0, f1) = (start.eval.control.f_in.abs(), end.eval.control.f_in.abs());
+        let ends = f0.max(f1);
+        let law = |t: f64| step.sample_at(t).control.f_in.abs();
+        let at = |theta: f64| a.t + h * theta;
+        let eighth = |k: usize| at(k as f64 / SUBSTEPS as f64);
+        let spike = (felt_peak(step, a, b) > ends.max(0.5 * self.metrics.peak_abs_f_in))
+            .then(|| {
+                (1..SUBSTEPS).map(|k| (k, law(eighth(k)))).fold(
+                    (0, f64::NEG_INFINITY),
+                    |m, (k, v)| if v > m.1 { (k, v) } else { m },
+                )
+            })
+            .filter(|&(_, value)| value > ends)
+            .map(|(best, _)| (eighth(best - 1), eighth(best + 1)));
+        let hump = || {
+            if ends < (1.0 - 1e-3) * self.metrics.peak_abs_f_in {
+                return None;
+            }
+            // The law's slope at each end, by its value just inside: a rise
+            // from the higher end (or a fall into it) puts a maximum above
+            // both ends inside the step.
+            let near = 1e-6;
+            let rounding = 8.0 * f64::EPSILON * ends;
+            let rises = law(at(near)) - f0 > rounding;
+            let falls = f1 - law(at(1.0 - near)) < -rounding;
+            ((rises && (f0 >= f1 || falls)) || (falls && f1 >= f0)).then_some((a.t, b.t))
+        };
+        let bracket = spike.or_else(hump);
+        if let Some((lo, hi)) = bracket {
+            let (_, peak) = maximise(law, lo, hi);
+            if peak > self.metrics.peak_abs_f_in {
+                self.metrics.peak_abs_f_in = peak;
+            }
+        }
+    }
+}
+
+/// The largest `|m·ẍ + b·ẋ + F_e|` at the 7 inner eighths of a step, on
+/// the cubic Hermite interpolants of `ẋ` (slopes `ẍ`) and `F_e` from the
+/// ends: the force the robot feels (eq. 3), without evaluating the law.
+fn felt_peak(step: &StepView, a: &ForceTerms, b: &ForceTerms) -> f64 {
+    let (start, end) = (step.start, step.end);
+    let h = b.t - a.t;
+    let (m, damping) = (step.system.plant.m, step.system.plant.b);
+    let (v0, a0, v1, a1) = (start.y[1], start.rate[1], end.y[1], end.rate[1]);
+    let felt = |theta: f64| {
+        let t2 = theta * theta;
+        // The derivative of the Hermite cubic of ẋ.
+        let acceleration = (6.0 * t2 - 6.0 * theta) * (v0 - v1) / h
+            + (3.0 * t2 - 4.0 * theta + 1.0) * a0
+            + (3.0 * t2 - 2.0 * theta) * a1;
+        let velocity = hermite(theta, h, v0, a0, v1, a1);
+        let f_e = hermite(theta, h, a.f_e, a.f_e_rate, b.f_e, b.f_e_rate).max(0.0);
+        (m * acceleration + damping * velocity + f_e).abs()
+    };
+    (1..SUBSTEPS)
+        .map(|k| felt(k as f64 / SUBSTEPS as f64))
+        .fold(0.0, f64::max)
 }
 
 /// Maximum of `f` on `[a, b]` by golden-section search, to ~1e-9 of the

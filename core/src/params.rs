@@ -10,7 +10,7 @@ use crate::setpoint::Setpoint;
 
 /// Default floor of the `k̂_e` projection, as a fraction of `k̂_e(0)`: a
 /// known lower bound of `k_e` when the initial guess is within 10× of the
-/// truth (MODEL.md checked 3.75 = a tenth of trial B's `k̂_e(0)`).
+/// truth (docs/model.md checked 3.75 = a tenth of trial B's `k̂_e(0)`).
 pub const DEFAULT_FLOOR_FRACTION: f64 = 0.1;
 
 /// Every parameter of one simulated trial.
@@ -49,7 +49,7 @@ pub struct Params {
     /// Target damping `B_t`, N·s/m, eqs. (6), (9).
     pub b_t: f64,
     /// Target stiffness `K_t`, N/m, eqs. (6), (12). It cancels exactly in the
-    /// closed loop (MODEL.md): kept so that the page can show that it does.
+    /// closed loop (docs/model.md): kept so that the page can show that it does.
     pub k_t: f64,
     /// Sliding-surface gain `K`, 1/s, eq. (12): `σ̇ = −Kσ − (M_t/m)F̃_e`.
     pub k: f64,
@@ -85,7 +85,7 @@ pub struct Params {
     pub t_end: f64,
 }
 
-/// The paper's two simulated trials (Table II, MODEL.md).
+/// The paper's two simulated trials (Table II, docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
     /// Softer "kidney" trial: `k_e = 40`, `F_d = 0.25`. A **reconstruction**:
@@ -165,7 +165,7 @@ fn explicit_or(value: Option<f64>, derived: f64) -> ParamValue {
 }
 
 impl Params {
-    /// The values of one of the paper's trials (MODEL.md, Table II).
+    /// The values of one of the paper's trials (docs/model.md, Table II).
     pub fn preset(preset: Preset) -> Self {
         let trial_b = Params {
             m: 1.0,
@@ -276,9 +276,10 @@ impl Params {
     /// its range. Nothing changes on error. A derived parameter becomes
     /// explicit.
     ///
-    /// `k_hat0_pct` sets the fraction of the truth used for both initial
-    /// estimates and forgets explicit `k_hat0`/`b_hat0`, so they follow
-    /// `k_e`/`b_e` again.
+    /// `k_hat0_pct` sets the fraction of the truth used for the initial
+    /// estimates that are not given: an explicit `k_hat0`/`b_hat0` always
+    /// beats it, so the order of two settings never changes the result
+    /// ([`Self::unset`] makes an estimate follow the fraction again).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
         let spec = schema::spec(name)?;
         let value = check(spec, value)?;
@@ -311,11 +312,7 @@ impl Params {
             "anti_windup" => self.implementation.anti_windup = value,
             "x0" => self.x0 = value,
             "v0" => self.v0 = value,
-            "k_hat0_pct" => {
-                self.initial_estimate_fraction = value / 100.0;
-                self.k_hat0 = None;
-                self.b_hat0 = None;
-            }
+            "k_hat0_pct" => self.initial_estimate_fraction = value / 100.0,
             "t_end" => self.t_end = value,
             other => unreachable_name(other),
         }

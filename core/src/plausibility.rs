@@ -23,8 +23,8 @@ pub const FAR_FROM_TISSUE: f64 = 1.0;
 /// What a run did that [`warnings`] judges.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
-    /// Largest `|F_in|` at the integrator's step ends, N (the metric
-    /// `peak_abs_f_in`).
+    /// Largest `|F_in|`, N (the metric `peak_abs_f_in`, or the step ends'
+    /// of [`OutcomeRecorder`]).
     pub peak_abs_f_in: f64,
     /// Position at the end of the run, m.
     pub final_x: f64,
@@ -113,7 +113,9 @@ pub fn warnings(params: &Params, outcome: &Outcome, limit: Option<StabilityLimit
 }
 
 /// Records a run's [`Outcome`] as it is integrated (an observer): `|F_in|`
-/// at the step ends, as the metrics do, and the last position.
+/// at the step ends and the last position, for a run with no metrics (the
+/// metric `peak_abs_f_in` is located between step ends too: where there
+/// are metrics, theirs is the peak to judge).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OutcomeRecorder {
     peak_abs_f_in: f64,
@@ -167,13 +169,15 @@ mod tests {
         let mut outcome = OutcomeRecorder::default();
         let mut metrics = MetricsRecorder::new();
         run(&params, &config, &mut [&mut outcome, &mut metrics]).unwrap();
-        // The recorder's peak is the metric's.
-        assert_eq!(
-            outcome.outcome().peak_abs_f_in,
-            metrics.metrics().peak_abs_f_in
-        );
+        // The step ends' peak bounds the metric's (located between them) from below.
+        let peak = metrics.metrics().peak_abs_f_in;
+        assert!(outcome.outcome().peak_abs_f_in <= peak);
         let (stability, _) = sampled_stability(&params, &config).unwrap();
-        warnings(&params, &outcome.outcome(), Some(stability.limit))
+        let outcome = Outcome {
+            peak_abs_f_in: peak,
+            ..outcome.outcome()
+        };
+        warnings(&params, &outcome, Some(stability.limit))
     }
 
     #[test]

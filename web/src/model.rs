@@ -194,10 +194,11 @@ impl Model {
     }
 
     /// The settings as a plain object: `integrator` (`accurate`/`ode45`),
-    /// `controller` (`adaptive`/`frozen`) and `preset` (the one last loaded,
-    /// `trial-b` at first).
+    /// `controller` (`adaptive`/`frozen`), `setpoint` (the shape's name),
+    /// `velocity` (`measured`/`difference`) and `preset` (the one last
+    /// loaded, `trial-b` at first).
     pub fn settings(&self) -> Object {
-        settings_object(&self.settings, self.preset)
+        settings_object(&self.settings, &self.params, self.preset)
     }
 
     /// Simulates the current inputs into a new [`Run`]. Throws an `Error`
@@ -219,6 +220,41 @@ impl Model {
         self.fill(run, config)?;
         run.limit = Some(self.stability_limit(&config, &run.result));
         Ok(())
+    }
+
+    /// After a failed run of the current inputs: the numerical remedies
+    /// that were tried and complete it under the page's settings
+    /// ([`forcetrack_core::remedy::working_remedies`]), as
+    /// `[{kind: "max_steps", steps}, {kind: "ode45"}]`, and the page's own
+    /// budget as `budget`; empty when the run completes or only the physics
+    /// can be changed.
+    pub fn remedies(&self) -> Object {
+        use forcetrack_core::remedy::{working_remedies, Remedy};
+        let config = page_config(self.settings, self.params.t_end);
+        let found = Array::new();
+        if let Err(forcetrack_core::Error::Sim(error)) =
+            forcetrack_core::run_metrics(&self.params, &config)
+        {
+            for remedy in working_remedies(&self.params, &config, &error) {
+                let entry = Object::new();
+                match remedy {
+                    Remedy::MaxSteps(steps) => {
+                        put(&entry, "kind", "max_steps".into());
+                        put(&entry, "steps", (steps as f64).into());
+                    }
+                    Remedy::Ode45 => put(&entry, "kind", "ode45".into()),
+                }
+                found.push(&entry);
+            }
+        }
+        let answer = Object::new();
+        put(&answer, "found", found.into());
+        put(
+            &answer,
+            "budget",
+            (config.step_budget(self.params.t_end) as f64).into(),
+        );
+        answer
     }
 
     /// Simulates the frozen-estimate baseline of the current inputs into
@@ -298,8 +334,8 @@ impl Model {
     }
 }
 
-/// `{integrator, controller, preset}` of a Model or a Run.
-pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
+/// `{integrator, controller, setpoint, velocity, preset}` of a Model or a Run.
+pub(crate) fn settings_object(settings: &SimConfig, params: &Params, preset: Preset) -> Object {
     let object = Object::new();
     put(
         &object,
@@ -310,6 +346,12 @@ pub(crate) fn settings_object(settings: &SimConfig, preset: Preset) -> Object {
         &object,
         "controller",
         controller_name(settings.controller).into(),
+    );
+    put(&object, "setpoint", params.setpoint.shape.name().into());
+    put(
+        &object,
+        "velocity",
+        params.implementation.velocity.name().into(),
     );
     put(&object, "preset", preset.name().into());
     object
