@@ -11,8 +11,8 @@ use plotters::prelude::*;
 
 use crate::marks::{held_intervals, rising_intervals, LYAPUNOV_RISE_TOLERANCE};
 use crate::series::{
-    decade_label, decade_range, decimate_reach_into, format_tick, padded_range, simplify_into,
-    tick_format, SimplifyScratch,
+    axis_range, decade_axis, decade_label, decimate_reach_into, format_tick, padded_range,
+    simplify_into, tick_format, SimplifyScratch,
 };
 use crate::style::{parse_hex, Look, OverlayStyle, OVERLAY_STYLES};
 use crate::text;
@@ -514,6 +514,8 @@ fn linear_chart<'a, DB: DrawingBackend>(
     t_end: f64,
     y_range: Range<f64>,
 ) -> Result<LinearChart<'a, DB>, String> {
+    // Sane before plotters sees them: its tick loop misbehaves on a NaN, ∞ or ulps-wide range.
+    let y_range = axis_range(y_range);
     let y_format = tick_format(&y_range, Y_TICKS);
     let (x_area, y_area) = label_areas(look);
     let mut chart = ChartBuilder::on(body)
@@ -522,7 +524,7 @@ fn linear_chart<'a, DB: DrawingBackend>(
         .margin_right(look.px(16.0))
         .x_label_area_size(x_area)
         .y_label_area_size(y_area)
-        .build_cartesian_2d(0.0..t_end, y_range)
+        .build_cartesian_2d(axis_range(0.0..t_end), y_range)
         .map_err(failed)?;
     chart
         .configure_mesh()
@@ -1051,18 +1053,16 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
 
     // The log axis as a linear axis of log₁₀ V with integer decades, so its
     // ticks are whole decades and there are always at least three.
-    let decades = decade_range(
+    let Range {
+        start: bottom,
+        end: top,
+    } = decade_axis(
         [&trace.lyapunov[..]]
             .into_iter()
             .chain(frame.overlay_columns(|o| &o.lyapunov)),
         LYAPUNOV_MAX_DECADES,
+        LYAPUNOV_MIN_DECADES,
     );
-    let top = decades.end.log10().round();
-    let bottom = decades
-        .start
-        .log10()
-        .round()
-        .min(top - f64::from(LYAPUNOV_MIN_DECADES));
     // The axis is at most LYAPUNOV_MAX_DECADES deep: a V below its floor is
     // drawn on the floor, and the key says so (else it read as V = 10).
     let floor = 10f64.powf(bottom);
@@ -1091,6 +1091,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
     }
     let body = header(root, look, "Lyapunov function and sliding variable", &keys)?;
     let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
+    let t_range = axis_range(0.0..frame.t_end);
     let sigma_format = tick_format(&sigma_range, Y_TICKS);
     let (x_area, y_area) = label_areas(look);
     let mut chart = ChartBuilder::on(&body)
@@ -1099,9 +1100,9 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         .x_label_area_size(x_area)
         .y_label_area_size(y_area)
         .right_y_label_area_size(look.px(58.0 * look.theme.label_size / 12.0))
-        .build_cartesian_2d(0.0..frame.t_end, bottom..top)
+        .build_cartesian_2d(t_range.clone(), bottom..top)
         .map_err(failed)?
-        .set_secondary_coord(0.0..frame.t_end, sigma_range);
+        .set_secondary_coord(t_range, sigma_range);
     chart
         .configure_mesh()
         .x_desc("time t (s)")

@@ -163,7 +163,42 @@ pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f6
     } else {
         (0.05 * hi.abs()).max(1e-9)
     };
-    (lo - pad)..(hi + pad)
+    axis_range((lo - pad)..(hi + pad))
+}
+
+/// The largest magnitude an axis's end may have: a quarter of the largest
+/// double, so that its span and a margin around it stay finite.
+const AXIS_LIMIT: f64 = f64::MAX / 4.0;
+
+/// Below this span relative to its largest end a linear axis is one value:
+/// its ticks could not be told apart (plotters would step by less than the
+/// spacing of doubles there).
+const RESOLVED_SPAN: f64 = 1e-9;
+
+/// A linear range plotters can put ticks on, from any two ends: finite
+/// (±∞ and huge ends at ±[`AXIS_LIMIT`]; a NaN end replaced by the other,
+/// 0..1 when both are NaN), ascending, and wide enough to resolve (a range
+/// of one value, or a few ulps, becomes a band of ±5 % around it, at
+/// least ±1e-9, as [`padded_range`] gives a flat series).
+pub fn axis_range(range: Range<f64>) -> Range<f64> {
+    let limit = |v: f64| v.clamp(-AXIS_LIMIT, AXIS_LIMIT);
+    let (a, b) = match (range.start.is_nan(), range.end.is_nan()) {
+        (true, true) => return 0.0..1.0,
+        (true, false) => (range.end, range.end),
+        (false, true) => (range.start, range.start),
+        (false, false) => (range.start, range.end),
+    };
+    let (lo, hi) = if a <= b {
+        (limit(a), limit(b))
+    } else {
+        (limit(b), limit(a))
+    };
+    if hi - lo > RESOLVED_SPAN * lo.abs().max(hi.abs()) {
+        return lo..hi;
+    }
+    let centre = lo / 2.0 + hi / 2.0;
+    let half = (0.05 * centre.abs()).max(1e-9);
+    (centre - half)..(centre + half)
 }
 
 /// A logarithmic axis range from the decade below the smallest positive value
@@ -190,6 +225,25 @@ pub fn decade_range<'a>(
         .max(top - max_decades)
         .min(top - 1);
     10f64.powi(bottom)..10f64.powi(top)
+}
+
+/// The decades of a log axis over every series, as exponents of ten
+/// (`bottom..top`, whole numbers): [`decade_range`]'s decades, at least
+/// `min_decades` deep, each end's power of ten a normal double (10⁻³⁰⁷ to
+/// 10³⁰⁸), so that the axis is finite and has `top − bottom + 1` labels.
+pub fn decade_axis<'a>(
+    series: impl IntoIterator<Item = &'a [f64]>,
+    max_decades: i32,
+    min_decades: i32,
+) -> Range<f64> {
+    const LOWEST: f64 = -307.0;
+    const HIGHEST: f64 = 308.0;
+    let decades = decade_range(series, max_decades);
+    let span = f64::from(min_decades.max(1));
+    // log10 of a subnormal or 0 start is below −307 or −∞; of an ∞ end, ∞.
+    let top = decades.end.log10().round().max(LOWEST + span).min(HIGHEST);
+    let bottom = decades.start.log10().round().max(LOWEST).min(top - span);
+    bottom..top
 }
 
 /// Decimals that tell apart tick labels about `range / ticks` apart.
