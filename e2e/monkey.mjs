@@ -1,8 +1,9 @@
 // A seeded monkey test of the page in headless Chromium (`cargo xtask test`
 // runs it after test.mjs): MONKEY_ACTIONS random actions (10,000 by default)
 // on sliders, number boxes (random text), selects (the view among them),
-// presets, pins, the gain map, the time cursor, hovering the panels and the
-// viewport, plus a hostile URL now and then. Fails
+// presets, pins, the gain map (clicks; its axes, their ranges, down to a few
+// ulps wide or reversed, its metric and colour scale), the time cursor,
+// hovering the panels and the viewport, plus a hostile URL now and then. Fails
 // on any console error, uncaught exception or CSP violation, on "NaN" in any
 // number the page shows, on wasm memory growth after warm-up, and if after
 // the storm a slider no longer redraws within a frame. Prints one line per
@@ -20,6 +21,48 @@ const TEXTS = ["", "-", "1e", "1e400", "-1e400", "NaN", "0", "-0", "1e-400", "ab
   "1.5", "25", "0.001", "1e9", "-5", "<b>x</b>", "٣", "1,5", "Infinity"];
 const QUERIES = ["?k=<script>x</script>", "?k=%", "?ke=1e400&bt=-1", `?k=${"9".repeat(5000)}`, "?setpoint=sine&fd_amplitude=3",
   "?ts=0.01&noise_x=0.01&delay_samples=1", "?preset=trial-a&t_end=0.001", "?%E0%A4%A=1", "?integrator=ode45&controller=frozen"];
+
+/** `value` moved by `k` units in the last place (a few ulps: a range of almost one value). */
+function ulpsFrom(value, k) {
+  const bits = new BigInt64Array(new Float64Array([value]).buffer);
+  bits[0] += BigInt(k);
+  return new Float64Array(bits.buffer)[0];
+}
+
+/**
+ * One change of the gain map as a user makes it: an axis's parameter, its
+ * range (often degenerate: equal ends, a few ulps apart, reversed, huge,
+ * empty, or a random part of the slider's range) and spacing, the metric or
+ * the colour scale.
+ */
+async function changeMap(page) {
+  const choice = random();
+  if (choice < 0.5) {
+    const which = pick(["x", "y"]);
+    const [lo, hi] = await page.evaluate((which) => [`map-${which}-lo`, `map-${which}-hi`].map((id) => Number(document.getElementById(id).value)), which);
+    const a = lo + random() * (hi - lo);
+    const b = pick([a, ulpsFrom(a, 1), ulpsFrom(a, 3), a * (1 + 1e-15), lo, hi, lo + random() * (hi - lo), 1e300, -a, Number.NaN]);
+    const [first, second] = random() < 0.8 ? [Math.min(a, b), Math.max(a, b)] : [Math.max(a, b), Math.min(a, b)];
+    const texts = [String(first), String(second)].map((text) => (random() < 0.05 ? pick(TEXTS) : text));
+    const spacing = random() < 0.3 ? "log" : "lin";
+    await page.evaluate(([which, texts, spacing]) => {
+      const boxes = [`map-${which}-lo`, `map-${which}-hi`].map((id) => document.getElementById(id));
+      boxes.forEach((box, i) => {
+        box.value = texts[i];
+      });
+      document.getElementById(`map-${which}-spacing`).value = spacing;
+      // One change event: the range is applied as a whole (each box's change applies both).
+      boxes[1].dispatchEvent(new Event("change", { bubbles: true }));
+    }, [which, texts, spacing]);
+  } else {
+    const id = choice < 0.7 ? "map-metric" : choice < 0.85 ? "map-scale" : pick(["map-x", "map-y"]);
+    await page.evaluate(([id, at]) => {
+      const el = document.getElementById(id);
+      el.value = el.options[Math.floor(at * el.options.length)].value;
+      el.dispatchEvent(new Event("change", { bubbles: true }));
+    }, [id, random()]);
+  }
+}
 
 const results = [];
 function report(name, ok, detail = "") {
@@ -40,7 +83,7 @@ try {
   for (let i = 0; i < ACTIONS && !failure; i += 1) {
     const kind = random();
     try {
-      if (kind < 0.4) {
+      if (kind < 0.34) {
         const id = pick(sliders);
         const position = random();
         await page.evaluate(([id, position]) => {
@@ -50,6 +93,8 @@ try {
           el.value = String(min + position * (max - min));
           el.dispatchEvent(new Event("input", { bubbles: true }));
         }, [id, position]);
+      } else if (kind < 0.4) {
+        await changeMap(page);
       } else if (kind < 0.6) {
         const name = pick(boxes);
         const text = pick(TEXTS);

@@ -5,6 +5,8 @@
 // a colour bar, all into a base layer redrawn only when they change; over it,
 // the marker of the current setting and the cell cursor. No wasm.
 
+import { linearTicks, logTicks, resolves } from "./ticks.js";
+
 /** Viridis (matplotlib), 9 samples from 0 to 1, interpolated linearly. */
 const VIRIDIS = [
   [68, 1, 84], [71, 44, 122], [59, 81, 139], [44, 113, 142], [33, 144, 141],
@@ -80,32 +82,6 @@ export function formatNumber(value, digits = 4) {
   return String(Number(value.toPrecision(digits)));
 }
 
-/** About `count` round ticks in [lo, hi] (linear). */
-function linearTicks(lo, hi, count) {
-  const raw = (hi - lo) / count;
-  const magnitude = 10 ** Math.floor(Math.log10(raw));
-  const norm = raw / magnitude;
-  const step = (norm < 1.5 ? 1 : norm < 3 ? 2 : norm < 7 ? 5 : 10) * magnitude;
-  const ticks = [];
-  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) {
-    ticks.push(Number(v.toPrecision(12)));
-  }
-  return ticks;
-}
-
-/** Decades in [lo, hi] (lo > 0), with 2 and 5 between them when there are few. */
-function logTicks(lo, hi) {
-  const ticks = [];
-  const few = Math.log10(hi / lo) < 2.5;
-  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e += 1) {
-    for (const m of few ? [1, 2, 5] : [1]) {
-      const v = Number((m * 10 ** e).toPrecision(12));
-      if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) ticks.push(v);
-    }
-  }
-  return ticks.length >= 2 ? ticks : [lo, hi];
-}
-
 /** An axis: `values` (the cells' values, ascending), log or linear, a label. */
 export class MapAxis {
   constructor(values, log, label) {
@@ -121,8 +97,9 @@ export class MapAxis {
     return this.log ? Math.log10(value) : value;
   }
 
-  /** Where `value` lies, 0 to 1 across the cells (cell centres at (i + ½)/points). */
+  /** Where `value` lies, 0 to 1 across the cells (cell centres at (i + ½)/points); ½ on an axis of one value. */
   fraction(value) {
+    if (!(this.p1 > this.p0)) return 0.5;
     const t = (this.position(value) - this.p0) / (this.p1 - this.p0);
     return (t * (this.points - 1) + 0.5) / this.points;
   }
@@ -134,22 +111,29 @@ export class MapAxis {
   }
 }
 
-/** A colour scale over [lo, hi], log when asked and possible (lo > 0). */
+/**
+ * A colour scale over [lo, hi] (finite, lo ≤ hi: ticks.js colourRange), log
+ * when asked and possible (lo > 0). `constant`: the values are one value
+ * (equal, or a few ulps apart), all painted in the scale's middle colour.
+ */
 export class ColourScale {
   constructor(lo, hi, wantLog, label) {
     this.lo = lo;
     this.hi = hi;
+    this.constant = !resolves(lo, hi);
     this.log = wantLog && lo > 0;
     this.refusedLog = wantLog && !this.log;
     this.label = label;
   }
 
-  /** 0 to 1 for a value (½ when every value is the same). */
+  /** 0 to 1 for a value (½ when every value is the same; −∞ and +∞ at the ends). */
   fraction(value) {
-    if (!(this.hi > this.lo)) return 0.5;
+    if (this.constant) return 0.5;
+    // Differences of logs, and of halves: neither hi / lo nor hi − lo may overflow.
     const t = this.log
-      ? Math.log(value / this.lo) / Math.log(this.hi / this.lo)
-      : (value - this.lo) / (this.hi - this.lo);
+      ? (Math.log10(value) - Math.log10(this.lo)) / (Math.log10(this.hi) - Math.log10(this.lo))
+      : (value / 2 - this.lo / 2) / (this.hi / 2 - this.lo / 2);
+    if (Number.isNaN(t)) return value > this.lo ? 1 : 0;
     return Math.min(1, Math.max(0, t));
   }
 
@@ -158,7 +142,7 @@ export class ColourScale {
   }
 
   ticks() {
-    if (!(this.hi > this.lo)) return [this.lo];
+    if (this.constant) return [this.lo];
     return this.log ? logTicks(this.lo, this.hi) : linearTicks(this.lo, this.hi, 4);
   }
 }
@@ -374,11 +358,15 @@ export class MapPainter {
     const c = this.baseContext;
     const left = p.left + p.width + 12;
     const width = 12;
-    const gradient = c.createLinearGradient(0, p.top + p.height, 0, p.top);
-    for (let i = 0; i < VIRIDIS.length; i += 1) {
-      gradient.addColorStop(i / (VIRIDIS.length - 1), `rgb(${VIRIDIS[i]})`);
+    if (colour.constant) {
+      c.fillStyle = `rgb(${colour.rgb(colour.lo)})`;
+    } else {
+      const gradient = c.createLinearGradient(0, p.top + p.height, 0, p.top);
+      for (let i = 0; i < VIRIDIS.length; i += 1) {
+        gradient.addColorStop(i / (VIRIDIS.length - 1), `rgb(${VIRIDIS[i]})`);
+      }
+      c.fillStyle = gradient;
     }
-    c.fillStyle = gradient;
     c.fillRect(left, p.top, width, p.height);
     c.strokeStyle = MUTED;
     c.strokeRect(left - 0.5, p.top - 0.5, width + 1, p.height + 1);
@@ -391,7 +379,13 @@ export class MapPainter {
       const py = p.top + (1 - colour.fraction(v)) * p.height;
       c.moveTo(left + width, py);
       c.lineTo(left + width + 4, py);
-      c.fillText(formatNumber(v, 3), left + width + 6, py);
+      if (colour.constant) {
+        // One value: the bar says so (two lines, to fit the margin).
+        c.fillText("all cells", left + width + 6, py - 7);
+        c.fillText(`≈ ${formatNumber(v, 4)}`, left + width + 6, py + 7);
+      } else {
+        c.fillText(formatNumber(v, 3), left + width + 6, py);
+      }
     }
     c.stroke();
     c.save();

@@ -11,6 +11,7 @@
 // A metric or colour-scale change only repaints. Hover or the arrow keys
 // read a cell out; a click or Enter loads it into the sliders (`onLoad`).
 import { ColourScale, FAILED_RGB, MapAxis, MapPainter, NO_VALUE_RGB, PENDING_RGB, formatNumber } from "./map-draw.js";
+import { colourRange } from "./ticks.js";
 import { labelNodes, symbolNodes } from "./cursor.js";
 
 /** Cells per axis the map offers (a power of two: its levels nest); 64 by default. */
@@ -660,31 +661,30 @@ export class GainMapPanel {
     }
     const size = this.points / this.levels[this.paintedLevel];
     const { name, index, unit } = this.metric();
-    let lo = Infinity;
-    let hi = -Infinity;
+    const shown = [];
     for (let iy = 0; iy < this.points; iy += size) {
       for (let ix = 0; ix < this.points; ix += size) {
-        const value = this.valueOf(iy * this.points + ix, index);
-        if (value !== null) {
-          lo = Math.min(lo, value);
-          hi = Math.max(hi, value);
-        }
+        const cell = iy * this.points + ix;
+        shown.push(this.state[cell] === DONE ? this.metrics[cell * METRICS_PER_CELL + index] : null);
       }
     }
+    // Over the finite values; ±∞ cells are painted at the scale's ends, and
+    // one value (all cells equal, or a few ulps apart) is a scale of its own.
+    const range = colourRange(shown);
     const label = `${METRIC_LABELS[name] ?? name} (${unit})`;
-    const colour = lo <= hi ? new ColourScale(lo, hi, this.scaleSelect.value === "log", label) : null;
+    const colour = range ? new ColourScale(range.lo, range.hi, this.scaleSelect.value === "log", label) : null;
     const rgba = new Uint8ClampedArray(this.points * this.points * 4);
     this.failedBlocks = [];
     this.noValueBlocks = [];
     for (let iy = 0; iy < this.points; iy += size) {
       for (let ix = 0; ix < this.points; ix += size) {
         const cell = iy * this.points + ix;
-        const value = this.valueOf(cell, index);
+        const value = this.metrics[cell * METRICS_PER_CELL + index];
         let rgb = PENDING_RGB;
         if (this.state[cell] === FAILED) {
           rgb = FAILED_RGB;
           this.failedBlocks.push([ix, iy, size]);
-        } else if (value === null) {
+        } else if (Number.isNaN(value) || !colour) {
           rgb = NO_VALUE_RGB;
           this.noValueBlocks.push([ix, iy, size]);
         } else {
@@ -703,6 +703,7 @@ export class GainMapPanel {
       }
     }
     this.colour = colour;
+    this.everyRunFailed = shown.every((value) => value === null) && this.failedBlocks.length > 0;
     this.painter.setCells(rgba);
     this.canvas.dataset.scale = colour?.log ? "log" : "linear";
     this.scaleSelect.title = colour?.refusedLog ? "log scale needs positive values: shown linear" : "";
@@ -734,7 +735,9 @@ export class GainMapPanel {
       colour: painted ? this.colour : null,
       failed: painted ? this.failedBlocks : [],
       noValue: painted ? this.noValueBlocks : [],
-      message: painted ? (this.colour ? null : "no cell has a value of this metric") : "computing…",
+      message: !painted ? "computing…"
+        : this.colour ? null
+          : this.everyRunFailed ? "every run failed: hover a cell for why" : "no cell has a finite value of this metric",
     });
     this.redraw();
   }
@@ -771,10 +774,11 @@ export class GainMapPanel {
     let status;
     if (this.state[cell] === FAILED) status = [`run failed: ${this.failures.get(cell)}`];
     else {
-      const value = this.valueOf(cell, index);
-      status = value === null
+      const value = this.metrics[cell * METRICS_PER_CELL + index];
+      const written = value === Infinity ? "+∞" : value === -Infinity ? "−∞" : formatNumber(value, 4);
+      status = Number.isNaN(value)
         ? [...label, `: none (${NO_VALUE[name] ?? "no value"})`]
-        : [...label, ` ${formatNumber(value, 4)} ${unit}`];
+        : [...label, ` ${written} ${unit}`];
       status.push(" (run ok)");
     }
     const coarse = block.size > 1 ? ` (coarse: this value covers ${block.size} × ${block.size} cells)` : "";

@@ -6,6 +6,7 @@
 // caller hands in the column list.
 
 import { fillLabel, formatNumber } from "./map-draw.js";
+import { axisReach, scaleBar } from "./ticks.js";
 import { labelNodes, symbolNodes } from "./cursor.js";
 import { offscreenFollower } from "./view.js";
 
@@ -332,14 +333,15 @@ export class Teach {
     // F_in pushes the mass (drawn from its back face), F_e pushes back (from its front face).
     arrow(context, face - 60, ground - 100, face - 60 + f_in * pixelsPerNewton, "rgb(33, 102, 172)", `F_in = ${formatNumber(f_in)} N`);
     if (f_e > 0) arrow(context, face, ground - 82, face - f_e * pixelsPerNewton, "rgb(178, 24, 43)", `F_e = ${formatNumber(f_e)} N`);
-    const bar = Math.min(120, pixelsPerNewton * 10 ** Math.floor(Math.log10(120 / pixelsPerNewton)));
-    const barNewtons = bar / pixelsPerNewton;
+    const bar = scaleBar(pixelsPerNewton, 120);
     context.strokeStyle = context.fillStyle = ink;
-    context.beginPath();
-    context.moveTo(12, 20);
-    context.lineTo(12 + bar, 20);
-    context.stroke();
-    context.fillText(`${formatNumber(barNewtons)} N`, 14 + bar, 24);
+    if (bar) {
+      context.beginPath();
+      context.moveTo(12, 20);
+      context.lineTo(12 + bar.pixels, 20);
+      context.stroke();
+      context.fillText(`${formatNumber(bar.value)} N`, 14 + bar.pixels, 24);
+    }
     context.fillText(`t = ${formatNumber(row[this.index.t])} s`, 12, 42);
   }
 
@@ -382,8 +384,8 @@ export class Teach {
     context.font = "12px system-ui, sans-serif";
     // Each axis to its own extent (the ringing's imaginary part is 5× its
     // real part): both labelled at their ends.
-    const reachRe = Math.max(1, ...poles.map(([re]) => Math.abs(re)));
-    const reachIm = Math.max(1, ...poles.map(([, im]) => Math.abs(im)));
+    const reachRe = axisReach(poles.map(([re]) => re));
+    const reachIm = axisReach(poles.map(([, im]) => im));
     const margin = 30;
     const originX = width - margin;
     const originY = height / 2;
@@ -405,9 +407,12 @@ export class Teach {
     const scale = { re: scaleRe, im: scaleIm };
     context.strokeStyle = "rgb(178, 24, 43)";
     context.lineWidth = 2;
+    // A pole beyond the reach (±∞) is drawn at the axis's end.
+    const within = (value, reach) => Math.min(reach, Math.max(-reach, value));
     for (const [re, im] of poles) {
-      const px = originX + re * scale.re;
-      const py = originY - im * scale.im;
+      if (Number.isNaN(re) || Number.isNaN(im)) continue;
+      const px = originX + within(re, reachRe) * scale.re;
+      const py = originY - within(im, reachIm) * scale.im;
       context.beginPath();
       context.moveTo(px - 5, py - 5);
       context.lineTo(px + 5, py + 5);

@@ -256,6 +256,10 @@ fn test_all() -> TaskResult {
     // presets, pins, map clicks, the cursor, resizes, hostile URLs).
     let monkey = run_page_script(&browser, "monkey.mjs")?;
     require_all_passed(&monkey, "monkey test")?;
+    // The page's tick and scale routines over seeded degenerate ranges, and
+    // the map painted with constant, failed and infinite cells.
+    let ticks = run_page_script(&browser, "ticks.mjs")?;
+    require_all_passed(&ticks, "tick and scale test")?;
     // 1,000 seeded hostile or random links (970 applied in the page, 30 loaded).
     let storm = run_page_script(&browser, "url-storm.mjs")?;
     require_all_passed(&storm, "hostile-link test")?;
