@@ -1090,7 +1090,7 @@ fn draw_energy<DB: DrawingBackend, D: Dasher>(
         ));
     }
     let body = header(root, look, "Lyapunov function and sliding variable", &keys)?;
-    let sigma_range = padded_range([&trace.sigma[..], &[0.0][..]]);
+    let sigma_range = axis_range(padded_range([&trace.sigma[..], &[0.0][..]]));
     let t_range = axis_range(0.0..frame.t_end);
     let sigma_format = tick_format(&sigma_range, Y_TICKS);
     let (x_area, y_area) = label_areas(look);

@@ -163,7 +163,7 @@ pub fn padded_range<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Range<f6
     } else {
         (0.05 * hi.abs()).max(1e-9)
     };
-    axis_range((lo - pad)..(hi + pad))
+    (lo - pad)..(hi + pad)
 }
 
 /// The largest magnitude an axis's end may have: a quarter of the largest

@@ -158,8 +158,9 @@ fn a_linear_axis_of_any_two_values_has_a_few_finite_ticks_inside_it() {
 fn a_panel_of_any_values_gets_a_linear_axis_with_a_few_finite_ticks() {
     let series = (prop::collection::vec(any_value(), 1..6), pair());
     timed(series, |(values, (lo, hi))| {
-        // The values with a pair a few ulps apart, as a flat curve gives them.
-        let range = padded_range([&values[..], &[lo, hi][..]]);
+        // The values with a pair a few ulps apart, as a flat curve gives
+        // them; as the panels hand it to plotters.
+        let range = axis_range(padded_range([&values[..], &[lo, hi][..]]));
         check_axis(&range, |tick, hint| {
             format_tick(tick, tick_format(&range, hint))
         })
