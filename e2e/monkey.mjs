@@ -39,7 +39,12 @@ async function changeMap(page) {
   const choice = random();
   if (choice < 0.5) {
     const which = pick(["x", "y"]);
-    const [lo, hi] = await page.evaluate((which) => [`map-${which}-lo`, `map-${which}-hi`].map((id) => Number(document.getElementById(id).value)), which);
+    // Inside the slider's range of the axis's parameter (most of the time), so that the map takes it.
+    const [lo, hi] = await page.evaluate((which) => {
+      const map = window.forcetrack.map;
+      const { lo, hi } = map.GainMap.axis(which === "x" ? map.x : map.y, 2);
+      return [lo, hi];
+    }, which);
     const a = lo + random() * (hi - lo);
     const b = pick([a, ulpsFrom(a, 1), ulpsFrom(a, 3), a * (1 + 1e-15), lo, hi, lo + random() * (hi - lo), 1e300, -a, Number.NaN]);
     const [first, second] = random() < 0.8 ? [Math.min(a, b), Math.max(a, b)] : [Math.max(a, b), Math.min(a, b)];
