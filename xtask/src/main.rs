@@ -253,7 +253,8 @@ fn test_all() -> TaskResult {
     let summary = run_page_script_with(&browser, "test.mjs", &[("FORCETRACK_CLI", cli.into())])?;
     require_all_passed(&summary, "end-to-end test")?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
-    // presets, pins, map clicks, the cursor, resizes, hostile URLs).
+    // presets, pins, map clicks, the map's axes, ranges, metric and colour
+    // scale, the cursor, resizes, hostile URLs).
     let monkey = run_page_script(&browser, "monkey.mjs")?;
     require_all_passed(&monkey, "monkey test")?;
     // The page's tick and scale routines over seeded degenerate ranges, and
