@@ -490,6 +490,39 @@ mod tests {
     }
 
     #[test]
+    fn axis_ranges_are_finite_ascending_and_resolvable() {
+        // The map's metric a few ulps wide (issue 32): a band of ±5 % around it.
+        let lo = 0.070_000_000_000_000_1;
+        let band = axis_range(lo..lo + 2e-17);
+        assert!(
+            (band.start - 0.0665).abs() < 1e-12 && (band.end - 0.0735).abs() < 1e-12,
+            "{band:?}"
+        );
+        assert_eq!(axis_range(3.0..1.0), 1.0..3.0);
+        assert_eq!(axis_range(f64::NAN..f64::NAN), 0.0..1.0);
+        assert_eq!(axis_range(f64::NAN..2.0), 1.9..2.1);
+        assert_eq!(axis_range(0.0..-0.0), -1e-9..1e-9);
+        let wide = axis_range(f64::INFINITY..f64::NEG_INFINITY);
+        assert_eq!(wide, -f64::MAX / 4.0..f64::MAX / 4.0);
+        assert!((wide.end - wide.start).is_finite());
+    }
+
+    #[test]
+    fn decade_axes_stay_within_normal_doubles() {
+        assert_eq!(decade_axis([&[3e-5, 0.04][..]], 7, 2), -5.0..-1.0);
+        // V of a subnormal, or at the largest double: 10^bottom and 10^top are normal.
+        assert_eq!(
+            decade_axis([&[f64::from_bits(1)][..]], 7, 2),
+            -307.0..-305.0
+        );
+        assert_eq!(decade_axis([&[f64::MAX][..]], 7, 2), 306.0..308.0);
+        assert_eq!(
+            decade_axis([&[f64::NAN, f64::INFINITY][..]], 7, 2),
+            -12.0..0.0
+        );
+    }
+
+    #[test]
     fn decade_labels_are_powers_of_ten_in_superscript() {
         assert_eq!(decade_label(-3.0), "10⁻³");
         assert_eq!(decade_label(0.0), "1");
