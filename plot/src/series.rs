@@ -176,10 +176,11 @@ const AXIS_LIMIT: f64 = f64::MAX / 4.0;
 const RESOLVED_SPAN: f64 = 1e-9;
 
 /// A linear range plotters can put ticks on, from any two ends: finite
-/// (±∞ and huge ends at ±[`AXIS_LIMIT`]; a NaN end replaced by the other,
-/// 0..1 when both are NaN), ascending, and wide enough to resolve (a range
-/// of one value, or a few ulps, becomes a band of ±5 % around it, at
-/// least ±1e-9, as [`padded_range`] gives a flat series).
+/// (±∞ and huge ends at ± a quarter of the largest double; a NaN end
+/// replaced by the other, 0..1 when both are NaN), ascending, and wide
+/// enough to resolve (a range of one value, or a few ulps, becomes a band
+/// of ±5 % around it, at least ±1e-9, as [`padded_range`] gives a flat
+/// series).
 pub fn axis_range(range: Range<f64>) -> Range<f64> {
     let limit = |v: f64| v.clamp(-AXIS_LIMIT, AXIS_LIMIT);
     let (a, b) = match (range.start.is_nan(), range.end.is_nan()) {
