@@ -4,13 +4,14 @@
 // ColourScale in www/map-draw.js), the pole plot's reach and the
 // schematic's force bar. TICK_PAIRS pairs lo, hi (4,000 by default) that
 // are equal, a few ulps apart, reversed, ±0, subnormal, huge, NaN or ±∞:
-// every routine returns at most MAX_TICKS ticks, all finite, inside the
-// range, ascending, on average in microseconds. Then the gain map is
-// painted from worker messages made here (every cell the same value, cells
-// a few ulps apart, every cell failed, ±∞ cells, an axis a few ulps wide),
-// through every metric and both colour scales: each paint is quick and the
-// page still answers. A screenshot of the map with a constant metric is
-// saved. Prints `N passed, M failed` as test.mjs does.
+// every routine returns at most 24 ticks, all finite, inside the range,
+// ascending, in microseconds (under 50 µs on average over the quickest of
+// three passes, no call over 5 ms). Then the gain map is painted from worker
+// messages made here (every cell the same value, cells a few ulps apart,
+// every cell failed, ±∞ cells, an axis a few ulps wide), through every
+// metric and both colour scales: each paint is quick and the page still
+// answers. A screenshot of the map with a constant metric is saved. Prints
+// `N passed, M failed` as test.mjs does.
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";
@@ -119,13 +120,24 @@ function checkRoutine([name, pairs]) {
     const bad = [];
     let checked = 0;
     let skipped = 0;
-    let total = 0;
+    // The mean from the quickest of three passes over every pair (the
+    // clock ticks in 0.1 ms: one call is too quick for it).
+    let quickestPass = Infinity;
+    for (let pass = 0; pass < 3; pass += 1) {
+      const started = performance.now();
+      for (const [lo, hi] of pairs) routine(lo, hi);
+      quickestPass = Math.min(quickestPass, performance.now() - started);
+    }
     let maxMs = 0;
     for (const [lo, hi] of pairs) {
-      const started = performance.now();
-      const out = routine(lo, hi);
-      const took = performance.now() - started;
-      total += took;
+      // The slowest call, each the quickest of three: the routine's own time, not a pause of the machine's.
+      let out = null;
+      let took = Infinity;
+      for (let run = 0; run < 3; run += 1) {
+        const started = performance.now();
+        out = routine(lo, hi);
+        took = Math.min(took, performance.now() - started);
+      }
       maxMs = Math.max(maxMs, took);
       if (out === null) {
         skipped += 1;
@@ -155,7 +167,7 @@ function checkRoutine([name, pairs]) {
       })();
       if (problem && bad.length < 5) bad.push(`(${lo}, ${hi}): ${problem}; ticks ${JSON.stringify(got?.slice?.(0, 8))}`);
     }
-    return { checked, skipped, meanUs: (1000 * total) / pairs.length, maxMs, bad };
+    return { checked, skipped, meanUs: (1000 * quickestPass) / pairs.length, maxMs, bad };
   })();
 }
 
@@ -164,12 +176,15 @@ function checkScales(pairs) {
   return (async () => {
     const { scaleBar, axisReach } = await import("./ticks.js");
     const bad = [];
-    let total = 0;
+    const started = performance.now();
     for (const [lo, hi] of pairs) {
-      const started = performance.now();
+      scaleBar(lo, Math.abs(hi));
+      axisReach([lo, hi]);
+    }
+    const total = performance.now() - started;
+    for (const [lo, hi] of pairs) {
       const bar = scaleBar(lo, Math.abs(hi));
       const reach = axisReach([lo, hi]);
-      total += performance.now() - started;
       let problem = null;
       if (bar !== null && !(bar.pixels > 0 && bar.pixels <= Math.abs(hi) && bar.value > 0 && Number.isFinite(bar.value))) {
         problem = `scaleBar(${lo}, ${Math.abs(hi)}) = ${JSON.stringify(bar)}`;
@@ -195,8 +210,8 @@ try {
     try {
       const { checked, skipped, meanUs, maxMs, bad } = await bounded(page, checkRoutine, [name, pairs]);
       report(`${name}: ${checked} seeded pairs (seed ${SEED}${skipped ? `, ${skipped} not its input` : ""}) give ≤ 24 finite ticks inside the range, ` +
-        `ascending, in ${meanUs.toFixed(2)} µs on average (slowest ${maxMs.toFixed(2)} ms)`,
-      bad.length === 0 && meanUs < 50 && maxMs < 20, bad.join("\n      "));
+        `ascending, in ${meanUs.toFixed(2)} µs on average (${maxMs < 0.1 ? "every call within the clock's 0.1 ms tick" : `slowest ${maxMs.toFixed(1)} ms`})`,
+      bad.length === 0 && meanUs < 50 && maxMs < 5, bad.join("\n      "));
     } catch (error) {
       report(`${name}: ${PAIRS} seeded pairs (seed ${SEED})`, false, error.message);
       stuck = true;
