@@ -350,7 +350,8 @@ try {
   report("no console errors, page errors or CSP violations", problems.length === 0, problems.slice(0, 5).join("\n      "));
 } finally {
   // A page stuck in a loop may not close: then the browser ends with this process.
-  await Promise.race([close(), new Promise((done) => setTimeout(done, 5000))]);
+  if (stuck) await Promise.race([close(), new Promise((done) => setTimeout(done, 5000))]);
+  else await close();
 }
 const failed = results.filter((ok) => !ok).length;
 console.log(`${results.length - failed} passed, ${failed} failed`);
