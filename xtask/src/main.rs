@@ -287,9 +287,14 @@ fn test_all() -> TaskResult {
     drop(python);
     require_all_passed(&summary, "end-to-end test")?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
-    // presets, pins, map clicks, the cursor, resizes, hostile URLs).
+    // presets, pins, map clicks, the map's axes, ranges, metric and colour
+    // scale, the cursor, resizes, hostile URLs).
     let monkey = run_page_script(&browser, "monkey.mjs")?;
     require_all_passed(&monkey, "monkey test")?;
+    // The page's tick and scale routines over seeded degenerate ranges, and
+    // the map painted with constant, failed and infinite cells.
+    let ticks = run_page_script(&browser, "ticks.mjs")?;
+    require_all_passed(&ticks, "tick and scale test")?;
     // 1,000 seeded hostile or random links (970 applied in the page, 30 loaded).
     let storm = run_page_script(&browser, "url-storm.mjs")?;
     require_all_passed(&storm, "hostile-link test")?;
