@@ -235,8 +235,8 @@ impl ClosedLoop {
     /// of an output grid, whose evaluations have no branch for the actuator
     /// or the set-point's shape (the same results; 119.2M → 109.1M
     /// instructions for 300 trial-B ode45 solves by callgrind). In wasm
-    /// that second copy of the step cost 11 KB of the page's 400 KB budget
-    /// (380 → 391 KB), so there every case takes the general code.
+    /// that second copy of the step cost 11 KB (380 → 391 KB) for no
+    /// measured gain there, so every case takes the general code.
     #[inline]
     pub(crate) fn compiled_paper_case(&self) -> Option<PaperCase> {
         if cfg!(target_arch = "wasm32") {

@@ -387,23 +387,15 @@ fn parse_pairs(
     }
 }
 
-/// A decimal number (`25`, `-1.5e-7`), or `None`. In wasm it is
-/// JavaScript's `Number` that parses it: correctly rounded, as Rust's
-/// `str::parse` is, so the same `f64`, and Rust's parser (19 KB of wasm) is
-/// not linked; the text is checked to be decimal first (`Number` would also
-/// take `0x10`, `Infinity` and blanks).
+/// A decimal number (`25`, `-1.5e-7`), or `None`: Rust's correctly
+/// rounded parser, after a check that the text is decimal (it would also
+/// take `inf`, `NaN` and `infinity`).
 pub(crate) fn parse_number(text: &str) -> Option<f64> {
     let decimal = !text.is_empty()
         && text
             .bytes()
             .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'));
-    if !decimal {
-        return None;
-    }
-    #[cfg(target_arch = "wasm32")]
-    let value = text.parse::<js_sys::Number>().ok()?.value_of();
-    #[cfg(not(target_arch = "wasm32"))]
-    let value = text.parse::<f64>().ok()?;
+    let value = text.parse::<f64>().ok().filter(|_| decimal)?;
     value.is_finite().then_some(value)
 }
 

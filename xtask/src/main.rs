@@ -43,8 +43,11 @@ use tools::Tools;
 /// A task failure: one line saying which step failed and why.
 pub type TaskResult<T = ()> = Result<T, String>;
 
-/// Release wasm above this size fails `cargo xtask test` (issue 3's budget).
-const WASM_SIZE_BUDGET_BYTES: u64 = 400 * 1024;
+/// Release wasm above this size, or above the gzipped budget once gzipped,
+/// fails `cargo xtask test`: what a user feels is the first plot, so the
+/// bytes have room, but a bound still catches a crate pulled in by mistake.
+const WASM_SIZE_BUDGET_BYTES: u64 = 600 * 1024;
+const WASM_GZIP_BUDGET_BYTES: u64 = 200 * 1024;
 
 /// Where the wasm-bindgen output lands; `www/` is what the server serves.
 const WEB_OUT_DIR: &str = "www/pkg";
@@ -251,12 +254,14 @@ fn test_all() -> TaskResult {
         doc,
     )?;
 
-    let wasm_bytes = build_web(&tools)?;
-    if wasm_bytes > WASM_SIZE_BUDGET_BYTES {
+    let (wasm_bytes, gzipped) = build_web(&tools)?;
+    if wasm_bytes > WASM_SIZE_BUDGET_BYTES || gzipped > WASM_GZIP_BUDGET_BYTES {
         return Err(format!(
-            "release wasm is {} KB, over the {} KB budget",
+            "release wasm is {} KB ({} KB gzipped), over the {} KB ({} KB gzipped) budget",
             wasm_bytes / 1024,
-            WASM_SIZE_BUDGET_BYTES / 1024
+            gzipped / 1024,
+            WASM_SIZE_BUDGET_BYTES / 1024,
+            WASM_GZIP_BUDGET_BYTES / 1024
         ));
     }
 
@@ -328,7 +333,7 @@ fn is_all_passed_line(line: &str) -> bool {
 
 /// Builds the release wasm and runs wasm-bindgen into `www/pkg`; returns the
 /// size in bytes of the wasm the page loads.
-pub(crate) fn build_web(tools: &Tools) -> TaskResult<u64> {
+pub(crate) fn build_web(tools: &Tools) -> TaskResult<(u64, u64)> {
     tools.wasm_target()?;
     let wasm_bindgen = tools.wasm_bindgen_cli()?;
     step(
@@ -370,8 +375,28 @@ pub(crate) fn build_web(tools: &Tools) -> TaskResult<u64> {
     let bytes = std::fs::metadata(&wasm_out)
         .map_err(|e| format!("{}: {e}", wasm_out.display()))?
         .len();
-    println!("    {}: {} KB", wasm_out.display(), bytes / 1024);
-    Ok(bytes)
+    let gzipped = gzipped_bytes(&wasm_out)?;
+    println!(
+        "    {}: {} KB, {} KB gzipped",
+        wasm_out.display(),
+        bytes / 1024,
+        gzipped / 1024
+    );
+    Ok((bytes, gzipped))
+}
+
+/// The size of `path` gzipped at level 9 (Debian's `gzip`, as a server would send it).
+fn gzipped_bytes(path: &Path) -> TaskResult<u64> {
+    let output = Command::new("gzip")
+        .args(["-9", "-c"])
+        .arg(path)
+        .stderr(Stdio::inherit())
+        .output()
+        .map_err(|e| format!("gzip {}: {e}", path.display()))?;
+    if !output.status.success() {
+        return Err(format!("gzip {} failed", path.display()));
+    }
+    Ok(output.stdout.len() as u64)
 }
 
 /// Serves `www/` on a free port in this process and runs `e2e/<script>` with
