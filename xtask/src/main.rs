@@ -332,7 +332,7 @@ fn is_all_passed_line(line: &str) -> bool {
 }
 
 /// Builds the release wasm and runs wasm-bindgen into `www/pkg`; returns the
-/// size in bytes of the wasm the page loads.
+/// size in bytes of the wasm the page loads, and gzipped.
 pub(crate) fn build_web(tools: &Tools) -> TaskResult<(u64, u64)> {
     tools.wasm_target()?;
     let wasm_bindgen = tools.wasm_bindgen_cli()?;
