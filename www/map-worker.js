@@ -12,14 +12,13 @@
 //      {generation, cancel: true}: stop the chunk running and forget any queued
 // Out: {ready: true} once, then per batch
 //      {generation, cells: Int32Array, x: Float64Array, y: Float64Array,
-//       metrics: Float64Array (8 per cell, NaN = none), failures: [[cell, reason]],
+//       metrics: Float64Array (GainMap.metrics_per_cell() a cell, NaN = none), failures: [[cell, reason]],
 //       chunkDone: true on a chunk's last batch}
 //      or {generation, error} when the chunk could not start.
 import init, { GainMap, Model } from "./pkg/forcetrack_web.js";
 
 /** A batch ends after this long (or at its chunk's end), ms. */
 const BATCH_MS = 4;
-const METRICS_PER_CELL = 8;
 
 let newest = -1;
 /** The chunks of the newest generation not yet started, in order. */
@@ -58,7 +57,7 @@ function mapOf(job) {
 async function run(job) {
   const map = mapOf(job);
   if (map === null) return;
-  const out = new Float64Array(METRICS_PER_CELL);
+  const out = new Float64Array(GainMap.metrics_per_cell());
   let next = 0;
   while (next < job.cells.length) {
     if (newest !== job.generation) return;

@@ -26,7 +26,6 @@ function levelsOf(points) {
   for (let size = 8; size <= points; size *= 2) levels.push(size);
   return levels;
 }
-const METRICS_PER_CELL = 8;
 /**
  * A change of the map's inputs within this long of the one before (a slider
  * being dragged) holds the map until they have rested this long, ms: a map
@@ -127,6 +126,8 @@ export class GainMapPanel {
    */
   constructor(root, { startWorkers, GainMap, wasmModule, model, schema, metricSpecs, onLoad, onStateChange = () => {} }) {
     this.GainMap = GainMap;
+    /** Values per cell in `this.metrics`, one per metric (the core's count). */
+    this.perCell = GainMap.metrics_per_cell();
     this.model = model;
     this.onLoad = onLoad;
     this.onStateChange = onStateChange;
@@ -230,7 +231,7 @@ export class GainMapPanel {
     this.levels = levelsOf(points);
     this.cellOrder = null;
     this.mapPainter?.setPoints(points);
-    this.metrics = new Float64Array(points * points * METRICS_PER_CELL);
+    this.metrics = new Float64Array(points * points * this.perCell);
     this.state = new Uint8Array(points * points);
     this.reported = new Float64Array(points * points * 2); // the workers' x, y of each cell
     this.cursor = null;
@@ -548,8 +549,8 @@ export class GainMapPanel {
         values.push(`"${String(this.failures.get(cell)).replaceAll('"', '""')}"`, ...this.metricSpecs.map(() => ""));
       } else {
         values.push("ok");
-        for (let m = 0; m < METRICS_PER_CELL; m += 1) {
-          const value = this.metrics[cell * METRICS_PER_CELL + m];
+        for (let m = 0; m < this.perCell; m += 1) {
+          const value = this.metrics[cell * this.perCell + m];
           values.push(Number.isNaN(value) ? "none" : String(value));
         }
       }
@@ -589,7 +590,7 @@ export class GainMapPanel {
     }
     const failed = new Map(message.failures);
     message.cells.forEach((cell, k) => {
-      this.metrics.set(message.metrics.subarray(k * METRICS_PER_CELL, (k + 1) * METRICS_PER_CELL), cell * METRICS_PER_CELL);
+      this.metrics.set(message.metrics.subarray(k * this.perCell, (k + 1) * this.perCell), cell * this.perCell);
       this.reported[2 * cell] = message.x[k];
       this.reported[2 * cell + 1] = message.y[k];
       if (failed.has(cell)) {
@@ -651,7 +652,7 @@ export class GainMapPanel {
 
   /** A cell's value of the shown metric: a number, or null (none or failed). */
   valueOf(cell, index) {
-    const value = this.metrics[cell * METRICS_PER_CELL + index];
+    const value = this.metrics[cell * this.perCell + index];
     return Number.isFinite(value) ? value : null;
   }
 
@@ -669,7 +670,7 @@ export class GainMapPanel {
     for (let iy = 0; iy < this.points; iy += size) {
       for (let ix = 0; ix < this.points; ix += size) {
         const cell = iy * this.points + ix;
-        shown.push(this.state[cell] === DONE ? this.metrics[cell * METRICS_PER_CELL + index] : null);
+        shown.push(this.state[cell] === DONE ? this.metrics[cell * this.perCell + index] : null);
       }
     }
     // Over the finite values; ±∞ cells are painted at the scale's ends, and
@@ -683,7 +684,7 @@ export class GainMapPanel {
     for (let iy = 0; iy < this.points; iy += size) {
       for (let ix = 0; ix < this.points; ix += size) {
         const cell = iy * this.points + ix;
-        const value = this.metrics[cell * METRICS_PER_CELL + index];
+        const value = this.metrics[cell * this.perCell + index];
         let rgb = PENDING_RGB;
         if (this.state[cell] === FAILED) {
           rgb = FAILED_RGB;
@@ -778,7 +779,7 @@ export class GainMapPanel {
     let status;
     if (this.state[cell] === FAILED) status = [`run failed: ${this.failures.get(cell)}`];
     else {
-      const value = this.metrics[cell * METRICS_PER_CELL + index];
+      const value = this.metrics[cell * this.perCell + index];
       const written = value === Infinity ? "+∞" : value === -Infinity ? "−∞" : formatNumber(value, 4);
       status = Number.isNaN(value)
         ? [...label, `: none (${NO_VALUE[name] ?? "no value"})`]

@@ -98,6 +98,12 @@ pub struct GainMap {
 
 #[wasm_bindgen]
 impl GainMap {
+    /// Values per cell of [`GainMap::run_cell`]'s output: one per metric of
+    /// `Run.metric_specs()`, in that order.
+    pub fn metrics_per_cell() -> usize {
+        METRICS_PER_CELL
+    }
+
     /// The map of `model`'s current setting (parameters, integrator,
     /// controller) over the axes `x` and `y` (`NAME` for a slider's range,
     /// or `NAME:LO:HI:lin|log`; see [`GainMap::axis`]), `points` values

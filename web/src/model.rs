@@ -454,18 +454,15 @@ mod tests {
     #[test]
     fn the_pages_budget_runs_out_where_the_clis_finishes() {
         // k_e = 0.5 N/mⁿ: the page's 50,000 steps run out (the CLI's 200,000
-        // finish it); www/app.js reads the budget, and replaces the advice to
-        // raise rtol (no such control in the page) by the ode45 integrator.
+        // finish it); www/app.js reads the budget and the remedies that were
+        // tried (no untried advice to raise rtol is in the message).
         let mut model = Model::new();
         model.set_param("ke", 0.5).expect("k_e");
         let config = page_config(model.settings, model.params.t_end);
         let mut run = Run::default();
         let error = simulate_into(&model.params, &config, &mut run.result)
             .expect_err("the page's budget runs out");
-        assert!(
-            error.to_string().contains("try: raise rtol (now 1e-9)"),
-            "{error}"
-        );
+        assert!(!error.to_string().contains("raise rtol"), "{error}");
         // The CLI's budget for the same inputs is larger, and its run finishes.
         assert!(model.cli_step_budget() > MIN_STEPS);
         let cli = SimConfig {
