@@ -1324,6 +1324,19 @@ try {
     assert(now.absurd === null && !now.beyond, `back at T_s = 0: ${JSON.stringify(now)}`);
   });
 
+  await check("a run whose k̂_e ends held at its floor says so over the plots", async () => {
+    const note = () => page.evaluate(() =>
+      document.getElementById("bound-note").hidden ? null : document.getElementById("bound-note").textContent);
+    assert(await note() === null, `trial B: ${await note()}`);
+    // k̂_e(0) = 1000: the default floor is 100, above k_e = 50, and k̂_e stays there.
+    await page.evaluate(() => window.forcetrack.loadLink("?k_hat0=1000&t_end=20"));
+    await page.waitForFunction(() => !document.getElementById("bound-note").hidden, null, { timeout: 10_000 });
+    const text = await note();
+    assert(text.includes("floor k_hat_min = 100") && text.includes("not at F_d"), text);
+    await page.evaluate(() => window.forcetrack.loadLink(""));
+    await page.waitForFunction(() => document.getElementById("bound-note").hidden, null, { timeout: 10_000 });
+  });
+
   await check("dark and projector views render (panels, page colours, text ≥ 16 px)", async () => {
     const light = await panelHashes(page);
     let before = await frames(page);

@@ -25,6 +25,7 @@ const statusBox = document.getElementById("status");
 const paramErrorBox = document.getElementById("param-error");
 const staleBox = document.getElementById("stale");
 const absurdBox = document.getElementById("absurd");
+const boundNote = document.getElementById("bound-note");
 const tsLimit = document.getElementById("ts-limit");
 const teachStale = document.getElementById("teach-stale");
 const plotsBox = document.querySelector(".plots");
@@ -290,6 +291,8 @@ async function start() {
     if (tsLimit.classList.contains("beyond") !== stability.beyond) tsLimit.classList.toggle("beyond", stability.beyond);
     const warnings = shown.warnings();
     setText(absurdBox, warnings.length === 0 ? "" : `No real robot does this: ${warnings.join("; ")}.`);
+    const held = shown.bound_note();
+    setText(boundNote, held ? `Note: ${held}.` : "");
   }
 
   /** Draws `shown` (never simulates); returns what the frame showed. */

@@ -22,13 +22,13 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use forcetrack_core::error::number;
 use forcetrack_core::implementation::Velocity;
-use forcetrack_core::plausibility::{warnings, Outcome, OutcomeRecorder};
+use forcetrack_core::plausibility::warnings;
 use forcetrack_core::remedy::{working_remedies, Remedy};
 use forcetrack_core::sampled_linear::{sampled_stability, StabilityLimit};
 use forcetrack_core::schema::{self, Default as SchemaDefault};
 use forcetrack_core::{
-    push_csv_line, run, ControllerKind, Error, GridSampler, MetricsRecorder, Params, Preset,
-    RowSink, Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
+    push_csv_line, run, ControllerKind, Error, GridSampler, Metrics, MetricsRecorder, Params,
+    Preset, RowSink, Shape, SimConfig, TissueKind, Tolerance, CSV_COLUMNS, MAX_STREAMED_ROWS,
 };
 
 use output::{Output, OutputError};
@@ -460,13 +460,13 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
             error: None,
         },
     );
-    let mut outcome = OutcomeRecorder::default();
-    let result = run(&params, &config, &mut [&mut rows, &mut outcome]);
+    let mut recorder = MetricsRecorder::new();
+    let result = run(&params, &config, &mut [&mut rows, &mut recorder]);
     let write_error = rows.into_sink().error;
     match (result, write_error) {
         (Ok(_), _) => {
             out.commit()?;
-            note_absurd(&params, &config, &outcome.outcome());
+            note_about(&params, &config, &recorder.metrics());
             Ok(())
         }
         (Err(_), Some(error)) => {
@@ -485,8 +485,7 @@ fn simulate(args: &RunArgs, path: Option<PathBuf>) -> Result<(), Failure> {
 fn metrics(args: &RunArgs) -> Result<(), Failure> {
     let (params, config) = args.build()?;
     let mut recorder = MetricsRecorder::new();
-    let mut outcome = OutcomeRecorder::default();
-    let stats = run(&params, &config, &mut [&mut recorder, &mut outcome])
+    let stats = run(&params, &config, &mut [&mut recorder])
         .map_err(|error| failed_run(error, &params, &config))?;
     let metrics = recorder.metrics();
     let mut out = Output::open(None).map_err(Failure::Input)?;
@@ -501,10 +500,6 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
         "k_hat_at_bound={}\n",
         metrics.k_hat_at_bound.name()
     ));
-    let bounds = params.k_hat_bounds();
-    if let Some(note) = metrics.k_hat_at_bound.note(bounds) {
-        eprintln!("note: {note}");
-    }
     text.push_str(&format!(
         "steps={}\nrejected_steps={}\nrhs_evals={}\n",
         stats.steps, stats.rejected_steps, stats.rhs_evals
@@ -512,28 +507,27 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
     out.write_all(text.as_bytes())
         .map_err(|e| OutputError::from_io(&e, "stdout"))?;
     out.commit()?;
-    // The peak |F_in| the metrics print, located between step ends.
-    let outcome = Outcome {
-        peak_abs_f_in: metrics.peak_abs_f_in,
-        ..outcome.outcome()
-    };
-    note_absurd(&params, &config, &outcome);
+    note_about(&params, &config, &metrics);
     Ok(())
 }
 
-/// A note on stderr for each thing physically absurd about a run of
-/// `params` that did `outcome` (the output is unchanged). The sampled
+/// A note on stderr for what a run of `params` with these `metrics` means
+/// that its numbers do not say (the output is unchanged): `k̂_e` ending
+/// held at a bound, and each thing physically absurd about it. The sampled
 /// loop's limit takes a continuous run to find, made only for a sampled
 /// run; where it has none (the continuous run does not settle) the limit
 /// is not judged.
-fn note_absurd(params: &Params, config: &SimConfig, outcome: &Outcome) {
+fn note_about(params: &Params, config: &SimConfig, metrics: &Metrics) {
+    if let Some(held) = metrics.k_hat_at_bound.note(params.k_hat_bounds()) {
+        note(&held);
+    }
     let limit = params
         .implementation
         .is_sampled()
         .then(|| sampled_stability(params, config).ok())
         .flatten()
         .map(|(stability, _)| stability.limit);
-    for warning in warnings(params, outcome, limit) {
+    for warning in warnings(params, metrics, limit) {
         note(&format!("{warning}"));
     }
 }

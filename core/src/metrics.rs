@@ -104,6 +104,9 @@ pub struct Metrics {
     pub tracking_rms: Option<f64>,
     /// The largest `|F_e − F_d|` over the same time, N.
     pub tracking_max: Option<f64>,
+    /// Position at the end of the run, m (what
+    /// [`crate::plausibility::warnings`] judges beside the peak `|F_in|`).
+    pub final_x: f64,
     /// Whether `k̂_e` ends held at a bound of its projection interval: a run
     /// that does settles where that bound puts it, not at `F_d`.
     pub k_hat_at_bound: HeldAt,
@@ -372,6 +375,7 @@ impl Observer for MetricsRecorder {
     fn finish(&mut self, system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
         let f_d = last.eval.control.f_d;
         self.metrics.final_force_error = last.eval.f_e - f_d;
+        self.metrics.final_x = last.y[0];
         let k_hat = system.controller.project(last.y[2]);
         self.metrics.final_k_hat_error = system.identifiable_stiffness(f_d).map(|k| k_hat - k);
         let (floor, ceiling) = system.controller.k_hat_bounds();

@@ -5,12 +5,10 @@
 //! the CLI prints on stderr and the page shows over its plots.
 
 use std::fmt;
-use std::ops::ControlFlow;
 
 use crate::error::rounded;
-use crate::observer::{Observer, Point, StepView};
+use crate::metrics::Metrics;
 use crate::params::Params;
-use crate::plant::ClosedLoop;
 use crate::sampled_linear::StabilityLimit;
 use crate::setpoint::{Setpoint, Shape};
 
@@ -19,16 +17,6 @@ pub const FORCE_RATIO: f64 = 100.0;
 
 /// A robot ending farther than this from the tissue's boundary, m.
 pub const FAR_FROM_TISSUE: f64 = 1.0;
-
-/// What a run did that [`warnings`] judges.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Outcome {
-    /// Largest `|F_in|`, N (the metric `peak_abs_f_in`, or the step ends'
-    /// of [`OutcomeRecorder`]).
-    pub peak_abs_f_in: f64,
-    /// Position at the end of the run, m.
-    pub final_x: f64,
-}
 
 /// One reason a run is physically absurd.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,9 +73,9 @@ fn largest_setpoint(setpoint: &Setpoint) -> f64 {
     }
 }
 
-/// What is absurd about a run of `params` that did `outcome`; `limit` is
+/// What is absurd about a run of `params` with these `metrics`; `limit` is
 /// the sampled loop's stability limit when known (`None`: not judged).
-pub fn warnings(params: &Params, outcome: &Outcome, limit: Option<StabilityLimit>) -> Vec<Warning> {
+pub fn warnings(params: &Params, metrics: &Metrics, limit: Option<StabilityLimit>) -> Vec<Warning> {
     let mut found = Vec::new();
     let ts = params.implementation.ts;
     if let Some(limit) = limit {
@@ -96,13 +84,13 @@ pub fn warnings(params: &Params, outcome: &Outcome, limit: Option<StabilityLimit
         }
     }
     let f_d = largest_setpoint(&params.setpoint);
-    if outcome.peak_abs_f_in > FORCE_RATIO * f_d {
+    if metrics.peak_abs_f_in > FORCE_RATIO * f_d {
         found.push(Warning::HugeActuatorForce {
-            peak: outcome.peak_abs_f_in,
+            peak: metrics.peak_abs_f_in,
             f_d,
         });
     }
-    let offset = outcome.final_x - params.x_e;
+    let offset = metrics.final_x - params.x_e;
     if offset.abs() > FAR_FROM_TISSUE {
         found.push(Warning::FarFromTissue {
             distance: offset.abs(),
@@ -110,46 +98,6 @@ pub fn warnings(params: &Params, outcome: &Outcome, limit: Option<StabilityLimit
         });
     }
     found
-}
-
-/// Records a run's [`Outcome`] as it is integrated (an observer): `|F_in|`
-/// at the step ends and the last position, for a run with no metrics (the
-/// metric `peak_abs_f_in` is located between step ends too: where there
-/// are metrics, theirs is the peak to judge).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct OutcomeRecorder {
-    peak_abs_f_in: f64,
-    final_x: f64,
-}
-
-impl OutcomeRecorder {
-    /// What the run did.
-    pub fn outcome(&self) -> Outcome {
-        Outcome {
-            peak_abs_f_in: self.peak_abs_f_in,
-            final_x: self.final_x,
-        }
-    }
-
-    fn record(&mut self, point: &Point) {
-        self.peak_abs_f_in = self.peak_abs_f_in.max(point.eval.control.f_in.abs());
-        self.final_x = point.y[0];
-    }
-}
-
-impl Observer for OutcomeRecorder {
-    fn start(&mut self, _system: &ClosedLoop, first: &Point) -> ControlFlow<()> {
-        self.record(first);
-        ControlFlow::Continue(())
-    }
-    fn step(&mut self, step: &StepView) -> ControlFlow<()> {
-        self.record(step.end);
-        ControlFlow::Continue(())
-    }
-    fn finish(&mut self, _system: &ClosedLoop, last: &Point) -> ControlFlow<()> {
-        self.record(last);
-        ControlFlow::Continue(())
-    }
 }
 
 #[cfg(test)]
@@ -166,18 +114,10 @@ mod tests {
             params.set(name, value).unwrap();
         }
         let config = SimConfig::default();
-        let mut outcome = OutcomeRecorder::default();
         let mut metrics = MetricsRecorder::new();
-        run(&params, &config, &mut [&mut outcome, &mut metrics]).unwrap();
-        // The step ends' peak bounds the metric's (located between them) from below.
-        let peak = metrics.metrics().peak_abs_f_in;
-        assert!(outcome.outcome().peak_abs_f_in <= peak);
+        run(&params, &config, &mut [&mut metrics]).unwrap();
         let (stability, _) = sampled_stability(&params, &config).unwrap();
-        let outcome = Outcome {
-            peak_abs_f_in: peak,
-            ..outcome.outcome()
-        };
-        warnings(&params, &outcome, Some(stability.limit))
+        warnings(&params, &metrics.metrics(), Some(stability.limit))
     }
 
     #[test]

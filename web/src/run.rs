@@ -3,7 +3,7 @@
 //! pinned run); their traces stay in wasm memory and only small numbers and
 //! strings cross the boundary. No DOM here.
 
-use forcetrack_core::plausibility::{warnings, Outcome};
+use forcetrack_core::plausibility::warnings;
 use forcetrack_core::sampled_linear::StabilityLimit;
 use forcetrack_core::schema::{self, ParamSpec, PARAMS};
 use forcetrack_core::{Params, Preset, SimConfig, SimResult, METRICS};
@@ -260,20 +260,23 @@ impl Run {
         if !self.filled {
             return Array::new();
         }
-        let outcome = Outcome {
-            peak_abs_f_in: self.result.metrics.peak_abs_f_in,
-            final_x: self
-                .result
-                .trace
-                .x
-                .last()
-                .copied()
-                .unwrap_or(self.params.x0),
-        };
-        warnings(&self.params, &outcome, self.limit.flatten())
+        warnings(&self.params, &self.result.metrics, self.limit.flatten())
             .iter()
             .map(|warning| JsValue::from(warning.to_string()))
             .collect()
+    }
+
+    /// What the run's numbers do not say by themselves: that `k̂_e` ends
+    /// held at a bound of its projection (the force then settles where the
+    /// bound puts it), one sentence; `null` when it does not.
+    pub fn bound_note(&self) -> Option<String> {
+        if !self.filled {
+            return None;
+        }
+        self.result
+            .metrics
+            .k_hat_at_bound
+            .note(self.params.k_hat_bounds())
     }
 
     /// The last row, as a plain object: `t`, `x`, `f_e`, `k_hat`, `b_hat`,
