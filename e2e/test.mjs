@@ -1332,7 +1332,7 @@ try {
     await page.evaluate(() => window.forcetrack.loadLink("?k_hat0=1000&t_end=20"));
     await page.waitForFunction(() => !document.getElementById("bound-note").hidden, null, { timeout: 10_000 });
     const text = await note();
-    assert(text.includes("floor k_hat_min = 100") && text.includes("not at F_d"), text);
+    assert(text.includes("floor k_hat_min = 100") && text.includes("cannot settle at F_d"), text);
     await page.evaluate(() => window.forcetrack.loadLink(""));
     await page.waitForFunction(() => document.getElementById("bound-note").hidden, null, { timeout: 10_000 });
   });

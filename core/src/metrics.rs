@@ -143,8 +143,8 @@ impl HeldAt {
             HeldAt::Ceiling => ("ceiling k_hat_max", ceiling, "raise k_hat_max"),
         };
         Some(format!(
-            "k̂_e ends held at its {name} = {} N/mⁿ by the projection: the force settles where \
-             that bound puts it, not at F_d ({remedy}, or start k̂_e(0) nearer k_e)",
+            "k̂_e ends held at its {name} = {} N/mⁿ by the projection: while it is held \
+             there, the force cannot settle at F_d ({remedy}, or start k̂_e(0) nearer k_e)",
             crate::error::number(value)
         ))
     }
