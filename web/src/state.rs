@@ -436,7 +436,7 @@ impl Model {
     /// Replaces the whole state by the one a link's query describes (a
     /// page's URL, `application/x-www-form-urlencoded`), read as far as it
     /// goes: a key that cannot be applied is reported and the rest apply
-    /// ([`read_pairs`]). Returns `{notes, refused, page}`: notes for the
+    /// (`read_pairs`). Returns `{notes, refused, page}`: notes for the
     /// page (unknown and repeated keys, a preset or selection that is not
     /// one of its names), `[[name, message], …]` for refused parameter
     /// values, and `[[key, value], …]` for the keys of `page_keys` (the
