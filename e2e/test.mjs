@@ -857,14 +857,14 @@ try {
           setTimeout(() => reject(new Error("no answer from the worker within 10 s")), 10_000);
         });
         const model = new glue.Model();
-        const here = new Float64Array(8);
+        const here = new Float64Array(glue.GainMap.metrics_per_cell());
         new glue.GainMap(model, "k", "bt", 2).run_cell(0, here);
-        return { cell, here: Array.from(here) };
+        return { cell, here: Array.from(here), perCell: glue.GainMap.metrics_per_cell() };
       } finally {
         worker.terminate();
       }
     });
-    assert(answer.cell.length === 8, `the worker sent ${JSON.stringify(answer.cell)}`);
+    assert(answer.perCell === 10 && answer.cell.length === answer.perCell, `the worker sent ${JSON.stringify(answer.cell)}`);
     assert(answer.cell.every((v, i) => Object.is(v, answer.here[i])), `worker ${answer.cell} vs page ${answer.here}`);
   });
 
@@ -1000,7 +1000,7 @@ try {
     assert(state.k === 40 && state.bt === 3 && state.ke === 40, `applied ${JSON.stringify(state)}`);
     assert(state.integrator === "ode45" && state.setpoint === "ramp", `selects ${JSON.stringify(state)}`);
     assert(state.note.includes("foo") && state.note.includes("given twice, the first used: k"), `note: ${state.note}`);
-    assert(state.error.includes("'abc' from the link is not a number"), `error: ${state.error}`);
+    assert(state.error.includes("ke = 'abc' is not a number"), `error: ${state.error}`);
     assert(state.error.includes("fd = 1000000000") || state.error.includes("fd = 1e9"), `error: ${state.error}`);
     const before = await frames(page);
     await page.focus("#k-range");
@@ -1405,7 +1405,8 @@ try {
   async function metricsStripReads() {
     return page.evaluate(() => {
       const strip = document.getElementById("metrics");
-      const cells = [...strip.querySelectorAll(":scope > div")];
+      // The settling time and overshoot, or the tracking metrics when F_d moves: the others hidden.
+      const cells = [...strip.querySelectorAll(":scope > div")].filter((cell) => !cell.hidden);
       const lefts = new Set(cells.map((cell) => Math.round(cell.getBoundingClientRect().left)));
       const tracks = getComputedStyle(strip).gridTemplateColumns.split(" ").length;
       const bad = [];

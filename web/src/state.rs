@@ -334,7 +334,7 @@ pub(crate) fn read_pairs(
                 (Ok(_), None) => (
                     ProblemKind::Refused,
                     Err(bad(format!(
-                        "state: {key} = '{}' is not a number",
+                        "{key} = '{}' is not a number",
                         clip(value)
                     ))),
                 ),
