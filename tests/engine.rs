@@ -563,3 +563,39 @@ fn tracking_metrics_agree_with_a_fine_trace() {
     let constant = simulate_ok(&Params::preset(Preset::TrialB), &fine(0.01)).metrics;
     assert_eq!((constant.tracking_rms, constant.tracking_max), (None, None));
 }
+
+/// An outside tester's cases: a horizon a few ulps past a sample instant
+/// (`t_end = k·T_s·(1 + 1e-15)`), and a step set-point whose breakpoint
+/// lies a period's fraction before an instant (the step from the
+/// breakpoint was proposed a sliver short of the instant, 2.2e-15 s, which
+/// no step could then take). Each completes at `t_end`.
+#[test]
+fn sampled_runs_complete_near_instants_and_breakpoints() {
+    let mut cases: Vec<(f64, f64, Option<f64>)> = vec![
+        (0.0006, 0.7050000000000007, None),
+        (1e-5, 0.01786000000000002, None),
+        (3e-5, 0.027300000000000033, None),
+        (0.0011, 5.0, Some(2.1)),
+        (0.0011, 5.0, Some(1.6)),
+        (0.0022, 5.0, Some(3.7)),
+    ];
+    for (k, ts) in [(701, 0.0007), (1234, 0.0013), (433, 0.0023)] {
+        cases.push((ts, k as f64 * ts * (1.0 + 1e-15), None));
+    }
+    for (ts, t_end, step_at) in cases {
+        let mut params = Params::preset(Preset::TrialB);
+        params.set("ts", ts).unwrap();
+        params.set("t_end", t_end).unwrap();
+        if let Some(t1) = step_at {
+            params.setpoint.shape = forcetrack_core::Shape::Step;
+            params.set("fd_t1", t1).unwrap();
+        }
+        let config = SimConfig {
+            dt: t_end,
+            ..SimConfig::default()
+        };
+        let result = simulate(&params, &config)
+            .unwrap_or_else(|e| panic!("ts = {ts}, t_end = {t_end}, step at {step_at:?}: {e}"));
+        assert_eq!(result.trace.t.last(), Some(&t_end), "ts = {ts}");
+    }
+}

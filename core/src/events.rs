@@ -3,7 +3,7 @@
 //! instants next), at each of which the driver restarts the integrator so
 //! that no step straddles a kink of the right-hand side.
 
-use crate::integrator::DenseStep;
+use crate::integrator::{smallest_step, DenseStep};
 
 /// What happened at an event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -338,9 +338,9 @@ impl TimeEvents {
     /// and, with `period = Some(T_s)`, every `k·T_s` (k ≥ 1) inside it.
     ///
     /// `k·T_s` is a rounded product (`10000 × 0.0006 = 5.999999999999999`):
-    /// an instant within a few ulps of `t_end` or of a breakpoint *is* that
-    /// time, so no step of a few ulps is ever asked for. The same holds for
-    /// a breakpoint within a few ulps of `t_end`.
+    /// an instant closer to `t_end` or to a breakpoint than the shortest
+    /// step *is* that time, so no such step is ever asked for. The same holds
+    /// for a breakpoint that close to `t_end`.
     pub fn new(times: &[f64], t_end: f64, period: Option<f64>) -> Self {
         // Each inserted in order (a set-point has at most two breakpoints):
         // with the benchmarks' median a selection, no sort is compiled into
@@ -401,11 +401,12 @@ impl TimeEvents {
     }
 }
 
-/// Two times a few rounding errors apart: `k·T_s` is one rounded product
-/// of a rounded `T_s`, and a breakpoint or `t_end` is a rounded decimal,
-/// so 4 ulps of the larger covers what separates equal instants.
+/// Two times closer than the shortest step the integrators take
+/// ([`smallest_step`]): `k·T_s` is a rounded product of a rounded `T_s`,
+/// and a breakpoint or `t_end` a rounded decimal, so instants meant to be
+/// equal land a few ulps apart, and a step between them would fail.
 fn same_instant(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+    (a - b).abs() <= smallest_step(a.abs().max(b.abs()))
 }
 
 #[cfg(test)]

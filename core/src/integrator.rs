@@ -674,10 +674,12 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         }
         let remaining = t_stop - self.t;
         let mut h = self.h.min(self.options.h_max);
-        if h >= remaining * (1.0 - 1e-12) {
+        // Landing on t_stop rather than short of it by a sliver no step could
+        // take: a proposal within the smallest step of the stop is the stop.
+        if h >= remaining * (1.0 - 1e-12) || remaining - h <= smallest_step(t_stop) {
             h = remaining;
         }
-        if h <= 16.0 * f64::EPSILON * self.t.abs().max(1.0) {
+        if h <= smallest_step(self.t) {
             return Err(SimError::StepSizeTooSmall {
                 time: self.t,
                 step: h,
@@ -879,4 +881,11 @@ impl<const N: usize, A: Copy> Dopri5<N, A> {
         self.stats.rhs_evals += 1;
         self.dense = None;
     }
+}
+
+/// The shortest step the integrators take at time `t`, s: 16 ulps of
+/// `max(|t|, 1)`, below which a step is lost in the rounding of `t`. Two
+/// instants closer than this are one ([`crate::events::TimeEvents`]).
+pub fn smallest_step(t: f64) -> f64 {
+    16.0 * f64::EPSILON * t.abs().max(1.0)
 }

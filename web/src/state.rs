@@ -333,10 +333,7 @@ pub(crate) fn read_pairs(
                 (Err(error), _) => (ProblemKind::Unknown, Err(error)),
                 (Ok(_), None) => (
                     ProblemKind::Refused,
-                    Err(bad(format!(
-                        "{key} = '{}' is not a number",
-                        clip(value)
-                    ))),
+                    Err(bad(format!("{key} = '{}' is not a number", clip(value)))),
                 ),
                 (Ok(_), Some(number)) => (ProblemKind::Refused, reading.params.set(key, number)),
             },
