@@ -264,9 +264,12 @@ async function start() {
   /** What was tried and completes a failed run, in the page's words (the core tries each). */
   function remedyAdvice() {
     const { found, budget } = model.remedies();
+    const more = (steps) => `${steps} steps, more than the page's ${budget}: run the command below with`;
     const words = found.map((remedy) => remedy.kind === "ode45"
       ? "choosing the ode45 integrator"
-      : `${remedy.steps} steps, more than the page's ${budget}: run the command below with --max-steps ${remedy.steps}`);
+      : remedy.kind === "ode45_max_steps"
+        ? `ode45 and ${more(remedy.steps)} --ode45 --max-steps ${remedy.steps}`
+        : `${more(remedy.steps)} --max-steps ${remedy.steps}`);
     return words.length > 0 ? `; tried, it completes with ${words.join(", or with ")}` : "";
   }
 
@@ -290,7 +293,7 @@ async function start() {
     setText(tsLimit, stability.beyond ? `${stability.text}: T_s is past it, the loop is unstable` : stability.text);
     if (tsLimit.classList.contains("beyond") !== stability.beyond) tsLimit.classList.toggle("beyond", stability.beyond);
     const warnings = shown.warnings();
-    setText(absurdBox, warnings.length === 0 ? "" : `No real robot does this: ${warnings.join("; ")}.`);
+    setText(absurdBox, warnings.length === 0 ? "" : `About this run: ${warnings.join("; ")}.`);
     const held = shown.bound_note();
     setText(boundNote, held ? `Note: ${held}.` : "");
   }

@@ -228,6 +228,7 @@ fn failed_run(error: Error, params: &Params, config: &SimConfig) -> Failure {
         .map(|remedy| match remedy {
             Remedy::MaxSteps(steps) => format!("--max-steps {steps}"),
             Remedy::Ode45 => "--ode45".to_string(),
+            Remedy::Ode45WithMaxSteps(steps) => format!("--ode45 --max-steps {steps}"),
         })
         .collect();
     let mut message = error.to_string();
@@ -518,7 +519,10 @@ fn metrics(args: &RunArgs) -> Result<(), Failure> {
 /// run; where it has none (the continuous run does not settle) the limit
 /// is not judged.
 fn note_about(params: &Params, config: &SimConfig, metrics: &Metrics) {
-    if let Some(held) = metrics.k_hat_at_bound.note(params.k_hat_bounds()) {
+    if let Some(held) = metrics
+        .k_hat_at_bound
+        .note(params.k_hat_bounds(), metrics.settling_time.is_some())
+    {
         note(&held);
     }
     let limit = params

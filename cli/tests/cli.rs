@@ -955,6 +955,10 @@ fn metrics_say_when_k_hat_ends_held_at_a_bound() {
     let (at, note) = held(&[]);
     assert_eq!(at, "none");
     assert!(!note.contains("floor"), "{note}");
+    // A ceiling where k_e is: held there, and the force settles all the same.
+    let (at, note) = held(&["--set", "k_hat_max=50", "--t-end", "30"]);
+    assert_eq!(at, "ceiling");
+    assert!(!note.contains("cannot settle"), "{note}");
 }
 
 #[test]

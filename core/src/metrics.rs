@@ -135,10 +135,13 @@ impl HeldAt {
     }
 
     /// What a run that ends held at a bound means, for a note beside its
-    /// results (`bound`: the floor and ceiling in use, N/mⁿ); `None` inside.
-    pub fn note(self, (floor, ceiling): (f64, f64)) -> Option<String> {
+    /// results (`bound`: the floor and ceiling in use, N/mⁿ); `None` inside,
+    /// and `None` when the force `settled` within the band all the same (a
+    /// bound where `k_e` is: `k_hat_max = 50` on trial B).
+    pub fn note(self, (floor, ceiling): (f64, f64), settled: bool) -> Option<String> {
         let (name, value, remedy) = match self {
             HeldAt::None => return None,
+            _ if settled => return None,
             HeldAt::Floor => ("floor k_hat_min", floor, "lower k_hat_min"),
             HeldAt::Ceiling => ("ceiling k_hat_max", ceiling, "raise k_hat_max"),
         };

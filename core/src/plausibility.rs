@@ -1,8 +1,10 @@
-//! Runs the inputs allow that no real robot would make: a sampled loop past
-//! its stability limit, an actuator force a hundred times the set-point, a
-//! robot that ends a metre from the tissue. The run is still computed and
-//! shown (it is what the model does); these say that it is absurd, as data
-//! the CLI prints on stderr and the page shows over its plots.
+//! Runs the inputs allow that no real robot would make, or that cannot do
+//! what they ask: a sampled loop past its stability limit, an actuator force
+//! a hundred times the set-point, a robot that ends a metre from the tissue,
+//! an actuator limit below the set-point, a robot that never touches the
+//! tissue. The run is still computed and shown (it is what the model does);
+//! these say so, as data the CLI prints on stderr and the page shows over
+//! its plots.
 
 use std::fmt;
 
@@ -12,8 +14,13 @@ use crate::params::Params;
 use crate::sampled_linear::StabilityLimit;
 use crate::setpoint::{Setpoint, Shape};
 
-/// `|F_in|` beyond this many times the largest `F_d` is called absurd.
+/// `|F_in|` beyond this many times the largest `F_d`, and beyond
+/// [`FORCE_FLOOR`], is called absurd.
 pub const FORCE_RATIO: f64 = 100.0;
+
+/// An actuator force below this is never called absurd, N: at `F_d` =
+/// 1 mN an ordinary approach (0.64 N) is 640 times `F_d`.
+pub const FORCE_FLOOR: f64 = 100.0;
 
 /// A robot ending farther than this from the tissue's boundary, m.
 pub const FAR_FROM_TISSUE: f64 = 1.0;
@@ -28,6 +35,11 @@ pub enum Warning {
     /// The robot ends `distance` (m) from the tissue's boundary `x_e`,
     /// beyond [`FAR_FROM_TISSUE`]; `behind` when on the robot's side.
     FarFromTissue { distance: f64, behind: bool },
+    /// The actuator's limit `f_max` (N) is below the largest `F_d` (N): the
+    /// set-point cannot be reached at rest.
+    LimitBelowSetpoint { f_max: f64, f_d: f64 },
+    /// The robot never reached the tissue.
+    NoContact,
 }
 
 impl fmt::Display for Warning {
@@ -36,7 +48,9 @@ impl fmt::Display for Warning {
             Warning::PastSampledLimit { ts, limit } => match limit {
                 StabilityLimit::At(limit) => write!(
                     f,
-                    "T_s = {} s is past the sampled loop's stability limit, {} s: the run grows away from F_d",
+                    "T_s = {} s is past the sampled loop's stability limit, {} s: there the \
+                     linearised loop is unstable, and the run does not settle at F_d (it \
+                     oscillates or diverges)",
                     rounded(ts),
                     rounded(limit)
                 ),
@@ -60,6 +74,13 @@ impl fmt::Display for Warning {
                 if behind { "back from" } else { "deep, past" },
                 FAR_FROM_TISSUE
             ),
+            Warning::LimitBelowSetpoint { f_max, f_d } => write!(
+                f,
+                "the actuator's limit f_max = {} N is below F_d = {} N: at rest the force cannot reach F_d",
+                rounded(f_max),
+                rounded(f_d)
+            ),
+            Warning::NoContact => write!(f, "the robot never reaches the tissue (x stays below x_e)"),
         }
     }
 }
@@ -84,7 +105,7 @@ pub fn warnings(params: &Params, metrics: &Metrics, limit: Option<StabilityLimit
         }
     }
     let f_d = largest_setpoint(&params.setpoint);
-    if metrics.peak_abs_f_in > FORCE_RATIO * f_d {
+    if metrics.peak_abs_f_in > (FORCE_RATIO * f_d).max(FORCE_FLOOR) {
         found.push(Warning::HugeActuatorForce {
             peak: metrics.peak_abs_f_in,
             f_d,
@@ -96,6 +117,13 @@ pub fn warnings(params: &Params, metrics: &Metrics, limit: Option<StabilityLimit
             distance: offset.abs(),
             behind: offset < 0.0,
         });
+    }
+    let f_max = params.implementation.saturation();
+    if f_max < f_d {
+        found.push(Warning::LimitBelowSetpoint { f_max, f_d });
+    }
+    if metrics.contact_time.is_none() {
+        found.push(Warning::NoContact);
     }
     found
 }
@@ -116,14 +144,31 @@ mod tests {
         let config = SimConfig::default();
         let mut metrics = MetricsRecorder::new();
         run(&params, &config, &mut [&mut metrics]).unwrap();
-        let (stability, _) = sampled_stability(&params, &config).unwrap();
-        warnings(&params, &metrics.metrics(), Some(stability.limit))
+        // A run that does not rest in contact has no sampled limit to judge.
+        let limit = sampled_stability(&params, &config)
+            .ok()
+            .map(|(stability, _)| stability.limit);
+        warnings(&params, &metrics.metrics(), limit)
     }
 
     #[test]
     fn the_paper_trial_and_a_stable_sampled_run_are_not_absurd() {
         assert!(judged(&[]).is_empty());
         assert!(judged(&[("ts", 0.002)]).is_empty());
+    }
+
+    #[test]
+    fn a_tiny_set_point_is_not_absurd_but_an_unreachable_one_is_said() {
+        // F_d = 1 mN: the approach's 0.64 N is 640 × F_d, and ordinary.
+        assert!(judged(&[("fd", 0.001)]).is_empty());
+        let limited = judged(&[("f_max", 0.5)]);
+        assert!(
+            matches!(limited[..], [Warning::LimitBelowSetpoint { .. }]),
+            "{limited:?}"
+        );
+        // A damping so low the robot creeps and never arrives in 5 s.
+        let creeping = judged(&[("bt", 0.01)]);
+        assert!(creeping.contains(&Warning::NoContact), "{creeping:?}");
     }
 
     #[test]

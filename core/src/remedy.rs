@@ -16,40 +16,64 @@ pub enum Remedy {
     /// ode45's tolerances (rtol 1e-3, atol 1e-6): `--ode45`, the page's
     /// ode45 integrator.
     Ode45,
+    /// Both: ode45's tolerances with this larger budget.
+    Ode45WithMaxSteps(usize),
 }
 
 /// The remedies that make the run of `params` under `config`, which failed
 /// with `error`, complete, each tried with a metrics-only run (so a failure
-/// costs at most two more runs):
+/// costs at most four more runs):
 /// - out of steps at `t`: the budget that the fraction `t / t_end` reached
-///   suggests, with a quarter to spare (at most [`BUDGET_MAX_STEPS`]);
-/// - at a tolerance tighter than ode45's: ode45's, with the same budget.
+///   suggests, with a quarter to spare; where that fails too (a transient
+///   late in the run), four times it (both at most [`BUDGET_MAX_STEPS`]);
+/// - at a tolerance tighter than ode45's: ode45's, with the same budget,
+///   or else with the larger budget that completed.
 ///
 /// A divergence has no numerical remedy: the physics is the cause.
 pub fn working_remedies(params: &Params, config: &SimConfig, error: &SimError) -> Vec<Remedy> {
-    let mut candidates = Vec::new();
+    if matches!(error, SimError::Diverged { .. }) {
+        return Vec::new();
+    }
+    let mut found = Vec::new();
+    let mut larger_budget = None;
     if let SimError::StepBudget {
         time, max_steps, ..
     } = *error
     {
-        let needed = max_steps as f64 * 1.25 * params.t_end / time.max(1e-9 * params.t_end);
-        let steps = needed.min(BUDGET_MAX_STEPS as f64).ceil() as usize;
-        if steps > max_steps {
-            candidates.push(Remedy::MaxSteps(steps));
+        let reached = (time / params.t_end).max(1e-9);
+        let estimate = max_steps as f64 * 1.25 / reached;
+        for factor in [1.0, 4.0] {
+            let steps = (estimate * factor).min(BUDGET_MAX_STEPS as f64).ceil() as usize;
+            if steps <= max_steps {
+                continue;
+            }
+            if completes(params, &with(config, params, Remedy::MaxSteps(steps))) {
+                found.push(Remedy::MaxSteps(steps));
+                larger_budget = Some(steps);
+                break;
+            }
         }
     }
     let (rtol, _) = config.tolerance.rtol_atol();
     let (ode45_rtol, _) = Tolerance::Ode45.rtol_atol();
-    if !matches!(error, SimError::Diverged { .. }) && rtol < ode45_rtol {
-        candidates.push(Remedy::Ode45);
+    if rtol < ode45_rtol {
+        if completes(params, &with(config, params, Remedy::Ode45)) {
+            found.push(Remedy::Ode45);
+        } else if let Some(steps) = larger_budget {
+            let both = SimConfig {
+                tolerance: Tolerance::Ode45,
+                max_steps: Some(steps),
+                ..*config
+            };
+            if completes(params, &both) {
+                found.push(Remedy::Ode45WithMaxSteps(steps));
+            }
+        }
     }
-    candidates
-        .into_iter()
-        .filter(|&remedy| completes(params, &with(config, params, remedy)))
-        .collect()
+    found
 }
 
-/// `config` with `remedy` applied (the budget kept for ode45).
+/// `config` with `remedy` applied (the budget kept for ode45 alone).
 fn with(config: &SimConfig, params: &Params, remedy: Remedy) -> SimConfig {
     match remedy {
         Remedy::MaxSteps(steps) => SimConfig {
@@ -59,6 +83,11 @@ fn with(config: &SimConfig, params: &Params, remedy: Remedy) -> SimConfig {
         Remedy::Ode45 => SimConfig {
             tolerance: Tolerance::Ode45,
             max_steps: Some(config.step_budget(params.t_end)),
+            ..*config
+        },
+        Remedy::Ode45WithMaxSteps(steps) => SimConfig {
+            tolerance: Tolerance::Ode45,
+            max_steps: Some(steps),
             ..*config
         },
     }
@@ -102,6 +131,30 @@ mod tests {
                 completes(&params, &with(&config, &params, remedy)),
                 "{remedy:?}"
             );
+        }
+    }
+
+    #[test]
+    fn a_transient_late_in_the_run_is_given_a_larger_budget_than_its_fraction_says() {
+        // A step to 50 N at 4.9 s: the budget runs out at 4.906 s of 5, and
+        // the 1.25 × 5/4.906 estimate is short; four times it completes.
+        let mut params = Params::default();
+        params.setpoint.shape = Shape::Step;
+        params.set("fd_t1", 4.9).unwrap();
+        params.set("fd_rise", 0.01).unwrap();
+        params.set("fd2", 50.0).unwrap();
+        let config = SimConfig {
+            max_steps: Some(400),
+            ..SimConfig::default()
+        };
+        let error = failure(&params, &config);
+        let remedies = working_remedies(&params, &config, &error);
+        assert!(
+            remedies.iter().any(|r| matches!(r, Remedy::MaxSteps(_))),
+            "{remedies:?}"
+        );
+        for remedy in remedies {
+            assert!(completes(&params, &with(&config, &params, remedy)), "{remedy:?}");
         }
     }
 

@@ -225,7 +225,8 @@ impl Model {
     /// After a failed run of the current inputs: the numerical remedies
     /// that were tried and complete it under the page's settings
     /// ([`forcetrack_core::remedy::working_remedies`]), as
-    /// `[{kind: "max_steps", steps}, {kind: "ode45"}]`, and the page's own
+    /// `[{kind: "max_steps", steps}, {kind: "ode45"}, {kind:
+    /// "ode45_max_steps", steps}]`, and the page's own
     /// budget as `budget`; empty when the run completes or only the physics
     /// can be changed.
     pub fn remedies(&self) -> Object {
@@ -243,6 +244,10 @@ impl Model {
                         put(&entry, "steps", (steps as f64).into());
                     }
                     Remedy::Ode45 => put(&entry, "kind", "ode45".into()),
+                    Remedy::Ode45WithMaxSteps(steps) => {
+                        put(&entry, "kind", "ode45_max_steps".into());
+                        put(&entry, "steps", (steps as f64).into());
+                    }
                 }
                 found.push(&entry);
             }

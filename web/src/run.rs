@@ -273,10 +273,10 @@ impl Run {
         if !self.filled {
             return None;
         }
-        self.result
-            .metrics
+        let metrics = &self.result.metrics;
+        metrics
             .k_hat_at_bound
-            .note(self.params.k_hat_bounds())
+            .note(self.params.k_hat_bounds(), metrics.settling_time.is_some())
     }
 
     /// The last row, as a plain object: `t`, `x`, `f_e`, `k_hat`, `b_hat`,
