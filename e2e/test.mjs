@@ -1105,7 +1105,7 @@ try {
       map: window.forcetrack.map.linkState(),
       bold: document.querySelectorAll("b").length,
     }));
-    for (const needle of ["pins: 8 given, only the first 5 are kept", "pinned run 1 left out: state: k = 'abc' is not a number",
+    for (const needle of ["pins: 8 given, only the first 5 are kept", "pinned run 1 left out: k = 'abc' is not a number",
       "pinned run 2 left out: k = 1e9 1/s is out of range: allowed 0.001 to 10000 1/s", "pinned run 4 left out: unknown parameter 'q'",
       "pinned run 5 left out: state: 'k' is given twice", "map_points: '100' is not one of 16, 32, 64, 128",
       "map_x: axis k: LO = 5 must be below HI = 1", "map_y: axis b: a log axis needs LO > 0, got 0", "map_metric: '<b>x</b>' is not one of"]) {
