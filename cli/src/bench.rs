@@ -64,7 +64,7 @@ pub fn bench(params: &Params, config: &SimConfig, runs: u64) -> Result<(), Failu
     // negligible 1e-30 nudge), as the stages of a Runge–Kutta step do: this
     // times the latency of one evaluation, not the throughput of many
     // independent ones overlapped by the processor. All four components are
-    // chained (`rhs_ns`), as in a stage; until 15 Dec 2026 only ẋ was
+    // chained (`rhs_ns`), as in a stage; an earlier definition chained ẋ only
     // (`rhs_v_chain_ns`, kept for comparison), which let the powers of
     // x, k̂_e (constant inputs) overlap across evaluations and so understated
     // the latency.

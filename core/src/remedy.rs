@@ -154,7 +154,10 @@ mod tests {
             "{remedies:?}"
         );
         for remedy in remedies {
-            assert!(completes(&params, &with(&config, &params, remedy)), "{remedy:?}");
+            assert!(
+                completes(&params, &with(&config, &params, remedy)),
+                "{remedy:?}"
+            );
         }
     }
 

@@ -11,7 +11,7 @@
 //!   `CanvasBackend`, which sets the stroke style, line width, font, fill and
 //!   alignment from a freshly formatted CSS string before every path and
 //!   label: each is a string copied out of wasm and parsed by the browser,
-//!   about 40 % of a frame's drawing (profiled, 15 Dec 2026). The pen sets a
+//!   about 40 % of a frame's drawing when profiled. The pen sets a
 //!   value only when it changes, and joins lines round, so that curves
 //!   thinned to a few vertices ([`forcetrack_plot::Dasher::joins_round`])
 //!   draw no miter spikes past their values.

@@ -237,7 +237,7 @@ pub fn bench_core(rounds: usize) -> TaskResult {
         seen.rhs_evals
     );
     println!(
-        "  the same, only ẋ chained (the definition before 15 Dec 2026): {rhs_v:.1} ns ({rhs_v:.1}–{rhs_v_hi:.1}); overhead by it {overhead_v:.2}"
+        "  the same, only ẋ chained (the earlier definition): {rhs_v:.1} ns ({rhs_v:.1}–{rhs_v_hi:.1}); overhead by it {overhead_v:.2}"
     );
     println!(
         "  within each round: overhead {:.2}–{:.2}; scipy ÷ forcetrack {:.0}–{:.0} (no event), {:.0}–{:.0} (event)",
