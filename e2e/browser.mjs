@@ -53,7 +53,7 @@ export function findOnPath(name) {
 export function pageUrl() {
   const url = process.env.FORCETRACK_URL ?? process.argv[2];
   if (!url) {
-    console.error("usage: FORCETRACK_URL=http://127.0.0.1:PORT/ node test.mjs  (cargo xtask test does this)");
+    console.error("usage: FORCETRACK_URL=http://127.0.0.1:PORT/ node SCRIPT.mjs  (cargo xtask test does this)");
     process.exit(2);
   }
   return url;

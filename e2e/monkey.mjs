@@ -1,5 +1,5 @@
 // A seeded monkey test of the page in headless Chromium (`cargo xtask test`
-// runs it after test.mjs): MONKEY_ACTIONS random actions (10,000 by default)
+// runs it after the e2e tests): MONKEY_ACTIONS random actions (10,000 by default)
 // on sliders, number boxes (random text), selects (the view among them),
 // presets, pins, the gain map (clicks; its axes, their ranges, down to a few
 // ulps wide or reversed, its metric and colour scale), the time cursor,
@@ -7,7 +7,7 @@
 // on any console error, uncaught exception or CSP violation, on "NaN" in any
 // number the page shows, on wasm memory growth after warm-up, and if after
 // the storm a slider no longer redraws within a frame. Prints one line per
-// phase and `N passed, M failed` as test.mjs does.
+// phase and `N passed, M failed` (cargo xtask test reads that line).
 import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";
 
 const url = pageUrl();

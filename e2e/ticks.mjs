@@ -11,7 +11,7 @@
 // every cell failed, ±∞ cells, an axis a few ulps wide), through every
 // metric and both colour scales: each paint is quick and the page still
 // answers. A screenshot of the map with a constant metric is saved. Prints
-// `N passed, M failed` as test.mjs does.
+// `N passed, M failed` (cargo xtask test reads that line).
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";

@@ -9,7 +9,7 @@
 // number the page shows or a non-finite value in the run drawn, on markup
 // or a style from the link, on wasm memory growth after warm-up, and if
 // after the storm a slider no longer redraws within a frame. Prints one
-// line per phase and `N passed, M failed` as test.mjs does.
+// line per phase and `N passed, M failed` (cargo xtask test reads that line).
 import { loadAndWaitForFirstPlot, openPage, pageUrl, seededRandom, sliderLatencies } from "./browser.mjs";
 
 const url = pageUrl();

@@ -1,18 +1,26 @@
+// @ts-check
 // The parameter controls: every `input[data-param]` of the page (a slider and
 // a number box per parameter, named by the schema), how their positions map
 // to values, and putting them in line with a Model. No wasm import: the
 // caller hands in the Model.
+
+/** @typedef {import("./pkg/forcetrack_web.js").Model} Model */
+/**
+ * A row of Model.schema(): what the controls use of it.
+ * @typedef {{ name: string, symbol: string, meaning: string, unit: string, min: number, max: number }} ParamSpec
+ */
 
 /** How long typing must pause before a number box applies its value, ms. */
 const TYPING_PAUSE_MS = 800;
 
 /** A slider and a number box per parameter name. */
 export class Controls {
+  /** @param {ParentNode} root */
   constructor(root) {
     /** @type {Map<string, {range?: HTMLInputElement, number?: HTMLInputElement}>} */
     this.byName = new Map();
-    for (const input of root.querySelectorAll("input[data-param]")) {
-      const name = input.dataset.param;
+    for (const input of root.querySelectorAll(/** @type {"input"} */ ("input[data-param]"))) {
+      const name = input.dataset.param ?? "";
       const pair = this.byName.get(name) ?? {};
       if (input.type === "range") pair.range = input;
       else pair.number = input;
@@ -20,11 +28,15 @@ export class Controls {
     }
   }
 
+  /** @param {string} name */
   has(name) {
     return this.byName.has(name);
   }
 
-  /** True for a logarithmic slider (its position is log₁₀ of the value). */
+  /**
+   * True for a logarithmic slider (its position is log₁₀ of the value).
+   * @param {string} name
+   */
   isLog(name) {
     return this.byName.get(name)?.range?.dataset.scale === "log";
   }
@@ -33,26 +45,36 @@ export class Controls {
    * The label text of a parameter, for messages ("F_d desired force (N)"):
    * a subscript as `_e`, as the messages' symbols write it (its text alone
    * would read "ke stiffness").
+   * @param {string} name
    */
   label(name) {
     const pair = this.byName.get(name);
     const input = pair?.range ?? pair?.number;
     const label = input?.id ? input.ownerDocument.querySelector(`label[for="${input.id}"]`) : null;
     if (!label) return name;
+    /** @type {(node: Node) => string} */
     const text = (node) => node.nodeName === "SUB"
       ? `_${node.textContent}`
-      : node.childNodes.length > 0 ? [...node.childNodes].map(text).join("") : node.textContent;
+      : node.childNodes.length > 0 ? [...node.childNodes].map(text).join("") : node.textContent ?? "";
     return text(label).replace(/\s+/g, " ").trim();
   }
 
-  /** A value as the number box shows it. */
+  /**
+   * A value as the number box shows it.
+   * @param {string} name
+   * @param {number} value
+   */
   format(name, value) {
     if (!Number.isFinite(value)) return "";
     if (this.isLog(name)) return Number(value.toPrecision(3)).toExponential();
     return String(Number(value.toPrecision(5)));
   }
 
-  /** The value at a slider position, rounded as the box shows it (so the box, the link and the CLI command agree). */
+  /**
+   * The value at a slider position, rounded as the box shows it (so the box, the link and the CLI command agree).
+   * @param {string} name
+   * @param {number} position
+   */
   valueAt(name, position) {
     return this.rounded(name, this.isLog(name) ? 10 ** position : position);
   }
@@ -62,18 +84,29 @@ export class Controls {
    * otherwise): what a slider loads, so that what the box shows is the
    * value in use (a log slider's 10^-6.35 was 4.466835921509635e-7 in
    * the Model and the link while the box read 4.47e-7).
+   * @param {string} name
+   * @param {number} value
    */
   rounded(name, value) {
     if (!Number.isFinite(value) || value === 0) return value;
     return Number(value.toPrecision(this.isLog(name) ? 3 : 5));
   }
 
-  /** The slider position of a value (as far as the slider reaches). */
+  /**
+   * The slider position of a value (as far as the slider reaches).
+   * @param {string} name
+   * @param {number} value
+   */
   positionOf(name, value) {
     return this.isLog(name) ? Math.log10(Math.max(value, 1e-300)) : value;
   }
 
-  /** Moves the slider to `value`; also the number box unless `sliderOnly`. */
+  /**
+   * Moves the slider to `value`; also the number box unless `sliderOnly`.
+   * @param {string} name
+   * @param {number} value
+   * @param {{ sliderOnly?: boolean }} [options]
+   */
   show(name, value, { sliderOnly = false } = {}) {
     const pair = this.byName.get(name);
     if (pair?.range) pair.range.value = String(this.positionOf(name, value));
@@ -83,12 +116,18 @@ export class Controls {
     }
   }
 
-  /** Puts every control in line with the Model's values. */
+  /**
+   * Puts every control in line with the Model's values.
+   * @param {Model} model
+   */
   syncWith(model) {
     for (const name of this.byName.keys()) this.show(name, model.get_param(name));
   }
 
-  /** Marks the number boxes of the names in `bad` invalid, the others valid. */
+  /**
+   * Marks the number boxes of the names in `bad` invalid, the others valid.
+   * @param {Set<string>} bad
+   */
   markInvalid(bad) {
     for (const [name, pair] of this.byName) {
       const invalid = String(bad.has(name));
@@ -101,6 +140,7 @@ export class Controls {
    * tooltip (hover), and as a line under the control shown while it is
    * hovered or focused, which its inputs name as their description (screen
    * readers read it on focus).
+   * @param {ParamSpec[]} schema
    */
   describe(schema) {
     this.ranges = new Map(schema.map((spec) => [spec.name, spec]));
@@ -109,9 +149,9 @@ export class Controls {
       const input = pair?.range ?? pair?.number;
       if (!input) continue;
       const document = input.ownerDocument;
-      const label = pair.range ? document.querySelector(`label[for="${pair.range.id}"]`) : null;
+      const label = pair?.range ? document.querySelector(`label[for="${pair.range.id}"]`) : null;
       const text = `${spec.symbol}: ${spec.meaning}`;
-      if (label && !label.title) label.title = text;
+      if (label instanceof HTMLElement && !label.title) label.title = text;
       const row = input.closest(".control");
       if (!row || row.querySelector(".meaning")) continue;
       const meaning = document.createElement("p");
@@ -119,18 +159,21 @@ export class Controls {
       meaning.id = `meaning-${spec.name}`;
       meaning.textContent = text;
       row.append(meaning);
-      for (const element of [pair.range, pair.number]) element?.setAttribute("aria-describedby", meaning.id);
+      for (const element of [pair?.range, pair?.number]) element?.setAttribute("aria-describedby", meaning.id);
     }
   }
 
   /**
    * Calls `onValue(name, value)` when a slider moves or a number is typed,
    * and `onNotANumber(name, text)` for a box that holds no number.
+   * @param {(name: string, value: number) => void} onValue
+   * @param {(name: string, text: string) => void} onNotANumber
    */
   listen(onValue, onNotANumber) {
     for (const [name, pair] of this.byName) {
-      pair.range?.addEventListener("input", () => {
-        const value = this.valueAt(name, Number(pair.range.value));
+      const slider = pair.range;
+      slider?.addEventListener("input", () => {
+        const value = this.valueAt(name, Number(slider.value));
         onValue(name, value);
         // The box after the redraw onValue may make: a box's new value,
         // before it, makes Chromium recompute styles within the draw.
@@ -144,7 +187,8 @@ export class Controls {
       // prefix on every keystroke (typing 1e400 must not run 1e4 first).
       const box = pair.number;
       if (!box) continue;
-      let pause = 0;
+      /** @type {ReturnType<typeof setTimeout> | undefined} */
+      let pause;
       let applied = box.value;
       const apply = () => {
         clearTimeout(pause);

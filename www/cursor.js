@@ -1,3 +1,4 @@
+// @ts-check
 // Over every panel: the time cursor's vertical line, the same t in every
 // panel (an element moved by a transform), and the hover crosshair with the
 // panel's values at the nearest sample (on a canvas layer, shown only while
@@ -12,7 +13,21 @@
 
 import { formatNumber, labelRuns } from "./map-draw.js";
 
+/** @typedef {import("./pkg/forcetrack_web.js").Figure} Figure */
+/** @typedef {import("./pkg/forcetrack_web.js").Run} Run */
+/** A row of Figure.plot_areas(): where a panel's data sits, CSS px, and its time span. @typedef {{ panel: string, left: number, top: number, width: number, height: number, t0: number, t1: number }} PlotArea */
+/** A row of Run.columns(). @typedef {{ name: string, symbol: string, unit: string }} Column */
+/**
+ * One panel's elements and state: its canvas, crosshair layer, tip and
+ * cursor line; where its data sits; the pointer (CSS px) while over it;
+ * where the line was placed.
+ * @typedef {{ name: string, plot: HTMLCanvasElement, layer: HTMLCanvasElement, tip: HTMLElement, line: HTMLDivElement,
+ *   area: PlotArea | null, hover: { x: number, y: number } | null, placed: { cursorX: number | null, areaKey: string | null } | null,
+ *   cssWidth?: number }} Panel
+ */
+
 /** The columns each panel's hover readout lists (names of `Run.columns()`). */
+/** @type {Partial<Record<string, string[]>>} */
 const PANEL_COLUMNS = {
   position: ["x", "x_r", "x_r_star"],
   stiffness: ["k_hat"],
@@ -25,18 +40,26 @@ const PANEL_COLUMNS = {
  * A column's symbol as the page writes it: `F_e` → F<sub>e</sub>, as DOM
  * nodes (never markup: the symbols come from wasm, but text nodes need no
  * trust).
+ * @param {string} symbol
  */
 export function symbolNodes(symbol) {
   const [base, ...subscripts] = symbol.split("_");
   return runNodes([{ text: base, subscript: false }, ...subscripts.map((text) => ({ text, subscript: true }))]);
 }
 
-/** A label as DOM nodes, its subscripts (see labelRuns) as <sub>: `peak |F_in|`. */
+/**
+ * A label as DOM nodes, its subscripts (see labelRuns) as <sub>: `peak |F_in|`.
+ * @param {string} label
+ */
 export function labelNodes(label) {
   return runNodes(labelRuns(label));
 }
 
-/** Runs of text `{text, subscript}` as text nodes and <sub> elements. */
+/**
+ * Runs of text `{text, subscript}` as text nodes and <sub> elements.
+ * @param {{ text: string, subscript: boolean }[]} runs
+ * @returns {Node[]}
+ */
 function runNodes(runs) {
   return runs.map(({ text, subscript }) => {
     if (!subscript) return document.createTextNode(text);
@@ -46,7 +69,10 @@ function runNodes(runs) {
   });
 }
 
-/** A panel's `.panel-cursor` line, made once, hidden until placed. */
+/**
+ * A panel's `.panel-cursor` line, made once, hidden until placed.
+ * @param {HTMLElement} panel
+ */
 function cursorLine(panel) {
   const line = document.createElement("div");
   line.className = "panel-cursor";
@@ -61,22 +87,29 @@ export class PanelCursors {
    * `figure`: the page's Figure; `columns`: `Run.columns()`. Binds to every
    * `.panel` of the page (its `.plot` canvas, `.panel-layer` and `.panel-tip`)
    * and gives each a `.panel-cursor` line.
+   * @param {Figure} figure
+   * @param {Column[]} columns
    */
   constructor(figure, columns) {
     this.figure = figure;
     this.columns = columns;
+    /** @type {Record<string, number>} */
     this.index = Object.fromEntries(columns.map((column, i) => [column.name, i]));
-    this.panels = [...document.querySelectorAll(".plots .panel")].map((element) => ({
-      name: element.dataset.panel,
-      plot: element.querySelector(".plot"),
-      layer: element.querySelector(".panel-layer"),
-      tip: element.querySelector(".panel-tip"),
+    const elements = /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".plots .panel"));
+    /** @type {Panel[]} */
+    this.panels = [...elements].map((element) => ({
+      name: element.dataset.panel ?? "",
+      plot: /** @type {HTMLCanvasElement} */ (element.querySelector(".plot")),
+      layer: /** @type {HTMLCanvasElement} */ (element.querySelector(".panel-layer")),
+      tip: /** @type {HTMLElement} */ (element.querySelector(".panel-tip")),
       line: cursorLine(element),
       area: null,
       hover: null,
       placed: null, // where the line is: {cursorX, areaKey}
     }));
+    /** @type {Run | null} */
     this.run = null;
+    /** @type {number | null} */
     this.time = null;
     // Layers are sized only after a layout or view change: reading their
     // boxes on every frame forced a style and layout pass.
@@ -92,12 +125,16 @@ export class PanelCursors {
     this.layoutDirty = true;
   }
 
-  /** After each Figure.draw: the run drawn and where its data went. */
+  /**
+   * After each Figure.draw: the run drawn and where its data went.
+   * @param {Run} run
+   */
   drawn(run) {
     this.run = run;
     const fit = this.layoutDirty;
     this.layoutDirty = false;
-    const areas = new Map(Array.from(this.figure.plot_areas(), (area) => [area.panel, area]));
+    /** @type {Map<string, PlotArea>} */
+    const areas = new Map(Array.from(this.figure.plot_areas(), (/** @type {PlotArea} */ area) => [area.panel, area]));
     for (const panel of this.panels) {
       panel.area = areas.get(panel.name) ?? null;
       if (fit) this.fit(panel);
@@ -106,15 +143,19 @@ export class PanelCursors {
     }
   }
 
-  /** The time cursor moved (null hides it). */
+  /**
+   * The time cursor moved (null hides it).
+   * @param {number | null} t
+   */
   setTime(t) {
-    this.time = Number.isFinite(t) ? t : null;
+    this.time = t !== null && Number.isFinite(t) ? t : null;
     for (const panel of this.panels) {
       if (panel.hover) this.showHover(panel, panel.hover.x, panel.hover.y);
       else this.paint(panel);
     }
   }
 
+  /** @param {Panel} panel */
   fit(panel) {
     const ratio = window.devicePixelRatio || 1;
     panel.cssWidth = Math.max(1, panel.plot.clientWidth);
@@ -126,7 +167,11 @@ export class PanelCursors {
     }
   }
 
-  /** x in CSS px of time t in `panel`, or null outside its time span. */
+  /**
+   * x in CSS px of time t in `panel`, or null outside its time span.
+   * @param {Panel} panel
+   * @param {number} t
+   */
   xOf(panel, t) {
     const area = panel.area;
     if (!area || !(area.t1 > area.t0) || !(t >= area.t0 && t <= area.t1)) return null;
@@ -137,6 +182,8 @@ export class PanelCursors {
    * Places the cursor's line (hidden outside the time span) and shows the
    * layer with a crosshair, if given; without one the layer is hidden, so
    * that it is not composited.
+   * @param {Panel} panel
+   * @param {{ x: number, y: number } | null} [crosshair]
    */
   paint(panel, crosshair = null) {
     const area = panel.area;
@@ -146,7 +193,7 @@ export class PanelCursors {
     if (!placed || placed.cursorX !== cursorX || placed.areaKey !== areaKey) {
       panel.placed = { cursorX, areaKey };
       panel.line.hidden = cursorX === null;
-      if (cursorX !== null) {
+      if (cursorX !== null && area) {
         panel.line.style.height = `${area.height}px`;
         // Its middle at cursorX: style.css centres it by its left.
         panel.line.style.transform = `translate(${cursorX}px, ${area.top}px)`;
@@ -154,12 +201,14 @@ export class PanelCursors {
     }
     const shown = Boolean(crosshair && area);
     if (panel.layer.hidden !== !shown) panel.layer.hidden = !shown;
-    if (!shown) return;
+    if (!crosshair || !area) return;
     const context = panel.layer.getContext("2d");
+    if (!context) return;
     const ratio = panel.layer.width / (panel.cssWidth ?? Math.max(1, panel.plot.clientWidth));
     context.setTransform(1, 0, 0, 1, 0, 0);
     context.clearRect(0, 0, panel.layer.width, panel.layer.height);
     context.setTransform(ratio, 0, 0, ratio, 0, 0);
+    /** @type {(x0: number, y0: number, x1: number, y1: number) => void} */
     const line = (x0, y0, x1, y1) => {
       context.beginPath();
       context.moveTo(x0, y0);
@@ -174,25 +223,36 @@ export class PanelCursors {
     context.setLineDash([]);
   }
 
+  /**
+   * @param {Panel} panel
+   * @param {PointerEvent} event
+   */
   hover(panel, event) {
     const box = panel.plot.getBoundingClientRect();
     this.showHover(panel, event.clientX - box.left, event.clientY - box.top);
   }
 
-  /** Crosshair at (x, y) CSS px, and the panel's values at the nearest sample. */
+  /**
+   * Crosshair at (x, y) CSS px, and the panel's values at the nearest sample.
+   * @param {Panel} panel
+   * @param {number} x
+   * @param {number} y
+   */
   showHover(panel, x, y) {
     const area = panel.area;
-    const inside = area && this.run && !this.run.is_empty() &&
+    const run = this.run;
+    const inside = area && run && !run.is_empty() &&
       x >= area.left && x <= area.left + area.width && y >= area.top && y <= area.top + area.height;
-    if (!inside) {
+    if (!inside || !area || !run) {
       this.leave(panel);
       return;
     }
     panel.hover = { x, y };
     const t = area.t0 + ((x - area.left) / area.width) * (area.t1 - area.t0);
-    const row = this.run.row(this.run.row_at(t));
+    const row = run.row(run.row_at(t));
     const sampleX = this.xOf(panel, row[this.index.t]) ?? x;
     this.paint(panel, { x: sampleX, y });
+    /** @type {(symbol: string, value: number, unit: string) => HTMLDivElement} */
     const line = (symbol, value, unit) => {
       const div = document.createElement("div");
       div.append(...symbolNodes(symbol), ` = ${formatNumber(value)} ${unit}`);
@@ -214,6 +274,7 @@ export class PanelCursors {
     panel.tip.style.top = `${Math.round(Math.max(area.top, y - 10))}px`;
   }
 
+  /** @param {Panel} panel */
   leave(panel) {
     panel.hover = null;
     panel.tip.hidden = true;

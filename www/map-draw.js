@@ -1,3 +1,4 @@
+// @ts-check
 // Drawing of the gain map on its canvas: the cells as one image (built by
 // the caller as a points × points RGBA array, put once per refinement on a
 // small canvas and scaled up with smoothing off), patterns over the cells
@@ -6,6 +7,13 @@
 // the marker of the current setting and the cell cursor. No wasm.
 
 import { linearTicks, logTicks, resolves } from "./ticks.js";
+
+/** Blocks of cells `[ix, iy, size]` (a size × size square from its lowest corner). @typedef {[number, number, number]} Block */
+/**
+ * What the base layer shows (drawBase).
+ * @typedef {{ x: MapAxis, y: MapAxis, colour: ColourScale | null, failed: Block[], noValue: Block[], message?: string | null }} MapView
+ */
+/** The plot's rectangle in CSS px. @typedef {{ left: number, top: number, width: number, height: number }} PlotRect */
 
 /** Viridis (matplotlib), 9 samples from 0 to 1, interpolated linearly. */
 const VIRIDIS = [
@@ -33,7 +41,11 @@ const MUTED = "#5a5a5a";
 const SUBSCRIPT_SIZE = 0.72;
 const SUBSCRIPT_DROP = 0.28;
 
-/** `label`'s runs of text, `{text, subscript}`: `_` and the letters and digits after it are a subscript. */
+/**
+ * `label`'s runs of text, `{text, subscript}`: `_` and the letters and digits after it are a subscript.
+ * @param {string} label
+ * @returns {{ text: string, subscript: boolean }[]}
+ */
 export function labelRuns(label) {
   return label.split(/_([\p{L}\p{N}\p{M}]+)/u).map((text, i) => ({ text, subscript: i % 2 === 1 })).filter((run) => run.text);
 }
@@ -43,6 +55,10 @@ export function labelRuns(label) {
  * and baseline), with the page's symbols: `_` and the letters and digits
  * after it are a subscript, smaller and lowered (`B_t (N·s/m)`,
  * `F_in = 7.2 N`, `x*_r`), as the controls write them with <sub>.
+ * @param {CanvasRenderingContext2D} context
+ * @param {string} label
+ * @param {number} x
+ * @param {number} y
  */
 export function fillLabel(context, label, x, y) {
   const runs = labelRuns(label);
@@ -70,7 +86,11 @@ export function fillLabel(context, label, x, y) {
   context.textAlign = align;
 }
 
-/** A number for a tick or a readout: up to 4 significant digits, no exponent between 1e-3 and 1e5. */
+/**
+ * A number for a tick or a readout: up to 4 significant digits, no exponent between 1e-3 and 1e5.
+ * @param {number} value
+ * @param {number} [digits]
+ */
 export function formatNumber(value, digits = 4) {
   if (!Number.isFinite(value)) return "—";
   if (value === 0) return "0";
@@ -84,6 +104,11 @@ export function formatNumber(value, digits = 4) {
 
 /** An axis: `values` (the cells' values, ascending), log or linear, a label. */
 export class MapAxis {
+  /**
+   * @param {ArrayLike<number>} values
+   * @param {boolean} log
+   * @param {string} label
+   */
   constructor(values, log, label) {
     this.values = values;
     this.log = log;
@@ -93,11 +118,15 @@ export class MapAxis {
     this.p1 = this.position(values[values.length - 1]);
   }
 
+  /** @param {number} value */
   position(value) {
     return this.log ? Math.log10(value) : value;
   }
 
-  /** Where `value` lies, 0 to 1 across the cells (cell centres at (i + ½)/points); ½ on an axis of one value. */
+  /**
+   * Where `value` lies, 0 to 1 across the cells (cell centres at (i + ½)/points); ½ on an axis of one value.
+   * @param {number} value
+   */
   fraction(value) {
     if (!(this.p1 > this.p0)) return 0.5;
     const t = (this.position(value) - this.p0) / (this.p1 - this.p0);
@@ -117,6 +146,12 @@ export class MapAxis {
  * (equal, or a few ulps apart), all painted in the scale's middle colour.
  */
 export class ColourScale {
+  /**
+   * @param {number} lo
+   * @param {number} hi
+   * @param {boolean} wantLog
+   * @param {string} label
+   */
   constructor(lo, hi, wantLog, label) {
     this.lo = lo;
     this.hi = hi;
@@ -126,7 +161,10 @@ export class ColourScale {
     this.label = label;
   }
 
-  /** 0 to 1 for a value (½ when every value is the same; −∞ and +∞ at the ends). */
+  /**
+   * 0 to 1 for a value (½ when every value is the same; −∞ and +∞ at the ends).
+   * @param {number} value
+   */
   fraction(value) {
     if (this.constant) return 0.5;
     // Differences of logs, and of halves: neither hi / lo nor hi − lo may overflow.
@@ -137,6 +175,7 @@ export class ColourScale {
     return Math.min(1, Math.max(0, t));
   }
 
+  /** @param {number} value */
   rgb(value) {
     return COLOURMAP[Math.round(this.fraction(value) * 255)];
   }
@@ -147,31 +186,61 @@ export class ColourScale {
   }
 }
 
-/** A small tile of a pattern, for `createPattern`. */
+/**
+ * A canvas's 2D context (a canvas with no other context always has one).
+ * @param {HTMLCanvasElement} canvas
+ */
+function context2d(canvas) {
+  const context = canvas.getContext("2d");
+  if (!context) throw new Error("a canvas gave no 2D context");
+  return context;
+}
+
+/**
+ * A small tile of a pattern, for `createPattern`.
+ * @param {number} size
+ * @param {(context: CanvasRenderingContext2D, size: number) => void} paint
+ */
 function tile(size, paint) {
   const canvas = document.createElement("canvas");
   canvas.width = size;
   canvas.height = size;
-  paint(canvas.getContext("2d"), size);
+  paint(context2d(canvas), size);
   return canvas;
 }
 
 export class MapPainter {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {number} points
+   */
   constructor(canvas, points) {
     this.canvas = canvas;
-    this.context = canvas.getContext("2d");
+    this.context = context2d(canvas);
     this.cells = document.createElement("canvas");
-    this.cellsContext = this.cells.getContext("2d");
+    this.cellsContext = context2d(this.cells);
+    // Both set by setPoints; given first so that their types are known.
+    this.points = points;
+    this.image = this.cellsContext.createImageData(1, 1);
     this.setPoints(points);
     this.base = document.createElement("canvas");
-    this.baseContext = this.base.getContext("2d");
+    this.baseContext = context2d(this.base);
+    /** @type {CanvasPattern | null} */
+    this.failedPattern = null;
+    /** @type {CanvasPattern | null} */
+    this.noValuePattern = null;
+    /** The axes of the base layer drawn last. @type {{ x: MapAxis, y: MapAxis } | null} */
+    this.axes = null;
     this.ratio = 1;
     this.width = 0;
     this.height = 0;
     this.makePatterns();
   }
 
-  /** Cells per axis (the image of the cells is that many pixels square). */
+  /**
+   * Cells per axis (the image of the cells is that many pixels square).
+   * @param {number} points
+   */
   setPoints(points) {
     this.points = points;
     this.cells.width = points;
@@ -230,7 +299,11 @@ export class MapPainter {
     return { left, top, width: Math.max(10, this.width - left - right), height: Math.max(10, this.height - top - bottom) };
   }
 
-  /** The cell under a point in CSS px of the canvas, or null. */
+  /**
+   * The cell under a point in CSS px of the canvas, or null.
+   * @param {number} x
+   * @param {number} y
+   */
   cellAt(x, y) {
     const p = this.plot();
     const ix = Math.floor(((x - p.left) / p.width) * this.points);
@@ -239,7 +312,11 @@ export class MapPainter {
     return { ix, iy: this.points - 1 - row };
   }
 
-  /** The centre of a cell in CSS px of the canvas. */
+  /**
+   * The centre of a cell in CSS px of the canvas.
+   * @param {number} ix
+   * @param {number} iy
+   */
   centreOf(ix, iy) {
     const p = this.plot();
     return {
@@ -248,7 +325,10 @@ export class MapPainter {
     };
   }
 
-  /** Puts new cell colours (RGBA, row 0 = the highest y) on the small canvas: once per refinement. */
+  /**
+   * Puts new cell colours (RGBA, row 0 = the highest y) on the small canvas: once per refinement.
+   * @param {ArrayLike<number>} rgba
+   */
   setCells(rgba) {
     this.image.data.set(rgba);
     this.cellsContext.putImageData(this.image, 0, 0);
@@ -259,6 +339,7 @@ export class MapPainter {
    * into the base layer: the cells, their patterns, axes, colour bar and a
    * message. `view`: {x: MapAxis, y: MapAxis, colour: ColourScale or null,
    * failed: [[ix, iy, size]], noValue: [[ix, iy, size]], message}.
+   * @param {MapView} view
    */
   drawBase(view) {
     this.base.width = this.canvas.width;
@@ -286,7 +367,11 @@ export class MapPainter {
     this.axes = { x: view.x, y: view.y };
   }
 
-  /** The base layer, then the marker at `marker` ({x, y} values) and the `cursor` block ({ix, iy, size} or null). */
+  /**
+   * The base layer, then the marker at `marker` ({x, y} values) and the `cursor` block ({ix, iy, size} or null).
+   * @param {{ x: number, y: number } | null} marker
+   * @param {{ ix: number, iy: number, size: number } | null} cursor
+   */
   draw(marker, cursor) {
     const c = this.context;
     c.setTransform(1, 0, 0, 1, 0, 0);
@@ -297,7 +382,11 @@ export class MapPainter {
     if (marker && this.axes) this.drawMarker(this.axes.x, this.axes.y, marker, this.plot());
   }
 
-  /** One fill of a pattern over blocks [ix, iy, size] of cells. */
+  /**
+   * One fill of a pattern over blocks [ix, iy, size] of cells.
+   * @param {Block[]} blocks
+   * @param {CanvasPattern | null} pattern
+   */
   fillBlocks(blocks, pattern) {
     if (blocks.length === 0) return;
     const p = this.plot();
@@ -311,7 +400,7 @@ export class MapPainter {
     // Pattern tiles are in backing pixels: draw them untransformed.
     const c = this.baseContext;
     c.save();
-    c.fillStyle = pattern;
+    if (pattern) c.fillStyle = pattern;
     c.setTransform(1, 0, 0, 1, 0, 0);
     const scaled = new Path2D();
     scaled.addPath(path, new DOMMatrix([this.ratio, 0, 0, this.ratio, 0, 0]));
@@ -319,6 +408,11 @@ export class MapPainter {
     c.restore();
   }
 
+  /**
+   * @param {MapAxis} x
+   * @param {MapAxis} y
+   * @param {PlotRect} p
+   */
   drawAxes(x, y, p) {
     const c = this.baseContext;
     c.fillStyle = INK;
@@ -354,6 +448,10 @@ export class MapPainter {
     c.restore();
   }
 
+  /**
+   * @param {ColourScale} colour
+   * @param {PlotRect} p
+   */
   drawColourBar(colour, p) {
     const c = this.baseContext;
     const left = p.left + p.width + 12;
@@ -397,6 +495,7 @@ export class MapPainter {
     c.restore();
   }
 
+  /** @param {{ ix: number, iy: number, size: number }} cursor */
   drawCursor({ ix, iy, size }) {
     const p = this.plot();
     const cw = p.width / this.points;
@@ -413,7 +512,13 @@ export class MapPainter {
     c.strokeRect(x - 2.5, y - 2.5, size * cw + 5, size * ch + 5);
   }
 
-  /** A ring at the current setting (dashed, at the plot's edge, when outside the sliders' ranges). */
+  /**
+   * A ring at the current setting (dashed, at the plot's edge, when outside the sliders' ranges).
+   * @param {MapAxis} x
+   * @param {MapAxis} y
+   * @param {{ x: number, y: number }} marker
+   * @param {PlotRect} p
+   */
   drawMarker(x, y, marker, p) {
     const [rx, ry] = [x.fraction(marker.x), y.fraction(marker.y)];
     const fx = Math.min(1, Math.max(0, rx));

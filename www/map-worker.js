@@ -1,3 +1,4 @@
+// @ts-check
 // One gain-map worker: its own wasm instance, started once by map.js and
 // kept alive. It runs the chunks of cells it is handed, in order, and posts
 // their metrics in small batches; between batches it yields to its event
@@ -17,18 +18,26 @@
 //      or {generation, error} when the chunk could not start.
 import init, { GainMap, Model } from "./pkg/forcetrack_web.js";
 
+/**
+ * A chunk of a map's cells to run (see "In:" above).
+ * @typedef {{ generation: number, query: string, x: string, y: string, points: number, cells: Int32Array, cancel?: boolean }} Job
+ */
+
 /** A batch ends after this long (or at its chunk's end), ms. */
 const BATCH_MS = 4;
 
 let newest = -1;
 /** The chunks of the newest generation not yet started, in order. */
+/** @type {Job[]} */
 let queued = [];
 let running = false;
 /** The Model and GainMap of the newest generation (one per map, not per chunk). */
+/** @type {{ generation: number, model: Model, map: GainMap } | null} */
 let current = null;
 
 // A macrotask that is not clamped like a nested setTimeout (4 ms).
 const channel = new MessageChannel();
+/** @type {((value?: unknown) => void) | null} */
 let resume = null;
 channel.port1.onmessage = () => resume?.();
 const yieldToEvents = () => new Promise((done) => {
@@ -36,7 +45,10 @@ const yieldToEvents = () => new Promise((done) => {
   channel.port2.postMessage(0);
 });
 
-/** The GainMap of `job`'s generation, made at its first chunk; null (the error posted) if it cannot be. */
+/**
+ * The GainMap of `job`'s generation, made at its first chunk; null (the error posted) if it cannot be.
+ * @param {Job} job
+ */
 function mapOf(job) {
   if (current?.generation === job.generation) return current.map;
   current?.map.free();
@@ -48,12 +60,13 @@ function mapOf(job) {
     current = { generation: job.generation, model, map: new GainMap(model, job.x, job.y, job.points) };
     return current.map;
   } catch (error) {
-    postMessage({ generation: job.generation, error: String(error?.message ?? error) });
+    postMessage({ generation: job.generation, error: error instanceof Error ? error.message : String(error) });
     model.free();
     return null;
   }
 }
 
+/** @param {Job} job */
 async function run(job) {
   const map = mapOf(job);
   if (map === null) return;
@@ -94,15 +107,19 @@ async function run(job) {
 async function drain() {
   if (running) return;
   running = true;
-  while (queued.length > 0) await run(queued.shift());
+  for (let job = queued.shift(); job !== undefined; job = queued.shift()) await run(job);
   running = false;
 }
 
 // The first message is {wasmModule}: the page's compiled WebAssembly.Module
 // (not fetched and compiled again here). Every later one is a chunk or a cancel.
+/** @type {Promise<boolean> | null} */
 let ready = null;
 
-/** Resolves true once the wasm is ready, false if it could not load. */
+/**
+ * Resolves true once the wasm is ready, false if it could not load.
+ * @param {WebAssembly.Module} wasmModule
+ */
 function start(wasmModule) {
   return init({ module_or_path: wasmModule }).then(
     () => {
@@ -127,5 +144,7 @@ onmessage = (event) => {
   newest = job.generation;
   if (job.cancel) return;
   queued.push(job);
-  ready.then((ok) => ok && drain());
+  ready.then((ok) => {
+    if (ok) drain();
+  });
 };

@@ -1,10 +1,19 @@
+// @ts-check
 // The metrics strip: every `[data-metric]` cell, filled from a Run. Units
 // come from the core's tables (Run.metric_specs(), Model.schema()), not from
 // this file.
 
+/** @typedef {import("./pkg/forcetrack_web.js").Run} Run */
+/** A row of Run.metric_specs() or Model.schema(): what the strip uses of it. @typedef {{ name: string, unit: string, meaning?: string }} Spec */
+/** Per metric, below what its value is rounding (noiseFloors). @typedef {Partial<Record<string, number>>} Floors */
+
 /**
  * `value` to `digits` decimals; a smaller one in exponent form (1.2e-7), or
  * as 0 when it is within `floor` of 0 (rounding, not a result).
+ * @param {number | null | undefined} value
+ * @param {number} digits
+ * @param {string | undefined} unit
+ * @param {number} [floor]
  */
 function fmt(value, digits, unit, floor = 0) {
   if (value === null || value === undefined || !Number.isFinite(value)) return "—";
@@ -20,6 +29,8 @@ function fmt(value, digits, unit, floor = 0) {
  * scale (F_d, k_e; the overshoot is relative already), ten times the
  * accurate integrator's rtol. Without it a settled run read "overshoot
  * 5.5e-12 %" and "final F_e − F_d -4.4e-14 N".
+ * @param {Run} run
+ * @returns {Floors}
  */
 export function noiseFloors(run) {
   const relative = 1e-8;
@@ -31,6 +42,7 @@ export function noiseFloors(run) {
 }
 
 /** Decimals shown per metric, and what a missing value means. */
+/** @type {Partial<Record<string, number>>} */
 const DIGITS = {
   contact_time: 3,
   settling_time: 3,
@@ -45,6 +57,7 @@ const DIGITS = {
   final_b_hat: 3,
   baseline_final_force: 4,
 };
+/** @type {Partial<Record<string, string>>} */
 const MISSING = {
   contact_time: "never",
   settling_time: "not within T",
@@ -57,27 +70,52 @@ const MISSING = {
 /**
  * A metric's value as the page shows it (`null`: what its absence means);
  * `floors`: the run's noiseFloors.
+ * @param {string} key
+ * @param {number | null | undefined} value
+ * @param {string | undefined} unit
+ * @param {Floors} [floors]
  */
 export function formatMetric(key, value, unit, floors = {}) {
-  return (value === null || value === undefined) && MISSING[key]
-    ? MISSING[key]
+  const missing = MISSING[key];
+  return (value === null || value === undefined) && missing
+    ? missing
     : fmt(value, DIGITS[key] ?? 4, unit, floors[key] ?? 0);
 }
+
+/**
+ * A run's final values (Run.finals()) that the strip shows.
+ * @param {Run} run
+ * @returns {{ b_hat: number, f_e: number }}
+ */
+function finals(run) {
+  return /** @type {{ b_hat: number, f_e: number }} */ (run.finals());
+}
+
+/**
+ * What the strip shows: the metrics by name, whether F_d moves, and the
+ * run's noise floors.
+ * @typedef {{ [metric: string]: number | null | boolean | Floors, moving: boolean, floors: Floors }} StripValues
+ */
 
 export class MetricsStrip {
   /**
    * `metricSpecs`: Run.metric_specs(); `schema`: Model.schema() (for the
    * units of the two cells that are final values, b̂_e and the baseline F_e).
+   * @param {HTMLElement} root
+   * @param {Spec[]} metricSpecs
+   * @param {Spec[]} schema
    */
   constructor(root, metricSpecs, schema) {
-    this.cells = [...root.querySelectorAll("[data-metric]")];
+    this.cells = [...root.querySelectorAll(/** @type {"td"} */ ("[data-metric]"))];
+    /** @param {string} name */
     const unitOf = (name) => schema.find((spec) => spec.name === name)?.unit ?? "";
+    /** @type {Record<string, string>} */
     this.units = Object.fromEntries(metricSpecs.map((spec) => [spec.name, spec.unit]));
     this.units.final_b_hat = unitOf("be");
     this.units.baseline_final_force = unitOf("fd");
     const meanings = Object.fromEntries(metricSpecs.map((spec) => [spec.name, spec.meaning]));
     for (const cell of this.cells) {
-      const meaning = meanings[cell.dataset.metric];
+      const meaning = meanings[cell.dataset.metric ?? ""];
       if (meaning) cell.title = meaning;
     }
     // 10, 5 or 2 equal columns by the strip's own width, so every row is
@@ -90,25 +128,33 @@ export class MetricsStrip {
     }).observe(root);
   }
 
-  /** The values the strip shows for `run` (and the baseline's F_e, or null). */
+  /**
+   * The values the strip shows for `run` (and the baseline's F_e, or null).
+   * @param {Run} run
+   * @param {Run | null | undefined} baseline
+   * @returns {StripValues}
+   */
   static values(run, baseline) {
     return {
       ...run.metrics(),
       // Against a moving F_d(t) the overshoot and the settling time measure
       // the lag: the tracking metrics are shown instead.
-      moving: ["sine", "ramp"].includes(run.settings().setpoint),
-      final_b_hat: run.finals().b_hat,
-      baseline_final_force: baseline ? baseline.finals().f_e : null,
+      moving: ["sine", "ramp"].includes(/** @type {{ setpoint: string }} */ (run.settings()).setpoint),
+      final_b_hat: finals(run).b_hat,
+      baseline_final_force: baseline ? finals(baseline).f_e : null,
       floors: noiseFloors(run),
     };
   }
 
+  /** @param {StripValues} values */
   show(values) {
     for (const cell of this.cells) {
-      const shownFor = cell.parentElement.dataset.shownFor;
-      if (shownFor) cell.parentElement.hidden = shownFor !== (values.moving ? "moving" : "fixed");
-      const key = cell.dataset.metric;
-      const text = formatMetric(key, values[key] ?? null, this.units[key], values.floors);
+      const row = /** @type {HTMLElement} */ (cell.parentElement);
+      const shownFor = row.dataset.shownFor;
+      if (shownFor) row.hidden = shownFor !== (values.moving ? "moving" : "fixed");
+      const key = cell.dataset.metric ?? "";
+      const value = values[key];
+      const text = formatMetric(key, typeof value === "number" ? value : null, this.units[key], values.floors);
       if (cell.textContent !== text) cell.textContent = text;
     }
   }

@@ -1,3 +1,4 @@
+// @ts-check
 // Pinned runs: copies of the current Run kept to compare with it. Each is a
 // Run handle (its data stays in wasm; unpinning frees it), drawn by the
 // Figure over the current run in its own overlay slot (colour and dash), and
@@ -7,22 +8,42 @@
 import { formatMetric, noiseFloors } from "./metrics.js";
 import { labelNodes } from "./cursor.js";
 
+/** @typedef {import("./pkg/forcetrack_web.js").Run} Run */
+/** @typedef {import("./pkg/forcetrack_web.js").Figure} Figure */
+/** @typedef {import("./metrics.js").Floors} Floors */
+/** A row of Figure.overlay_styles(). @typedef {{ colour: string, colour_on_dark?: string, dash: number[] }} OverlayStyle */
+/** A row of Run.metric_specs(). @typedef {{ name: string, unit: string, meaning: string }} MetricSpec */
+/** A Run's metrics (Run.metrics()): `null` for one that does not exist. @typedef {Record<string, number | null>} Metrics */
+/**
+ * A pin's legend entry and table heading (nodesOf).
+ * @typedef {{ item: HTMLLIElement, name: HTMLSpanElement, unpin: HTMLButtonElement, csv: HTMLButtonElement, heading: HTMLTableCellElement, headingName: HTMLSpanElement }} PinNodes
+ */
+/**
+ * A pinned run: its Run handle, overlay slot, metrics, name and nodes.
+ * @typedef {{ run: Run, slot: number, metrics: Metrics, floors: Floors, label: string | null, title: string, nodes: PinNodes | null }} Pin
+ */
+
 const SVG = "http://www.w3.org/2000/svg";
 
 /**
  * A short line drawn as an overlay slot's curves are (colour and dash), for
  * a legend: one whole period of its dash.
+ * @param {SVGElement} line
  */
 function recolour(line) {
   const dark = document.documentElement.dataset.view === "dark";
-  line.setAttribute("stroke", dark ? line.dataset.onDark : line.dataset.onLight);
+  line.setAttribute("stroke", (dark ? line.dataset.onDark : line.dataset.onLight) ?? "");
 }
 
 /** After a change of view: every swatch in the colour its overlay is drawn in. */
 export function recolourSwatches() {
-  for (const line of document.querySelectorAll(".overlay-swatch line")) recolour(line);
+  for (const line of document.querySelectorAll(/** @type {"line"} */ (".overlay-swatch line"))) recolour(line);
 }
 
+/**
+ * A legend's swatch of an overlay slot: `style`, a row of Figure.overlay_styles().
+ * @param {OverlayStyle} style
+ */
 export function overlaySwatch(style) {
   // Two periods of the dash in a fixed width, so that a long dash (slot 0's
   // 21 on, 18 off) does not read as a solid line; the pattern's proportions
@@ -36,7 +57,7 @@ export function overlaySwatch(style) {
   svg.setAttribute("height", "10");
   svg.setAttribute("aria-hidden", "true");
   const line = document.createElementNS(SVG, "line");
-  for (const [name, value] of [["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]]) line.setAttribute(name, String(value));
+  for (const [name, value] of /** @type {[string, string | number][]} */ ([["x1", 0], ["y1", 5], ["x2", width], ["y2", 5]])) line.setAttribute(name, String(value));
   // The dark view draws overlays lighter (Figure.overlay_styles' colour_on_dark).
   line.dataset.onLight = style.colour;
   line.dataset.onDark = style.colour_on_dark ?? style.colour;
@@ -55,13 +76,27 @@ export class PinnedRuns {
    * strip). `shown()`: the Run on screen, the one "Pin this run" copies.
    * `onChange()`: the figure needs a redraw (nothing to simulate).
    * `onDownload(run)`: offers a pinned run's CSV (its button in the legend).
+   * @param {{ list: HTMLElement, pinButton: HTMLButtonElement, unpinAllButton: HTMLButtonElement, table: HTMLTableElement,
+   *   figure: Figure, slots: number, styles: OverlayStyle[], metricSpecs: MetricSpec[], labelOf: (name: string) => Node[],
+   *   shown: () => Run, onChange: () => void, onDownload: (run: Run) => void }} parts
    */
   constructor({ list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, shown, onChange, onDownload }) {
-    Object.assign(this, { list, pinButton, unpinAllButton, table, figure, slots, styles, metricSpecs, labelOf, onChange, onDownload });
-    /** Oldest first: `{ run, slot, metrics, floors, label, title, nodes }` (`floors`: noiseFloors of the run). */
+    this.list = list;
+    this.pinButton = pinButton;
+    this.unpinAllButton = unpinAllButton;
+    this.table = table;
+    this.figure = figure;
+    this.slots = slots;
+    this.styles = styles;
+    this.metricSpecs = metricSpecs;
+    this.labelOf = labelOf;
+    this.onChange = onChange;
+    this.onDownload = onDownload;
+    /** Oldest first (`floors`: noiseFloors of the run). @type {Pin[]} */
     this.pins = [];
-    /** The Run the pins are drawn over and named against (the one on screen). */
+    /** The Run the pins are drawn over and named against (the one on screen). @type {Run | null} */
     this.current = null;
+    /** @type {HTMLTableCellElement[]} */
     this.currentCells = [];
     pinButton.addEventListener("click", () => {
       const run = shown();
@@ -76,23 +111,27 @@ export class PinnedRuns {
     return this.pins.map((pin) => pin.run);
   }
 
-  /** Keeps a copy of `run`; when all slots are taken, the oldest pin goes first. */
+  /**
+   * Keeps a copy of `run`; when all slots are taken, the oldest pin goes first.
+   * @param {Run} run
+   */
   pin(run) {
     if (this.pins.length >= this.slots) this.remove(this.pins[0]);
     const taken = new Set(this.pins.map((pin) => pin.slot));
-    const slot = [...Array(this.slots).keys()].find((s) => !taken.has(s));
+    const slot = [...Array(this.slots).keys()].find((s) => !taken.has(s)) ?? 0;
     const copy = run.copy();
     this.figure.set_overlay(slot, copy);
-    this.pins.push({ run: copy, slot, metrics: copy.metrics(), floors: noiseFloors(copy), label: "", title: "", nodes: null });
+    this.pins.push({ run: copy, slot, metrics: /** @type {Metrics} */ (copy.metrics()), floors: noiseFloors(copy), label: "", title: "", nodes: null });
     this.changed();
   }
 
+  /** @param {Pin} pin */
   unpin(pin) {
     const next = this.pins[this.pins.indexOf(pin) + 1] ?? this.pins.at(-2);
     this.remove(pin);
     this.changed();
     // The focused button is gone: keyboard users go on from the next one.
-    (next?.nodes.unpin ?? this.pinButton).focus();
+    (next?.nodes?.unpin ?? this.pinButton).focus();
   }
 
   unpinAll() {
@@ -109,6 +148,7 @@ export class PinnedRuns {
   /**
    * A new frame shows `current`: name the pins by what differs from it and
    * refresh its column of the table (the pins' columns never change).
+   * @param {Run} current
    */
   update(current) {
     this.current = current;
@@ -116,6 +156,7 @@ export class PinnedRuns {
     this.fillCurrent();
   }
 
+  /** @param {Pin} pin */
   remove(pin) {
     this.pins.splice(this.pins.indexOf(pin), 1);
     this.figure.clear_overlay(pin.slot);
@@ -154,14 +195,14 @@ export class PinnedRuns {
 
   /** Rebuilds the list and the table from the pins (after a pin or an unpin). */
   render() {
-    for (const pin of this.pins) pin.nodes = this.nodesOf(pin);
+    const nodes = this.pins.map((pin) => (pin.nodes = this.nodesOf(pin)));
     this.relabel();
     this.unpinAllButton.hidden = this.pins.length === 0;
-    this.list.replaceChildren(...this.pins.map((pin) => pin.nodes.item));
+    this.list.replaceChildren(...nodes.map((pinNodes) => pinNodes.item));
     this.table.hidden = this.pins.length === 0;
     const head = document.createElement("tr");
-    head.append(this.cell("th", "metric"), this.cell("th", "current run"), ...this.pins.map((pin) => pin.nodes.heading));
-    for (const th of head.children) th.scope = "col";
+    head.append(this.cell("th", "metric"), this.cell("th", "current run"), ...nodes.map((pinNodes) => pinNodes.heading));
+    for (const th of /** @type {HTMLCollectionOf<HTMLTableCellElement>} */ (head.children)) th.scope = "col";
     const rows = this.metricSpecs.map((spec) => {
       const row = document.createElement("tr");
       const name = this.cell("th", "");
@@ -173,13 +214,17 @@ export class PinnedRuns {
       for (const pin of this.pins) row.append(this.valueCell(spec, `slot-${pin.slot}`, pin.metrics[spec.name], pin.floors));
       return row;
     });
-    this.table.tHead.replaceChildren(head);
+    /** @type {HTMLTableSectionElement} */ (this.table.tHead).replaceChildren(head);
     this.table.tBodies[0].replaceChildren(...rows);
-    this.currentCells = [...this.table.querySelectorAll('td[data-run="current"]')];
+    this.currentCells = [...this.table.querySelectorAll(/** @type {"td"} */ ('td[data-run="current"]'))];
     this.fillCurrent();
   }
 
-  /** A pin's legend entry (`li`, with its unpin button) and table heading, named by `relabel`. */
+  /**
+   * A pin's legend entry (`li`, with its unpin button) and table heading, named by `relabel`.
+   * @param {Pin} pin
+   * @returns {PinNodes}
+   */
   nodesOf(pin) {
     const item = document.createElement("li");
     item.className = "overlay-key";
@@ -205,12 +250,24 @@ export class PinnedRuns {
     return { item, name, unpin, csv, heading, headingName };
   }
 
+  /**
+   * @template {keyof HTMLElementTagNameMap} K
+   * @param {K} tag
+   * @param {string | null} text
+   * @returns {HTMLElementTagNameMap[K]}
+   */
   cell(tag, text) {
     const cell = document.createElement(tag);
     cell.textContent = text;
     return cell;
   }
 
+  /**
+   * @param {MetricSpec} spec
+   * @param {string} column
+   * @param {number | null | undefined} value
+   * @param {Floors} [floors]
+   */
   valueCell(spec, column, value, floors) {
     const td = document.createElement("td");
     td.dataset.metric = spec.name;
@@ -219,7 +276,13 @@ export class PinnedRuns {
     return td;
   }
 
-  /** `floors`: noiseFloors of the cell's run. */
+  /**
+   * `floors`: noiseFloors of the cell's run.
+   * @param {HTMLTableCellElement} td
+   * @param {MetricSpec} spec
+   * @param {number | null} value
+   * @param {Floors} [floors]
+   */
   fill(td, spec, value, floors) {
     // The exact number, for the test's comparison with Run.metrics().
     td.dataset.value = value === null ? "" : String(value);
@@ -229,7 +292,7 @@ export class PinnedRuns {
   /** The current run's column (the only one that changes from frame to frame). */
   fillCurrent() {
     if (!this.current || this.currentCells.length === 0) return;
-    const metrics = this.current.metrics();
+    const metrics = /** @type {Metrics} */ (this.current.metrics());
     const floors = noiseFloors(this.current);
     this.metricSpecs.forEach((spec, i) => this.fill(this.currentCells[i], spec, metrics[spec.name] ?? null, floors));
   }

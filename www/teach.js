@@ -1,3 +1,4 @@
+// @ts-check
 // The teaching layer: the paper's fig. 1 drawn from the run on screen (robot,
 // tissue, references, forces), a time cursor that plays or scrubs through the
 // run with a readout of every column, and the poles of the linearised closed
@@ -10,6 +11,17 @@ import { axisReach, scaleBar } from "./ticks.js";
 import { labelNodes, symbolNodes } from "./cursor.js";
 import { offscreenFollower } from "./view.js";
 
+/** @typedef {import("./pkg/forcetrack_web.js").Run} Run */
+/** A row of Run.columns(). @typedef {import("./cursor.js").Column} Column */
+/** Run.geometry(): what the schematic needs besides a row. @typedef {{ x_e: number, x_e_model: number, f_max: number | null, t_end: number, sampled: number }} Geometry */
+/** Run.extent() and the run's geometry: the schematic's scale. @typedef {{ low: number, high: number, force: number, geometry: Geometry }} Extent */
+/** Run.poles(): the linearised loop's poles (1/s) and its predicted settling time (s). @typedef {{ poles: [number, number][], predicted_settling_time?: number | null }} RunPoles */
+/**
+ * The poles shown, or why there are none, with the measured settling time
+ * and the final F_e.
+ * @typedef {RunPoles & { error: string | null, measured: number | null, finalForce: number }} ShownPoles
+ */
+
 const SPEEDS = [0.1, 0.25, 1];
 
 /**
@@ -17,15 +29,20 @@ const SPEEDS = [0.1, 0.25, 1];
  * resized, or the view changes (`Teach.redraw`), not at every draw: reading
  * them after the page changed forces a layout (1.4 ms of each redraw).
  */
+/** @type {WeakMap<HTMLCanvasElement, { width: number, height: number, ink: string }>} */
 const boxes = new WeakMap();
 
+/** @param {HTMLCanvasElement} canvas */
 function measure(canvas) {
   const box = { width: canvas.clientWidth, height: canvas.clientHeight, ink: getComputedStyle(canvas).color || "#222" };
   boxes.set(canvas, box);
   return box;
 }
 
-/** A canvas's 2D context sized to its CSS box × devicePixelRatio, and its ink. */
+/**
+ * A canvas's 2D context sized to its CSS box × devicePixelRatio, and its ink.
+ * @param {HTMLCanvasElement} canvas
+ */
 function fitted(canvas) {
   const ratio = window.devicePixelRatio || 1;
   const box = boxes.get(canvas) ?? measure(canvas);
@@ -36,10 +53,20 @@ function fitted(canvas) {
     canvas.height = height;
   }
   const context = canvas.getContext("2d");
+  if (!context) throw new Error(`no 2D context for #${canvas.id}`);
   context.setTransform(ratio, 0, 0, ratio, 0, 0);
   return { context, width: width / ratio, height: height / ratio, ink: box.ink };
 }
 
+/**
+ * A force's arrow from x0 to x1 at height y, labelled at its end.
+ * @param {CanvasRenderingContext2D} context
+ * @param {number} x0
+ * @param {number} y
+ * @param {number} x1
+ * @param {string} colour
+ * @param {string} label
+ */
 function arrow(context, x0, y, x1, colour, label) {
   const head = Math.sign(x1 - x0) * Math.min(8, Math.abs(x1 - x0));
   context.strokeStyle = context.fillStyle = colour;
@@ -58,23 +85,31 @@ function arrow(context, x0, y, x1, colour, label) {
 }
 
 export class Teach {
-  /** `columns`: `Run.columns()`, the names, symbols and units of a row. */
+  /**
+   * `columns`: `Run.columns()`, the names, symbols and units of a row.
+   * @param {Column[]} columns
+   */
   constructor(columns) {
     this.columns = columns;
+    /** @type {Record<string, number>} */
     this.index = Object.fromEntries(columns.map((column, i) => [column.name, i]));
-    this.schematic = document.getElementById("schematic");
-    this.cursor = document.getElementById("cursor-time");
-    this.readout = document.getElementById("cursor-readout");
-    this.playButton = document.getElementById("play");
-    this.speed = document.getElementById("play-speed");
-    this.cursorLabel = document.getElementById("cursor-t");
-    this.polePlot = document.getElementById("pole-plot");
-    this.poleNote = document.getElementById("pole-note");
+    this.schematic = /** @type {HTMLCanvasElement} */ (document.getElementById("schematic"));
+    this.cursor = /** @type {HTMLInputElement} */ (document.getElementById("cursor-time"));
+    this.readout = /** @type {HTMLElement} */ (document.getElementById("cursor-readout"));
+    this.playButton = /** @type {HTMLButtonElement} */ (document.getElementById("play"));
+    this.speed = /** @type {HTMLSelectElement} */ (document.getElementById("play-speed"));
+    this.cursorLabel = /** @type {HTMLElement} */ (document.getElementById("cursor-t"));
+    this.polePlot = /** @type {HTMLCanvasElement} */ (document.getElementById("pole-plot"));
+    this.poleNote = /** @type {HTMLElement} */ (document.getElementById("pole-note"));
+    /** @type {Run | null} */
     this.run = null;
-    /** Called with the cursor's time whenever it moves (the panels' cursor line). */
+    /** Called with the cursor's time whenever it moves (the panels' cursor line). @type {((t: number) => void) | null} */
     this.onTime = null;
+    /** @type {number | null} */
     this.notifiedTime = null;
+    /** @type {Extent | null} */
     this.extent = null;
+    /** @type {ShownPoles | null} */
     this.poles = null;
     this.playing = false;
     this.lastFrame = 0;
@@ -99,8 +134,10 @@ export class Teach {
     // (setRun).
     // Made before the canvases' observer, so that coming into view it
     // catches up before they are drawn.
-    this.follower = offscreenFollower(document.querySelector(".teach"), () => this.refresh());
+    this.follower = offscreenFollower(/** @type {HTMLElement} */ (document.querySelector(".teach")), () => this.refresh());
+    /** @type {Set<Element>} */
     this.inView = new Set();
+    /** @type {Set<Element>} */
     this.unpainted = new Set();
     const visibility = new IntersectionObserver((entries) => {
       for (const entry of entries) {
@@ -128,6 +165,7 @@ export class Teach {
    * cursor's time. At once while the section is on screen; else in a task
    * after the frame's paint (once for the latest run, however many came in
    * between), or sooner when something here is used or comes into view.
+   * @param {Run} run
    */
   setRun(run) {
     this.run = run;
@@ -147,18 +185,19 @@ export class Teach {
   /** Reads `this.run`'s extent and poles and shows it (the follower's update). */
   refresh() {
     const run = this.run;
+    if (!run) return;
     const rows = run.rows();
     if (rows === 0) return;
-    const geometry = run.geometry();
-    const { low, high, force } = run.extent();
+    const geometry = /** @type {Geometry} */ (run.geometry());
+    const { low, high, force } = /** @type {{ low: number, high: number, force: number }} */ (run.extent());
     this.extent = { low, high, force, geometry };
     this.cursor.max = String(geometry.t_end);
     this.cursor.step = "any";
     if (Number(this.cursor.value) > geometry.t_end) this.cursor.value = String(geometry.t_end);
-    const measured = run.metrics().settling_time;
-    const { f_e: finalForce } = run.finals();
+    const measured = /** @type {{ settling_time: number | null }} */ (run.metrics()).settling_time;
+    const { f_e: finalForce } = /** @type {{ f_e: number }} */ (run.finals());
     try {
-      this.poles = { ...run.poles(), error: null, measured, finalForce };
+      this.poles = { .../** @type {RunPoles} */ (run.poles()), error: null, measured, finalForce };
     } catch (error) {
       this.poles = { poles: [], error: error instanceof Error ? error.message : String(error), measured, finalForce };
     }
@@ -174,6 +213,7 @@ export class Teach {
     if (!this.playing) return;
     if (Number(this.cursor.value) >= Number(this.cursor.max)) this.cursor.value = "0";
     this.lastFrame = performance.now();
+    /** @param {number} now */
     const step = (now) => {
       if (!this.playing) return;
       const speed = SPEEDS.includes(Number(this.speed.value)) ? Number(this.speed.value) : 1;
@@ -188,7 +228,10 @@ export class Teach {
     requestAnimationFrame(step);
   }
 
-  /** Space plays or pauses; arrows step 1 % of the run (10 % with Shift). */
+  /**
+   * Space plays or pauses; arrows step 1 % of the run (10 % with Shift).
+   * @param {KeyboardEvent} event
+   */
   key(event) {
     this.catchUp();
     if (event.key === " ") {
@@ -196,7 +239,9 @@ export class Teach {
       this.toggle();
       return;
     }
-    const direction = { ArrowRight: 1, ArrowUp: 1, ArrowLeft: -1, ArrowDown: -1 }[event.key];
+    /** @type {Partial<Record<string, number>>} */
+    const directions = { ArrowRight: 1, ArrowUp: 1, ArrowLeft: -1, ArrowDown: -1 };
+    const direction = directions[event.key];
     if (!direction) return;
     event.preventDefault();
     const end = Number(this.cursor.max);
@@ -234,7 +279,10 @@ export class Teach {
     this.drawSchematic(row);
   }
 
-  /** Whether `canvas` is on screen; if not, it is drawn when it comes into view. */
+  /**
+   * Whether `canvas` is on screen; if not, it is drawn when it comes into view.
+   * @param {HTMLCanvasElement} canvas
+   */
   paints(canvas) {
     if (this.inView.has(canvas)) return true;
     this.unpainted.add(canvas);
@@ -251,7 +299,10 @@ export class Teach {
     this.drawPoles();
   }
 
-  /** Fig. 1 of the paper at one row: mass, tissue spring–damper, x_e, x_r, x*_r, F_in, F_e. */
+  /**
+   * Fig. 1 of the paper at one row: mass, tissue spring–damper, x_e, x_r, x*_r, F_in, F_e.
+   * @param {Float64Array} row
+   */
   drawSchematic(row) {
     if (!this.extent || !this.paints(this.schematic)) return;
     const { context, width, height, ink } = fitted(this.schematic);
@@ -261,6 +312,7 @@ export class Teach {
     const span = Math.max(high - low, 1e-6);
     const left = 90;
     const right = width - 110;
+    /** @param {number} x */
     const toX = (x) => left + ((x - (low - 0.1 * span)) / (1.3 * span)) * (right - left);
     const ground = height * 0.62;
     const x = row[this.index.x];
@@ -312,6 +364,7 @@ export class Teach {
     context.fillText("m", face - 36, ground - 26);
 
     // Positions: x_e, x_r, x*_r.
+    /** @type {(at: number, label: string, dash: number[], level: number) => void} */
     const marker = (at, label, dash, level) => {
       context.strokeStyle = ink;
       context.setLineDash(dash);
@@ -367,6 +420,7 @@ export class Teach {
     // b̂_e's pole is 0 in exact arithmetic; the eigenvalue solver leaves
     // rounding (1e-59, of either sign), shown as the 0 the note speaks of.
     const largest = Math.max(...poles.map(([re, im]) => Math.hypot(re, im)));
+    /** @param {number} value */
     const part = (value) => (Math.abs(value) <= 1e-9 * largest ? "0" : formatNumber(value).replace(/^-/, "−"));
     const list = poles.map(([re, im]) => (part(im) === "0" ? part(re) : `${part(re)} ${im > 0 ? "+" : "−"} ${part(Math.abs(im))}i`));
     // b̂_e with its subscript, as the controls write it.
@@ -409,6 +463,7 @@ export class Teach {
     context.strokeStyle = "rgb(178, 24, 43)";
     context.lineWidth = 2;
     // A pole beyond the reach (±∞) is drawn at the axis's end.
+    /** @type {(value: number, reach: number) => number} */
     const within = (value, reach) => Math.min(reach, Math.max(-reach, value));
     for (const [re, im] of poles) {
       if (Number.isNaN(re) || Number.isNaN(im)) continue;

@@ -1,3 +1,4 @@
+// @ts-check
 // Ticks and scales of the page's own canvases: the gain map's axes and
 // colour bar (map-draw.js), the pole plot's axes and the schematic's force
 // bar (teach.js). Pure functions of numbers, with no DOM, so that a test can
@@ -17,7 +18,12 @@ export const MAX_TICKS = 24;
  */
 const RESOLVED_SPAN = 1e-9;
 
-/** The finite ends of [lo, hi] in order (`{lo, hi}`), one end if only one is finite, or null if neither is. */
+/**
+ * The finite ends of [lo, hi] in order (`{lo, hi}`), one end if only one is finite, or null if neither is.
+ * @param {number} lo
+ * @param {number} hi
+ * @returns {{ lo: number, hi: number } | null}
+ */
 export function finiteRange(lo, hi) {
   const ends = [lo, hi].filter(Number.isFinite);
   if (ends.length === 0) return null;
@@ -27,14 +33,21 @@ export function finiteRange(lo, hi) {
   return { lo: a, hi: b };
 }
 
-/** Whether [lo, hi] (finite, lo ≤ hi) spans more than one value worth a tick. */
+/**
+ * Whether [lo, hi] (finite, lo ≤ hi) spans more than one value worth a tick.
+ * @param {number} lo
+ * @param {number} hi
+ */
 export function resolves(lo, hi) {
   const span = hi - lo;
   // hi − lo overflows for ends of opposite signs near ±1.8e308: then it is wide.
   return span === Infinity || (span > 0 && span > RESOLVED_SPAN * Math.max(Math.abs(lo), Math.abs(hi)));
 }
 
-/** The round step (1, 2 or 5 × 10ⁿ) at or above `raw`, or NaN if there is none in doubles. */
+/**
+ * The round step (1, 2 or 5 × 10ⁿ) at or above `raw`, or NaN if there is none in doubles.
+ * @param {number} raw
+ */
 function roundStep(raw) {
   const magnitude = 10 ** Math.floor(Math.log10(raw));
   // A subnormal `raw` has no normal power of ten below it; one near 1.8e308 none above.
@@ -44,7 +57,10 @@ function roundStep(raw) {
   return Number.isFinite(step) ? step : Number.NaN;
 }
 
-/** A tick written to 12 significant digits (0.30000000000000004 is 0.3), never −0. */
+/**
+ * A tick written to 12 significant digits (0.30000000000000004 is 0.3), never −0.
+ * @param {number} value
+ */
 function tidy(value) {
   return Number(value.toPrecision(12)) + 0;
 }
@@ -53,6 +69,10 @@ function tidy(value) {
  * About `count` round ticks (multiples of 1, 2 or 5 × 10ⁿ) inside [lo, hi],
  * ascending; one tick, `lo`, when the range is one value (equal ends or a
  * few ulps apart); none when neither end is finite.
+ * @param {number} lo
+ * @param {number} hi
+ * @param {number} count
+ * @returns {number[]}
  */
 export function linearTicks(lo, hi, count) {
   const range = finiteRange(lo, hi);
@@ -64,6 +84,7 @@ export function linearTicks(lo, hi, count) {
   const first = Math.ceil(range.lo / step - 1e-9);
   const last = Math.floor(range.hi / step + 1e-9);
   if (!(last - first + 1 <= MAX_TICKS)) return [range.lo, range.hi];
+  /** @type {number[]} */
   const ticks = [];
   for (let k = first; k <= last; k += 1) {
     const value = tidy(k * step);
@@ -77,6 +98,9 @@ export function linearTicks(lo, hi, count) {
  * many), with 2 and 5 between them when there are few, ascending; one tick
  * when the range is one value. A range with fewer than two of those inside
  * it, or not all positive, gets linear ticks.
+ * @param {number} lo
+ * @param {number} hi
+ * @returns {number[]}
  */
 export function logTicks(lo, hi) {
   const range = finiteRange(lo, hi);
@@ -87,6 +111,7 @@ export function logTicks(lo, hi) {
   const top = Math.ceil(Math.log10(range.hi));
   const few = Math.log10(range.hi / range.lo) < 2.5;
   const every = Math.max(1, Math.ceil((top - bottom + 1) / 10));
+  /** @type {number[]} */
   const ticks = [];
   for (let e = Math.ceil(bottom / every) * every; e <= top; e += every) {
     for (const m of few ? [1, 2, 5] : [1]) {
@@ -103,6 +128,7 @@ export function logTicks(lo, hi) {
  * over the finite values (`constant`: they are one value, as `resolves`
  * says; `below`, `above`: how many are −∞, +∞), or null when no value is
  * finite.
+ * @param {Iterable<number | null>} values
  */
 export function colourRange(values) {
   let lo = Infinity;
@@ -127,6 +153,8 @@ export function colourRange(values) {
  * `{pixels, value}`, the longest power of ten of the unit that fits, or
  * null when there is none to draw (a scale of 0, NaN or ∞ px per unit, or
  * one at which a power of ten of doubles fits nowhere).
+ * @param {number} pixelsPerUnit
+ * @param {number} longest
  */
 export function scaleBar(pixelsPerUnit, longest) {
   if (!(pixelsPerUnit > 0 && Number.isFinite(pixelsPerUnit) && longest > 0 && Number.isFinite(longest))) return null;
@@ -142,6 +170,8 @@ export function scaleBar(pixelsPerUnit, longest) {
  * are left out; a reach is at most a quarter of the largest double, so
  * that a margin around it stays finite (an infinite value is drawn at the
  * axis's end).
+ * @param {Iterable<number>} values
+ * @param {number} [least]
  */
 export function axisReach(values, least = 1) {
   let reach = least;

@@ -1,3 +1,4 @@
+// @ts-check
 // The page's state in its URL: `?preset=trial-b&k=40&bt=3&integrator=ode45`,
 // the Model's own `state_query()` (schema names, only what differs from the
 // preset), then the pinned runs and the gain map's axes when they are not
@@ -20,6 +21,14 @@
 // written by the core's one codec (`read_link`, `state_query`). Written back with
 // history.replaceState at most four times a second.
 
+/** @typedef {import("./pkg/forcetrack_web.js").Model} Model */
+/**
+ * What `Model.read_link` returns: refused parameters (`[name, message]`),
+ * the page's own keys (`[key, value]`) and notes on the rest.
+ * @typedef {{ refused: [string, string][], page: [string, string][], notes: string[] }} LinkReading
+ */
+/** The gain map's side of a link (map.js's panel). @typedef {{ applyLinkState(keys: Map<string, string>): string[] }} LinkMap */
+
 /** Characters of the query that are read at all. */
 export const MAX_QUERY_LENGTH = 2000;
 const WRITE_INTERVAL_MS = 250;
@@ -38,17 +47,23 @@ export const MAX_PINS = 5;
  * query, refused selections and map keys) and the pinned runs' codes, for
  * the caller to run once the Model is set. The selects are the caller's to
  * set from `model.settings()`.
+ * @param {string} query
+ * @param {{ model: Model, map: LinkMap, refuse: (name: string, message: string) => void, label: (name: string) => string }} page
+ * @returns {{ notes: string[], pinCodes: string[] }}
  */
 export function readUrlState(query, { model, map, refuse, label }) {
+  /** @type {string[]} */
   const notes = [];
+  /** @type {{ notes: string[], pinCodes: string[] }} */
   const result = { notes, pinCodes: [] };
   let text = query.startsWith("?") ? query.slice(1) : query;
   if (text.length > MAX_QUERY_LENGTH) {
     notes.push(`the link's query was cut to its first ${MAX_QUERY_LENGTH} characters`);
     text = text.slice(0, MAX_QUERY_LENGTH);
   }
-  const reading = model.read_link(text, ["pins", ...MAP_KEYS]);
+  const reading = /** @type {LinkReading} */ (model.read_link(text, ["pins", ...MAP_KEYS]));
   for (const [name, message] of reading.refused) refuse(name, `${label(name)}: ${message}`);
+  /** @type {Map<string, string>} */
   const mapKeys = new Map();
   for (const [key, value] of reading.page) {
     if (key !== "pins") {
@@ -68,6 +83,9 @@ export function readUrlState(query, { model, map, refuse, label }) {
  * The query of the page's state: the Model's, then `extras()` (`[[key,
  * value], …]` for the map), then the pins' codes. Pins are left out, the
  * oldest first, while the query would be longer than a link is read.
+ * @param {Model} model
+ * @param {[string, string][]} extras
+ * @param {string[]} pinCodes
  */
 export function pageQuery(model, extras, pinCodes) {
   const base = [model.state_query(), ...extras.map(([key, value]) => `${key}=${value}`)].join("&");
@@ -81,11 +99,16 @@ export function pageQuery(model, extras, pinCodes) {
 
 /** Writes the page's state into the URL, at most every 250 ms. */
 export class UrlWriter {
-  /** `extras()`: the map's `[[key, value], …]`; `pinCodes()`: the pins' codes, oldest first. */
+  /**
+   * `extras()`: the map's `[[key, value], …]`; `pinCodes()`: the pins' codes, oldest first.
+   * @param {Model} model
+   * @param {{ extras?: () => [string, string][], pinCodes?: () => string[] }} [sources]
+   */
   constructor(model, { extras = () => [], pinCodes = () => [] } = {}) {
     this.model = model;
     this.extras = extras;
     this.pinCodes = pinCodes;
+    /** @type {ReturnType<typeof setTimeout> | 0} */
     this.timer = 0;
     this.lastWritten = 0;
   }

@@ -1,12 +1,17 @@
+// @ts-check
 // How the panels are shown and kept: the view (light, dark, projector; "as
 // the system" follows prefers-color-scheme) and the figure's export as SVG
 // or PNG. Both draw through the Figure, with the code the canvases use.
 // Also when what is off screen follows a new run (afterNextPaint,
 // offscreenFollower).
 
+/** @typedef {import("./pkg/forcetrack_web.js").Figure} Figure */
+/** @typedef {import("./pkg/forcetrack_web.js").Run} Run */
+
 /**
  * Runs `work` once the browser has rendered the next frame: a task queued
  * from an animation frame's callback runs after that frame's paint.
+ * @param {() => void} work
  */
 export function afterNextPaint(work) {
   requestAnimationFrame(() => setTimeout(work, 0));
@@ -21,6 +26,8 @@ export function afterNextPaint(work) {
  * `catchUp()` updates now if behind (before anything reads the element),
  * `behind` says whether it is. Created before other observers of `element`,
  * it catches up before theirs run when the element comes into view.
+ * @param {Element} element
+ * @param {() => void} update
  */
 export function offscreenFollower(element, update) {
   let onScreen = false;
@@ -58,6 +65,7 @@ export function offscreenFollower(element, update) {
  * Sets the page's and the Figure's view now (before the first draw) and
  * whenever the choice or the system's preference changes; `onChange`
  * redraws after a change.
+ * @param {{ select: HTMLSelectElement, figure: Figure, onChange: () => void }} parts
  */
 export function wireView({ select, figure, onChange }) {
   const dark = window.matchMedia("(prefers-color-scheme: dark)");
@@ -79,7 +87,7 @@ export function wireView({ select, figure, onChange }) {
 
 /** Width × height of one panel's canvas on screen, CSS px (the export's size). */
 function panelSize() {
-  const canvas = document.getElementById("plot-force");
+  const canvas = /** @type {HTMLCanvasElement} */ (document.getElementById("plot-force"));
   return {
     width: Math.max(320, Math.round(canvas.clientWidth)),
     height: Math.max(200, Math.round(canvas.clientHeight)),
@@ -90,14 +98,16 @@ function panelSize() {
  * The Download SVG / PNG buttons: the panel chosen, or all five stacked;
  * `note()` is said after the saved file's name (whether it is the last good
  * run rather than the controls' values).
+ * @param {{ figure: Figure, shown: () => Run, download: (name: string, blob: Blob) => void, status: HTMLElement, note: () => string }} parts
  */
 export function wireFigureExport({ figure, shown, download, status, note }) {
-  const which = document.getElementById("export-panel");
+  const which = /** @type {HTMLSelectElement} */ (document.getElementById("export-panel"));
+  /** @param {string} extension */
   const name = (extension) => {
     const panel = which.value === "all" ? "" : `-${which.value}`;
     return `${shown().file_stem()}${panel}.${extension}`;
   };
-  document.getElementById("export-svg").addEventListener("click", () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("export-svg")).addEventListener("click", () => {
     if (shown().is_empty()) return;
     const { width, height } = panelSize();
     try {
@@ -108,7 +118,7 @@ export function wireFigureExport({ figure, shown, download, status, note }) {
       status.textContent = `the SVG could not be drawn: ${error instanceof Error ? error.message : error}`;
     }
   });
-  document.getElementById("export-png").addEventListener("click", () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("export-png")).addEventListener("click", () => {
     if (shown().is_empty()) return;
     const { width, height } = panelSize();
     const canvas = document.createElement("canvas");

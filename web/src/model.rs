@@ -471,7 +471,7 @@ mod tests {
         };
         assert!(simulate_into(&model.params, &cli, &mut run.result).is_ok());
         // (The Model's own bookkeeping goes through a JsError, which exists
-        // only in wasm: e2e/test.mjs checks the page's note.)
+        // only in wasm: e2e/tests/failures.test.mjs checks the page's note.)
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! A Model and its Runs in a dedicated Web Worker (no `window`, no DOM):
 //! what a page that simulates off its main thread relies on.
-//! `e2e/test.mjs` also does it from the served page's own glue.
+//! `e2e/tests/page-load.test.mjs` also does it from the served page's own glue.
 #![cfg(target_arch = "wasm32")]
 
 use forcetrack_web::{Model, Run};

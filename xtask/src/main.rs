@@ -2,6 +2,8 @@
 //!
 //! - `serve [--port N]`: build the web demo and serve `www/` on 127.0.0.1.
 //! - `test`: everything CI runs (`.ci/run` calls this), failing at the first error.
+//! - `e2e [FILE…] [--name PATTERN]`: build, serve `dist/` and run the page's
+//!   end-to-end tests (`e2e/tests/`, on `node:test`; `e2e.rs`).
 //! - `bench-page [--rounds N]`: the browser benchmarks of the demo page
 //!   (input→frame, memory, load) at issue 9's two sizes, round after round,
 //!   minima of medians (`bench_page.rs`); then the gain map once
@@ -28,6 +30,7 @@ mod bench_page;
 mod bench_sweep;
 mod dist;
 mod docs;
+mod e2e;
 mod server;
 mod tools;
 
@@ -60,7 +63,12 @@ tasks:
   serve [--port N]   build the web demo and serve www/ on http://127.0.0.1:N (default 8000)
   test               run everything CI runs: fmt, clippy, tests, docs, wasm build,
                      generated docs current, wasm-bindgen tests in headless Chromium,
-                     end-to-end test against dist/ (python3 -m http.server), monkey, links
+                     type-check of www/*.js, end-to-end tests against dist/
+                     (python3 -m http.server), monkey, links
+  e2e [FILE…] [--name PATTERN]
+                     build, type-check www/*.js, serve dist/ and run the end-to-end
+                     tests (e2e/tests/*.test.mjs, or the FILEs given) with node --test,
+                     one file at a time; --name: only the tests whose name matches
   bench-page [--rounds N]
                      build, serve on a free port and run the browser benchmarks:
                      the page at 1366x768@1 and 1920x1080@2 in turn, N rounds
@@ -96,6 +104,7 @@ fn main() -> ExitCode {
             bench_core::parse_rounds(&args[1..], "bench-sweep").and_then(bench_sweep::bench_sweep)
         }
         Some("build-web") => Tools::new().and_then(|tools| build_web(&tools).map(drop)),
+        Some("e2e") => e2e::e2e(&args[1..]),
         Some("dist") => no_arguments(&args[1..], "dist").and_then(|()| dist::dist()),
         Some("docs") => docs::docs(&args[1..]),
         Some("help" | "--help" | "-h") | None => {
@@ -265,6 +274,10 @@ fn test_all() -> TaskResult {
         ));
     }
 
+    // The page's JavaScript against the glue's types, as just generated.
+    tools.npm_packages()?;
+    e2e::type_check_www()?;
+
     let browser = tools.browser()?;
     let mut wasm_tests = cargo_cmd(
         &cargo,
@@ -276,21 +289,10 @@ fn test_all() -> TaskResult {
     );
     step("wasm-bindgen tests in headless Chromium", wasm_tests)?;
 
-    tools.npm_packages()?;
-    // The end-to-end test runs against dist/, the copy a lecturer hosts,
+    // The end-to-end tests run against dist/, the copy a lecturer hosts,
     // served by a server that knows nothing of the project; the monkey and
     // the link storm below run against www/ as `cargo xtask serve` serves it.
-    let dist_dir = dist::assemble()?;
-    dist::check(&dist_dir)?;
-    let python = dist::PythonServer::start(&dist_dir)?;
-    let summary = run_page_script_at(
-        &browser,
-        "test.mjs",
-        &python.url,
-        &[("FORCETRACK_CLI", cli.into())],
-    )?;
-    drop(python);
-    require_all_passed(&summary, "end-to-end test")?;
+    e2e::run_on_dist(&browser, &cli, &e2e::all_test_files()?, None)?;
     // 10,000 seeded random actions (sliders, random text in boxes, selects,
     // presets, pins, map clicks, the map's axes, ranges, metric and colour
     // scale, the cursor, resizes, hostile URLs).

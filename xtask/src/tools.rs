@@ -198,21 +198,26 @@ impl Tools {
         })
     }
 
-    /// `npm ci` in `e2e/` unless playwright-core is already installed at the
-    /// version `e2e/package-lock.json` locks (what `npm ci` would install).
+    /// `npm ci` in `e2e/` unless every package it locks for the tasks
+    /// (playwright-core, typescript) is already installed at its locked version.
     pub fn npm_packages(&self) -> TaskResult {
         if find_on_path("node").is_none() || find_on_path("npm").is_none() {
             apt_install(&["nodejs", "npm"])?;
         }
         let e2e = repo_root().join("e2e");
         let lock_path = e2e.join("package-lock.json");
-        let wanted = read_json(&lock_path)
-            .and_then(|lock| npm_locked_version(&lock, "playwright-core"))
-            .map_err(|e| format!("{}: {e}", lock_path.display()))?;
-        let installed = read_json(&e2e.join("node_modules/playwright-core/package.json"))
-            .ok()
-            .and_then(|manifest| manifest["version"].as_str().map(str::to_owned));
-        if installed.as_deref() == Some(wanted.as_str()) {
+        let lock = read_json(&lock_path).map_err(|e| format!("{}: {e}", lock_path.display()))?;
+        let mut current = true;
+        for package in NPM_PACKAGES {
+            let wanted = npm_locked_version(&lock, package)
+                .map_err(|e| format!("{}: {e}", lock_path.display()))?;
+            let manifest = e2e.join("node_modules").join(package).join("package.json");
+            let installed = read_json(&manifest)
+                .ok()
+                .and_then(|manifest| manifest["version"].as_str().map(str::to_owned));
+            current &= installed.as_deref() == Some(wanted.as_str());
+        }
+        if current {
             return Ok(());
         }
         let mut ci = Command::new("npm");
@@ -286,6 +291,10 @@ pub fn locked_versions(lock: &str, package: &str) -> Vec<String> {
 
 /// The version npm locked for `package` (`packages["node_modules/<package>"]`
 /// in a v2/v3 package-lock.json, the format npm 7 and later write).
+/// The npm packages the tasks use, as `e2e/package-lock.json` pins them:
+/// the browser driver and the type-checker of the page's JavaScript.
+const NPM_PACKAGES: [&str; 2] = ["playwright-core", "typescript"];
+
 fn npm_locked_version(lock: &serde_json::Value, package: &str) -> TaskResult<String> {
     lock["packages"][format!("node_modules/{package}")]["version"]
         .as_str()
