@@ -160,8 +160,10 @@ try {
           ...[...document.querySelectorAll(".panel-tip")].map((tip) => tip.textContent)].join(" "),
       }));
       if (/\bNaN\b/.test(view.shownText)) failure = `action ${i}: NaN shown: ${view.shownText.slice(0, 300)}`;
-      largestMemory = Math.max(largestMemory, view.memory);
+      // Growth after warm-up: only readings from action 2,000 on count (a
+      // high-water mark before it, then a reload, read as growth).
       if (i === 1999) memoryAfterWarmUp = view.memory;
+      if (i >= 1999) largestMemory = Math.max(largestMemory, view.memory);
     }
     if (problems.length > 0) failure = `action ${i}: ${problems.join("; ")}`;
   }
