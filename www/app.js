@@ -1,3 +1,4 @@
+// @ts-check
 // The page's entry point: wires the controls to a wasm Model, keeps the Runs
 // on screen and draws them with a Figure, at most once per animation frame.
 // All state and all drawing live in wasm; this file only moves numbers and
@@ -12,41 +13,62 @@ import { readUrlState, UrlWriter } from "./url-state.js";
 import { PanelCursors } from "./cursor.js";
 import { afterNextPaint, offscreenFollower, wireFigureExport, wireView } from "./view.js";
 
+/** Model.settings() and Run.settings(). @typedef {{ integrator: string, controller: string, setpoint: string, velocity: string, preset: string }} Settings */
+/** Run.stats(). @typedef {{ steps: number, rejected_steps: number, rhs_evals: number, rows: number, sim_ms: number }} RunStats */
+/** Run.ts_stability(). @typedef {{ limit: number | null, text: string, beyond: boolean }} TsStability */
+/** Model.remedies(): each tried remedy that completes the run, and the page's step budget. @typedef {{ found: { kind: string, steps?: number }[], budget?: number }} Remedies */
+/** A Run's metrics (Run.metrics()): `null` for one that does not exist. @typedef {import("./pins.js").Metrics} Metrics */
+/**
+ * What the page offers its tests and benchmarks (`window.forcetrack`), set once the page has started.
+ * @typedef {{ model: unknown, figure: unknown, schema: unknown, redrawNow: unknown, memoryBytes: unknown, map: unknown, columns: unknown,
+ *   shown: unknown, pins: unknown, firstPlotMs: number | null, frames: number, caughtUp: unknown, loadLink?: (query: string) => void }} PageHandle
+ */
+/** The page's window once `forcetrack` is set (through `unknown`: a Window has no such key until then). @typedef {Window & { forcetrack: PageHandle }} PageWindow */
+
 /**
  * Shows `text` in `element`, hidden when empty; touches the DOM only for a
  * change (a write of the same value still makes Chromium recompute styles).
+ */
+/**
+ * @param {HTMLElement} element
+ * @param {string} text
  */
 function setText(element, text) {
   if (element.textContent !== text) element.textContent = text;
   if (element.hidden !== (text === "")) element.hidden = text === "";
 }
 
-const statusBox = document.getElementById("status");
-const paramErrorBox = document.getElementById("param-error");
-const staleBox = document.getElementById("stale");
-const absurdBox = document.getElementById("absurd");
-const boundNote = document.getElementById("bound-note");
-const tsLimit = document.getElementById("ts-limit");
-const teachStale = document.getElementById("teach-stale");
-const plotsBox = document.querySelector(".plots");
-const frameStats = document.getElementById("frame-stats");
-const ktMoved = document.getElementById("kt-moved");
-const presetNote = document.getElementById("preset-note");
-const integrator = document.getElementById("integrator");
-const controller = document.getElementById("controller");
-const baselineBox = document.getElementById("baseline");
-const setpointShape = document.getElementById("setpoint");
-const velocitySource = document.getElementById("velocity");
-const urlNote = document.getElementById("url-note");
-const cliCommand = document.getElementById("cli-command");
-const cliNowRow = document.getElementById("cli-now-row");
-const cliNowWhy = document.getElementById("cli-now-why");
-const cliCommandNow = document.getElementById("cli-command-now");
+const statusBox = /** @type {HTMLElement} */ (document.getElementById("status"));
+const paramErrorBox = /** @type {HTMLElement} */ (document.getElementById("param-error"));
+const staleBox = /** @type {HTMLElement} */ (document.getElementById("stale"));
+const absurdBox = /** @type {HTMLElement} */ (document.getElementById("absurd"));
+const boundNote = /** @type {HTMLElement} */ (document.getElementById("bound-note"));
+const tsLimit = /** @type {HTMLElement} */ (document.getElementById("ts-limit"));
+const teachStale = /** @type {HTMLElement} */ (document.getElementById("teach-stale"));
+const plotsBox = /** @type {HTMLElement} */ (document.querySelector(".plots"));
+const frameStats = /** @type {HTMLElement} */ (document.getElementById("frame-stats"));
+const ktMoved = /** @type {HTMLElement} */ (document.getElementById("kt-moved"));
+const presetNote = /** @type {HTMLElement} */ (document.getElementById("preset-note"));
+const integrator = /** @type {HTMLSelectElement} */ (document.getElementById("integrator"));
+const controller = /** @type {HTMLSelectElement} */ (document.getElementById("controller"));
+const baselineBox = /** @type {HTMLInputElement} */ (document.getElementById("baseline"));
+const setpointShape = /** @type {HTMLSelectElement} */ (document.getElementById("setpoint"));
+const velocitySource = /** @type {HTMLSelectElement} */ (document.getElementById("velocity"));
+const urlNote = /** @type {HTMLElement} */ (document.getElementById("url-note"));
+const cliCommand = /** @type {HTMLElement} */ (document.getElementById("cli-command"));
+const cliNowRow = /** @type {HTMLElement} */ (document.getElementById("cli-now-row"));
+const cliNowWhy = /** @type {HTMLElement} */ (document.getElementById("cli-now-why"));
+const cliCommandNow = /** @type {HTMLElement} */ (document.getElementById("cli-command-now"));
 /** What saves or pins the run on screen: off while there is none. */
-const runButtons = ["pin", "export-csv", "export-svg", "export-png"].map((id) => document.getElementById(id));
-const exportStatus = document.getElementById("export-status");
+const runButtons = ["pin", "export-csv", "export-svg", "export-png"].map((id) => /** @type {HTMLButtonElement} */ (document.getElementById(id)));
+const exportStatus = /** @type {HTMLElement} */ (document.getElementById("export-status"));
 
-/** Offers `contents` (text of MIME `type`, or a Blob) as a file download named `name`. */
+/**
+ * Offers `contents` (text of MIME `type`, or a Blob) as a file download named `name`.
+ * @param {string} name
+ * @param {string | Blob} contents
+ * @param {string} [type]
+ */
 function download(name, contents, type) {
   const link = document.createElement("a");
   link.href = URL.createObjectURL(contents instanceof Blob ? contents : new Blob([contents], { type }));
@@ -57,9 +79,10 @@ function download(name, contents, type) {
 
 const controls = new Controls(document);
 
-/** Errors by parameter name, plus "run" for a failed simulation. */
+/** Errors by parameter name, plus "run" for a failed simulation. @type {Map<string, string>} */
 const errors = new Map();
 
+/** @param {unknown} error */
 function messageOf(error) {
   return error instanceof Error ? error.message : String(error);
 }
@@ -94,33 +117,33 @@ async function start() {
   const model = new Model();
   const figure = new Figure("plot-position", "plot-stiffness", "plot-force", "plot-actuator", "plot-energy");
   const cursors = new PanelCursors(figure, Run.columns());
-  const metrics = new MetricsStrip(document.getElementById("metrics"), Run.metric_specs(), schema);
+  const metrics = new MetricsStrip(/** @type {HTMLElement} */ (document.getElementById("metrics")), Run.metric_specs(), schema);
   controls.describe(schema);
   const teach = new Teach(Run.columns());
   teach.onTime = (t) => cursors.setTime(t);
   // The link: the Model's state, the map's axes and the pinned runs (url-state.js).
   const urlWriter = new UrlWriter(model, {
     extras: () => map.linkState(),
-    pinCodes: () => pins.runs().map((run) => run.pin_code(model.settings().preset)),
+    pinCodes: () => pins.runs().map((run) => run.pin_code(/** @type {Settings} */ (model.settings()).preset)),
   });
-  document.getElementById("export-csv").addEventListener("click", () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("export-csv")).addEventListener("click", () => {
     if (shown.is_empty()) return;
     const name = `${shown.file_stem()}.csv`;
     download(name, shown.csv(), "text/csv");
     exportStatus.textContent = `saved ${name}${savedNote()}`;
   });
-  document.getElementById("export-map").addEventListener("click", () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("export-map")).addEventListener("click", () => {
     const csv = map.csv();
     if (csv === null) {
       exportStatus.textContent = "the map is not finished yet";
       return;
     }
-    const name = `forcetrack-map-${document.getElementById("map-x").value}-${document.getElementById("map-y").value}.csv`;
+    const name = `forcetrack-map-${/** @type {HTMLSelectElement} */ (document.getElementById("map-x")).value}-${/** @type {HTMLSelectElement} */ (document.getElementById("map-y")).value}.csv`;
     download(name, csv, "text/csv");
     exportStatus.textContent = `saved ${name}`;
   });
   wireFigureExport({ figure, shown: () => shown, download, status: exportStatus, note: () => savedNote() });
-  document.getElementById("copy-cli").addEventListener("click", async () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("copy-cli")).addEventListener("click", async () => {
     try {
       cli.catchUp(); // the latest run's, even before its paint
       await navigator.clipboard.writeText(cliCommand.textContent);
@@ -129,8 +152,8 @@ async function start() {
       exportStatus.textContent = "select the command below to copy it";
     }
   });
-  document.getElementById("copy-link").addEventListener("click", async () => {
-    const status = document.getElementById("copy-link-status");
+  /** @type {HTMLButtonElement} */ (document.getElementById("copy-link")).addEventListener("click", async () => {
+    const status = /** @type {HTMLElement} */ (document.getElementById("copy-link-status"));
     try {
       await navigator.clipboard.writeText(location.href);
       status.textContent = "link copied";
@@ -164,7 +187,7 @@ async function start() {
   // Overlay slots: the pinned runs take all but the last, the frozen-estimate baseline the last.
   const overlayStyles = Figure.overlay_styles();
   const baselineSlot = Figure.overlay_slots() - 1;
-  const baselineKey = document.getElementById("baseline-key");
+  const baselineKey = /** @type {HTMLElement} */ (document.getElementById("baseline-key"));
   baselineKey.prepend(overlaySwatch(overlayStyles[baselineSlot]));
   // Its chip does what a pin's does: × takes the overlay away (the checkbox
   // in the controls brings it back).
@@ -179,10 +202,10 @@ async function start() {
   });
   baselineKey.append(hideBaseline);
   const pins = new PinnedRuns({
-    list: document.getElementById("pinned"),
-    pinButton: document.getElementById("pin"),
-    unpinAllButton: document.getElementById("unpin-all"),
-    table: document.getElementById("pin-table"),
+    list: /** @type {HTMLElement} */ (document.getElementById("pinned")),
+    pinButton: /** @type {HTMLButtonElement} */ (document.getElementById("pin")),
+    unpinAllButton: /** @type {HTMLButtonElement} */ (document.getElementById("unpin-all")),
+    table: /** @type {HTMLTableElement} */ (document.getElementById("pin-table")),
     figure,
     slots: baselineSlot,
     styles: overlayStyles,
@@ -205,8 +228,8 @@ async function start() {
 
   // The actuator limit: a checkbox chooses between an ideal actuator
   // (f_max unbounded, the Model's default) and the number box's limit.
-  const limitBox = document.getElementById("f_max-limit");
-  const limitNumber = document.querySelector('input[type="number"][data-param="f_max"]');
+  const limitBox = /** @type {HTMLInputElement} */ (document.getElementById("f_max-limit"));
+  const limitNumber = /** @type {HTMLInputElement} */ (document.querySelector('input[type="number"][data-param="f_max"]'));
   /** The checkbox and the box as the Model has f_max (after a preset, Reset, the link). */
   function showLimit() {
     limitBox.checked = Number.isFinite(model.get_param("f_max"));
@@ -218,8 +241,8 @@ async function start() {
       // What the box holds, else half the shown run's peak |F_in| (so the limit binds).
       let value = Number(limitNumber.value);
       if (limitNumber.value.trim() === "" || !Number.isFinite(value)) {
-        const peak = shown.is_empty() ? null : shown.metrics().peak_abs_f_in;
-        value = peak > 0 ? Math.max(0.001, Number((peak / 2).toPrecision(2))) : 1;
+        const peak = shown.is_empty() ? null : /** @type {Metrics} */ (shown.metrics()).peak_abs_f_in;
+        value = peak !== null && peak > 0 ? Math.max(0.001, Number((peak / 2).toPrecision(2))) : 1;
       }
       controls.show("f_max", value);
       onParamInput("f_max", value);
@@ -247,7 +270,7 @@ async function start() {
     }
     [shown, next] = [next, shown];
     errors.delete("run");
-    baselineShown = baselineBox.checked && model.settings().controller === "adaptive";
+    baselineShown = baselineBox.checked && /** @type {Settings} */ (model.settings()).controller === "adaptive";
     if (baselineShown) {
       try {
         model.simulate_baseline_into(baseline);
@@ -263,8 +286,8 @@ async function start() {
 
   /** What was tried and completes a failed run, in the page's words (the core tries each). */
   function remedyAdvice() {
-    const { found, budget } = model.remedies();
-    const more = (steps) => `${steps} steps, more than the page's ${budget}: run the command below with`;
+    const { found, budget } = /** @type {Remedies} */ (model.remedies());
+    const more = (/** @type {number | undefined} */ steps) => `${steps} steps, more than the page's ${budget}: run the command below with`;
     const words = found.map((remedy) => remedy.kind === "ode45"
       ? "choosing the ode45 integrator"
       : remedy.kind === "ode45_max_steps"
@@ -278,7 +301,7 @@ async function start() {
   // The CLI command (below the plots) follows a new run a paint later while
   // off screen, as the step-by-step section does (Teach.setRun): off screen,
   // the two cost 0.3–0.4 ms of a slider input's ~4 ms before its frame.
-  const cliRow = document.querySelector(".cli-row");
+  const cliRow = /** @type {HTMLElement} */ (document.querySelector(".cli-row"));
   const cli = offscreenFollower(cliRow, () => {
     cliCommand.textContent = shown.is_empty() ? "" : shown.cli_command();
   });
@@ -289,7 +312,7 @@ async function start() {
 
   /** The sampled loop's limit beside T_s, and what makes the run on screen physically absurd over the plots. */
   function showAbsurd() {
-    const stability = shown.ts_stability();
+    const stability = /** @type {TsStability} */ (shown.ts_stability());
     setText(tsLimit, stability.beyond ? `${stability.text}: T_s is past it, the loop is unstable` : stability.text);
     if (tsLimit.classList.contains("beyond") !== stability.beyond) tsLimit.classList.toggle("beyond", stability.beyond);
     const warnings = shown.warnings();
@@ -298,7 +321,10 @@ async function start() {
     setText(boundNote, held ? `Note: ${held}.` : "");
   }
 
-  /** Draws `shown` (never simulates); returns what the frame showed. */
+  /**
+   * Draws `shown` (never simulates); returns what the frame showed.
+   * @param {boolean} simulated
+   */
   function drawNow(simulated) {
     if (shown.is_empty()) return null;
     // The overlays' key first: its height places the plots.
@@ -328,7 +354,7 @@ async function start() {
     // five canvases cost 4–6 ms).
     if (first) afterNextPaint(followRun);
     else followRun();
-    const stats = shown.stats();
+    const stats = /** @type {RunStats} */ (shown.stats());
     const simMs = simulated ? lastSimMs : 0;
     frameStats.dataset.simMs = lastSimMs.toFixed(3);
     frameStats.dataset.drawMs = drawMs.toFixed(3);
@@ -336,8 +362,8 @@ async function start() {
       `simulated in ${lastSimMs.toFixed(1)} ms (${stats.steps} steps, ${stats.rhs_evals} evaluations, ` +
       `${stats.rows} rows) · drawn in ${drawMs.toFixed(1)} ms`;
     framesDrawn += 1;
-    window.forcetrack.frames = framesDrawn;
-    if (framesDrawn === 1) window.forcetrack.firstPlotMs = performance.now();
+    /** @type {PageWindow} */ (/** @type {unknown} */ (window)).forcetrack.frames = framesDrawn;
+    if (framesDrawn === 1) /** @type {PageWindow} */ (/** @type {unknown} */ (window)).forcetrack.firstPlotMs = performance.now();
     const frame = { ...values, ...stats, sim_ms: simMs, draw_ms: drawMs, simulated };
     window.dispatchEvent(new CustomEvent("forcetrack:frame", { detail: frame }));
     return frame;
@@ -350,6 +376,7 @@ async function start() {
    * they agree.
    */
   function staleParts() {
+    /** @type {string[]} */
     const parts = [];
     if (shown.is_empty()) return { parts, difference: "" };
     const difference = shown.describe_difference(model);
@@ -406,11 +433,11 @@ async function start() {
 
   // Controls that do nothing with the set-point's shape or while the
   // controller is continuous (T_s = 0) are dimmed, their notes shown.
-  const actsWith = [...document.querySelectorAll("[data-acts-with]")].map((element) => ({
-    element, needs: element.dataset.actsWith.split(" "),
+  const actsWith = [...document.querySelectorAll(/** @type {"div"} */ ("[data-acts-with]"))].map((element) => ({
+    element, needs: /** @type {string} */ (element.dataset.actsWith).split(" "),
   }));
-  const shapeNote = document.getElementById("shape-note");
-  const sampledNote = document.getElementById("sampled-note");
+  const shapeNote = /** @type {HTMLElement} */ (document.getElementById("shape-note"));
+  const sampledNote = /** @type {HTMLElement} */ (document.getElementById("sampled-note"));
   function showInert() {
     const sampled = model.get_param("ts") > 0;
     const shape = setpointShape.value;
@@ -433,7 +460,7 @@ async function start() {
     showInert();
   }
 
-  /** Changes waiting for the next animation frame, coalesced by name. */
+  /** Changes waiting for the next animation frame, coalesced by name. @type {Map<string, number>} */
   const pendingParams = new Map();
   let settingsChanged = true;
   let layoutChanged = false;
@@ -505,6 +532,7 @@ async function start() {
     frameWorkMs += lastWorkMs;
   }
 
+  /** @param {DOMHighResTimeStamp} timestamp */
   function onAnimationFrame(timestamp) {
     frameRequested = false;
     const interval = timestamp - frameStart;
@@ -539,7 +567,11 @@ async function start() {
     requestFrame();
   }
 
-  /** A new value from a slider or number box (or a map cell loaded into them). */
+  /**
+   * A new value from a slider or number box (or a map cell loaded into them).
+   * @param {string} name
+   * @param {number} value
+   */
   function onParamInput(name, value) {
     pendingParams.set(name, value);
     if (name === "kt") ktMoved.hidden = false;
@@ -563,9 +595,9 @@ async function start() {
     showLimit();
   }
 
-  for (const button of document.querySelectorAll("button[data-preset]")) {
+  for (const button of document.querySelectorAll(/** @type {"button"} */ ("button[data-preset]"))) {
     button.addEventListener("click", () => {
-      model.load_preset(button.dataset.preset);
+      model.load_preset(/** @type {string} */ (button.dataset.preset));
       // A preset sets the paper's parameters; the chosen shapes stay.
       model.set_setpoint(setpointShape.value);
       model.set_velocity(velocitySource.value);
@@ -600,7 +632,7 @@ async function start() {
     velocitySource.value = "measured";
   }
 
-  document.getElementById("reset").addEventListener("click", () => {
+  /** @type {HTMLButtonElement} */ (document.getElementById("reset")).addEventListener("click", () => {
     loadDefaults();
     baselineBox.checked = true;
     presetNote.hidden = true;
@@ -627,7 +659,7 @@ async function start() {
   }).observe(plotsBox);
 
   wireView({
-    select: document.getElementById("view"),
+    select: /** @type {HTMLSelectElement} */ (document.getElementById("view")),
     figure,
     onChange: () => {
       figure.invalidate_layout(); // the projector's text changes the layout
@@ -643,7 +675,7 @@ async function start() {
   // below the header, the metrics and the overlays' row (style.css reads
   // --plots-top), so the force plot and its axes stay in view by any slider.
   // (The stale banner is left out: the plots do not change size while it shows.)
-  const main = document.querySelector("main");
+  const main = /** @type {HTMLElement} */ (document.querySelector("main"));
   const placePlots = () => {
     // offsetTop: of the plots in the results pane (sticky, so their offset parent), unscrolled.
     // Set on the plots' box, not the root: a custom property on the root
@@ -652,8 +684,8 @@ async function start() {
     if (plotsBox.style.getPropertyValue("--plots-top") !== top) plotsBox.style.setProperty("--plots-top", top);
   };
   const plotsTop = new ResizeObserver(placePlots);
-  for (const element of [document.querySelector("body > header"), document.getElementById("metrics"),
-    document.querySelector(".overlays")]) plotsTop.observe(element);
+  for (const element of [/** @type {HTMLElement} */ (document.querySelector("body > header")), /** @type {HTMLElement} */ (document.getElementById("metrics")),
+    /** @type {HTMLElement} */ (document.querySelector(".overlays"))]) plotsTop.observe(element);
 
   /** Simulates and draws at once (for the page benchmark); null if the run failed. */
   function redrawNow() {
@@ -669,7 +701,7 @@ async function start() {
   // For the end-to-end test and the page benchmark (see e2e/). firstPlotMs:
   // when the first plot's draw returned (ms after navigation start); the
   // benchmark finds when its frame was painted (e2e/bench.mjs).
-  window.forcetrack = {
+  /** @type {PageWindow} */ (/** @type {unknown} */ (window)).forcetrack = {
     model, figure, schema, redrawNow, memoryBytes: memory_bytes, map, columns: Run.columns(),
     shown: () => shown, pins: () => pins.runs(), firstPlotMs: null, frames: 0,
     caughtUp: () => !cli.behind && !teach.behind,
@@ -682,6 +714,7 @@ async function start() {
    * own query; `window.forcetrack.loadLink(query)` does it again without a
    * reload (the hostile-URL test, e2e/url-storm.mjs).
    */
+  /** @param {string} query */
   function applyLink(query) {
     starting = true;
     pins.clear();
@@ -694,7 +727,7 @@ async function start() {
       refuse: (name, message) => errors.set(name, message),
       label: (name) => controls.label(name),
     });
-    const chosen = model.settings();
+    const chosen = /** @type {Settings} */ (model.settings());
     integrator.value = chosen.integrator;
     controller.value = chosen.controller;
     setpointShape.value = chosen.setpoint;
@@ -704,7 +737,7 @@ async function start() {
     pinCodes.forEach((code, i) => {
       let run = null;
       try {
-        pinModel.apply_pin_code(code, model.settings().preset);
+        pinModel.apply_pin_code(code, /** @type {Settings} */ (model.settings()).preset);
         run = pinModel.simulate();
         pins.pin(run);
       } catch (error) {
@@ -715,14 +748,14 @@ async function start() {
     });
     pinModel.free();
     setText(urlNote, notes.length > 0 ? `From the link: ${notes.join("; ")}.` : "");
-    presetNote.hidden = model.settings().preset !== "trial-a";
+    presetNote.hidden = /** @type {Settings} */ (model.settings()).preset !== "trial-a";
     ktMoved.hidden = true;
     controls.syncWith(model);
     showLimit();
     starting = false;
   }
 
-  window.forcetrack.loadLink = (query) => {
+  /** @type {PageWindow} */ (/** @type {unknown} */ (window)).forcetrack.loadLink = (query) => {
     applyLink(query);
     layoutChanged = true; // the pins' overlays
     settingsChanged = true;

@@ -126,7 +126,7 @@ export class Controls {
 
   /**
    * Marks the number boxes of the names in `bad` invalid, the others valid.
-   * @param {Set<string>} bad
+   * @param {{ has: (name: string) => boolean }} bad
    */
   markInvalid(bad) {
     for (const [name, pair] of this.byName) {

@@ -1,3 +1,4 @@
+// @ts-check
 // The gain map panel: a 64 × 64 map of the plane of two slider parameters
 // (#map-x, #map-y) coloured by a metric (#map-metric), computed by Web
 // Workers (map-worker.js, one wasm instance each, started once) from the
@@ -14,13 +15,32 @@ import { ColourScale, FAILED_RGB, MapAxis, MapPainter, NO_VALUE_RGB, PENDING_RGB
 import { colourRange } from "./ticks.js";
 import { labelNodes, symbolNodes } from "./cursor.js";
 
+/** @typedef {import("./pkg/forcetrack_web.js").Model} Model */
+/** @typedef {typeof import("./pkg/forcetrack_web.js").GainMap} GainMapClass */
+/** @typedef {import("./map-draw.js").Block} Block */
+/** A row of Model.schema(): what the map uses of it. @typedef {{ name: string, symbol: string, meaning: string, unit: string, slider: boolean, min: number, max: number }} ParamSpec */
+/** A row of Run.metric_specs(). @typedef {{ name: string, unit: string, meaning: string }} MetricSpec */
+/** GainMap.axis(): an axis checked, `values` those of its cells. @typedef {{ name: string, lo: number, hi: number, log: boolean, values: Float64Array }} CheckedAxis */
+/** A chosen range of an axis (null: the slider's). @typedef {{ lo: number, hi: number, log: boolean } | null} AxisRange */
+/** The map's two axes. @typedef {"x" | "y"} Which */
+/** The axes of the map requested (set by each request, before any cell is read). @typedef {{ x: MapAxis, y: MapAxis }} MapAxes */
+/** A cell by its indices. @typedef {{ ix: number, iy: number }} Cell */
+/**
+ * A message of a map worker (map-worker.js): ready, a fatal error, or a chunk's results.
+ * @typedef {{ ready?: boolean, fatal?: string, generation?: number, error?: string, failures: [number, string][], cells: Int32Array,
+ *   metrics: Float64Array, x: Float64Array, y: Float64Array, chunkDone?: boolean }} WorkerMessage
+ */
+
 /** Cells per axis the map offers (a power of two: its levels nest); 64 by default. */
 export const MAP_POINTS = [16, 32, 64, 128];
 const DEFAULT_POINTS = 64;
 /** What the link leaves out: the map as it first appears. */
 const DEFAULTS = { x: "k", y: "bt", metric: "settling_time", colour: "linear" };
 
-/** The levels of a map of `points` cells per axis: 8, 16, … up to `points`. */
+/**
+ * The levels of a map of `points` cells per axis: 8, 16, … up to `points`.
+ * @param {number} points
+ */
 function levelsOf(points) {
   const levels = [];
   for (let size = 8; size <= points; size *= 2) levels.push(size);
@@ -41,7 +61,10 @@ const PENDING = 0;
 const DONE = 1;
 const FAILED = 2;
 
-/** Names people read for the core's metric names (units come from Run.metric_specs()). */
+/**
+ * Names people read for the core's metric names (units come from Run.metric_specs()).
+ * @type {Record<string, string | undefined>}
+ */
 const METRIC_LABELS = {
   contact_time: "contact time",
   settling_time: "settling time (±2 %)",
@@ -55,7 +78,7 @@ const METRIC_LABELS = {
   tracking_max: "largest |F_e − F_d| tracking",
 };
 
-/** What a missing value means, per metric. */
+/** What a missing value means, per metric. @type {Record<string, string | undefined>} */
 const NO_VALUE = {
   contact_time: "no contact",
   settling_time: "not settled within T",
@@ -67,6 +90,7 @@ const NO_VALUE = {
 /**
  * The cell indices of each level, coarse first, each cell once; `queue`
  * all of them in that order and `levelEnds` where each level ends in it.
+ * @param {number} points
  */
 function levelOrder(points) {
   const levelOf = new Int8Array(points * points).fill(-1);
@@ -84,6 +108,7 @@ function levelOrder(points) {
     }
     return cells;
   });
+  /** @type {number[]} */
   const levelEnds = [];
   for (const cells of cellsOf) levelEnds.push((levelEnds.at(-1) ?? 0) + cells.length);
   return { levelOf, cellsOf, queue: Int32Array.from(cellsOf.flat()), levelEnds };
@@ -123,6 +148,9 @@ export class GainMapPanel {
    * `onLoad(pairs)`: sets `[[name, value], …]` as a slider would;
    * `onStateChange()`: the map's part of the link changed (axes, ranges,
    * points, metric, colour scale).
+   * @param {Document} root
+   * @param {{ startWorkers: () => Worker[], GainMap: GainMapClass, wasmModule: WebAssembly.Module, model: Model, schema: ParamSpec[],
+   *   metricSpecs: MetricSpec[], onLoad: (pairs: [string, number][]) => void, onStateChange?: () => void }} options
    */
   constructor(root, { startWorkers, GainMap, wasmModule, model, schema, metricSpecs, onLoad, onStateChange = () => {} }) {
     this.GainMap = GainMap;
@@ -133,39 +161,79 @@ export class GainMapPanel {
     this.onStateChange = onStateChange;
     this.specs = new Map(schema.map((spec) => [spec.name, spec]));
     this.metricSpecs = metricSpecs;
-    this.canvas = root.getElementById("gain-map");
-    this.xSelect = root.getElementById("map-x");
-    this.ySelect = root.getElementById("map-y");
-    this.metricSelect = root.getElementById("map-metric");
-    this.scaleSelect = root.getElementById("map-scale");
-    this.stats = root.getElementById("map-stats");
-    this.progress = root.getElementById("map-progress");
-    this.readout = root.getElementById("map-readout");
-    this.axisError = root.getElementById("map-axis-error");
-    this.pointsSelect = root.getElementById("map-points");
-    this.rangeInputs = Object.fromEntries(["x", "y"].map((which) => [which, {
+    this.canvas = /** @type {HTMLCanvasElement} */ (root.getElementById("gain-map"));
+    this.xSelect = /** @type {HTMLSelectElement} */ (root.getElementById("map-x"));
+    this.ySelect = /** @type {HTMLSelectElement} */ (root.getElementById("map-y"));
+    this.metricSelect = /** @type {HTMLSelectElement} */ (root.getElementById("map-metric"));
+    this.scaleSelect = /** @type {HTMLSelectElement} */ (root.getElementById("map-scale"));
+    this.stats = /** @type {HTMLElement} */ (root.getElementById("map-stats"));
+    this.progress = /** @type {HTMLProgressElement} */ (root.getElementById("map-progress"));
+    this.readout = /** @type {HTMLElement} */ (root.getElementById("map-readout"));
+    this.axisError = /** @type {HTMLElement} */ (root.getElementById("map-axis-error"));
+    this.pointsSelect = /** @type {HTMLSelectElement} */ (root.getElementById("map-points"));
+    /** @type {Record<Which, { lo: HTMLInputElement, hi: HTMLInputElement, spacing: HTMLSelectElement }>} */
+    this.rangeInputs = /** @type {Record<Which, { lo: HTMLInputElement, hi: HTMLInputElement, spacing: HTMLSelectElement }>} */ (Object.fromEntries(["x", "y"].map((which) => [which, {
       lo: root.getElementById(`map-${which}-lo`),
       hi: root.getElementById(`map-${which}-hi`),
       spacing: root.getElementById(`map-${which}-spacing`),
-    }]));
+    }])));
     /** Per axis: null (the slider's range and spacing) or `{lo, hi, log}` chosen in the range boxes or the link. */
+    /** @type {Record<Which, AxisRange>} */
     this.ranges = { x: null, y: null };
     /** The axes' parameters of the map last requested (a select's value before it changed). */
     this.requestedAxes = { x: DEFAULTS.x, y: DEFAULTS.y };
+    // All set by setPoints; given first so that their types are known.
+    this.points = DEFAULT_POINTS;
+    this.done = 0;
+    /** @type {number[]} */
+    this.levels = [];
+    /** @type {ReturnType<typeof levelOrder> | null} */
+    this.cellOrder = null;
+    /** @type {MapPainter | undefined} */
+    this.mapPainter = undefined;
+    this.metrics = new Float64Array(0);
+    this.state = new Uint8Array(0);
+    this.reported = new Float64Array(0);
     this.setPoints(DEFAULT_POINTS);
 
     this.fillSelects(schema);
     this.generation = 0;
     this.key = null;
+    /** The reason of each failed cell. @type {Map<number, string>} */
     this.failures = new Map();
+    /** @type {Cell | null} */
     this.cursor = null; // {ix, iy}: hovered or moved to by the keys
     this.paintedLevel = -1;
     this.dropped = 0; // results of stale generations, dropped
     this.lastChangeAt = -Infinity; // when the map's inputs last changed
+    /** @type {ReturnType<typeof setTimeout> | number} */
     this.restTimer = 0;
     this.held = false; // a map is held until the controls rest
 
+    /** @type {Worker[]} */
     this.workers = [];
+    // Set by each request (clear); given first so that their types are known.
+    /** @type {MapAxes | undefined} */
+    this.axes = undefined;
+    /** @type {number | null} */
+    this.firstMs = null;
+    /** @type {number | null} */
+    this.mapMs = null;
+    /** @type {number[]} */
+    this.doneByLevel = [];
+    this.requestedAt = 0;
+    this.requestedOnce = false;
+    /** @type {{ generation: number, query: string, x: string, y: string, points: number } | undefined} */
+    this.job = undefined;
+    this.queued = 0;
+    // Set by each paint; given first so that their types are known.
+    /** @type {ColourScale | null} */
+    this.colour = null;
+    /** @type {Block[]} */
+    this.failedBlocks = [];
+    /** @type {Block[]} */
+    this.noValueBlocks = [];
+    this.everyRunFailed = false;
     this.startWorkers = () => {
       this.workers = startWorkers();
       for (const worker of this.workers) {
@@ -184,6 +252,7 @@ export class GainMapPanel {
     }).observe(this.canvas);
   }
 
+  /** @param {ParamSpec[]} schema */
   fillSelects(schema) {
     for (const spec of schema.filter((s) => s.slider)) {
       const what = `${spec.symbol} ${spec.meaning.split(/[,:]/)[0]}`;
@@ -220,7 +289,10 @@ export class GainMapPanel {
     return this.mapPainter;
   }
 
-  /** Cells per axis: the buffers, levels and image follow. */
+  /**
+   * Cells per axis: the buffers, levels and image follow.
+   * @param {number} points
+   */
   setPoints(points) {
     // Every result on its way is of the old grid: dropped (a newer generation), and nothing painted.
     this.generation = (this.generation ?? 0) + 1;
@@ -239,18 +311,19 @@ export class GainMapPanel {
   }
 
   /** An axis as the workers and the link get it: `NAME`, or `NAME:LO:HI:lin|log` for a chosen range. */
+  /** @param {Which} which */
   axisText(which) {
     const name = which === "x" ? this.x : this.y;
     const range = this.ranges[which];
     // The shorter of two spellings that both read back to the same double (1e-6, not 0.000001).
-    const shortest = (value) => [String(value), value.toExponential().replace("e+", "e")].reduce((a, b) => (b.length < a.length ? b : a));
+    const shortest = (/** @type {number} */ value) => [String(value), value.toExponential().replace("e+", "e")].reduce((a, b) => (b.length < a.length ? b : a));
     return range ? `${name}:${shortest(range.lo)}:${shortest(range.hi)}:${range.log ? "log" : "lin"}` : name;
   }
 
   /** The range boxes show each axis's range and spacing (the slider's unless one was chosen). */
   showRanges() {
-    for (const which of ["x", "y"]) {
-      const axis = this.GainMap.axis(this.axisText(which), 2);
+    for (const which of /** @type {Which[]} */ (["x", "y"])) {
+      const axis = /** @type {CheckedAxis} */ (this.GainMap.axis(this.axisText(which), 2));
       const inputs = this.rangeInputs[which];
       inputs.lo.value = String(axis.lo);
       inputs.hi.value = String(axis.hi);
@@ -262,11 +335,13 @@ export class GainMapPanel {
    * Sets an axis's range from `text` (`NAME` or `NAME:LO:HI:lin|log`);
    * returns null, or what is wrong (the value and the allowed range), and
    * then changes nothing.
+   * @param {Which} which
+   * @param {string} text
    */
   setAxis(which, text) {
     let axis;
     try {
-      axis = this.GainMap.axis(text, this.points);
+      axis = /** @type {CheckedAxis} */ (this.GainMap.axis(text, this.points));
     } catch (error) {
       return error instanceof Error ? error.message : String(error);
     }
@@ -281,8 +356,9 @@ export class GainMapPanel {
 
   /** The map's part of the link: only what differs from the map as it first appears. */
   linkState() {
+    /** @type {[string, string][]} */
     const state = [];
-    for (const which of ["x", "y"]) {
+    for (const which of /** @type {Which[]} */ (["x", "y"])) {
       const text = this.axisText(which);
       if (text !== DEFAULTS[which]) state.push([`map_${which}`, text]);
     }
@@ -308,25 +384,27 @@ export class GainMapPanel {
    * Applies the link's map keys (`map_x`, `map_y`, `map_points`,
    * `map_metric`, `map_colour`; a Map of key → text); returns a message for
    * each refused value (the rest apply).
+   * @param {Map<string, string>} keys
    */
   applyLinkState(keys) {
     const refused = [];
-    const clip = (text) => (text.length > 40 ? `${text.slice(0, 40)}…` : text);
+    const clip = (/** @type {string} */ text) => (text.length > 40 ? `${text.slice(0, 40)}…` : text);
     if (keys.has("map_points")) {
-      const text = keys.get("map_points");
+      const text = /** @type {string} */ (keys.get("map_points"));
       if (MAP_POINTS.map(String).includes(text)) this.setPoints(Number(text));
       else refused.push(`map_points: '${clip(text)}' is not one of ${MAP_POINTS.join(", ")}`);
     }
     // y first when x would take y's parameter (a swap).
+    /** @type {Which[]} */
     const order = keys.get("map_x")?.split(":")[0] === this.y ? ["y", "x"] : ["x", "y"];
     for (const which of order) {
       if (!keys.has(`map_${which}`)) continue;
-      const why = this.setAxis(which, keys.get(`map_${which}`));
+      const why = this.setAxis(which, /** @type {string} */ (keys.get(`map_${which}`)));
       if (why) refused.push(`map_${which}: ${why}`);
     }
-    for (const [key, select] of [["map_metric", this.metricSelect], ["map_colour", this.scaleSelect]]) {
+    for (const [key, select] of /** @type {[string, HTMLSelectElement][]} */ ([["map_metric", this.metricSelect], ["map_colour", this.scaleSelect]])) {
       if (!keys.has(key)) continue;
-      const text = keys.get(key);
+      const text = /** @type {string} */ (keys.get(key));
       if ([...select.options].some((option) => option.value === text)) select.value = text;
       else refused.push(`${key}: '${clip(text)}' is not one of ${[...select.options].map((o) => o.value).join(", ")}`);
     }
@@ -335,6 +413,11 @@ export class GainMapPanel {
   }
 
   listen() {
+    /**
+     * @param {HTMLSelectElement} changed
+     * @param {HTMLSelectElement} other
+     * @param {string} previous
+     */
     const axisChanged = (changed, other, previous) => {
       // The same parameter on both axes: swap them. A new parameter is
       // mapped over its slider's range.
@@ -345,13 +428,13 @@ export class GainMapPanel {
       this.update();
       this.onStateChange();
     };
-    for (const which of ["x", "y"]) {
+    for (const which of /** @type {Which[]} */ (["x", "y"])) {
       const inputs = this.rangeInputs[which];
       const apply = () => {
         const name = which === "x" ? this.x : this.y;
         // An empty box (or one holding no number a double can: 1e400) is
         // said as such, not as the link's NAME:LO:HI syntax it would make.
-        const empty = [["LO", inputs.lo], ["HI", inputs.hi]].find(([, box]) => box.value.trim() === "");
+        const empty = /** @type {[string, HTMLInputElement][]} */ ([["LO", inputs.lo], ["HI", inputs.hi]]).find(([, box]) => box.value.trim() === "");
         if (empty) {
           const spec = this.specs.get(name);
           const unit = spec?.unit ? ` ${spec.unit}` : "";
@@ -387,7 +470,7 @@ export class GainMapPanel {
       this.onStateChange();
     });
 
-    const cellOfEvent = (event) => {
+    const cellOfEvent = (/** @type {MouseEvent} */ event) => {
       const box = this.canvas.getBoundingClientRect();
       return this.painter.cellAt(event.clientX - box.left, event.clientY - box.top);
     };
@@ -398,13 +481,14 @@ export class GainMapPanel {
       if (cell) this.load(cell);
     });
     this.canvas.addEventListener("keydown", (event) => {
+      /** @type {Record<string, [number, number] | undefined>} */
       const moves = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] };
       if (moves[event.key]) {
         event.preventDefault();
-        const [dx, dy] = moves[event.key];
+        const [dx, dy] = /** @type {[number, number]} */ (moves[event.key]);
         const step = event.shiftKey ? 8 : 1;
         const from = this.cursor ?? this.markerCell();
-        const clamp = (i) => Math.min(this.points - 1, Math.max(0, i));
+        const clamp = (/** @type {number} */ i) => Math.min(this.points - 1, Math.max(0, i));
         this.moveCursor({ ix: clamp(from.ix + dx * step), iy: clamp(from.iy + dy * step) });
       } else if ((event.key === "Enter" || event.key === " ") && this.cursor) {
         event.preventDefault();
@@ -452,6 +536,7 @@ export class GainMapPanel {
    * A change during a drag: the map of the inputs before is taken off the
    * screen and its work stopped at once; the map of `key` is requested once
    * the inputs have not changed for REST_MS.
+   * @param {string} key
    */
   hold(key) {
     if (!this.held) {
@@ -465,6 +550,7 @@ export class GainMapPanel {
     this.restTimer = setTimeout(() => this.request(key), REST_MS);
   }
 
+  /** @param {string} key */
   request(key) {
     this.clear(key);
     if (!this.requestedOnce) {
@@ -490,19 +576,24 @@ export class GainMapPanel {
    * CHUNK_CELLS cells, fewer near the end (an eighth of what is left per
    * worker, at least 4) so that the workers finish together; never across
    * a level's end, so that a level is painted as soon as its last cell is in.
+   * @param {Worker} worker
    */
   sendChunk(worker) {
     const { queue, levelEnds } = this.order;
     const left = queue.length - this.queued;
     if (left <= 0) return;
-    const levelEnd = levelEnds.find((end) => end > this.queued);
+    // Some level ends after the cells sent: `left` > 0.
+    const levelEnd = /** @type {number} */ (levelEnds.find((end) => end > this.queued));
     const size = Math.min(CHUNK_CELLS, Math.max(4, Math.ceil(left / (8 * this.workers.length))), levelEnd - this.queued);
     const cells = queue.slice(this.queued, this.queued + size);
     this.queued += size;
     worker.postMessage({ ...this.job, cells });
   }
 
-  /** A new generation for `key`, nothing of the previous map left on screen. */
+  /**
+   * A new generation for `key`, nothing of the previous map left on screen.
+   * @param {string} key
+   */
   clear(key) {
     clearTimeout(this.restTimer);
     this.held = false;
@@ -559,18 +650,25 @@ export class GainMapPanel {
     return `${lines.join("\n")}\n`;
   }
 
+  /** @param {string} text */
   axis(text) {
-    const axis = this.GainMap.axis(text, this.points);
-    const spec = this.specs.get(axis.name);
+    const axis = /** @type {CheckedAxis} */ (this.GainMap.axis(text, this.points));
+    // The axis is checked: a parameter with a slider.
+    const spec = /** @type {ParamSpec} */ (this.specs.get(axis.name));
     const label = spec.unit ? `${spec.symbol} (${spec.unit})` : spec.symbol;
     return new MapAxis([...axis.values], axis.log, label);
   }
 
+  /** @param {string | null} why */
   showAxisError(why) {
     this.axisError.textContent = why ?? "";
     this.axisError.hidden = !why;
   }
 
+  /**
+   * @param {WorkerMessage} message
+   * @param {Worker} worker
+   */
   receive(message, worker) {
     if (message.ready) {
       performance.mark("forcetrack:map-worker-ready");
@@ -589,13 +687,13 @@ export class GainMapPanel {
       return;
     }
     const failed = new Map(message.failures);
-    message.cells.forEach((cell, k) => {
+    message.cells.forEach((cell, /** @type {number} */ k) => {
       this.metrics.set(message.metrics.subarray(k * this.perCell, (k + 1) * this.perCell), cell * this.perCell);
       this.reported[2 * cell] = message.x[k];
       this.reported[2 * cell + 1] = message.y[k];
       if (failed.has(cell)) {
         this.state[cell] = FAILED;
-        this.failures.set(cell, failed.get(cell));
+        this.failures.set(cell, /** @type {string} */ (failed.get(cell)));
       } else {
         this.state[cell] = DONE;
       }
@@ -627,11 +725,12 @@ export class GainMapPanel {
     if (this.mapMs !== null) this.stats.dataset.mapMs = this.mapMs.toFixed(1);
     const level = this.paintedLevel >= 0 ? `${this.levels[this.paintedLevel]} × ${this.levels[this.paintedLevel]}` : "nothing yet";
     const timing = this.mapMs !== null
-      ? `done in ${this.mapMs.toFixed(0)} ms (first coarse map ${this.firstMs.toFixed(0)} ms)`
+      ? `done in ${this.mapMs.toFixed(0)} ms (first coarse map ${/** @type {number} */ (this.firstMs).toFixed(0)} ms)`
       : `computing… showing ${level}`;
     this.stats.textContent = `${this.done} of ${total} cells, ${failed} failed · ${timing} · ${this.workers.length} worker${this.workers.length > 1 ? "s" : ""}`;
   }
 
+  /** @param {string} text */
   showProblem(text) {
     this.stats.textContent = text;
     this.stats.classList.add("failed");
@@ -644,13 +743,20 @@ export class GainMapPanel {
     return { name, index, unit: this.metricSpecs[index].unit };
   }
 
-  /** The block of cells painted with the value of `cell` at the level shown: its lower-left cell and size. */
+  /**
+   * The block of cells painted with the value of `cell` at the level shown: its lower-left cell and size.
+   * @param {Cell} cell
+   */
   blockOf({ ix, iy }) {
     const size = this.paintedLevel >= 0 ? this.points / this.levels[this.paintedLevel] : 1;
     return { ix: ix - (ix % size), iy: iy - (iy % size), size };
   }
 
-  /** A cell's value of the shown metric: a number, or null (none or failed). */
+  /**
+   * A cell's value of the shown metric: a number, or null (none or failed).
+   * @param {number} cell
+   * @param {number} index
+   */
   valueOf(cell, index) {
     const value = this.metrics[cell * this.perCell + index];
     return Number.isFinite(value) ? value : null;
@@ -717,6 +823,10 @@ export class GainMapPanel {
 
   /** The cell nearest to the current setting. */
   markerCell() {
+    /**
+     * @param {number[]} values
+     * @param {number} value
+     */
     const nearest = (values, value) => {
       let best = 0;
       values.forEach((v, i) => {
@@ -725,8 +835,9 @@ export class GainMapPanel {
       return best;
     };
     return {
-      ix: nearest(this.axes.x.values, this.model.get_param(this.x)),
-      iy: nearest(this.axes.y.values, this.model.get_param(this.y)),
+      // The axes' values are arrays (axis).
+      ix: nearest(/** @type {number[]} */ (/** @type {MapAxes} */ (this.axes).x.values), this.model.get_param(this.x)),
+      iy: nearest(/** @type {number[]} */ (/** @type {MapAxes} */ (this.axes).y.values), this.model.get_param(this.y)),
     };
   }
 
@@ -754,6 +865,7 @@ export class GainMapPanel {
     this.painter.draw(marker, this.cursor && this.paintedLevel >= 0 ? this.blockOf(this.cursor) : null);
   }
 
+  /** @param {Cell | null} cell */
   moveCursor(cell) {
     this.cursor = cell;
     this.showReadout();
@@ -771,8 +883,12 @@ export class GainMapPanel {
     const cell = block.iy * this.points + block.ix;
     const { name, index, unit } = this.metric();
     // The symbols as the controls write them (<sub>); a failure's reason as it is.
+    /**
+     * @param {string} param
+     * @param {number} value
+     */
     const describe = (param, value) => {
-      const spec = this.specs.get(param);
+      const spec = /** @type {ParamSpec} */ (this.specs.get(param));
       return [...symbolNodes(spec.symbol), ` = ${formatNumber(value, 5)}${spec.unit ? ` ${spec.unit}` : ""}`];
     };
     const label = labelNodes(METRIC_LABELS[name] ?? name);
@@ -788,32 +904,38 @@ export class GainMapPanel {
     }
     const coarse = block.size > 1 ? ` (coarse: this value covers ${block.size} × ${block.size} cells)` : "";
     this.readout.replaceChildren(
-      ...describe(this.x, this.axes.x.values[block.ix]), ", ", ...describe(this.y, this.axes.y.values[block.iy]),
+      ...describe(this.x, /** @type {MapAxes} */ (this.axes).x.values[block.ix]), ", ", ...describe(this.y, /** @type {MapAxes} */ (this.axes).y.values[block.iy]),
       " → ", ...status, coarse,
     );
   }
 
   /** Loads a cell's two values into the sliders (the value its block is painted with). */
+  /** @param {Cell} cell */
   load(cell) {
     if (this.paintedLevel < 0) return;
     const block = this.blockOf(cell);
     this.moveCursor(cell);
     this.onLoad([
-      [this.x, this.axes.x.values[block.ix]],
-      [this.y, this.axes.y.values[block.iy]],
+      [this.x, /** @type {MapAxes} */ (this.axes).x.values[block.ix]],
+      [this.y, /** @type {MapAxes} */ (this.axes).y.values[block.iy]],
     ]);
   }
 
-  /** For the tests: what is known of cell (ix, iy). */
+  /**
+   * For the tests: what is known of cell (ix, iy).
+   * @param {number} ix
+   * @param {number} iy
+   */
   cell(ix, iy) {
     const cell = iy * this.points + ix;
+    /** @type {Record<string, number | null>} */
     const metrics = {};
     this.metricSpecs.forEach((spec, i) => {
       metrics[spec.name] = this.valueOf(cell, i);
     });
     return {
-      x: this.axes.x.values[ix],
-      y: this.axes.y.values[iy],
+      x: /** @type {MapAxes} */ (this.axes).x.values[ix],
+      y: /** @type {MapAxes} */ (this.axes).y.values[iy],
       reportedX: this.reported[2 * cell],
       reportedY: this.reported[2 * cell + 1],
       state: ["pending", "ok", "failed"][this.state[cell]],
@@ -822,7 +944,11 @@ export class GainMapPanel {
     };
   }
 
-  /** For the tests: a cell's centre in page coordinates. */
+  /**
+   * For the tests: a cell's centre in page coordinates.
+   * @param {number} ix
+   * @param {number} iy
+   */
   pagePointOf(ix, iy) {
     const box = this.canvas.getBoundingClientRect();
     const { x, y } = this.painter.centreOf(ix, iy);
