@@ -537,7 +537,9 @@ impl MetricsRecorder {
         let law = |t: f64| step.sample_at(t).control.f_in.abs();
         let at = |theta: f64| a.t + h * theta;
         let eighth = |k: usize| at(k as f64 / SUBSTEPS as f64);
-        let spike = (felt_peak(step, a, b) > ends.max(0.5 * self.metrics.peak_abs_f_in))
+        let threshold = ends.max(0.5 * self.metrics.peak_abs_f_in);
+        // The bound first: most steps end there, without the seven samples.
+        let spike = (felt_bound(step, a, b) > threshold && felt_peak(step, a, b) > threshold)
             .then(|| {
                 (1..SUBSTEPS).map(|k| (k, law(eighth(k)))).fold(
                     (0, f64::NEG_INFINITY),
@@ -567,6 +569,21 @@ impl MetricsRecorder {
             }
         }
     }
+}
+
+/// A bound on [`felt_peak`] from the ends alone: on `[0, 1]` the Hermite
+/// basis derivatives reach at most 1.5 (the chord's) and 1 (each slope's),
+/// the slope terms of the cubic at most 4/27 of `h` each.
+fn felt_bound(step: &StepView, a: &ForceTerms, b: &ForceTerms) -> f64 {
+    let (start, end) = (step.start, step.end);
+    let h = b.t - a.t;
+    let (m, damping) = (step.system.plant.m, step.system.plant.b);
+    let (v0, a0, v1, a1) = (start.y[1], start.rate[1], end.y[1], end.rate[1]);
+    let acceleration = 1.5 * (v1 - v0).abs() / h + a0.abs() + a1.abs();
+    let slope_share = 4.0 / 27.0 * h;
+    let velocity = v0.abs().max(v1.abs()) + slope_share * (a0.abs() + a1.abs());
+    let f_e = a.f_e.max(b.f_e) + slope_share * (a.f_e_rate.abs() + b.f_e_rate.abs());
+    m * acceleration + damping.abs() * velocity + f_e.max(0.0)
 }
 
 /// The largest `|m·ẍ + b·ẋ + F_e|` at the 7 inner eighths of a step, on
