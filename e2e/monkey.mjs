@@ -83,6 +83,7 @@ try {
   const boxes = await page.evaluate(() => [...document.querySelectorAll('input[type="number"][data-param]')].map((el) => el.dataset.param));
   const selects = await page.evaluate(() => [...document.querySelectorAll("select")].map((el) => ({ id: el.id, values: [...el.options].map((o) => o.value) })));
   let memoryAfterWarmUp = null;
+  let warmUpMemory = 0;
   let largestMemory = 0;
   const started = Date.now();
   for (let i = 0; i < ACTIONS && !failure; i += 1) {
@@ -160,10 +161,13 @@ try {
           ...[...document.querySelectorAll(".panel-tip")].map((tip) => tip.textContent)].join(" "),
       }));
       if (/\bNaN\b/.test(view.shownText)) failure = `action ${i}: NaN shown: ${view.shownText.slice(0, 300)}`;
-      // Growth after warm-up: only readings from action 2,000 on count (a
-      // high-water mark before it, then a reload, read as growth).
-      if (i === 1999) memoryAfterWarmUp = view.memory;
-      if (i >= 1999) largestMemory = Math.max(largestMemory, view.memory);
+      // Growth after warm-up: the largest reading from action 2,000 on
+      // against the largest before it. A hostile link reloads the page (one
+      // action in 200), so the reading at action 2,000 alone may be a fresh
+      // instance's, below the size every instance reaches when warm.
+      if (i < 1999) warmUpMemory = Math.max(warmUpMemory, view.memory);
+      else largestMemory = Math.max(largestMemory, view.memory);
+      if (i === 1999) memoryAfterWarmUp = Math.max(warmUpMemory, view.memory);
     }
     if (problems.length > 0) failure = `action ${i}: ${problems.join("; ")}`;
   }
@@ -177,7 +181,7 @@ try {
   // starts a new instance.
   const finalMemory = await page.evaluate(() => window.forcetrack.memoryBytes());
   const grown = memoryAfterWarmUp === null ? 0 : largestMemory - memoryAfterWarmUp;
-  report(`wasm memory after warm-up (action 2,000) ${memoryAfterWarmUp} bytes, largest seen ${largestMemory}, final ${finalMemory}`,
+  report(`wasm memory when warm (the largest by action 2,000) ${memoryAfterWarmUp} bytes, largest after ${largestMemory}, final ${finalMemory}`,
     memoryAfterWarmUp !== null && grown <= 4 * 1024 * 1024, `grew by ${grown} bytes`);
 
   // Still alive: a slider answers within a frame.
