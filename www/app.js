@@ -508,7 +508,7 @@ async function start() {
   // are coalesced into one redraw at the next animation frame. The rest of
   // the frame is left to the browser to paint and commit it. At 60 Hz that
   // is 11 ms: a 4 ms redraw is drawn at once up to twice a frame, a 60 s
-  // horizon's 15 ms one once. (Until 15 Dec 2026 a fixed 8 ms: a second
+  // horizon's 15 ms one once. (With a fixed 8 ms instead, a second
   // redraw in a frame often waited for the next one, which made most of the
   // input → frame p95; inputs sent back to back rendered about as many
   // frames a second with either, e2e/bench.mjs "input storm".)
