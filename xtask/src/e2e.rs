@@ -10,12 +10,11 @@
 //! (`# pass N`, `# fail N`), not from its exit status alone.
 
 use std::ffi::OsString;
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use crate::tools::{Browser, Tools};
-use crate::{build_web, dist, docs, repo_root, step, TaskResult, WEB_OUT_DIR};
+use crate::{build_web, dist, docs, node_for_page, repo_root, run_streamed, step, TaskResult};
 
 /// Where the test files live, relative to `e2e/`.
 const TESTS_DIR: &str = "tests";
@@ -146,45 +145,22 @@ fn run_node_tests(
     files: &[PathBuf],
     name: Option<&str>,
 ) -> TaskResult<String> {
-    let root = repo_root();
     println!(
         "\n==> node --test ({} file{}) against {url}",
         files.len(),
         if files.len() == 1 { "" } else { "s" }
     );
-    let mut node = Command::new("node");
-    node.current_dir(root.join("e2e"))
-        .args([
-            "--test",
-            "--test-concurrency=1",
-            "--test-reporter=tap",
-            &format!("--test-timeout={TEST_TIMEOUT_MS}"),
-        ])
-        .args(name.map(|pattern| format!("--test-name-pattern={pattern}")))
-        .args(files)
-        .env("FORCETRACK_URL", url)
-        .env("CHROMIUM_PATH", &browser.chromium)
-        .env(
-            "FORCETRACK_WASM",
-            root.join(WEB_OUT_DIR).join("forcetrack_web_bg.wasm"),
-        )
-        .env("FORCETRACK_ARTIFACTS", root.join("e2e-artifacts"))
-        .envs(env.iter().map(|(key, value)| (*key, value)))
-        .stdout(Stdio::piped());
-    let mut child = node
-        .spawn()
-        .map_err(|e| format!("could not start `node --test`: {e}"))?;
-    let mut output = String::new();
-    if let Some(stdout) = child.stdout.take() {
-        for line in BufReader::new(stdout).lines() {
-            let line = line.map_err(|e| e.to_string())?;
-            println!("{line}");
-            output.push_str(&line);
-            output.push('\n');
-        }
-    }
+    let mut node = node_for_page(browser, url, env);
+    node.args([
+        "--test",
+        "--test-concurrency=1",
+        "--test-reporter=tap",
+        &format!("--test-timeout={TEST_TIMEOUT_MS}"),
+    ])
+    .args(name.map(|pattern| format!("--test-name-pattern={pattern}")))
+    .args(files);
+    let (output, status) = run_streamed(node, "node --test")?;
     // A failing test makes node exit non-zero; the summary says how many.
-    let status = child.wait().map_err(|e| e.to_string())?;
     if !status.success() && TapSummary::parse(&output).is_err() {
         return Err(format!(
             "`node --test` failed ({status}) and printed no summary"

@@ -431,9 +431,25 @@ pub(crate) fn run_page_script_at(
 ) -> TaskResult<String> {
     let root = repo_root();
     println!("\n==> e2e/{script} against {url}");
-    let mut child = Command::new("node")
-        .arg(root.join("e2e").join(script))
-        .current_dir(root.join("e2e"))
+    let mut node = node_for_page(browser, url, env);
+    node.arg(root.join("e2e").join(script));
+    let (output, status) = run_streamed(node, &format!("node e2e/{script}"))?;
+    if !status.success() {
+        return Err(format!("e2e/{script} failed ({status})"));
+    }
+    Ok(output)
+}
+
+/// `node` run in `e2e/` with what every page script reads: the page's URL,
+/// Chromium, the wasm, the artifacts folder, then `env`; stdout piped.
+pub(crate) fn node_for_page(
+    browser: &tools::Browser,
+    url: &str,
+    env: &[(&str, OsString)],
+) -> Command {
+    let root = repo_root();
+    let mut node = Command::new("node");
+    node.current_dir(root.join("e2e"))
         .env("FORCETRACK_URL", url)
         .env("CHROMIUM_PATH", &browser.chromium)
         .env(
@@ -442,9 +458,19 @@ pub(crate) fn run_page_script_at(
         )
         .env("FORCETRACK_ARTIFACTS", root.join("e2e-artifacts"))
         .envs(env.iter().map(|(key, value)| (*key, value)))
-        .stdout(Stdio::piped())
+        .stdout(Stdio::piped());
+    node
+}
+
+/// Starts `command` (`what` names it in an error), echoes its stdout line by
+/// line while collecting it, and waits: the output and the exit status.
+pub(crate) fn run_streamed(
+    mut command: Command,
+    what: &str,
+) -> TaskResult<(String, std::process::ExitStatus)> {
+    let mut child = command
         .spawn()
-        .map_err(|e| format!("could not start `node e2e/{script}`: {e}"))?;
+        .map_err(|e| format!("could not start `{what}`: {e}"))?;
     let mut output = String::new();
     if let Some(stdout) = child.stdout.take() {
         for line in BufReader::new(stdout).lines() {
@@ -455,10 +481,7 @@ pub(crate) fn run_page_script_at(
         }
     }
     let status = child.wait().map_err(|e| e.to_string())?;
-    if !status.success() {
-        return Err(format!("e2e/{script} failed ({status})"));
-    }
-    Ok(output)
+    Ok((output, status))
 }
 
 pub(crate) fn cargo_cmd(cargo: &Path, args: &[&str]) -> Command {
